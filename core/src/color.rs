@@ -1,0 +1,78 @@
+//! Linear colours in `U1F31`, and their rounding to `Rgb888`.
+
+use embedded_graphics_core::pixelcolor::Rgb888;
+use fixed::types::U1F31;
+
+/// A colour or albedo with channels in [0, 1], each a [`U1F31`].
+///
+/// `U1F31` has `DELTA = 2⁻³¹` and spans [0, 2); validation keeps channels
+/// ≤ 1. The 31 fractional bits matter: a decimal albedo such as 0.85 is
+/// stored within 2⁻³², so its output `round(c·255)` differs from the exact
+/// decimal's only when `c·255` is within 10⁻⁷ of a half.
+///
+/// ```
+/// # use fixray::Rgb;
+/// const RED: Rgb = Rgb::lit("0.85", "0.20", "0.15");
+/// assert_eq!(RED.g, fixray::U1F31::lit("0.2"));
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Rgb {
+    /// Red.
+    pub r: U1F31,
+    /// Green.
+    pub g: U1F31,
+    /// Blue.
+    pub b: U1F31,
+}
+
+impl Rgb {
+    /// A colour from its channels.
+    pub const fn new(r: U1F31, g: U1F31, b: U1F31) -> Self {
+        Self { r, g, b }
+    }
+
+    /// A colour from three decimal literals, evaluated at compile time.
+    pub const fn lit(r: &str, g: &str, b: &str) -> Self {
+        Self::new(U1F31::lit(r), U1F31::lit(g), U1F31::lit(b))
+    }
+
+    /// Whether every channel is ≤ 1.
+    pub(crate) const fn is_unit(&self) -> bool {
+        let one = U1F31::ONE.to_bits();
+        self.r.to_bits() <= one && self.g.to_bits() <= one && self.b.to_bits() <= one
+    }
+}
+
+/// A colour with each channel premultiplied by 255, in Q24, made once per
+/// frame so that a pixel's channel costs one 32×32-bit product.
+///
+/// Each `u32` is `floor(channel · 255 · 2²⁴)`: at most `255 · 2²⁴ < 2³²`,
+/// and within 2⁻²⁴ of the exact value on the 0–255 scale.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Scaled255 {
+    channels: [u32; 3],
+}
+
+impl Scaled255 {
+    pub fn new(rgb: Rgb) -> Self {
+        // Q31 · 255 fits u64; dropping 7 bits gives Q24.
+        let scale = |c: U1F31| ((c.to_bits() as u64 * 255) >> 7) as u32;
+        Self {
+            channels: [scale(rgb.r), scale(rgb.g), scale(rgb.b)],
+        }
+    }
+
+    /// `round(channel · 255 · k)` for each channel, with `k` in Q31 in
+    /// [0, 1]: the spec's `round(clamp(c, 0, 1) · 255)` with `c = albedo·k`.
+    ///
+    /// The product is Q55 and below 2⁶³; adding one half and shifting
+    /// rounds half up. The error before rounding is under 2⁻²³ of a step.
+    pub fn shade(&self, k_q31: u32) -> Rgb888 {
+        let round = |scaled: u32| {
+            let q55 = scaled as u64 * k_q31 as u64;
+            (((q55 + (1 << 54)) >> 55) as u32).min(255) as u8
+        };
+        let [r, g, b] = self.channels;
+        Rgb888::new(round(r), round(g), round(b))
+    }
+}

@@ -1,0 +1,75 @@
+//! fixray: a `no_std` fixed-point raytracer for microcontroller displays.
+//!
+//! It traces rays against a checkered table and spheres in fixed-point
+//! arithmetic and streams the picture row by row into any
+//! [`embedded-graphics`](embedded_graphics_core) `DrawTarget`, so it needs no
+//! FPU, no heap and no framebuffer: RAM is one line buffer plus the scene.
+//!
+//! ```
+//! # use embedded_graphics::{mock_display::MockDisplay, pixelcolor::Rgb565, prelude::*};
+//! let scene = fixray::scenes::table();
+//! let renderer = fixray::Renderer::new(&scene, Size::new(64, 48))?;
+//! # let mut display: MockDisplay<Rgb565> = MockDisplay::new();
+//! renderer.draw(&mut display).unwrap();
+//! # Ok::<(), fixray::SceneError>(())
+//! ```
+//!
+//! # Number formats
+//! - Scene geometry is [`I16F16`] (`DELTA = 2⁻¹⁶`); colours are [`U1F31`].
+//! - Tracing is [`I32F32`] (`DELTA = 2⁻³²`), with `I64F64` for products
+//!   that must be exact (the discriminant, shadow tests).
+//! - [`scene`] holds the range analysis: which inputs are accepted, and why
+//!   nothing can overflow then.
+//!
+//! # Where the maths comes from
+//! [`plane`] and [`sphere`] follow the seed derivation
+//! (`raytracing-derivations.txt`), with its slips corrected as noted there.
+#![no_std]
+#![forbid(unsafe_code)]
+#![deny(missing_docs)]
+
+mod camera;
+mod color;
+mod error;
+pub mod interval;
+pub mod isqrt;
+mod light;
+pub mod plane;
+mod render;
+pub mod scene;
+pub mod scenes;
+pub mod sphere;
+mod table;
+pub mod trig;
+mod vec3;
+
+pub use camera::Camera;
+pub use color::Rgb;
+pub use error::{Field, SceneError};
+pub use fixed::types::{I16F16, I32F32, U1F31};
+pub use interval::Interval;
+pub use light::{Light, Sky};
+pub use render::{Renderer, LINE_PIXELS};
+pub use scene::Scene;
+pub use sphere::Sphere;
+pub use table::Table;
+pub use vec3::Vec3;
+
+/// The largest |coordinate| a scene may use (eye, target, up, centres,
+/// table height and half side, light direction).
+pub const COORD_MAX: I16F16 = I16F16::lit("1024");
+/// The smallest sphere radius: one `I16F16::DELTA`.
+pub const RADIUS_MIN: I16F16 = I16F16::DELTA;
+/// The largest sphere radius.
+pub const RADIUS_MAX: I16F16 = I16F16::lit("1024");
+/// The narrowest vertical field of view, in degrees.
+pub const FOV_DEG_MIN: I16F16 = I16F16::lit("1");
+/// The widest vertical field of view, in degrees.
+pub const FOV_DEG_MAX: I16F16 = I16F16::lit("150");
+/// The largest frame width or height, in pixels.
+pub const MAX_SIDE: u32 = 4096;
+/// The largest ratio of width to height, or height to width.
+pub const MAX_ASPECT: u32 = 16;
+/// The largest `t` a primary hit may have; above every hit of a
+/// validated scene (see [`scene`]).
+pub const T_MAX: I32F32 = I32F32::lit("8192");

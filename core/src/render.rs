@@ -1,0 +1,309 @@
+//! The scanline renderer: one line buffer, one `fill_contiguous` per row.
+
+use crate::camera::Basis;
+use crate::color::Scaled255;
+use crate::error::{Field, SceneError};
+use crate::vec3::{widen, Wide3};
+use crate::{plane, sphere, Interval, Rgb, Scene, MAX_ASPECT, MAX_SIDE};
+use core::ops::Range;
+use embedded_graphics_core::pixelcolor::Rgb888;
+use embedded_graphics_core::prelude::*;
+use embedded_graphics_core::primitives::Rectangle;
+use fixed::types::{I32F32, U1F31};
+
+/// Pixels in the line buffer. A row wider than this is sent in several
+/// `fill_contiguous` calls, so any width up to [`MAX_SIDE`] works; 320
+/// covers one whole row of every common small display.
+pub const LINE_PIXELS: usize = 320;
+
+/// A sphere with everything that does not change during a frame.
+#[derive(Clone, Copy, Debug, Default)]
+struct PreparedSphere {
+    centre: Wide3,
+    /// `eye − centre`.
+    oc: Wide3,
+    /// `|oc|² − r²`, exact.
+    c: I32F32,
+    /// `r²`, exact.
+    radius_sq: I32F32,
+    /// `1/r`, within one `DELTA`.
+    inv_radius: I32F32,
+    colour: Scaled255,
+}
+
+/// The table with its per-frame terms.
+#[derive(Clone, Copy, Debug)]
+struct PreparedTable {
+    /// The seed's `N·Po − D` for the eye: `eye.y − height`.
+    offset: I32F32,
+    height: I32F32,
+    half_extent: I32F32,
+    even: Scaled255,
+    odd: Scaled255,
+}
+
+/// What a primary ray hit first.
+#[derive(Clone, Copy, Debug)]
+enum Hit {
+    Sphere(usize),
+    Table,
+}
+
+/// A scene prepared for one frame size: everything that depends only on
+/// the scene and the camera is computed here, once.
+///
+/// ```
+/// # use embedded_graphics::{mock_display::MockDisplay, pixelcolor::Rgb565, prelude::*};
+/// let scene = fixray::scenes::table();
+/// let renderer = fixray::Renderer::new(&scene, Size::new(16, 12))?;
+/// let mut display: MockDisplay<Rgb565> = MockDisplay::new();
+/// renderer.draw(&mut display).unwrap();
+/// // The top-left corner is blue sky; above the centre, the lit red sphere.
+/// assert!(display.get_pixel(Point::new(0, 0)).unwrap().b() > 25);
+/// let ball = display.get_pixel(Point::new(7, 4)).unwrap();
+/// assert!(ball.r() > 20 && ball.b() < 8);
+/// # Ok::<(), fixray::SceneError>(())
+/// ```
+#[derive(Clone, Copy, Debug)]
+pub struct Renderer<const N: usize> {
+    basis: Basis,
+    spheres: [PreparedSphere; N],
+    table: Option<PreparedTable>,
+    /// `L`, the unit vector toward the light.
+    light: Wide3,
+    /// `L·L`, the `A` of every shadow ray (1 within a few `DELTA`).
+    light_sq: I32F32,
+    /// `k_a`, in Q32.
+    ambient: I32F32,
+    /// `1 − k_a`, in Q32.
+    diffuse: I32F32,
+    zenith: Rgb,
+    horizon: Rgb,
+    size: Size,
+}
+
+impl<const N: usize> Renderer<N> {
+    /// Prepares `scene` for a `size` frame.
+    ///
+    /// Width and height must each be in 1..=[`MAX_SIDE`], and neither more
+    /// than [`MAX_ASPECT`] times the other: that bounds `|D|` (see the range
+    /// analysis in [`crate::scene`]).
+    pub fn new(scene: &Scene<N>, size: Size) -> Result<Self, SceneError> {
+        let side_ok = |side: u32| (1..=MAX_SIDE).contains(&side);
+        if !side_ok(size.width) {
+            return Err(SceneError::OutOfRange {
+                field: Field::Width,
+                limit: "1 ≤ width ≤ 4096",
+            });
+        }
+        if !side_ok(size.height) {
+            return Err(SceneError::OutOfRange {
+                field: Field::Height,
+                limit: "1 ≤ height ≤ 4096",
+            });
+        }
+        if size.width > MAX_ASPECT * size.height {
+            return Err(SceneError::OutOfRange {
+                field: Field::Width,
+                limit: "width ≤ 16 × height",
+            });
+        }
+        if size.height > MAX_ASPECT * size.width {
+            return Err(SceneError::OutOfRange {
+                field: Field::Height,
+                limit: "height ≤ 16 × width",
+            });
+        }
+        let camera = scene.camera();
+        let basis = Basis::new(camera, size.width, size.height).ok_or(SceneError::Degenerate {
+            field: Field::CameraUp,
+            why: "the camera basis could not be normalised",
+        })?;
+        let mut spheres = [PreparedSphere::default(); N];
+        for (prepared, sphere) in spheres.iter_mut().zip(scene.spheres()) {
+            let centre = Wide3::from_scene(sphere.centre);
+            let oc = basis.eye.sub(centre);
+            let radius = widen(sphere.radius);
+            // Q16 inputs: their squares are exact in Q32.
+            let radius_sq = radius * radius;
+            *prepared = PreparedSphere {
+                centre,
+                oc,
+                c: oc.dot(oc) - radius_sq,
+                radius_sq,
+                inv_radius: I32F32::ONE / radius,
+                colour: Scaled255::new(sphere.albedo),
+            };
+        }
+        let table = scene.table().map(|table| {
+            let height = widen(table.height);
+            PreparedTable {
+                offset: basis.eye.y - height,
+                height,
+                half_extent: widen(table.half_extent),
+                even: Scaled255::new(table.even),
+                odd: Scaled255::new(table.odd),
+            }
+        });
+        let light = Wide3::from_scene(scene.light().toward)
+            .normalized()
+            .ok_or(SceneError::Degenerate {
+                field: Field::LightToward,
+                why: "the light direction is zero",
+            })?;
+        let ambient = q31_to_q32(scene.light().ambient);
+        Ok(Self {
+            basis,
+            spheres,
+            table,
+            light,
+            light_sq: light.dot(light),
+            ambient,
+            diffuse: I32F32::ONE - ambient,
+            zenith: scene.sky().zenith,
+            horizon: scene.sky().horizon,
+            size,
+        })
+    }
+
+    /// The frame size this renderer was prepared for.
+    pub fn size(&self) -> Size {
+        self.size
+    }
+
+    /// Draws the whole frame at the display's origin.
+    pub fn draw<D>(&self, display: &mut D) -> Result<(), D::Error>
+    where
+        D: DrawTarget,
+        D::Color: From<Rgb888>,
+    {
+        self.draw_rows(display, 0..self.size.height)
+    }
+
+    /// Draws rows `rows` (clipped to the frame), top to bottom, each as
+    /// one `fill_contiguous` of a 1-pixel-high rectangle per
+    /// [`LINE_PIXELS`] columns. Rows are independent, so any range can be
+    /// redrawn, or split between two cores.
+    pub fn draw_rows<D>(&self, display: &mut D, rows: Range<u32>) -> Result<(), D::Error>
+    where
+        D: DrawTarget,
+        D::Color: From<Rgb888>,
+    {
+        let mut line = [D::Color::from(Rgb888::BLACK); LINE_PIXELS];
+        let width = self.size.width as usize;
+        for row in rows.start..rows.end.min(self.size.height) {
+            let sky = D::Color::from(self.sky_row(row));
+            let row_base = self.basis.row_base(row as i64);
+            let mut col_start = 0;
+            while col_start < width {
+                let count = LINE_PIXELS.min(width - col_start);
+                for (offset, pixel) in line[..count].iter_mut().enumerate() {
+                    let col = (col_start + offset) as i64;
+                    let dir = self.basis.direction(row_base, col);
+                    *pixel = self.trace(dir).map_or(sky, D::Color::from);
+                }
+                let area = Rectangle::new(
+                    Point::new(col_start as i32, row as i32),
+                    Size::new(count as u32, 1),
+                );
+                display.fill_contiguous(&area, line[..count].iter().copied())?;
+                col_start += count;
+            }
+        }
+        Ok(())
+    }
+
+    /// The shaded colour of the nearest hit along `dir`, or `None` for sky.
+    fn trace(&self, dir: Wide3) -> Option<Rgb888> {
+        let a = dir.dot(dir);
+        let mut range = Interval::PRIMARY;
+        let mut hit = None;
+        for (index, sphere) in self.spheres.iter().enumerate() {
+            if let Some(t) = sphere::intersect(a, dir.dot(sphere.oc), sphere.c, range) {
+                range.max = t;
+                hit = Some(Hit::Sphere(index));
+            }
+        }
+        let mut table_colour = None;
+        if let Some(table) = &self.table {
+            if let Some(t) = plane::intersect(table.offset, dir.y, range) {
+                let x = self.basis.eye.x + t * dir.x;
+                let z = self.basis.eye.z + t * dir.z;
+                if x.abs() <= table.half_extent && z.abs() <= table.half_extent {
+                    let parity = (x.floor().to_bits() >> 32) + (z.floor().to_bits() >> 32);
+                    range.max = t;
+                    hit = Some(Hit::Table);
+                    table_colour = Some((x, z, if parity & 1 == 0 { table.even } else { table.odd }));
+                }
+            }
+        }
+        let t = range.max;
+        match hit? {
+            Hit::Sphere(index) => {
+                let sphere = &self.spheres[index];
+                let step = dir.scale(t);
+                // P − centre = oc + t·D, without forming the (larger) P first.
+                let n_dot_l = sphere.oc.add(step).dot(self.light) * sphere.inv_radius;
+                let point = self.basis.eye.add(step);
+                let lit = !self.shadowed(point, Some(index));
+                Some(sphere.colour.shade(self.shade(n_dot_l, lit)))
+            }
+            Hit::Table => {
+                let (x, z, colour) = table_colour?;
+                let point = Wide3::new(x, self.table?.height, z);
+                let lit = !self.shadowed(point, None);
+                // The table's normal is (0, 1, 0), so n·L = L.y.
+                Some(colour.shade(self.shade(self.light.y, lit)))
+            }
+        }
+    }
+
+    /// Whether the ray from `point` toward the light meets a sphere other
+    /// than `except`, decided on squares alone ([`sphere::occludes`]).
+    fn shadowed(&self, point: Wide3, except: Option<usize>) -> bool {
+        self.spheres.iter().enumerate().any(|(index, sphere)| {
+            if Some(index) == except {
+                return false;
+            }
+            let oc = point.sub(sphere.centre);
+            let b = self.light.dot(oc);
+            let c = oc.dot(oc) - sphere.radius_sq;
+            sphere::occludes(self.light_sq, b, c)
+        })
+    }
+
+    /// The spec's `k_a + (1 − k_a)·max(0, n·L)·s` as Q31 in [0, 1].
+    fn shade(&self, n_dot_l: I32F32, lit: bool) -> u32 {
+        let diffuse = if lit {
+            self.diffuse * n_dot_l.clamp(I32F32::ZERO, I32F32::ONE)
+        } else {
+            I32F32::ZERO
+        };
+        let k = (self.ambient + diffuse).clamp(I32F32::ZERO, I32F32::ONE);
+        (k.to_bits() >> 1) as u32
+    }
+
+    /// The sky colour of `row`: `zenith + (horizon − zenith)·j/(H−1)`,
+    /// rounded exactly (integer arithmetic on the Q31 channels). A
+    /// one-row frame shows the zenith.
+    fn sky_row(&self, row: u32) -> Rgb888 {
+        let span = (self.size.height as i64 - 1).max(1);
+        let j = (row as i64).min(span);
+        let blend = |zenith: U1F31, horizon: U1F31| {
+            let (zenith, horizon) = (zenith.to_bits() as i64, horizon.to_bits() as i64);
+            // Q31 · 4095 · 255 < 2⁵¹: no overflow.
+            let num = (zenith * (span - j) + horizon * j) * 255;
+            let den = span << 31;
+            ((num + den / 2) / den).clamp(0, 255) as u8
+        };
+        Rgb888::new(
+            blend(self.zenith.r, self.horizon.r),
+            blend(self.zenith.g, self.horizon.g),
+            blend(self.zenith.b, self.horizon.b),
+        )
+    }
+}
+
+fn q31_to_q32(x: U1F31) -> I32F32 {
+    I32F32::from_bits((x.to_bits() as i64) << 1)
+}

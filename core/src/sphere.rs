@@ -1,0 +1,139 @@
+//! Spheres, and the ray–sphere intersection.
+//!
+//! The seed derivation (`raytracing-derivations.txt`) substitutes the ray
+//! `P = Po + t·V` into `|P|² = r²` for a sphere at the origin. Three slips
+//! in it are corrected here:
+//! - its `B = ax + bx + cz` should read `B = ax + by + cz`;
+//! - with the quadratic written `A t² + 2B t + C = 0`, the roots are
+//!   `t = (−B ± √(B² − AC)) / A`, not the `(−B ± √(B² − 4AC)) / 2A` of its
+//!   last box;
+//! - a sphere anywhere needs `Po − centre` in place of `Po`.
+//!
+//! So with `oc = Po − centre`: `A = V·V`, `B = V·oc`, `C = oc·oc − r²`.
+//!
+//! The roots are taken in the numerically stable pair (Press et al.,
+//! *Numerical Recipes*, 3rd ed., §5.6): `q = −(B + sign(B)·√(B² − AC))`,
+//! `t₀ = q/A`, `t₁ = C/q`. `|q| = |B| + √disc` is a sum of magnitudes, so
+//! the near root `C/q` of a distant sphere keeps its precision instead of
+//! cancelling `−B + √disc`.
+
+use crate::isqrt::isqrt_u128_top;
+use crate::{Interval, Rgb, Vec3};
+use fixed::types::{I16F16, I32F32};
+
+/// A sphere: centre and radius in scene units, and its albedo.
+///
+/// ```
+/// # use fixray::{Rgb, Sphere, Vec3, I16F16};
+/// const BALL: Sphere = Sphere::new(
+///     Vec3::lit("0", "1", "0"),
+///     I16F16::lit("1"),
+///     Rgb::lit("0.85", "0.20", "0.15"),
+/// );
+/// assert_eq!(BALL.radius, 1);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Sphere {
+    /// The centre.
+    pub centre: Vec3,
+    /// The radius, > 0.
+    pub radius: I16F16,
+    /// The diffuse albedo.
+    pub albedo: Rgb,
+}
+
+impl Sphere {
+    /// A sphere from its centre, radius and albedo.
+    pub const fn new(centre: Vec3, radius: I16F16, albedo: Rgb) -> Self {
+        Self {
+            centre,
+            radius,
+            albedo,
+        }
+    }
+}
+
+/// The nearest root `t` of `A t² + 2B t + C = 0` that lies in `range`.
+///
+/// For a ray `Po + t·V` and a sphere: `A = V·V` (must be > 0),
+/// `B = V·(Po − centre)`, `C = |Po − centre|² − r²`.
+///
+/// - `C > 0` and `B ≥ 0`: the origin is outside and moving away, so both
+///   roots are ≤ 0; rejected before any square root.
+/// - `B² − AC < 0` (computed exactly, in Q64): the line misses.
+/// - Otherwise `√(B² − AC)` comes from [`isqrt_u128_top`] (relative error
+///   < 2⁻³⁰) and the roots from the stable pair `q/A`, `C/q`.
+///
+/// Any arithmetic overflow (possible only for inputs far outside a
+/// validated scene) is treated as "no hit in range", never a panic.
+///
+/// ```
+/// # use fixray::{sphere, Interval, I32F32};
+/// // From 5 units in front of a unit sphere, straight at it: t = 4.
+/// let (a, b, c) = (I32F32::ONE, I32F32::lit("-5"), I32F32::lit("24"));
+/// assert_eq!(sphere::intersect(a, b, c, Interval::PRIMARY), Some(I32F32::lit("4")));
+/// // Turned around: B > 0, no hit.
+/// assert_eq!(sphere::intersect(a, -b, c, Interval::PRIMARY), None);
+/// ```
+pub fn intersect(a: I32F32, b: I32F32, c: I32F32, range: Interval) -> Option<I32F32> {
+    if c > 0 && b >= 0 {
+        return None;
+    }
+    let disc = b.wide_mul(b).checked_sub(a.wide_mul(c))?;
+    if disc < 0 {
+        return None;
+    }
+    let (sq_bits, _) = isqrt_u128_top(disc.to_bits() as u128);
+    // √(Q64) is Q32: the root's bits are an I32F32's bits.
+    let sq = I32F32::from_bits(i64::try_from(sq_bits).ok()?);
+    // q = −(B + sign(B)·√disc), taking sign(0) = +1.
+    let q = if b < 0 {
+        sq.checked_sub(b)?
+    } else {
+        b.checked_add(sq)?.checked_neg()?
+    };
+    // q = 0 only if B = 0 and disc = 0, i.e. C = 0: the ray grazes the
+    // sphere at its own origin, t = 0, which no range accepts.
+    if q == 0 {
+        return None;
+    }
+    let t_q = q.checked_div(a);
+    let t_c = c.checked_div(q);
+    // An overflowed quotient is beyond any range; drop it.
+    let (near, far) = match (t_q, t_c) {
+        (Some(x), Some(y)) => (x.min(y), Some(x.max(y))),
+        (Some(x), None) | (None, Some(x)) => (x, None),
+        (None, None) => return None,
+    };
+    if range.contains(near) {
+        Some(near)
+    } else {
+        far.filter(|&t| range.contains(t))
+    }
+}
+
+/// Whether the ray `Po + t·V` meets the sphere at some `t > 0`, without a
+/// square root (for shadow rays, where only the decision matters).
+///
+/// Same `A`, `B`, `C` as [`intersect`]. The roots' product is `C/A` and
+/// their sum `−2B/A`, so:
+/// - `C < 0`: the origin is inside; one root is positive.
+/// - `C ≥ 0` and `B ≥ 0`: both roots are ≤ 0.
+/// - `C ≥ 0` and `B < 0`: both roots are ≥ 0 (one may be 0, a point on the
+///   surface), and they are real iff `B² ≥ AC`, compared exactly in Q64.
+///
+/// ```
+/// # use fixray::{sphere, I32F32};
+/// let (a, c) = (I32F32::ONE, I32F32::lit("24"));
+/// assert!(sphere::occludes(a, I32F32::lit("-5"), c));
+/// assert!(!sphere::occludes(a, I32F32::lit("-4.8"), c)); // B² = 23.04 < 24
+/// ```
+pub fn occludes(a: I32F32, b: I32F32, c: I32F32) -> bool {
+    if c < 0 {
+        return true;
+    }
+    if b >= 0 {
+        return false;
+    }
+    b.wide_mul(b) >= a.wide_mul(c)
+}
