@@ -1,0 +1,23 @@
+//! Independent checks of the `fixray` core.
+//!
+//! * [`reference`]: an f64 raytracer written straight from the spec of the
+//!   standard scene `table`, sharing no code with the core.
+//! * [`framebuffer`]: an in-memory `DrawTarget` that records how it was drawn.
+//! * [`compare`]: the figures that hold a core frame to a reference frame.
+//!
+//! The accuracy tests themselves live in `tests/accuracy.rs`; run them with
+//! `cargo test -p fixray-tests --test accuracy -- --nocapture` to see the
+//! figures.
+
+#![forbid(unsafe_code)]
+#![deny(missing_docs)]
+
+pub mod compare;
+pub mod framebuffer;
+pub mod reference;
+pub mod vec3;
+
+pub use compare::{compare_rgb565, compare_rgb888, Comparison, ErrorUnit};
+pub use framebuffer::{DrawCalls, FrameBuffer};
+pub use reference::{render_reference, PixelId, RefFrame, RefPixel, RefScene, Surface};
+pub use vec3::Vec3;

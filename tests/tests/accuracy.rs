@@ -1,0 +1,241 @@
+//! Holds the fixed-point core to the f64 reference on the standard scene.
+//!
+//! Run with `cargo test -p fixray-tests --test accuracy -- --nocapture` to
+//! see the figures; the frames are also written as PNGs (paths printed).
+//!
+//! The bar, per frame, compared in Rgb565 as a display shows it:
+//! * at least 99.5 % of pixels exactly equal. A core whose arithmetic error
+//!   stays below one Rgb888 unit can only differ where the exact colour sits
+//!   within that error of a rounding threshold, which is rare;
+//! * no pixel off by more than one Rgb565 step, except within one pixel of a
+//!   reference boundary (object, checker parity or shadow edge). One step is
+//!   what any sub-unit Rgb888 error can cost; two steps take an Rgb888 error
+//!   of at least 5 units (proved exhaustively in `compare`'s unit test), a
+//!   real bug in a smooth region. At a boundary, a sub-pixel difference in
+//!   where the fixed-point ray lands can legitimately show the other object.
+
+use std::path::PathBuf;
+
+use embedded_graphics::{
+    pixelcolor::{Gray8, Rgb565, Rgb888},
+    prelude::*,
+    primitives::Rectangle,
+};
+use fixray::{scenes, Renderer};
+use fixray_tests::{
+    compare::near_boundary_map, compare_rgb565, compare_rgb888, render_reference, Comparison,
+    FrameBuffer, RefFrame, RefScene,
+};
+
+/// Minimum share of exactly equal Rgb565 pixels, in percent.
+const EXACT_PERCENT_MIN: f64 = 99.5;
+
+/// Renders the core's `table` scene into a fresh `FrameBuffer` of `C`.
+fn render_core<C>(width: u32, height: u32, background: C) -> FrameBuffer<C>
+where
+    C: PixelColor + From<Rgb888>,
+{
+    let scene = scenes::table();
+    let renderer = Renderer::new(&scene, Size::new(width, height)).expect("valid frame size");
+    let mut frame = FrameBuffer::new(width, height, background);
+    renderer
+        .draw(&mut frame)
+        .unwrap_or_else(|never| match never {});
+    frame
+}
+
+fn print_figures(label: &str, comparison: &Comparison) {
+    // Both streams, so a log that keeps only one still has the figures.
+    // libtest captures both unless run with `--nocapture`, and shows them
+    // anyway when the test fails.
+    println!("{label}\n{comparison}");
+    eprintln!("{label}\n{comparison}");
+}
+
+fn rgb_image<C: Copy>(
+    width: u32,
+    height: u32,
+    colour_at: impl Fn(u32, u32) -> C,
+    to_rgb: impl Fn(C) -> [u8; 3],
+) -> image::RgbImage {
+    image::RgbImage::from_fn(width, height, |col, row| {
+        image::Rgb(to_rgb(colour_at(col, row)))
+    })
+}
+
+/// Writes reference, core and an error map (black exact, grey one step,
+/// orange more near a boundary, magenta more away from one) for a person to
+/// look at. Returns the folder.
+fn write_pngs(reference: &RefFrame, core: &FrameBuffer<Rgb888>) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("accuracy");
+    std::fs::create_dir_all(&dir).expect("create PNG folder");
+    let (width, height) = (reference.width(), reference.height());
+    let rgb = |c: Rgb888| [c.r(), c.g(), c.b()];
+    let near_boundary = near_boundary_map(reference);
+    let error_colour = |col: u32, row: u32| {
+        let core_565 = Rgb565::from(core.get(col, row).unwrap());
+        let steps =
+            fixray_tests::compare::rgb565_step_error(core_565, reference.get(col, row).rgb565());
+        match (steps, near_boundary[(row * width + col) as usize]) {
+            (0, _) => [0, 0, 0],
+            (1, _) => [128, 128, 128],
+            (_, true) => [255, 160, 0],
+            (_, false) => [255, 0, 255],
+        }
+    };
+    let name = |kind: &str| dir.join(format!("{kind}_{width}x{height}.png"));
+    rgb_image(width, height, |c, r| reference.get(c, r).rgb, rgb)
+        .save(name("reference"))
+        .expect("write reference PNG");
+    rgb_image(width, height, |c, r| core.get(c, r).unwrap(), rgb)
+        .save(name("core"))
+        .expect("write core PNG");
+    rgb_image(width, height, error_colour, |c| c)
+        .save(name("errors"))
+        .expect("write error PNG");
+    dir
+}
+
+fn check_accuracy(width: u32, height: u32) {
+    let reference = render_reference(&RefScene::table(), width, height);
+    let core_565 = render_core(width, height, Rgb565::BLACK);
+    let core_888 = render_core(width, height, Rgb888::BLACK);
+
+    let by_565 = compare_rgb565(&core_565, &reference);
+    let by_888 = compare_rgb888(&core_888, &reference);
+    print_figures(
+        &format!("core Rgb565 vs reference, {width}x{height}:"),
+        &by_565,
+    );
+    print_figures(
+        &format!("core Rgb888 vs reference, {width}x{height}:"),
+        &by_888,
+    );
+    let png_dir = write_pngs(&reference, &core_888);
+    println!("PNGs in {}", png_dir.display());
+
+    assert!(
+        by_565.exact_percent() >= EXACT_PERCENT_MIN,
+        "only {:.3} % exact (need {EXACT_PERCENT_MIN} %)\n{by_565}",
+        by_565.exact_percent()
+    );
+    assert_eq!(
+        by_565.off_away_from_boundary, 0,
+        "pixels off by > 1 Rgb565 step away from any boundary\n{by_565}"
+    );
+}
+
+#[test]
+fn table_240x240_matches_reference() {
+    check_accuracy(240, 240);
+}
+
+#[test]
+fn table_320x240_matches_reference() {
+    check_accuracy(320, 240);
+}
+
+#[test]
+fn colour_conversion_follows_embedded_graphics() {
+    for (width, height) in [(240, 240), (320, 240)] {
+        let core_565 = render_core(width, height, Rgb565::BLACK);
+        let core_888 = render_core(width, height, Rgb888::BLACK);
+        let core_gray = render_core(width, height, Gray8::BLACK);
+        for row in 0..height {
+            for col in 0..width {
+                let rgb = core_888.get(col, row).unwrap();
+                assert_eq!(
+                    core_565.get(col, row),
+                    Some(Rgb565::from(rgb)),
+                    "Rgb565 at ({col}, {row}) of {width}x{height}"
+                );
+                assert_eq!(
+                    core_gray.get(col, row),
+                    Some(Gray8::from(rgb)),
+                    "Gray8 at ({col}, {row}) of {width}x{height}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn every_pixel_is_written() {
+    // Two different backgrounds give the same frame only if nothing of
+    // either background is left.
+    let on_black = render_core(240, 240, Rgb565::BLACK);
+    let on_white = render_core(240, 240, Rgb565::WHITE);
+    assert!(on_black.pixels() == on_white.pixels());
+}
+
+#[test]
+fn draws_one_full_width_row_per_fill_contiguous() {
+    // Widths up to 320 (the core's line buffer); the core allows an aspect
+    // ratio of at most 16, hence 16×1 as the flattest frame.
+    for (width, height) in [(240, 240), (320, 240), (320, 20), (16, 1), (1, 3)] {
+        let frame = render_core(width, height, Rgb565::BLACK);
+        assert_eq!(
+            frame.calls.fill_contiguous, height as usize,
+            "{width}x{height}"
+        );
+        assert_eq!(frame.calls.draw_iter, 0, "{width}x{height}");
+        assert_eq!(frame.calls.fill_solid, 0, "{width}x{height}");
+        assert_eq!(frame.calls.clear, 0, "{width}x{height}");
+        let rows: Vec<Rectangle> = (0..height as i32)
+            .map(|row| Rectangle::new(Point::new(0, row), Size::new(width, 1)))
+            .collect();
+        assert_eq!(frame.fill_contiguous_areas, rows, "{width}x{height}");
+    }
+}
+
+#[test]
+fn wider_rows_are_split_at_line_buffer_size() {
+    // 321 columns: each row is 320 pixels then 1, still in row order.
+    let (width, height) = (321, 21);
+    let frame = render_core(width, height, Rgb565::BLACK);
+    let line = fixray::LINE_PIXELS as u32;
+    let expected: Vec<Rectangle> = (0..height as i32)
+        .flat_map(|row| {
+            [
+                Rectangle::new(Point::new(0, row), Size::new(line, 1)),
+                Rectangle::new(Point::new(line as i32, row), Size::new(width - line, 1)),
+            ]
+        })
+        .collect();
+    assert_eq!(frame.fill_contiguous_areas, expected);
+    assert_eq!(frame.calls.draw_iter, 0);
+}
+
+#[test]
+fn draw_rows_draws_only_those_rows_and_matches_full_frame() {
+    let (width, height) = (240, 240);
+    let full = render_core(width, height, Rgb565::BLACK);
+    let scene = scenes::table();
+    let renderer = Renderer::new(&scene, Size::new(width, height)).expect("valid frame size");
+
+    // A band of rows on a white background: only that band changes.
+    let mut band = FrameBuffer::new(width, height, Rgb565::WHITE);
+    renderer
+        .draw_rows(&mut band, 10..20)
+        .unwrap_or_else(|never| match never {});
+    assert_eq!(band.calls.fill_contiguous, 10);
+    for row in 0..height {
+        for col in 0..width {
+            let expected = if (10..20).contains(&row) {
+                full.get(col, row)
+            } else {
+                Some(Rgb565::WHITE)
+            };
+            assert_eq!(band.get(col, row), expected, "({col}, {row})");
+        }
+    }
+
+    // Uneven bands covering the frame reproduce the full draw exactly.
+    let mut banded = FrameBuffer::new(width, height, Rgb565::WHITE);
+    for rows in [0..1, 1..77, 77..200, 200..240] {
+        renderer
+            .draw_rows(&mut banded, rows)
+            .unwrap_or_else(|never| match never {});
+    }
+    assert!(banded.pixels() == full.pixels());
+}
