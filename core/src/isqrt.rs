@@ -109,7 +109,18 @@ mod tests {
 
     #[test]
     fn u32_edges() {
-        for n in [0, 1, 2, 3, 4, 5, u32::MAX - 1, u32::MAX, 1 << 31, (1 << 31) - 1] {
+        for n in [
+            0,
+            1,
+            2,
+            3,
+            4,
+            5,
+            u32::MAX - 1,
+            u32::MAX,
+            1 << 31,
+            (1 << 31) - 1,
+        ] {
             assert!(holds_u64(n as u64, isqrt_u32(n) as u32), "n = {n}");
         }
     }
@@ -132,7 +143,10 @@ mod tests {
             assert!(r * r <= n, "n = {n}");
             // (r + ulp)² can pass u128::MAX only when √n is above 2⁶⁴ − ulp,
             // where the bound holds trivially.
-            assert!((r + u).checked_mul(r + u).is_none_or(|sq| sq > n), "n = {n}");
+            assert!(
+                (r + u).checked_mul(r + u).is_none_or(|sq| sq > n),
+                "n = {n}"
+            );
             assert!(u << 30 <= r, "n = {n}");
         }
     }

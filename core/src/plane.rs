@@ -43,7 +43,8 @@ pub fn intersect(offset: I32F32, n_dot_v: I32F32, range: Interval) -> Option<I32
         return None;
     }
     // |t| ≤ range.max ⇔ |offset| ≤ range.max·|N·V|; both sides exact in Q64.
-    let reach_q64 = range.max.to_bits().unsigned_abs() as u128 * n_dot_v.to_bits().unsigned_abs() as u128;
+    let reach_q64 =
+        range.max.to_bits().unsigned_abs() as u128 * n_dot_v.to_bits().unsigned_abs() as u128;
     let offset_q64 = (offset.to_bits().unsigned_abs() as u128) << 32;
     if offset_q64 > reach_q64 {
         return None;

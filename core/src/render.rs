@@ -145,12 +145,13 @@ impl<const N: usize> Renderer<N> {
                 odd: Scaled255::new(table.odd),
             }
         });
-        let light = Wide3::from_scene(scene.light().toward)
-            .normalized()
-            .ok_or(SceneError::Degenerate {
-                field: Field::LightToward,
-                why: "the light direction is zero",
-            })?;
+        let light =
+            Wide3::from_scene(scene.light().toward)
+                .normalized()
+                .ok_or(SceneError::Degenerate {
+                    field: Field::LightToward,
+                    why: "the light direction is zero",
+                })?;
         let ambient = q31_to_q32(scene.light().ambient);
         Ok(Self {
             basis,
@@ -233,7 +234,15 @@ impl<const N: usize> Renderer<N> {
                     let parity = (x.floor().to_bits() >> 32) + (z.floor().to_bits() >> 32);
                     range.max = t;
                     hit = Some(Hit::Table);
-                    table_colour = Some((x, z, if parity & 1 == 0 { table.even } else { table.odd }));
+                    table_colour = Some((
+                        x,
+                        z,
+                        if parity & 1 == 0 {
+                            table.even
+                        } else {
+                            table.odd
+                        },
+                    ));
                 }
             }
         }

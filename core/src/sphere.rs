@@ -67,6 +67,22 @@ impl Sphere {
 /// Any arithmetic overflow (possible only for inputs far outside a
 /// validated scene) is treated as "no hit in range", never a panic.
 ///
+/// # Error bound
+/// Take `a`, `b`, `c` as exact. Then the discriminant is exact, and so is
+/// the hit/miss decision of the line. The root `s` has `s ≤ √disc < s + U`
+/// with `U = max(DELTA, √disc·2⁻³⁰)` ([`isqrt_u128_top`]), `q` inherits that
+/// error exactly, and each quotient adds at most one `DELTA` (2⁻³²).
+/// So the returned `t` is within
+///
+/// ```text
+/// DELTA + max(U/A, t*·U/(|q*| − U))
+/// ```
+///
+/// of the exact root `t*` (`q*` the exact `q`): the first term for the
+/// root `q/A`, the second for `C/q`. For the standard scene that is about
+/// 10⁻⁹ relative. Where the two roots are nearly equal, the smaller of the
+/// two computed roots is still within that bound of the smaller exact one.
+///
 /// ```
 /// # use fixray::{sphere, Interval, I32F32};
 /// // From 5 units in front of a unit sphere, straight at it: t = 4.

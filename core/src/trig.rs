@@ -64,7 +64,10 @@ mod tests {
             let h = tan_half_fov(I16F16::from_num(deg)).to_num::<f64>();
             let expect = (deg as f64 / 2.0).to_radians().tan();
             // 2 DELTA of Q32, plus f64's own rounding of `expect`.
-            assert!((h - expect).abs() <= 2.0 * 2f64.powi(-32) + 4e-16 * expect, "{deg}°");
+            assert!(
+                (h - expect).abs() <= 2.0 * 2f64.powi(-32) + 4e-16 * expect,
+                "{deg}°"
+            );
         }
     }
 }
