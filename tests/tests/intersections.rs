@@ -202,7 +202,7 @@ proptest! {
         let a = dot(dir, dir);
         prop_assume!(a >= I32F32::ONE);
         let b = dot(dir, oc);
-        let c = dot(oc, oc) - fx((radius_q16 * radius_q16) as i64);
+        let c = dot(oc, oc) - fx(radius_q16 * radius_q16);
         let got = sphere::intersect(a, b, c, Interval::PRIMARY);
         match (got, expected_sphere(a, b, c, Interval::PRIMARY)) {
             (Some(t), Some((t_exact, bound))) => {
@@ -242,7 +242,7 @@ proptest! {
         };
         let a = dot(&dir, &dir);
         let b = dot(&dir, &oc_fx);
-        let c = dot(&oc_fx, &oc_fx) - fx((radius_q16 * radius_q16) as i64);
+        let c = dot(&oc_fx, &oc_fx) - fx(radius_q16 * radius_q16);
         let got = sphere::intersect(a, b, c, Interval::PRIMARY);
         let expected = expected_sphere(a, b, c, Interval::PRIMARY);
         prop_assert_eq!(got.is_some(), expected.is_some());
