@@ -1,0 +1,46 @@
+//! `fixray-sim`: the fixray scenes in a desktop window, or one frame
+//! headless to a PNG and/or a checksum. See `fixray-sim --help`.
+#![forbid(unsafe_code)]
+
+mod cli;
+mod failure;
+mod frame;
+mod headless;
+mod window;
+
+use std::process::ExitCode;
+
+use clap::Parser;
+use fixray::{Renderer, Scene};
+
+use crate::{
+    cli::{Cli, SceneName},
+    failure::Failure,
+};
+
+fn main() -> ExitCode {
+    // Usage errors exit 2 from here, --help and --version 0.
+    let cli = Cli::parse();
+    let result = match cli.scene {
+        SceneName::Table => run(&fixray::scenes::table(), &cli),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(failure) => {
+            eprintln!("fixray-sim: {failure}");
+            ExitCode::from(failure.code)
+        }
+    }
+}
+
+fn run<const N: usize>(scene: &Scene<N>, cli: &Cli) -> Result<(), Failure> {
+    // Ask the core about the size before anything else, so that every mode
+    // refuses it the same way (exit 2), before a window or a file exists.
+    Renderer::new(scene, cli.size.0)
+        .map_err(|err| Failure::usage(format!("--size {}: {err}", cli.size)))?;
+    if cli.headless() {
+        headless::run(scene, cli)
+    } else {
+        window::run(scene, cli)
+    }
+}
