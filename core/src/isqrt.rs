@@ -12,6 +12,32 @@
 //! - [`isqrt_u128_top`] returns `r` and `ulp` with
 //!   `r ≤ √n < r + ulp` and `ulp ≤ r / 2³⁰` (for `n ≥ 2⁶⁴`; exact below).
 
+/// The digit-by-digit loop for one unsigned width (Hacker's Delight,
+/// fig. 11-4): one result bit per iteration, from the highest power of four
+/// ≤ `n` down. `rem` stays `n − r²` for the root bits `r` found so far;
+/// a bit is kept when its cost `2·r·b + b²` (that is `root + bit` in the
+/// loop's scaled units) fits in `rem`. It ends with `root² ≤ n < (root+1)²`.
+macro_rules! digit_by_digit {
+    ($n:expr, $uint:ty) => {{
+        let mut rem: $uint = $n;
+        let mut root: $uint = 0;
+        let mut bit: $uint = 1 << (<$uint>::BITS - 2);
+        while bit > rem {
+            bit >>= 2;
+        }
+        while bit != 0 {
+            if rem >= root + bit {
+                rem -= root + bit;
+                root = (root >> 1) + bit;
+            } else {
+                root >>= 1;
+            }
+            bit >>= 2;
+        }
+        root
+    }};
+}
+
 /// Floor of the square root of a `u32`: the `r` with `r² ≤ n < (r+1)²`.
 ///
 /// ```
@@ -20,24 +46,8 @@
 /// assert_eq!(isqrt_u32(u32::MAX), 65_535);
 /// ```
 pub const fn isqrt_u32(n: u32) -> u16 {
-    let mut rem = n;
-    let mut root: u32 = 0;
-    // The highest power of four ≤ u32::MAX.
-    let mut bit: u32 = 1 << 30;
-    while bit > rem {
-        bit >>= 2;
-    }
-    while bit != 0 {
-        if rem >= root + bit {
-            rem -= root + bit;
-            root = (root >> 1) + bit;
-        } else {
-            root >>= 1;
-        }
-        bit >>= 2;
-    }
     // root < 2^16 because n < 2^32.
-    root as u16
+    digit_by_digit!(n, u32) as u16
 }
 
 /// Floor of the square root of a `u64`: the `r` with `r² ≤ n < (r+1)²`.
@@ -52,22 +62,7 @@ pub const fn isqrt_u64(n: u64) -> u32 {
     if n <= u32::MAX as u64 {
         return isqrt_u32(n as u32) as u32;
     }
-    let mut rem = n;
-    let mut root: u64 = 0;
-    let mut bit: u64 = 1 << 62;
-    while bit > rem {
-        bit >>= 2;
-    }
-    while bit != 0 {
-        if rem >= root + bit {
-            rem -= root + bit;
-            root = (root >> 1) + bit;
-        } else {
-            root >>= 1;
-        }
-        bit >>= 2;
-    }
-    root as u32
+    digit_by_digit!(n, u64) as u32
 }
 
 /// Square root of a `u128` from its top 62 or 63 bits: returns `(r, ulp)`
