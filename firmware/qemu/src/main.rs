@@ -1,0 +1,368 @@
+//! fixray on a Cortex-M under QEMU: deterministic instruction counts.
+//!
+//! Run from the repository root with `cargo qemu-m0` (thumbv6m-none-eabi on
+//! mps2-an385) or `cargo qemu-m4f` (thumbv7em-none-eabihf on mps2-an386).
+//! It prints, over semihosting, one line per measurement:
+//!
+//! ```text
+//! fixray-selftest target=… counter=monotonic period_ticks=4096 reads=… pending_seen=4 ok=…
+//! fixray-calibrate target=… iterations=… insns_per_iter=4 expected=… measured=… overhead=… tolerance=… ok=…
+//! fixray-io target=… size=240x240 crc_instructions=… residual_instructions=… without_crc=… leak=… leak_bound=… ok=…
+//! fixray-bench target=… scene=table size=240x240 variant=i32f32 instructions=… per_px=… checksum=… stack_bytes=…
+//! ```
+//!
+//! and exits QEMU with status 0, or 1 if a check failed (after printing
+//! everything). See README.md for how the counting works.
+
+#![no_std]
+#![no_main]
+
+mod counter;
+mod display;
+mod stack;
+
+use core::arch::asm;
+use core::fmt::{self, Write};
+use core::hint::black_box;
+use cortex_m::interrupt;
+use cortex_m::peripheral::SCB;
+use cortex_m_rt::{entry, exception, ExceptionFrame};
+use cortex_m_semihosting::{debug, heprintln, hprint};
+use counter::{instructions, Counter, INSNS_PER_TICK};
+use display::CrcDisplay;
+use embedded_graphics_core::pixelcolor::Rgb565;
+use embedded_graphics_core::prelude::*;
+use embedded_graphics_core::primitives::Rectangle;
+use panic_semihosting as _;
+
+/// `thumbv6m` or `thumbv7em`, from build.rs.
+const TARGET: &str = env!("FIXRAY_TARGET");
+
+/// The benchmark frame.
+const WIDTH: u32 = 240;
+const HEIGHT: u32 = 240;
+
+/// Instructions per iteration of [`spin`]'s loop: `nop; nop; subs; bne`
+/// (see its disassembly, `arm-none-eabi-objdump -d`).
+const SPIN_INSNS: u64 = 4;
+
+/// Instructions around [`spin`]'s loop that a measurement of it includes
+/// (5, see [`calibrate`]), rounded up.
+const CALL_SLACK: u64 = 8;
+
+/// Runs [`spin`]'s 4-instruction loop `iterations` (≥ 1) times.
+///
+/// The loop is inline assembly, so the compiler can neither change nor
+/// remove it; it uses only ARMv6-M encodings, so the same bytes run on
+/// both targets.
+#[inline(never)]
+fn spin(iterations: u32) {
+    // SAFETY: a register-only loop; r0 is declared clobbered.
+    unsafe {
+        asm!(
+            "2:",
+            "nop",
+            "nop",
+            "subs r0, #1",
+            "bne 2b",
+            inout("r0") iterations => _,
+            options(nomem, nostack),
+        );
+    }
+}
+
+/// A line of output, written with one semihosting call.
+struct Line {
+    buf: [u8; 256],
+    len: usize,
+}
+
+impl Line {
+    fn new() -> Self {
+        Self {
+            buf: [0; 256],
+            len: 0,
+        }
+    }
+
+    fn print(&self) {
+        // Only ASCII goes in, so this never fails.
+        hprint!(
+            "{}",
+            core::str::from_utf8(&self.buf[..self.len]).unwrap_or("?")
+        );
+    }
+}
+
+impl Write for Line {
+    fn write_str(&mut self, s: &str) -> fmt::Result {
+        let end = self.len + s.len();
+        if end > self.buf.len() {
+            return Err(fmt::Error);
+        }
+        self.buf[self.len..end].copy_from_slice(s.as_bytes());
+        self.len = end;
+        Ok(())
+    }
+}
+
+macro_rules! emit {
+    ($($arg:tt)*) => {{
+        let mut line = Line::new();
+        let _ = writeln!(line, $($arg)*);
+        line.print();
+    }};
+}
+
+/// Instructions of `f`, from a fresh counter start.
+fn measure(counter: &mut Counter, f: impl FnOnce()) -> u64 {
+    counter.start(counter::SHIFT);
+    let start = counter::now();
+    f();
+    let end = counter::now();
+    instructions(end - start)
+}
+
+/// Checks the counter across many wraps with a short period (2¹² ticks):
+/// reads never go back nor jump, with interrupts enabled, and with
+/// interrupts masked across a wrap (the `PENDSTSET` path of `read`).
+fn selftest(counter: &mut Counter) -> bool {
+    const S: u32 = 12;
+    const PERIOD: u64 = 1 << S;
+
+    /// Successive reads: never back, never more than 2 ticks on (a read
+    /// loop is well under one tick, 40 instructions, per read, plus at
+    /// most one SysTick handler).
+    struct Reads {
+        last: u64,
+        count: u32,
+        ok: bool,
+    }
+    impl Reads {
+        fn next(&mut self) -> u64 {
+            let t = counter::read::<S>();
+            if t < self.last || t - self.last > 2 {
+                self.ok = false;
+            }
+            self.last = t;
+            self.count += 1;
+            t
+        }
+    }
+
+    counter.start(S);
+    let mut reads = Reads {
+        last: 0,
+        count: 0,
+        ok: true,
+    };
+    // Interrupts enabled: 16 wraps, each counted by the handler.
+    while reads.next() < 16 * PERIOD {}
+    // Interrupts masked from just before a wrap to well after it, 4 times:
+    // the wrap stays pending and `read` must count it itself.
+    let mut pending_seen = 0;
+    for _ in 0..4 {
+        while reads.next() % PERIOD < PERIOD - 64 {}
+        interrupt::free(|_| {
+            let stop = reads.next() + 256;
+            while reads.next() < stop {}
+            if SCB::is_pendst_pending() {
+                pending_seen += 1;
+            }
+        });
+        // The handler has run now; the count must just go on.
+        reads.next();
+    }
+    let ok = reads.ok && pending_seen == 4;
+    emit!(
+        "fixray-selftest target={TARGET} counter=monotonic period_ticks={PERIOD} reads={} pending_seen={pending_seen} ok={ok}",
+        reads.count
+    );
+    ok
+}
+
+/// Checks [`INSNS_PER_TICK`] against [`spin`], a loop of known length.
+///
+/// `expected` is the loop's own instructions, `overhead` the count of an
+/// empty measurement (the edges of the two counter reads around it). The
+/// call adds 5 more (`ldr r0, =n` and `bl` in the caller, `push`, `add r7`
+/// and `pop` in `spin`). `measured` and `overhead` are each rounded to a
+/// tick, so `measured` must be within 2 ticks (80 instructions) plus
+/// [`CALL_SLACK`] of `expected + overhead`; a factor off by as little as
+/// 0.01 % would miss by 400 already at 10⁶ iterations.
+fn calibrate(counter: &mut Counter, iterations: u32) -> bool {
+    let overhead = measure(counter, || {});
+    let measured = measure(counter, || spin(iterations));
+    let expected = u64::from(iterations) * SPIN_INSNS;
+    let tolerance = 2 * INSNS_PER_TICK + CALL_SLACK;
+    let error = (measured as i64) - (overhead as i64) - (expected as i64);
+    let ok = error.unsigned_abs() <= tolerance;
+    emit!(
+        "fixray-calibrate target={TARGET} iterations={iterations} insns_per_iter={SPIN_INSNS} expected={expected} measured={measured} overhead={overhead} tolerance={tolerance} ok={ok}"
+    );
+    ok
+}
+
+/// The code under measurement: prepare the table scene and draw it.
+///
+/// Out of line and called with `black_box`ed arguments, so that it is
+/// compiled the same whatever else the harness does (with fat LTO, a second
+/// inlined copy of the renderer elsewhere in the binary can change the
+/// inlining inside it, and the count by several per cent), and not
+/// constant-folded for this scene.
+#[inline(never)]
+fn render(
+    scene: &fixray::Scene<3>,
+    size: Size,
+    display: &mut CrcDisplay,
+) -> Result<(), fixray::SceneError> {
+    let renderer = fixray::Renderer::new(scene, size)?;
+    match renderer.draw(display) {
+        Ok(()) => Ok(()),
+        Err(never) => match never {},
+    }
+}
+
+/// What one benchmark run found.
+struct Bench {
+    /// Instructions of [`render`], those inside the display excluded.
+    instructions: u64,
+    /// Instructions inside the display (excluded from `instructions`).
+    excluded: u64,
+    checksum: Option<u32>,
+    /// Stack high-water mark of the measured block, in bytes (`None`: it
+    /// reached the bottom of RAM).
+    stack_bytes: Option<u32>,
+}
+
+/// Counts [`render`] of `fixray::scenes::table()` at 240×240 into a
+/// [`CrcDisplay`], less the instructions spent inside the display (see
+/// `display.rs`): `Renderer::new` plus `Renderer::draw`. The stack is
+/// painted before the count starts and scanned after it ends. With `crc`
+/// off the display drops the pixels, for the leak check of `fixray-io`.
+#[inline(never)]
+fn bench_render(counter: &mut Counter, crc: bool) -> Bench {
+    let scene = black_box(fixray::scenes::table());
+    let size = black_box(Size::new(WIDTH, HEIGHT));
+    let mut display = CrcDisplay::new(size, crc);
+    // The display's address escapes: the compiler must keep its updates in
+    // order with the counter reads (asm with a memory clobber).
+    black_box(&mut display);
+    let ((drawn, ticks), stack_bytes) = stack::high_water(|| {
+        counter.start(counter::SHIFT);
+        let start = counter::now();
+        let drawn = render(&scene, size, &mut display);
+        let end = counter::now();
+        (drawn, end - start)
+    });
+    if let Err(err) = drawn {
+        panic!("the table scene does not render at {WIDTH}x{HEIGHT}: {err:?}");
+    }
+    let excluded = display.excluded_ticks();
+    Bench {
+        instructions: instructions(ticks - excluded),
+        excluded: instructions(excluded),
+        checksum: display.finish(),
+        stack_bytes,
+    }
+}
+
+/// The display's own cost, for reference, and a check that it stays out of
+/// the count:
+/// - `crc_instructions`: what the benchmark excluded (the CRC of a frame);
+/// - `residual_instructions`: what it cannot exclude, measured on a dummy
+///   240×240 frame sent row by row as fixray sends it (calls, the edges of
+///   the counter reads, and this loop's own few instructions per row);
+/// - `without_crc`: the benchmark's count with the display dropping every
+///   pixel, the same code otherwise; `leak` = benchmark − that. The two
+///   runs differ only inside the excluded windows, so `leak` is tick
+///   rounding alone, under 2 ticks per read pair, (rows + 1) pairs per run,
+///   two runs: `leak_bound`; a CRC leaking into the count (about 2.3–2.9
+///   million instructions) is far above that, and makes `ok=false`.
+fn bench_io(counter: &mut Counter, bench: &Bench, without_crc: &Bench) -> bool {
+    let size = Size::new(WIDTH, HEIGHT);
+    let mut row = [Rgb565::BLACK; WIDTH as usize];
+    for (x, pixel) in row.iter_mut().enumerate() {
+        *pixel = Rgb565::new(x as u8 & 31, (x * 7) as u8 & 63, (x * 3) as u8 & 31);
+    }
+    let row = black_box(row);
+    let mut display = CrcDisplay::new(size, true);
+    black_box(&mut display);
+    let total = measure(counter, || {
+        for y in 0..HEIGHT as i32 {
+            let area = Rectangle::new(Point::new(0, y), Size::new(WIDTH, 1));
+            let _ = display.fill_contiguous(&area, row.iter().copied());
+        }
+    });
+    let residual = total - instructions(display.excluded_ticks());
+    let leak = bench.instructions as i64 - without_crc.instructions as i64;
+    let leak_bound = 2 * (u64::from(HEIGHT) + 1) * INSNS_PER_TICK;
+    let ok = leak.unsigned_abs() < leak_bound;
+    emit!(
+        "fixray-io target={TARGET} size={WIDTH}x{HEIGHT} crc_instructions={} residual_instructions={residual} without_crc={} leak={leak} leak_bound={leak_bound} ok={ok}",
+        bench.excluded,
+        without_crc.instructions,
+    );
+    ok
+}
+
+#[entry]
+fn main() -> ! {
+    let peripherals = cortex_m::Peripherals::take().unwrap();
+    let mut counter = Counter::new(peripherals.SYST);
+
+    let mut ok = selftest(&mut counter);
+    ok &= calibrate(&mut counter, 1_000_000);
+    ok &= calibrate(&mut counter, 5_000_000);
+    let without_crc = bench_render(&mut counter, false);
+    let bench = bench_render(&mut counter, true);
+    ok &= bench_io(&mut counter, &bench, &without_crc);
+    let pixels = u64::from(WIDTH * HEIGHT);
+    let tenths = (bench.instructions * 10 + pixels / 2) / pixels;
+    let checksum = bench.checksum.unwrap_or_else(|| {
+        ok = false;
+        0
+    });
+    let stack_bytes = bench.stack_bytes.unwrap_or_else(|| {
+        ok = false;
+        u32::MAX
+    });
+    emit!(
+        "fixray-bench target={TARGET} scene=table size={WIDTH}x{HEIGHT} variant=i32f32 instructions={} per_px={}.{} checksum={checksum:08X} stack_bytes={stack_bytes}",
+        bench.instructions,
+        tenths / 10,
+        tenths % 10,
+    );
+    if bench.checksum.is_none() {
+        heprintln!("fixray-qemu: the display did not get one row-major {WIDTH}x{HEIGHT} frame");
+    }
+    if bench.stack_bytes.is_none() {
+        heprintln!("fixray-qemu: the stack reached the bottom of RAM");
+    }
+
+    debug::exit(if ok {
+        debug::EXIT_SUCCESS
+    } else {
+        debug::EXIT_FAILURE
+    });
+    loop {
+        cortex_m::asm::nop();
+    }
+}
+
+/// A fault exits QEMU with status 1 instead of hanging it.
+#[exception]
+unsafe fn HardFault(frame: &ExceptionFrame) -> ! {
+    heprintln!("fixray-qemu: HardFault at pc={:#010x}", frame.pc());
+    debug::exit(debug::EXIT_FAILURE);
+    loop {
+        cortex_m::asm::nop();
+    }
+}
+
+/// So does any unexpected interrupt.
+#[exception]
+unsafe fn DefaultHandler(irqn: i16) {
+    heprintln!("fixray-qemu: unexpected exception {}", irqn);
+    debug::exit(debug::EXIT_FAILURE);
+}
