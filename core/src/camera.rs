@@ -2,8 +2,8 @@
 
 use crate::error::{Field, SceneError};
 use crate::trig::tan_half_fov;
-use crate::vec3::{Vec3, Wide3};
-use crate::{COORD_MAX, FOV_DEG_MAX, FOV_DEG_MIN};
+use crate::vec3::{Vec3, Wide3, V3};
+use crate::{Real, COORD_MAX, FOV_DEG_MAX, FOV_DEG_MIN};
 use fixed::types::{I16F16, I32F32};
 
 /// A pinhole camera: eye, target, world up and vertical field of view.
@@ -124,46 +124,61 @@ pub(crate) const fn check_point(p: &Vec3, field: Field) -> Result<(), SceneError
 /// `D = f + (2i+1−W)·step_col + (H−2j−1)·step_row` with
 /// `step_col = h·r/H` and `step_row = h·u/H` (because `a/W = 1/H`).
 ///
-/// The integer multipliers are exact, so `D` has no stepping drift: its
-/// error is that of the three basis terms, each within a few `DELTA`
-/// (2⁻³²) per component, times at most `W` or `H`.
+/// Computed in `I32F32`, then converted once to the tracer's format `T`.
+/// The integer multipliers are exact in fixed point, so `D` has no stepping
+/// drift: its error is that of the three basis terms, each within a few
+/// `DELTA` (2⁻³²) per component, times at most `W` or `H`.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Basis {
-    pub eye: Wide3,
-    pub forward: Wide3,
-    pub step_col: Wide3,
-    pub step_row: Wide3,
-    pub width: i64,
-    pub height: i64,
+pub(crate) struct Basis<T> {
+    pub eye: V3<T>,
+    pub forward: V3<T>,
+    pub step_col: V3<T>,
+    pub step_row: V3<T>,
+    pub width: i32,
+    pub height: i32,
 }
 
-impl Basis {
-    /// The basis of a validated camera for a `width × height` picture.
+impl Basis<I32F32> {
+    /// The basis of a validated camera for a `width × height` picture
+    /// (each at most [`MAX_SIDE`](crate::MAX_SIDE)).
     pub fn new(camera: &Camera, width: u32, height: u32) -> Option<Self> {
         let eye = Wide3::from_scene(camera.eye);
         let forward = Wide3::from_scene(camera.target).sub(eye).normalized()?;
         let right = Wide3::from_scene(camera.up).cross(forward).normalized()?;
         let up = forward.cross(right);
         let h: I32F32 = tan_half_fov(camera.fov_deg);
-        let (width, height) = (width as i64, height as i64);
         Some(Self {
             eye,
             forward,
-            step_col: right.scale(h).div_int(height),
-            step_row: up.scale(h).div_int(height),
-            width,
-            height,
+            step_col: right.scale(h).div_int(height as i64),
+            step_row: up.scale(h).div_int(height as i64),
+            width: width as i32,
+            height: height as i32,
         })
+    }
+}
+
+impl<T: Real> Basis<T> {
+    /// The same basis in format `T`.
+    pub fn from_wide(wide: &Basis<I32F32>) -> Self {
+        Self {
+            eye: V3::from_wide(wide.eye),
+            forward: V3::from_wide(wide.forward),
+            step_col: V3::from_wide(wide.step_col),
+            step_row: V3::from_wide(wide.step_row),
+            width: wide.width,
+            height: wide.height,
+        }
     }
 
     /// `f + (H−2j−1)·step_row`: the part of `D` shared by a row.
-    pub fn row_base(&self, row: i64) -> Wide3 {
+    pub fn row_base(&self, row: i32) -> V3<T> {
         self.forward
             .add(self.step_row.scale_int(self.height - 2 * row - 1))
     }
 
     /// The primary ray direction `D` of pixel `(col, row)`.
-    pub fn direction(&self, row_base: Wide3, col: i64) -> Wide3 {
+    pub fn direction(&self, row_base: V3<T>, col: i32) -> V3<T> {
         row_base.add(self.step_col.scale_int(2 * col + 1 - self.width))
     }
 }

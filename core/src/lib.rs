@@ -41,6 +41,8 @@ pub mod scenes;
 pub mod sphere;
 mod table;
 pub mod trig;
+pub mod variants;
+mod real;
 mod vec3;
 
 pub use camera::Camera;
@@ -49,6 +51,7 @@ pub use error::{Field, SceneError};
 pub use fixed::types::{I16F16, I32F32, U1F31};
 pub use interval::Interval;
 pub use light::{Light, Sky};
+pub use real::Real;
 pub use render::{Renderer, LINE_PIXELS};
 pub use scene::Scene;
 pub use sphere::Sphere;

@@ -13,21 +13,22 @@
 //! primary rays), so the renderer computes it once per frame; `N·V` is one
 //! dot product per pixel (for the horizontal table, just `V.y`).
 
-use crate::Interval;
-use fixed::types::I32F32;
+use crate::{Interval, Real};
 
 /// The `t` where a ray meets a plane, if it lies in `range`.
 ///
-/// `offset` is `N·Po − D` and `n_dot_v` is `N·V`, both `I32F32`.
+/// `offset` is `N·Po − D` and `n_dot_v` is `N·V`.
 ///
 /// - `N·V = 0`: the ray is parallel to the plane (or lies in it); there is
 ///   no single hit, so `None`.
-/// - `|N·V|` tiny: `t` would be huge. Whether `|t| ≤ range.max` is decided
-///   by comparing `|offset|` with `range.max · |N·V|` exactly (in Q64)
-///   before dividing, so the quotient never overflows.
+/// - `|N·V|` tiny: `t` would be huge. The division is checked, so a
+///   quotient past the format's range is `None`, and one past `range.max`
+///   is dropped by the range test: no overflow, no wrap.
 ///
-/// Otherwise the result is the exact quotient rounded to a neighbouring
-/// multiple of `DELTA` (2⁻³²): within one `DELTA`.
+/// In `I32F32` the result is the exact quotient rounded to a neighbouring
+/// multiple of `DELTA` (2⁻³²): within one `DELTA`, so only a `t` within one
+/// `DELTA` of an end of `range` can be kept or dropped differently from
+/// the exact one.
 ///
 /// ```
 /// # use fixray::{plane, Interval, I32F32};
@@ -38,17 +39,11 @@ use fixed::types::I32F32;
 /// assert_eq!(plane::intersect(I32F32::lit("2.25"), I32F32::ZERO, Interval::PRIMARY), None);
 /// assert_eq!(plane::intersect(I32F32::lit("2.25"), I32F32::lit("0.5"), Interval::PRIMARY), None);
 /// ```
-pub fn intersect(offset: I32F32, n_dot_v: I32F32, range: Interval) -> Option<I32F32> {
-    if n_dot_v == 0 {
+pub fn intersect<T: Real>(offset: T, n_dot_v: T, range: Interval<T>) -> Option<T> {
+    if n_dot_v == T::ZERO {
         return None;
     }
-    // |t| ≤ range.max ⇔ |offset| ≤ range.max·|N·V|; both sides exact in Q64.
-    let reach_q64 =
-        range.max.to_bits().unsigned_abs() as u128 * n_dot_v.to_bits().unsigned_abs() as u128;
-    let offset_q64 = (offset.to_bits().unsigned_abs() as u128) << 32;
-    if offset_q64 > reach_q64 {
-        return None;
-    }
-    let t = offset.checked_div(n_dot_v)?.checked_neg()?;
+    // A tiny N·V makes the quotient overflow: checked_div says so.
+    let t = (-offset).checked_div(n_dot_v)?;
     range.contains(t).then_some(t)
 }

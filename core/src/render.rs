@@ -3,8 +3,8 @@
 use crate::camera::Basis;
 use crate::color::Scaled255;
 use crate::error::{Field, SceneError};
-use crate::vec3::{widen, Wide3};
-use crate::{plane, sphere, Interval, Rgb, Scene, MAX_ASPECT, MAX_SIDE};
+use crate::vec3::{widen, Wide3, V3};
+use crate::{plane, sphere, Interval, Real, Rgb, Scene, MAX_ASPECT, MAX_SIDE};
 use core::ops::Range;
 use embedded_graphics_core::pixelcolor::Rgb888;
 use embedded_graphics_core::prelude::*;
@@ -18,35 +18,35 @@ pub const LINE_PIXELS: usize = 320;
 
 /// A sphere with everything that does not change during a frame.
 #[derive(Clone, Copy, Debug, Default)]
-struct PreparedSphere {
-    centre: Wide3,
+struct PreparedSphere<T> {
+    centre: V3<T>,
     /// `eye − centre`.
-    oc: Wide3,
-    /// `|oc|² − r²`, exact.
-    c: I32F32,
-    /// `r²`, exact.
-    radius_sq: I32F32,
-    /// `1/r`, within one `DELTA`.
-    inv_radius: I32F32,
+    oc: V3<T>,
+    /// `|oc|² − r²` (exact in `I32F32`).
+    c: T,
+    /// `r²` (exact in `I32F32`).
+    radius_sq: T,
+    /// `1/r` (within one `DELTA` in `I32F32`).
+    inv_radius: T,
     colour: Scaled255,
 }
 
 /// The table with its per-frame terms.
 #[derive(Clone, Copy, Debug)]
-struct PreparedTable {
+struct PreparedTable<T> {
     /// The seed's `N·Po − D` for the eye: `eye.y − height`.
-    offset: I32F32,
-    height: I32F32,
-    half_extent: I32F32,
+    offset: T,
+    height: T,
+    half_extent: T,
     even: Scaled255,
     odd: Scaled255,
 }
 
-/// What a primary ray hit first.
+/// What a primary ray hit first, and where along the ray.
 #[derive(Clone, Copy, Debug)]
-enum Hit {
-    Sphere(usize),
-    Table,
+enum Hit<T> {
+    Sphere { index: usize, t: T },
+    Table { t: T, x: T, z: T, colour: Scaled255 },
 }
 
 /// A scene prepared for one frame size: everything that depends only on
@@ -65,30 +65,39 @@ enum Hit {
 /// # Ok::<(), fixray::SceneError>(())
 /// ```
 #[derive(Clone, Copy, Debug)]
-pub struct Renderer<const N: usize> {
-    basis: Basis,
-    spheres: [PreparedSphere; N],
-    table: Option<PreparedTable>,
+pub struct Renderer<const N: usize, T = I32F32> {
+    basis: Basis<T>,
+    spheres: [PreparedSphere<T>; N],
+    table: Option<PreparedTable<T>>,
     /// `L`, the unit vector toward the light.
-    light: Wide3,
+    light: V3<T>,
     /// `L·L`, the `A` of every shadow ray (1 within a few `DELTA`).
-    light_sq: I32F32,
-    /// `k_a`, in Q32.
-    ambient: I32F32,
-    /// `1 − k_a`, in Q32.
-    diffuse: I32F32,
+    light_sq: T,
+    /// `k_a`.
+    ambient: T,
+    /// `1 − k_a`.
+    diffuse: T,
     zenith: Rgb,
     horizon: Rgb,
     size: Size,
 }
 
 impl<const N: usize> Renderer<N> {
-    /// Prepares `scene` for a `size` frame.
+    /// Prepares `scene` for a `size` frame, tracing in the default format
+    /// `I32F32`.
     ///
     /// Width and height must each be in 1..=[`MAX_SIDE`], and neither more
     /// than [`MAX_ASPECT`] times the other: that bounds `|D|` (see the range
     /// analysis in [`crate::scene`]).
     pub fn new(scene: &Scene<N>, size: Size) -> Result<Self, SceneError> {
+        Self::in_format(scene, size)
+    }
+}
+
+impl<const N: usize, T: Real + Default> Renderer<N, T> {
+    /// Prepares `scene` for a `size` frame, tracing in format `T` (see
+    /// [`crate::variants`]). The set-up runs in `I32F32` whatever `T` is.
+    pub fn in_format(scene: &Scene<N>, size: Size) -> Result<Self, SceneError> {
         let side_ok = |side: u32| (1..=MAX_SIDE).contains(&side);
         if !side_ok(size.width) {
             return Err(SceneError::OutOfRange {
@@ -115,52 +124,51 @@ impl<const N: usize> Renderer<N> {
             });
         }
         let camera = scene.camera();
-        let basis = Basis::new(camera, size.width, size.height).ok_or(SceneError::Degenerate {
+        let wide = Basis::new(camera, size.width, size.height).ok_or(SceneError::Degenerate {
             field: Field::CameraUp,
             why: "the camera basis could not be normalised",
         })?;
         let mut spheres = [PreparedSphere::default(); N];
         for (prepared, sphere) in spheres.iter_mut().zip(scene.spheres()) {
             let centre = Wide3::from_scene(sphere.centre);
-            let oc = basis.eye.sub(centre);
+            let oc = wide.eye.sub(centre);
             let radius = widen(sphere.radius);
             // Q16 inputs: their squares are exact in Q32.
             let radius_sq = radius * radius;
             *prepared = PreparedSphere {
-                centre,
-                oc,
-                c: oc.dot(oc) - radius_sq,
-                radius_sq,
-                inv_radius: I32F32::ONE / radius,
+                centre: V3::from_wide(centre),
+                oc: V3::from_wide(oc),
+                c: T::from_i32f32(oc.dot(oc) - radius_sq),
+                radius_sq: T::from_i32f32(radius_sq),
+                inv_radius: T::from_i32f32(I32F32::ONE / radius),
                 colour: Scaled255::new(sphere.albedo),
             };
         }
         let table = scene.table().map(|table| {
             let height = widen(table.height);
             PreparedTable {
-                offset: basis.eye.y - height,
-                height,
-                half_extent: widen(table.half_extent),
+                offset: T::from_i32f32(wide.eye.y - height),
+                height: T::from_i32f32(height),
+                half_extent: T::from_i32f32(widen(table.half_extent)),
                 even: Scaled255::new(table.even),
                 odd: Scaled255::new(table.odd),
             }
         });
-        let light =
-            Wide3::from_scene(scene.light().toward)
-                .normalized()
-                .ok_or(SceneError::Degenerate {
-                    field: Field::LightToward,
-                    why: "the light direction is zero",
-                })?;
+        let light = Wide3::from_scene(scene.light().toward)
+            .normalized()
+            .ok_or(SceneError::Degenerate {
+                field: Field::LightToward,
+                why: "the light direction is zero",
+            })?;
         let ambient = q31_to_q32(scene.light().ambient);
         Ok(Self {
-            basis,
+            basis: Basis::from_wide(&wide),
             spheres,
             table,
-            light,
-            light_sq: light.dot(light),
-            ambient,
-            diffuse: I32F32::ONE - ambient,
+            light: V3::from_wide(light),
+            light_sq: T::from_i32f32(light.dot(light)),
+            ambient: T::from_i32f32(ambient),
+            diffuse: T::from_i32f32(I32F32::ONE - ambient),
             zenith: scene.sky().zenith,
             horizon: scene.sky().horizon,
             size,
@@ -194,12 +202,12 @@ impl<const N: usize> Renderer<N> {
         let width = self.size.width as usize;
         for row in rows.start..rows.end.min(self.size.height) {
             let sky = D::Color::from(self.sky_row(row));
-            let row_base = self.basis.row_base(row as i64);
+            let row_base = self.basis.row_base(row as i32);
             let mut col_start = 0;
             while col_start < width {
                 let count = LINE_PIXELS.min(width - col_start);
                 for (offset, pixel) in line[..count].iter_mut().enumerate() {
-                    let col = (col_start + offset) as i64;
+                    let col = (col_start + offset) as i32;
                     let dir = self.basis.direction(row_base, col);
                     *pixel = self.trace(dir).map_or(sky, D::Color::from);
                 }
@@ -214,41 +222,46 @@ impl<const N: usize> Renderer<N> {
         Ok(())
     }
 
-    /// The shaded colour of the nearest hit along `dir`, or `None` for sky.
-    fn trace(&self, dir: Wide3) -> Option<Rgb888> {
+    /// The `t` of the nearest hit of pixel `(col, row)`'s primary ray, or
+    /// `None` for sky (for accuracy reports: the ray is `eye + t·D` with
+    /// the spec's unnormalised `D`).
+    pub fn hit_t(&self, col: u32, row: u32) -> Option<T> {
+        let row_base = self.basis.row_base(row as i32);
+        let hit = self.nearest(self.basis.direction(row_base, col as i32))?;
+        Some(match hit {
+            Hit::Sphere { t, .. } | Hit::Table { t, .. } => t,
+        })
+    }
+
+    /// The nearest hit along `dir`, if any.
+    fn nearest(&self, dir: V3<T>) -> Option<Hit<T>> {
         let a = dir.dot(dir);
-        let mut range = Interval::PRIMARY;
+        let mut range = Interval::primary();
         let mut hit = None;
         for (index, sphere) in self.spheres.iter().enumerate() {
             if let Some(t) = sphere::intersect(a, dir.dot(sphere.oc), sphere.c, range) {
                 range.max = t;
-                hit = Some(Hit::Sphere(index));
+                hit = Some(Hit::Sphere { index, t });
             }
         }
-        let mut table_colour = None;
         if let Some(table) = &self.table {
             if let Some(t) = plane::intersect(table.offset, dir.y, range) {
                 let x = self.basis.eye.x + t * dir.x;
                 let z = self.basis.eye.z + t * dir.z;
                 if x.abs() <= table.half_extent && z.abs() <= table.half_extent {
-                    let parity = (x.floor().to_bits() >> 32) + (z.floor().to_bits() >> 32);
-                    range.max = t;
-                    hit = Some(Hit::Table);
-                    table_colour = Some((
-                        x,
-                        z,
-                        if parity & 1 == 0 {
-                            table.even
-                        } else {
-                            table.odd
-                        },
-                    ));
+                    let even = (x.floor_i32() + z.floor_i32()) & 1 == 0;
+                    let colour = if even { table.even } else { table.odd };
+                    hit = Some(Hit::Table { t, x, z, colour });
                 }
             }
         }
-        let t = range.max;
-        match hit? {
-            Hit::Sphere(index) => {
+        hit
+    }
+
+    /// The shaded colour of the nearest hit along `dir`, or `None` for sky.
+    fn trace(&self, dir: V3<T>) -> Option<Rgb888> {
+        match self.nearest(dir)? {
+            Hit::Sphere { index, t } => {
                 let sphere = &self.spheres[index];
                 let step = dir.scale(t);
                 // P − centre = oc + t·D, without forming the (larger) P first.
@@ -257,10 +270,9 @@ impl<const N: usize> Renderer<N> {
                 let lit = !self.shadowed(point, Some(index));
                 Some(sphere.colour.shade(self.shade(n_dot_l, lit)))
             }
-            Hit::Table => {
-                let (x, z, colour) = table_colour?;
-                let point = Wide3::new(x, self.table?.height, z);
-                let lit = !self.shadowed(point, None);
+            Hit::Table { x, z, colour, .. } => {
+                let height = self.table.as_ref()?.height;
+                let lit = !self.shadowed(V3::new(x, height, z), None);
                 // The table's normal is (0, 1, 0), so n·L = L.y.
                 Some(colour.shade(self.shade(self.light.y, lit)))
             }
@@ -269,7 +281,7 @@ impl<const N: usize> Renderer<N> {
 
     /// Whether the ray from `point` toward the light meets a sphere other
     /// than `except`, decided on squares alone ([`sphere::occludes`]).
-    fn shadowed(&self, point: Wide3, except: Option<usize>) -> bool {
+    fn shadowed(&self, point: V3<T>, except: Option<usize>) -> bool {
         self.spheres.iter().enumerate().any(|(index, sphere)| {
             if Some(index) == except {
                 return false;
@@ -282,14 +294,14 @@ impl<const N: usize> Renderer<N> {
     }
 
     /// The spec's `k_a + (1 − k_a)·max(0, n·L)·s` as Q31 in [0, 1].
-    fn shade(&self, n_dot_l: I32F32, lit: bool) -> u32 {
-        let diffuse = if lit {
-            self.diffuse * n_dot_l.clamp(I32F32::ZERO, I32F32::ONE)
+    fn shade(&self, n_dot_l: T, lit: bool) -> u32 {
+        let diffuse = if lit && n_dot_l > T::ZERO {
+            let n_dot_l = if n_dot_l > T::ONE { T::ONE } else { n_dot_l };
+            self.diffuse * n_dot_l
         } else {
-            I32F32::ZERO
+            T::ZERO
         };
-        let k = (self.ambient + diffuse).clamp(I32F32::ZERO, I32F32::ONE);
-        (k.to_bits() >> 1) as u32
+        (self.ambient + diffuse).to_unit_q31()
     }
 
     /// The sky colour of `row`: `zenith + (horizon − zenith)·j/(H−1)`,

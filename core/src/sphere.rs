@@ -17,9 +17,8 @@
 //! the near root `C/q` of a distant sphere keeps its precision instead of
 //! cancelling `−B + √disc`.
 
-use crate::isqrt::isqrt_u128_top;
-use crate::{Interval, Rgb, Vec3};
-use fixed::types::{I16F16, I32F32};
+use crate::{Interval, Real, Rgb, Vec3};
+use fixed::types::I16F16;
 
 /// A sphere: centre and radius in scene units, and its albedo.
 ///
@@ -60,17 +59,18 @@ impl Sphere {
 ///
 /// - `C > 0` and `B ≥ 0`: the origin is outside and moving away, so both
 ///   roots are ≤ 0; rejected before any square root.
-/// - `B² − AC < 0` (computed exactly, in Q64): the line misses.
-/// - Otherwise `√(B² − AC)` comes from [`isqrt_u128_top`] (relative error
-///   < 2⁻³⁰) and the roots from the stable pair `q/A`, `C/q`.
+/// - `B² − AC < 0` ([`Real::root_disc`]; exact, in Q64, for `I32F32`): the
+///   line misses.
+/// - Otherwise the roots come from the stable pair `q/A`, `C/q`.
 ///
 /// Any arithmetic overflow (possible only for inputs far outside a
 /// validated scene) is treated as "no hit in range", never a panic.
 ///
-/// # Error bound
+/// # Error bound (`I32F32`)
 /// Take `a`, `b`, `c` as exact. Then the discriminant is exact, and so is
 /// the hit/miss decision of the line. The root `s` has `s ≤ √disc < s + U`
-/// with `U = max(DELTA, √disc·2⁻³⁰)` ([`isqrt_u128_top`]), `q` inherits that
+/// with `U = max(DELTA, √disc·2⁻³⁰)`
+/// ([`isqrt_u128_top`](crate::isqrt::isqrt_u128_top)), `q` inherits that
 /// error exactly, and each quotient adds at most one `DELTA` (2⁻³²).
 /// So the returned `t` is within
 ///
@@ -91,33 +91,24 @@ impl Sphere {
 /// // Turned around: B > 0, no hit.
 /// assert_eq!(sphere::intersect(a, -b, c, Interval::PRIMARY), None);
 /// ```
-pub fn intersect(a: I32F32, b: I32F32, c: I32F32, range: Interval) -> Option<I32F32> {
-    if c > 0 && b >= 0 {
+pub fn intersect<T: Real>(a: T, b: T, c: T, range: Interval<T>) -> Option<T> {
+    if c > T::ZERO && b >= T::ZERO {
         return None;
     }
-    let disc = b.wide_mul(b).checked_sub(a.wide_mul(c))?;
-    if disc < 0 {
-        return None;
-    }
-    let (sq_bits, _) = isqrt_u128_top(disc.to_bits() as u128);
-    // √(Q64) is Q32: the root's bits are an I32F32's bits.
-    let sq = I32F32::from_bits(i64::try_from(sq_bits).ok()?);
+    let root = T::root_disc(a, b, c)?;
     // q = −(B + sign(B)·√disc), taking sign(0) = +1.
-    let q = if b < 0 {
-        sq.checked_sub(b)?
-    } else {
-        b.checked_add(sq)?.checked_neg()?
-    };
+    let q = if b < T::ZERO { root - b } else { -(b + root) };
     // q = 0 only if B = 0 and disc = 0, i.e. C = 0: the ray grazes the
     // sphere at its own origin, t = 0, which no range accepts.
-    if q == 0 {
+    if q == T::ZERO {
         return None;
     }
     let t_q = q.checked_div(a);
     let t_c = c.checked_div(q);
     // An overflowed quotient is beyond any range; drop it.
     let (near, far) = match (t_q, t_c) {
-        (Some(x), Some(y)) => (x.min(y), Some(x.max(y))),
+        (Some(x), Some(y)) if x <= y => (x, Some(y)),
+        (Some(x), Some(y)) => (y, Some(x)),
         (Some(x), None) | (None, Some(x)) => (x, None),
         (None, None) => return None,
     };
@@ -144,12 +135,12 @@ pub fn intersect(a: I32F32, b: I32F32, c: I32F32, range: Interval) -> Option<I32
 /// assert!(sphere::occludes(a, I32F32::lit("-5"), c));
 /// assert!(!sphere::occludes(a, I32F32::lit("-4.8"), c)); // B² = 23.04 < 24
 /// ```
-pub fn occludes(a: I32F32, b: I32F32, c: I32F32) -> bool {
-    if c < 0 {
+pub fn occludes<T: Real>(a: T, b: T, c: T) -> bool {
+    if c < T::ZERO {
         return true;
     }
-    if b >= 0 {
+    if b >= T::ZERO {
         return false;
     }
-    b.wide_mul(b) >= a.wide_mul(c)
+    T::sq_ge_product(b, a, c)
 }

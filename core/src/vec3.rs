@@ -1,6 +1,8 @@
 //! Three-component vectors: [`Vec3`] for scene input in `I16F16`, and the
-//! crate-internal [`Wide3`] in `I32F32` for per-frame and per-pixel work.
+//! crate-internal `V3<T>` in the tracer's format (`Wide3` in `I32F32` for
+//! the per-frame camera basis).
 
+use crate::Real;
 use fixed::types::{I16F16, I32F32, I64F64};
 
 /// A point or direction in scene space, each component an [`I16F16`].
@@ -52,23 +54,27 @@ pub(crate) const fn widen(x: I16F16) -> I32F32 {
     I32F32::from_bits((x.to_bits() as i64) << 16)
 }
 
-/// A vector in `I32F32` (`DELTA = 2⁻³²`, range ±2³¹), for camera basis
-/// vectors, ray directions and hit points.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub(crate) struct Wide3 {
-    pub x: I32F32,
-    pub y: I32F32,
-    pub z: I32F32,
+/// A vector in the tracer's format `T`: ray directions, offsets, hit
+/// points.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub(crate) struct V3<T> {
+    pub x: T,
+    pub y: T,
+    pub z: T,
 }
 
-impl Wide3 {
-    pub const fn new(x: I32F32, y: I32F32, z: I32F32) -> Self {
+/// A vector in `I32F32` (`DELTA = 2⁻³²`, range ±2³¹), for the per-frame
+/// camera basis.
+pub(crate) type Wide3 = V3<I32F32>;
+
+impl<T: Real> V3<T> {
+    pub const fn new(x: T, y: T, z: T) -> Self {
         Self { x, y, z }
     }
 
-    /// The exact widening of a scene vector.
-    pub const fn from_scene(v: Vec3) -> Self {
-        Self::new(widen(v.x), widen(v.y), widen(v.z))
+    /// The nearest vector in `T` to an `I32F32` one.
+    pub fn from_wide(v: Wide3) -> Self {
+        Self::new(T::from_i32f32(v.x), T::from_i32f32(v.y), T::from_i32f32(v.z))
     }
 
     pub fn add(self, rhs: Self) -> Self {
@@ -79,18 +85,30 @@ impl Wide3 {
         Self::new(self.x - rhs.x, self.y - rhs.y, self.z - rhs.z)
     }
 
-    /// Each component times `k`; each product is rounded down to `DELTA`.
-    pub fn scale(self, k: I32F32) -> Self {
+    /// Each component times `k`, rounded as `T`'s `*` rounds.
+    pub fn scale(self, k: T) -> Self {
         Self::new(self.x * k, self.y * k, self.z * k)
     }
 
-    /// Each component times an integer, exactly (no rounding).
-    pub fn scale_int(self, k: i64) -> Self {
-        Self::new(
-            I32F32::from_bits(self.x.to_bits() * k),
-            I32F32::from_bits(self.y.to_bits() * k),
-            I32F32::from_bits(self.z.to_bits() * k),
-        )
+    /// Each component times a small integer ([`Real::mul_int`]).
+    pub fn scale_int(self, k: i32) -> Self {
+        Self::new(self.x.mul_int(k), self.y.mul_int(k), self.z.mul_int(k))
+    }
+
+    /// The dot product, with [`Real::dot3`]'s rounding.
+    pub fn dot(self, rhs: Self) -> T {
+        T::dot3([self.x, self.y, self.z], [rhs.x, rhs.y, rhs.z])
+    }
+}
+
+impl Wide3 {
+    /// The exact widening of a scene vector.
+    pub const fn from_scene(v: Vec3) -> Self {
+        Self {
+            x: widen(v.x),
+            y: widen(v.y),
+            z: widen(v.z),
+        }
     }
 
     /// Each component divided by an integer, rounded toward zero.
@@ -103,14 +121,8 @@ impl Wide3 {
     }
 
     /// The dot product with every bit kept, in Q64.
-    pub fn dot_wide(self, rhs: Self) -> I64F64 {
+    fn dot_wide(self, rhs: Self) -> I64F64 {
         self.x.wide_mul(rhs.x) + self.y.wide_mul(rhs.y) + self.z.wide_mul(rhs.z)
-    }
-
-    /// The dot product rounded down to Q32: the three Q64 products are
-    /// summed exactly, then rounded once, so the error is under one `DELTA`.
-    pub fn dot(self, rhs: Self) -> I32F32 {
-        I32F32::from_bits((self.dot_wide(rhs).to_bits() >> 32) as i64)
     }
 
     pub fn cross(self, rhs: Self) -> Self {
@@ -133,7 +145,7 @@ impl Wide3 {
             return None;
         }
         let (len_bits, _) = crate::isqrt::isqrt_u128_top(len_sq as u128);
-        let len = I32F32::from_bits(len_bits as i64);
+        let len = I32F32::from_bits(i64::try_from(len_bits).ok()?);
         if len == 0 {
             return None;
         }
