@@ -35,6 +35,7 @@ pub mod interval;
 pub mod isqrt;
 mod light;
 pub mod plane;
+mod real;
 mod render;
 pub mod scene;
 pub mod scenes;
@@ -42,7 +43,6 @@ pub mod sphere;
 mod table;
 pub mod trig;
 pub mod variants;
-mod real;
 mod vec3;
 
 pub use camera::Camera;

@@ -154,12 +154,13 @@ impl<const N: usize, T: Real + Default> Renderer<N, T> {
                 odd: Scaled255::new(table.odd),
             }
         });
-        let light = Wide3::from_scene(scene.light().toward)
-            .normalized()
-            .ok_or(SceneError::Degenerate {
-                field: Field::LightToward,
-                why: "the light direction is zero",
-            })?;
+        let light =
+            Wide3::from_scene(scene.light().toward)
+                .normalized()
+                .ok_or(SceneError::Degenerate {
+                    field: Field::LightToward,
+                    why: "the light direction is zero",
+                })?;
         let ambient = q31_to_q32(scene.light().ambient);
         Ok(Self {
             basis: Basis::from_wide(&wide),

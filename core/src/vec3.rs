@@ -74,7 +74,11 @@ impl<T: Real> V3<T> {
 
     /// The nearest vector in `T` to an `I32F32` one.
     pub fn from_wide(v: Wide3) -> Self {
-        Self::new(T::from_i32f32(v.x), T::from_i32f32(v.y), T::from_i32f32(v.z))
+        Self::new(
+            T::from_i32f32(v.x),
+            T::from_i32f32(v.y),
+            T::from_i32f32(v.z),
+        )
     }
 
     pub fn add(self, rhs: Self) -> Self {
