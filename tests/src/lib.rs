@@ -13,11 +13,13 @@
 #![deny(missing_docs)]
 
 pub mod compare;
+pub mod convert;
 pub mod framebuffer;
 pub mod reference;
 pub mod vec3;
 
 pub use compare::{compare_rgb565, compare_rgb888, Comparison, ErrorUnit};
+pub use convert::ref_scene;
 pub use framebuffer::{DrawCalls, FrameBuffer};
 pub use reference::{render_reference, PixelId, RefFrame, RefPixel, RefScene, Surface};
 pub use vec3::Vec3;

@@ -37,10 +37,12 @@ impl RefCamera {
     }
 }
 
-/// The table: the plane y = 0, drawn where |x| ≤ `half_size_x` and
-/// |z| ≤ `half_size_z`, checkered in unit squares.
+/// The table: the plane y = `height` (0 in the standard scene), drawn where
+/// |x| ≤ `half_size_x` and |z| ≤ `half_size_z`, checkered in unit squares.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RefTable {
+    /// The plane's height y.
+    pub height: f64,
     /// Half the table's extent along x.
     pub half_size_x: f64,
     /// Half the table's extent along z.
@@ -99,6 +101,7 @@ impl RefScene {
                 fov_y_deg: 40.0,
             },
             table: Some(RefTable {
+                height: 0.0,
                 half_size_x: 10.0,
                 half_size_z: 10.0,
                 even_albedo: Vec3::new(0.9, 0.9, 0.9),
@@ -189,12 +192,12 @@ pub fn sphere_roots(origin: Vec3, dir: Vec3, centre: Vec3, radius: f64) -> Optio
     Some(((-b - root) / a, (-b + root) / a))
 }
 
-/// Parameter t > 0 where the ray meets the plane y = 0, if it does.
-fn table_plane_t(origin: Vec3, dir: Vec3) -> Option<f64> {
+/// Parameter t > 0 where the ray meets the plane y = `height`, if it does.
+fn table_plane_t(origin: Vec3, dir: Vec3, height: f64) -> Option<f64> {
     if dir.y == 0.0 {
         return None;
     }
-    let t = -origin.y / dir.y;
+    let t = -(origin.y - height) / dir.y;
     (t > 0.0).then_some(t)
 }
 
@@ -216,7 +219,7 @@ impl RefScene {
         };
 
         if let Some(table) = &self.table {
-            if let Some(t) = table_plane_t(origin, dir) {
+            if let Some(t) = table_plane_t(origin, dir, table.height) {
                 let point = origin + dir * t;
                 if point.x.abs() <= table.half_size_x && point.z.abs() <= table.half_size_z {
                     let even = checker_is_even(point.x, point.z);
