@@ -223,6 +223,14 @@ impl<const N: usize, T: Real + Default> Renderer<N, T> {
         Ok(())
     }
 
+    /// The direction `D` of pixel `(col, row)`'s primary ray, as traced
+    /// (for tests and reports: compare it with the spec's exact `D`).
+    pub fn primary_dir(&self, col: u32, row: u32) -> [T; 3] {
+        let row_base = self.basis.row_base(row as i32);
+        let dir = self.basis.direction(row_base, col as i32);
+        [dir.x, dir.y, dir.z]
+    }
+
     /// The `t` of the nearest hit of pixel `(col, row)`'s primary ray, or
     /// `None` for sky (for accuracy reports: the ray is `eye + t·D` with
     /// the spec's unnormalised `D`).
