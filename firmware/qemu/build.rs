@@ -1,5 +1,6 @@
 //! Puts `memory.x` on the linker search path (cortex-m-rt's `link.x`
-//! includes it) and tells the program which target it was built for.
+//! includes it), keeps the relocations in the ELF for `flash-sizes.sh`, and
+//! tells the program which target it was built for.
 
 use std::{env, fs, path::PathBuf};
 
@@ -9,6 +10,10 @@ fn main() {
     println!("cargo:rustc-link-search={}", out.display());
     println!("cargo:rerun-if-changed=memory.x");
     println!("cargo:rerun-if-changed=build.rs");
+    // `--emit-relocs` keeps every relocation in the linked ELF (in
+    // non-loaded `.rel.*` sections): `flash-sizes.sh` reads the call graph
+    // from them. The loaded bytes are the same with or without it.
+    println!("cargo:rustc-link-arg-bins=--emit-relocs");
 
     let target = env::var("TARGET").expect("cargo sets TARGET");
     let short = if target.starts_with("thumbv6m-") {

@@ -1,26 +1,39 @@
 #!/usr/bin/env bash
 # Runs the QEMU firmware for both targets twice and checks the output:
 # every `ok=` is true, QEMU exits 0, the two runs of a target print exactly
-# the same lines (instruction counts are deterministic), and both targets
-# give the same frame checksum (and the expected one, if given).
+# the same lines (instruction counts are deterministic), every variant has
+# its bench line with a flash_bytes, and each fixed-point variant gives the
+# same frame checksum on both targets (the i32f32 one also the expected
+# one, if given). The f32 variants are compared too, but a difference is
+# only reported: IEEE f32 is bit-identical on both targets only as long as
+# the compiler does not contract a*b+c into a fused multiply-add.
 #
-#   firmware/qemu/check.sh [EXPECTED_CHECKSUM]
+#   firmware/qemu/check.sh [EXPECTED_I32F32_CHECKSUM]
 #
-# Needs qemu-system-arm (Debian: apt-get install -y qemu-system-arm) and the
-# rustup targets thumbv6m-none-eabi and thumbv7em-none-eabihf.
+# Needs qemu-system-arm and binutils-arm-none-eabi (Debian: apt-get install
+# -y qemu-system-arm binutils-arm-none-eabi) and the rustup targets
+# thumbv6m-none-eabi and thumbv7em-none-eabihf.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 
 expected_checksum="${1:-}"
-command -v qemu-system-arm >/dev/null || {
-    echo "check.sh: qemu-system-arm not found (apt-get install -y qemu-system-arm)" >&2
-    exit 1
-}
+variants="i32f32 i32f32-root16 i16f16-sat f32-libm f32-micromath"
+fixed_point="i32f32 i32f32-root16 i16f16-sat"
+for tool in qemu-system-arm arm-none-eabi-readelf; do
+    command -v "$tool" >/dev/null || {
+        echo "check.sh: $tool not found (apt-get install -y qemu-system-arm binutils-arm-none-eabi)" >&2
+        exit 1
+    }
+done
 
 out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
 failed=0
-checksums=()
+
+# The value of key= on the fixray-bench line of variant in file.
+field() {
+    sed -n "s/^fixray-bench .* variant=$2 .*\<$3=\([^ ]*\).*/\1/p" "$1"
+}
 
 for alias in qemu-m0 qemu-m4f; do
     case "$alias" in
@@ -50,23 +63,34 @@ for alias in qemu-m0 qemu-m4f; do
         echo "FAIL $alias: a check printed ok=false (or no calibration line)" >&2
         failed=1
     fi
-    bench="$(grep '^fixray-bench ' "$out/$alias.1" || true)"
-    if [ -z "$bench" ]; then
-        echo "FAIL $alias: no fixray-bench line" >&2
-        failed=1
-        continue
-    fi
-    checksums+=("$(sed -n 's/.* checksum=\([0-9A-F]\{8\}\).*/\1/p' <<<"$bench")")
+    for variant in $variants; do
+        if [ "$(grep -c "^fixray-bench .* variant=$variant " "$out/$alias.1")" -ne 1 ]; then
+            echo "FAIL $alias: not exactly one fixray-bench line for $variant" >&2
+            failed=1
+        elif [ -z "$(field "$out/$alias.1" "$variant" flash_bytes)" ]; then
+            echo "FAIL $alias: no flash_bytes for $variant" >&2
+            failed=1
+        fi
+    done
 done
 
-if [ "${#checksums[@]}" -eq 2 ] && [ "${checksums[0]}" != "${checksums[1]}" ]; then
-    echo "FAIL: the targets' checksums differ: ${checksums[*]}" >&2
-    failed=1
-fi
+for variant in $variants; do
+    m0="$(field "$out/qemu-m0.1" "$variant" checksum)"
+    m4f="$(field "$out/qemu-m4f.1" "$variant" checksum)"
+    if [ "$m0" = "$m4f" ]; then
+        echo "check.sh: $variant checksum $m0 on both targets"
+    elif [[ " $fixed_point " == *" $variant "* ]]; then
+        echo "FAIL: $variant checksums differ between the targets: M0 $m0, M4F $m4f" >&2
+        failed=1
+    else
+        echo "check.sh: note: $variant (f32) checksums differ between the targets: M0 $m0, M4F $m4f" >&2
+    fi
+done
 if [ -n "$expected_checksum" ]; then
-    for sum in "${checksums[@]}"; do
+    for alias in qemu-m0 qemu-m4f; do
+        sum="$(field "$out/$alias.1" i32f32 checksum)"
         if [ "$sum" != "$expected_checksum" ]; then
-            echo "FAIL: checksum $sum, expected $expected_checksum" >&2
+            echo "FAIL: $alias i32f32 checksum $sum, expected $expected_checksum" >&2
             failed=1
         fi
     done

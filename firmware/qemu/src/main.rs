@@ -8,14 +8,28 @@
 //! fixray-selftest target=… counter=monotonic period_ticks=4096 reads=… pending_seen=4 ok=…
 //! fixray-calibrate target=… iterations=… insns_per_iter=4 expected=… measured=… overhead=… tolerance=… ok=…
 //! fixray-io target=… size=240x240 crc_instructions=… residual_instructions=… without_crc=… leak=… leak_bound=… ok=…
-//! fixray-bench target=… scene=table size=240x240 variant=i32f32 instructions=… per_px=… checksum=… stack_bytes=…
+//! fixray-bench target=… scene=table size=240x240 variant=<name> instructions=… per_px=… checksum=… stack_bytes=…
 //! ```
 //!
-//! and exits QEMU with status 0, or 1 if a check failed (after printing
-//! everything). See README.md for how the counting works.
+//! (one `fixray-bench` line per variant, see [`variants!`]) and exits QEMU
+//! with status 0, or 1 if a check failed (after printing everything). The
+//! runner, `run.sh`, adds `flash_bytes=…` to the bench lines from the ELF's
+//! symbols. See README.md for how the counting works.
 
 #![no_std]
 #![no_main]
+// A build without any variant feature (only for the flash cross-check in
+// README.md) leaves the render functions unused.
+#![cfg_attr(
+    not(any(
+        feature = "i32f32",
+        feature = "i32f32-root16",
+        feature = "i16f16-sat",
+        feature = "f32-libm",
+        feature = "f32-micromath"
+    )),
+    allow(dead_code)
+)]
 
 mod counter;
 mod display;
@@ -203,29 +217,107 @@ fn calibrate(counter: &mut Counter, iterations: u32) -> bool {
     ok
 }
 
-/// The code under measurement: prepare the table scene and draw it.
+/// The code under measurement: prepare the table scene and draw it, with
+/// the renderer tracing in format `T`.
 ///
-/// Out of line and called with `black_box`ed arguments, so that it is
-/// compiled the same whatever else the harness does (with fat LTO, a second
-/// inlined copy of the renderer elsewhere in the binary can change the
-/// inlining inside it, and the count by several per cent), and not
-/// constant-folded for this scene.
-#[inline(never)]
-fn render(
+/// Each variant has its own out-of-line copy of this, `render_<variant>`
+/// (see [`variants!`]), called through a `black_box`ed function pointer with
+/// `black_box`ed arguments, so that it is compiled the same whatever else
+/// the harness does (with fat LTO, a second inlined copy of the renderer
+/// elsewhere in the binary can change the inlining inside it, and the count
+/// by several per cent), and not constant-folded for this scene. Inside it,
+/// the set-up and the drawing are two more out-of-line functions, for the
+/// reason given at [`draw`].
+#[inline(always)]
+fn render_in<T: fixray::Real + Default>(
     scene: &fixray::Scene<3>,
     size: Size,
     display: &mut CrcDisplay,
 ) -> Result<(), fixray::SceneError> {
-    let renderer = fixray::Renderer::new(scene, size)?;
+    let renderer = prepare::<T>(scene, size)?;
+    draw::<T>(&renderer, display);
+    Ok(())
+}
+
+/// `Renderer::in_format`, out of line: see [`draw`].
+#[inline(never)]
+fn prepare<T: fixray::Real + Default>(
+    scene: &fixray::Scene<3>,
+    size: Size,
+) -> Result<fixray::Renderer<3, T>, fixray::SceneError> {
+    fixray::Renderer::<3, T>::in_format(scene, size)
+}
+
+/// `Renderer::draw`, out of line and apart from the set-up.
+///
+/// The set-up calls non-generic code that every variant shares
+/// (`Basis::new`, in `I32F32`, 13–17 KB), and LLVM inlines such a function
+/// when it has one caller but not when it has five. With the set-up and
+/// the pixel loop in one function, that choice changed the register
+/// allocation of the pixel loop, and the count by up to 0.7 % depending on
+/// which other variants were in the binary (M4F, `i16f16-sat`). Kept apart,
+/// a build with one variant counts the same as the build with all of them,
+/// to within the tick rounding (see README.md).
+#[inline(never)]
+fn draw<T: fixray::Real + Default>(renderer: &fixray::Renderer<3, T>, display: &mut CrcDisplay) {
     match renderer.draw(display) {
-        Ok(()) => Ok(()),
+        Ok(()) => {}
         Err(never) => match never {},
     }
 }
 
+/// A variant's measured function: [`render_in`] for one format.
+type RenderFn = fn(&fixray::Scene<3>, Size, &mut CrcDisplay) -> Result<(), fixray::SceneError>;
+
+/// One number format of the renderer, as the `variant=` of its line.
+struct Variant {
+    name: &'static str,
+    render: RenderFn,
+}
+
+/// Defines, for each enabled variant, `fixray_qemu::render_<name>` (the
+/// name with `-` as `_`): an `#[inline(never)]` function that is
+/// [`render_in`] for that format, the code that the variant's count and
+/// `flash-sizes.sh` measure; and [`VARIANTS`], in this order.
+macro_rules! variants {
+    ($($feature:literal => $name:literal, $func:ident, $real:ty;)*) => {
+        $(
+            #[cfg(feature = $feature)]
+            #[inline(never)]
+            fn $func(
+                scene: &fixray::Scene<3>,
+                size: Size,
+                display: &mut CrcDisplay,
+            ) -> Result<(), fixray::SceneError> {
+                render_in::<$real>(scene, size, display)
+            }
+        )*
+
+        /// The variants this build measures, in output order.
+        const VARIANTS: &[Variant] = &[
+            $(
+                #[cfg(feature = $feature)]
+                Variant { name: $name, render: $func },
+            )*
+        ];
+    };
+}
+
+variants! {
+    "i32f32" => "i32f32", render_i32f32, fixray::I32F32;
+    "i32f32-root16" => "i32f32-root16", render_i32f32_root16, fixray::variants::I32F32Root16;
+    "i16f16-sat" => "i16f16-sat", render_i16f16_sat, fixray::variants::Sat16F16;
+    "f32-libm" => "f32-libm", render_f32_libm, fixray::variants::F32Libm;
+    "f32-micromath" => "f32-micromath", render_f32_micromath, fixray::variants::F32Micromath;
+}
+
+/// The variant that `fixray-io` checks the display exclusion on.
+const IO_VARIANT: &str = "i32f32";
+
 /// What one benchmark run found.
 struct Bench {
-    /// Instructions of [`render`], those inside the display excluded.
+    /// Instructions of the variant's `render`, those inside the display
+    /// excluded.
     instructions: u64,
     /// Instructions inside the display (excluded from `instructions`).
     excluded: u64,
@@ -235,13 +327,19 @@ struct Bench {
     stack_bytes: Option<u32>,
 }
 
-/// Counts [`render`] of `fixray::scenes::table()` at 240×240 into a
-/// [`CrcDisplay`], less the instructions spent inside the display (see
-/// `display.rs`): `Renderer::new` plus `Renderer::draw`. The stack is
-/// painted before the count starts and scanned after it ends. With `crc`
-/// off the display drops the pixels, for the leak check of `fixray-io`.
+/// Counts `render` (a variant's [`render_in`]) of `fixray::scenes::table()`
+/// at 240×240 into a [`CrcDisplay`], less the instructions spent inside the
+/// display (see `display.rs`): `Renderer::in_format` plus `Renderer::draw`.
+/// The stack is painted before the count starts and scanned after it ends.
+/// With `crc` off the display drops the pixels, for the leak check of
+/// `fixray-io`.
+///
+/// `render` is called through a `black_box`ed pointer: one indirect call,
+/// the same code for every variant, and this function is not specialised
+/// (nor `render` inlined) per variant.
 #[inline(never)]
-fn bench_render(counter: &mut Counter, crc: bool) -> Bench {
+fn bench_render(counter: &mut Counter, render: RenderFn, crc: bool) -> Bench {
+    let render = black_box(render);
     let scene = black_box(fixray::scenes::table());
     let size = black_box(Size::new(WIDTH, HEIGHT));
     let mut display = CrcDisplay::new(size, crc);
@@ -306,6 +404,30 @@ fn bench_io(counter: &mut Counter, bench: &Bench, without_crc: &Bench) -> bool {
     ok
 }
 
+/// Prints a variant's `fixray-bench` line; false if its frame or stack
+/// could not be measured.
+fn report(name: &str, bench: &Bench) -> bool {
+    let pixels = u64::from(WIDTH * HEIGHT);
+    let tenths = (bench.instructions * 10 + pixels / 2) / pixels;
+    let checksum = bench.checksum.unwrap_or(0);
+    let stack_bytes = bench.stack_bytes.unwrap_or(u32::MAX);
+    emit!(
+        "fixray-bench target={TARGET} scene=table size={WIDTH}x{HEIGHT} variant={name} instructions={} per_px={}.{} checksum={checksum:08X} stack_bytes={stack_bytes}",
+        bench.instructions,
+        tenths / 10,
+        tenths % 10,
+    );
+    if bench.checksum.is_none() {
+        heprintln!(
+            "fixray-qemu: {name}: the display did not get one row-major {WIDTH}x{HEIGHT} frame"
+        );
+    }
+    if bench.stack_bytes.is_none() {
+        heprintln!("fixray-qemu: {name}: the stack reached the bottom of RAM");
+    }
+    bench.checksum.is_some() && bench.stack_bytes.is_some()
+}
+
 #[entry]
 fn main() -> ! {
     let peripherals = cortex_m::Peripherals::take().unwrap();
@@ -314,30 +436,24 @@ fn main() -> ! {
     let mut ok = selftest(&mut counter);
     ok &= calibrate(&mut counter, 1_000_000);
     ok &= calibrate(&mut counter, 5_000_000);
-    let without_crc = bench_render(&mut counter, false);
-    let bench = bench_render(&mut counter, true);
-    ok &= bench_io(&mut counter, &bench, &without_crc);
-    let pixels = u64::from(WIDTH * HEIGHT);
-    let tenths = (bench.instructions * 10 + pixels / 2) / pixels;
-    let checksum = bench.checksum.unwrap_or_else(|| {
-        ok = false;
-        0
-    });
-    let stack_bytes = bench.stack_bytes.unwrap_or_else(|| {
-        ok = false;
-        u32::MAX
-    });
-    emit!(
-        "fixray-bench target={TARGET} scene=table size={WIDTH}x{HEIGHT} variant=i32f32 instructions={} per_px={}.{} checksum={checksum:08X} stack_bytes={stack_bytes}",
-        bench.instructions,
-        tenths / 10,
-        tenths % 10,
-    );
-    if bench.checksum.is_none() {
-        heprintln!("fixray-qemu: the display did not get one row-major {WIDTH}x{HEIGHT} frame");
+
+    // The display-exclusion check, on the default format only: its run with
+    // the CRC on is also that variant's benchmark.
+    let mut io_bench = None;
+    if let Some(variant) = VARIANTS.iter().find(|v| v.name == IO_VARIANT) {
+        let without_crc = bench_render(&mut counter, variant.render, false);
+        let bench = bench_render(&mut counter, variant.render, true);
+        ok &= bench_io(&mut counter, &bench, &without_crc);
+        io_bench = Some(bench);
     }
-    if bench.stack_bytes.is_none() {
-        heprintln!("fixray-qemu: the stack reached the bottom of RAM");
+    for variant in VARIANTS {
+        let measured = if variant.name == IO_VARIANT {
+            io_bench.take()
+        } else {
+            None
+        };
+        let bench = measured.unwrap_or_else(|| bench_render(&mut counter, variant.render, true));
+        ok &= report(variant.name, &bench);
     }
 
     debug::exit(if ok {
