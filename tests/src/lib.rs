@@ -4,6 +4,8 @@
 //!   standard scene `table`, sharing no code with the core.
 //! * [`framebuffer`]: an in-memory `DrawTarget` that records how it was drawn.
 //! * [`compare`]: the figures that hold a core frame to a reference frame.
+//! * [`report`]: the speed-vs-error report of the number formats
+//!   (`cargo speed-vs-error`).
 //!
 //! The accuracy tests themselves live in `tests/accuracy.rs`; run them with
 //! `cargo test -p fixray-tests --test accuracy -- --nocapture` to see the
@@ -16,6 +18,7 @@ pub mod compare;
 pub mod convert;
 pub mod framebuffer;
 pub mod reference;
+pub mod report;
 pub mod vec3;
 
 pub use compare::{compare_rgb565, compare_rgb888, Comparison, ErrorUnit};

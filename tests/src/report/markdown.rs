@@ -1,0 +1,363 @@
+//! `docs/speed-vs-error.md`: the table and how each number was obtained.
+
+use std::fmt::Write;
+
+use crate::compare::ErrorUnit;
+use crate::report::{ChecksumCheck, Row, Target, FRAME_SIZE};
+
+/// What the document says about where and when the numbers were taken.
+#[derive(Clone, Debug, Default)]
+pub struct Context {
+    /// The command that wrote the document (`cargo speed-vs-error --bench`).
+    pub command: String,
+    /// The UTC date of the run.
+    pub date: String,
+    /// `rustc -V`.
+    pub rustc: String,
+    /// The first line of `qemu-system-arm --version`.
+    pub qemu: String,
+    /// The host CPU, for the host times.
+    pub host_cpu: String,
+    /// The UTC date of the Criterion results, if any.
+    pub bench_date: Option<String>,
+    /// The flash-size note from the firmware's README, if sizes were given.
+    pub flash_note: Option<String>,
+}
+
+/// A thousands-separated integer: `812,264,160`.
+pub fn thousands(n: u64) -> String {
+    let digits = n.to_string();
+    let mut out = String::new();
+    for (i, digit) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
+            out.push(',');
+        }
+        out.push(digit);
+    }
+    out
+}
+
+/// What the table shows for a missing figure.
+pub const MISSING: &str = "—";
+
+fn pair(m0: Option<u64>, m4f: Option<u64>) -> String {
+    let show = |v: Option<u64>| v.map_or_else(|| MISSING.to_owned(), thousands);
+    if m0.is_none() && m4f.is_none() {
+        MISSING.to_owned()
+    } else {
+        format!("{} / {}", show(m0), show(m4f))
+    }
+}
+
+/// The checksum cell.
+pub fn checksum_cell(check: &ChecksumCheck) -> String {
+    let show = |sum: Option<u32>| sum.map_or_else(|| MISSING.to_owned(), |s| format!("{s:08X}"));
+    match check {
+        ChecksumCheck::Equal(sum) => format!("yes (`{sum:08X}`)"),
+        ChecksumCheck::Differ { m0, m4f, host } => format!(
+            "**no**: M0 `{}`, M4F `{}`, host `{host:08X}`",
+            show(*m0),
+            show(*m4f)
+        ),
+        ChecksumCheck::Incomplete { m0, m4f, host } => {
+            let missing: Vec<&str> = [(m0, "M0"), (m4f, "M4F")]
+                .iter()
+                .filter(|(sum, _)| sum.is_none())
+                .map(|(_, label)| *label)
+                .collect();
+            format!(
+                "{MISSING} (no {} line; host `{host:08X}`)",
+                missing.join(", ")
+            )
+        }
+    }
+}
+
+/// One table row's cells.
+pub fn cells(row: &Row) -> Vec<String> {
+    let host = &row.host;
+    let per_px = |target| {
+        row.on(target)
+            .map_or_else(|| MISSING.to_owned(), |line| format!("{:.1}", line.per_px))
+    };
+    let of = |f: fn(&crate::report::BenchLine) -> Option<u64>| {
+        pair(row.m0.as_ref().and_then(f), row.m4f.as_ref().and_then(f))
+    };
+    let unit = match host.comparison.error_unit {
+        ErrorUnit::Rgb565Raw => "step",
+        ErrorUnit::Rgb888 => "Rgb888 unit",
+    };
+    let max_error = host.comparison.max_channel_error;
+    let t = &host.t_error;
+    vec![
+        format!("`{}`", row.variant().name()),
+        per_px(Target::M0),
+        per_px(Target::M4F),
+        of(|line| line.flash_bytes),
+        of(|line| line.stack_bytes),
+        format!("{:.3}", host.comparison.exact_percent()),
+        thousands(host.comparison.off_by_more_than_one_step as u64),
+        thousands(host.comparison.off_away_from_boundary as u64),
+        format!(
+            "{max_error} {unit}{}",
+            if max_error == 1 { "" } else { "s" }
+        ),
+        if t.compared == 0 {
+            MISSING.to_owned()
+        } else {
+            format!("{:.1e}", t.max_relative)
+        },
+        row.host_time
+            .map_or_else(|| "not run".to_owned(), |e| format!("{:.2}", e.mean_ms)),
+        checksum_cell(&row.checksum_check()),
+    ]
+}
+
+/// The table's column headers.
+pub const HEADERS: [&str; 12] = [
+    "variant",
+    "M0 instr/px",
+    "M4F instr/px",
+    "flash bytes M0 / M4F",
+    "stack bytes M0 / M4F",
+    "exact % (Rgb565)",
+    "> 1 step",
+    "of those, away from edges",
+    "max channel error",
+    "max rel. error of t",
+    "host ms/frame (host only)",
+    "checksum M0 = M4F = host?",
+];
+
+/// The markdown table of `rows`.
+pub fn table(rows: &[Row]) -> String {
+    let mut out = String::new();
+    let _ = writeln!(out, "| {} |", HEADERS.join(" | "));
+    let _ = writeln!(out, "|{}", "---|".repeat(HEADERS.len()));
+    for row in rows {
+        let _ = writeln!(out, "| {} |", cells(row).join(" | "));
+    }
+    out
+}
+
+/// The `t` comparison's figures, per variant.
+fn t_table(rows: &[Row]) -> String {
+    let mut out = String::from(
+        "| variant | pixels compared | left out: other surface | left out: hit vs sky \
+         | max rel. error of t | at (col, row) | away from edges \
+         | vs spec scene: max | vs spec scene: away from edges |\n\
+         |---|---|---|---|---|---|---|---|---|\n",
+    );
+    for row in rows {
+        let (t, spec) = (&row.host.t_error, &row.host.t_error_spec);
+        let worst = t
+            .worst
+            .map_or_else(|| MISSING.to_owned(), |(c, r)| format!("({c}, {r})"));
+        let _ = writeln!(
+            out,
+            "| `{}` | {} | {} | {} | {:.1e} | {worst} | {:.1e} | {:.1e} | {:.1e} |",
+            row.variant().name(),
+            thousands(t.compared as u64),
+            thousands(t.other_surface as u64),
+            thousands(t.hit_vs_sky as u64),
+            t.max_relative,
+            t.max_relative_away,
+            spec.max_relative,
+            spec.max_relative_away,
+        );
+    }
+    out
+}
+
+/// The whole document.
+pub fn document(rows: &[Row], context: &Context) -> String {
+    let (width, height) = FRAME_SIZE;
+    let pixels = thousands(u64::from(width * height));
+    let mut doc = String::new();
+    let _ = write!(
+        doc,
+        "# Speed vs error of fixray's number formats\n\n\
+         *Written by `{command}` on {date} ({rustc}; {qemu}). \
+         Do not edit by hand: run it again.*\n\n\
+         Every figure is of the standard scene `table` at {width}×{height} \
+         ({pixels} pixels). Instructions are counted by QEMU, not cycles \
+         (see below).\n\n",
+        command = context.command,
+        date = context.date,
+        rustc = context.rustc,
+        qemu = context.qemu,
+    );
+    doc.push_str(&table(rows));
+    doc.push_str(
+        "\n![Instructions per pixel on Cortex-M0 against the share of pixels that are not \
+         exactly the reference's, one point per variant, with the Pareto \
+         front](speed-vs-error.svg)\n\n",
+    );
+    doc.push_str("## The variants\n\n");
+    for row in rows {
+        let variant = row.variant();
+        let _ = writeln!(
+            doc,
+            "- `{}`: `{}`{}",
+            variant.name(),
+            variant.type_path(),
+            if variant.is_fixed_point() {
+                ""
+            } else {
+                " (IEEE `f32`, for comparison only)"
+            }
+        );
+    }
+    doc.push_str(
+        "\nSee `fixray::variants` (`cargo doc -p fixray --open`) for what each one does.\n",
+    );
+    let _ = write!(
+        doc,
+        "\n## How each number was obtained\n\n\
+         - **M0 / M4F instr/px** come from `cargo qemu-m0` and `cargo qemu-m4f` \
+         (the firmware in `firmware/qemu`, release build, run under {qemu} with \
+         `-icount shift=0`): the instructions of `Renderer::in_format` plus \
+         `Renderer::draw` for the frame, with the display's own work (the CRC of \
+         each row) left out, divided by {pixels}. **These are instructions, not \
+         cycles**: on a real Cortex-M0 or M4F a multiply, a load, a taken branch \
+         or a floating-point operation costs different numbers of cycles, so the \
+         ratio between two variants in cycles can differ from the one shown. The \
+         thumbv6m (M0) binary runs on QEMU's mps2-an385, whose CPU is a \
+         Cortex-M3; it executes the same ARMv6-M instructions one for one, so the \
+         count is that of the M0 code. The M4F binary (thumbv7em-none-eabihf) \
+         runs on mps2-an386 and uses its FPU for the `f32` variants. \
+         See `firmware/qemu/README.md`.\n\
+         - **flash bytes** {flash}\n\
+         - **stack bytes**: the stack high-water mark of the measured block, \
+         found by painting the stack before the render and scanning it after \
+         (the `stack_bytes` of the firmware's line).\n\
+         - **exact %, > 1 step, of those away from edges, max channel error** \
+         are measured on the host, as `cargo test -p fixray-tests --test \
+         accuracy` does for the default: the variant's Rgb565 frame \
+         (`Renderer::<3, T>::in_format` drawn into a `FrameBuffer<Rgb565>`) \
+         against the f64 reference tracer of `tests/src/reference.rs` \
+         (`render_reference`, `compare_rgb565`), pixel by pixel. \"> 1 step\" \
+         counts pixels more than one raw Rgb565 step off in any channel; \"away \
+         from edges\" are those of them with no reference boundary (a change of \
+         object, checker parity or shadow) in their 3×3 neighbourhood; the \
+         maximum channel error is in raw Rgb565 steps. The firmware's \
+         frames are the same pixels wherever the checksums agree.\n\
+         - **max rel. error of t**: `max |t_core − t_ref| / t_ref`, with \
+         `t_core` from `Renderer::hit_t(col, row)` and `t_ref` the reference's \
+         `t` of the same pixel (the ray is `eye + t·D` with the spec's \
+         unnormalised `D` in both). The reference here traces the scene as \
+         the core holds it: the spec's decimals rounded to `I16F16` (2.2 is \
+         2.199997 there), so that the figure is the error of the tracing \
+         arithmetic alone. Against the spec's exact decimals (last two \
+         columns below) every variant shows at least the error of that \
+         rounding, a few 10⁻⁶ relative, and more at silhouettes, where `t` is \
+         ill-conditioned (a tiny change of the ray moves the root a lot). \
+         **Only pixels where both hit the same surface count**: where one shows \
+         sky and the other does not, or where the core's `t` belongs to \
+         another surface (at a silhouette, the core's ray may catch the \
+         surface behind), the pixel is left out. The core does not say what \
+         it hit, so its surface is taken to be the one whose reference root \
+         along the same ray is nearest its `t` (the table's two checker \
+         parities count as one surface). \"Away from edges\" takes only the \
+         pixels with no reference boundary in their 3×3 neighbourhood:\n\n",
+        qemu = context.qemu,
+        pixels = pixels,
+        flash = context
+            .flash_note
+            .as_deref()
+            .unwrap_or("are not printed by this firmware yet, hence the dashes."),
+    );
+    doc.push_str(&indent(&t_table(rows), "  "));
+    let bench = match &context.bench_date {
+        Some(date) => format!(
+            "the results of the last run, written on {date}, on {cpu}",
+            cpu = context.host_cpu
+        ),
+        None => "no results yet, hence \"not run\"".to_owned(),
+    };
+    let _ = write!(
+        doc,
+        "\n- **host ms/frame** is Criterion's mean time of the same work (prepare and \
+         draw one frame into a `FrameBuffer<Rgb565>`) on the host, from \
+         `cargo bench -p fixray-tests --bench render` ({bench}; 20 samples, \
+         confidence intervals in `target/criterion/`). It is a \
+         host figure only: it says nothing about the microcontrollers, \
+         where the instruction counts are what to compare.\n\
+         - **checksum M0 = M4F = host?** compares the `checksum` of the \
+         firmware's line on each target with that of the host frame: the \
+         CRC-32 (zlib) of the frame's raw Rgb565 values, big-endian, row-major \
+         (`fixray_sim::checksum_rgb565`, which `fixray-sim --checksum` prints \
+         too). The fixed-point variants must give the same frame on every \
+         target; `cargo test -p fixray-tests --test cross_target` checks it. \
+         For the `f32` variants it is shown, not required. \"{MISSING}\" means \
+         the firmware printed no line for that variant.\n\n\
+         `cargo speed-vs-error` (an alias of `cargo run --release -p \
+         fixray-tests --bin report --`) runs `cargo qemu-m0` and `cargo \
+         qemu-m4f` itself, measures the host figures, and reads the Criterion \
+         results if present; `cargo speed-vs-error --bench` runs the \
+         benchmark first. The plot `speed-vs-error.svg` has one point per \
+         variant that has an M0 count: x is M0 instructions per pixel, y the \
+         share of pixels that are not exactly equal to the reference's, both \
+         on log scales, so lower left is better; the line joins the variants \
+         that no other beats on both (fewer instructions and more \
+         exact pixels).\n",
+    );
+    doc
+}
+
+fn indent(text: &str, prefix: &str) -> String {
+    text.lines()
+        .map(|line| format!("{prefix}{line}\n"))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn thousands_separates() {
+        assert_eq!(thousands(0), "0");
+        assert_eq!(thousands(999), "999");
+        assert_eq!(thousands(1000), "1,000");
+        assert_eq!(thousands(812_264_160), "812,264,160");
+    }
+
+    #[test]
+    fn a_variant_the_firmware_did_not_print_shows_dashes() {
+        use crate::report::host::{measure, References};
+        use crate::report::{BenchLine, Variant};
+        let host = measure(Variant::Sat16F16, &References::new(24, 18));
+        let m4f = BenchLine {
+            variant: "i16f16-sat".into(),
+            instructions: 1000,
+            per_px: 2.3,
+            checksum: host.checksum,
+            stack_bytes: Some(2000),
+            flash_bytes: None,
+        };
+        let row = Row {
+            host,
+            m0: None,
+            m4f: Some(m4f),
+            host_time: None,
+        };
+        let cells = cells(&row);
+        assert_eq!(cells.len(), HEADERS.len());
+        assert_eq!(&cells[..5], ["`i16f16-sat`", "—", "2.3", "—", "— / 2,000"]);
+        assert_eq!(cells[10], "not run");
+        assert!(cells[11].starts_with("— (no M0 line"), "{}", cells[11]);
+        let table = table(&[row]);
+        assert_eq!(table.lines().count(), 3);
+    }
+
+    #[test]
+    fn checksum_cells() {
+        assert_eq!(
+            checksum_cell(&ChecksumCheck::Equal(0x272C_01F9)),
+            "yes (`272C01F9`)"
+        );
+        let cell = checksum_cell(&ChecksumCheck::of(None, Some(1), 1));
+        assert_eq!(cell, "— (no M0 line; host `00000001`)");
+    }
+}

@@ -1,0 +1,335 @@
+//! Running the QEMU firmware (`cargo qemu-m0`, `cargo qemu-m4f`) and
+//! reading what it prints.
+//!
+//! The firmware prints `fixray-<kind> key=value …` lines; this module keeps
+//! every such line as a [`Record`] and reads the `fixray-bench` ones (one
+//! per variant) into [`BenchLine`]s. Flash sizes are taken from a
+//! `flash_bytes` key wherever it appears: on the bench line itself, or on a
+//! `fixray-flash target=… variant=… flash_bytes=…` line.
+
+use std::collections::BTreeMap;
+use std::env;
+use std::fmt;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// A Cortex-M target the firmware runs on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Target {
+    /// `thumbv6m-none-eabi` (Cortex-M0) on QEMU's mps2-an385.
+    M0,
+    /// `thumbv7em-none-eabihf` (Cortex-M4F) on QEMU's mps2-an386.
+    M4F,
+}
+
+impl Target {
+    /// Both targets.
+    pub const ALL: [Target; 2] = [Target::M0, Target::M4F];
+
+    /// The cargo alias that builds and runs the firmware for it.
+    pub fn alias(self) -> &'static str {
+        match self {
+            Target::M0 => "qemu-m0",
+            Target::M4F => "qemu-m4f",
+        }
+    }
+
+    /// What the firmware prints as `target=`.
+    pub fn printed(self) -> &'static str {
+        match self {
+            Target::M0 => "thumbv6m",
+            Target::M4F => "thumbv7em",
+        }
+    }
+
+    /// A short label: `M0`, `M4F`.
+    pub fn label(self) -> &'static str {
+        match self {
+            Target::M0 => "M0",
+            Target::M4F => "M4F",
+        }
+    }
+}
+
+/// One `fixray-<kind> key=value …` line.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Record {
+    /// What follows `fixray-`: `bench`, `flash`, `calibrate`, …
+    pub kind: String,
+    /// The `key=value` pairs, in any order.
+    pub fields: BTreeMap<String, String>,
+}
+
+impl Record {
+    /// The value of `key`, if present.
+    pub fn get(&self, key: &str) -> Option<&str> {
+        self.fields.get(key).map(String::as_str)
+    }
+}
+
+/// Every `fixray-…` line of `output`; other lines (cargo's, QEMU's) are
+/// skipped, and so are words without `=` on a record line.
+pub fn parse_records(output: &str) -> Vec<Record> {
+    output
+        .lines()
+        .filter_map(|line| {
+            let mut words = line.split_whitespace();
+            let kind = words.next()?.strip_prefix("fixray-")?.to_owned();
+            let fields = words
+                .filter_map(|word| word.split_once('='))
+                .map(|(key, value)| (key.to_owned(), value.to_owned()))
+                .collect();
+            Some(Record { kind, fields })
+        })
+        .collect()
+}
+
+/// One variant's measurement on one target.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BenchLine {
+    /// `variant=`.
+    pub variant: String,
+    /// `instructions=`: the frame, the display's own work left out.
+    pub instructions: u64,
+    /// `per_px=`: that over the frame's pixels.
+    pub per_px: f64,
+    /// `checksum=`: CRC-32 of the Rgb565 frame.
+    pub checksum: u32,
+    /// `stack_bytes=`: the stack high-water mark.
+    pub stack_bytes: Option<u64>,
+    /// `flash_bytes=`, from the bench line or a `fixray-flash` line.
+    pub flash_bytes: Option<u64>,
+}
+
+/// A line the firmware printed that this module cannot read.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ParseError(pub String);
+
+impl fmt::Display for ParseError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for ParseError {}
+
+fn field<T: std::str::FromStr>(
+    record: &Record,
+    key: &str,
+    parse: impl Fn(&str) -> Result<T, T::Err>,
+) -> Result<T, ParseError> {
+    let value = record
+        .get(key)
+        .ok_or_else(|| ParseError(format!("fixray-{} line without {key}=", record.kind)))?;
+    parse(value).map_err(|_| {
+        ParseError(format!(
+            "fixray-{} line: cannot read {key}={value}",
+            record.kind
+        ))
+    })
+}
+
+fn optional_u64(record: &Record, key: &str) -> Result<Option<u64>, ParseError> {
+    record
+        .get(key)
+        .map(|_| field(record, key, str::parse::<u64>))
+        .transpose()
+}
+
+/// The `fixray-bench` lines of `target` in `records`, by variant name, with
+/// any `fixray-flash` line's `flash_bytes` for the same target and variant
+/// merged in. Lines of another target are ignored.
+pub fn bench_lines(
+    records: &[Record],
+    target: Target,
+) -> Result<BTreeMap<String, BenchLine>, ParseError> {
+    let mine = |record: &&Record| record.get("target") == Some(target.printed());
+    let mut lines = BTreeMap::new();
+    for record in records.iter().filter(mine).filter(|r| r.kind == "bench") {
+        let variant = field(record, "variant", str::parse::<String>)?;
+        let line = BenchLine {
+            variant: variant.clone(),
+            instructions: field(record, "instructions", str::parse::<u64>)?,
+            per_px: field(record, "per_px", str::parse::<f64>)?,
+            checksum: field(record, "checksum", |v| u32::from_str_radix(v, 16))?,
+            stack_bytes: optional_u64(record, "stack_bytes")?,
+            flash_bytes: optional_u64(record, "flash_bytes")?,
+        };
+        if lines.insert(variant.clone(), line).is_some() {
+            return Err(ParseError(format!(
+                "two fixray-bench lines for target={} variant={variant}",
+                target.printed()
+            )));
+        }
+    }
+    for record in records.iter().filter(mine).filter(|r| r.kind != "bench") {
+        let (Some(variant), Some(_)) = (record.get("variant"), record.get("flash_bytes")) else {
+            continue;
+        };
+        let flash = optional_u64(record, "flash_bytes")?;
+        if let Some(line) = lines.get_mut(variant) {
+            line.flash_bytes = line.flash_bytes.or(flash);
+        }
+    }
+    Ok(lines)
+}
+
+/// The workspace root: the parent of this crate's manifest directory.
+pub fn workspace_root() -> PathBuf {
+    let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
+    manifest.parent().unwrap_or(manifest).to_path_buf()
+}
+
+/// `qemu-system-arm` on `PATH`, if it is there.
+pub fn qemu_on_path() -> Option<PathBuf> {
+    let path = env::var_os("PATH")?;
+    env::split_paths(&path)
+        .map(|dir| dir.join("qemu-system-arm"))
+        .find(|candidate| candidate.is_file())
+}
+
+/// The cargo that runs us (`$CARGO`, which cargo sets for `cargo run` and
+/// `cargo test`), else `cargo` from `PATH`.
+pub fn cargo() -> PathBuf {
+    env::var_os("CARGO").map_or_else(|| PathBuf::from("cargo"), PathBuf::from)
+}
+
+/// Why a firmware run gave no figures.
+#[derive(Debug)]
+pub enum RunError {
+    /// `qemu-system-arm` is not on `PATH`.
+    NoQemu,
+    /// cargo could not be started.
+    Spawn(std::io::Error),
+    /// `cargo qemu-…` exited with a failure.
+    Failed {
+        /// The command.
+        command: String,
+        /// Its exit status.
+        status: std::process::ExitStatus,
+        /// Its stdout and the end of its stderr.
+        output: String,
+    },
+    /// It printed something this module cannot read.
+    Parse(ParseError),
+}
+
+impl fmt::Display for RunError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            RunError::NoQemu => write!(
+                f,
+                "qemu-system-arm not found on PATH; install it (Debian: apt-get install -y qemu-system-arm)"
+            ),
+            RunError::Spawn(err) => write!(f, "cannot start {}: {err}", cargo().display()),
+            RunError::Failed {
+                command,
+                status,
+                output,
+            } => write!(f, "`{command}` failed ({status}):\n{output}"),
+            RunError::Parse(err) => write!(f, "cannot read the firmware's output: {err}"),
+        }
+    }
+}
+
+impl std::error::Error for RunError {}
+
+/// What one `cargo qemu-…` run printed.
+#[derive(Clone, Debug)]
+pub struct TargetRun {
+    /// The target.
+    pub target: Target,
+    /// The command, as a person would type it.
+    pub command: String,
+    /// Every `fixray-…` line.
+    pub records: Vec<Record>,
+    /// The `fixray-bench` lines, by variant name.
+    pub bench: BTreeMap<String, BenchLine>,
+}
+
+/// The last `lines` lines of `text`.
+fn tail(text: &str, lines: usize) -> String {
+    let all: Vec<&str> = text.lines().collect();
+    all[all.len().saturating_sub(lines)..].join("\n")
+}
+
+/// Builds and runs the firmware for `target` (`cargo qemu-m0` or
+/// `cargo qemu-m4f`, from `root`) and reads its output.
+///
+/// The firmware is its own workspace with its own target directory
+/// (`firmware/qemu/target`), so this does not wait for the build lock of a
+/// `cargo test` or `cargo run` that called it; `CARGO_TARGET_DIR` is
+/// removed from the child's environment so that it stays so.
+pub fn run(root: &Path, target: Target) -> Result<TargetRun, RunError> {
+    if qemu_on_path().is_none() {
+        return Err(RunError::NoQemu);
+    }
+    let command = format!("cargo {}", target.alias());
+    let output = Command::new(cargo())
+        .arg(target.alias())
+        .current_dir(root)
+        .env_remove("CARGO_TARGET_DIR")
+        .env_remove("CARGO_BUILD_TARGET_DIR")
+        .output()
+        .map_err(RunError::Spawn)?;
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    if !output.status.success() {
+        return Err(RunError::Failed {
+            command,
+            status: output.status,
+            output: format!("{stdout}{}", tail(&stderr, 30)),
+        });
+    }
+    // Semihosting output goes to QEMU's stdout; read both streams anyway.
+    let records = parse_records(&format!("{stdout}\n{stderr}"));
+    let bench = bench_lines(&records, target).map_err(RunError::Parse)?;
+    Ok(TargetRun {
+        target,
+        command,
+        records,
+        bench,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const OUTPUT: &str = "\
+   Compiling fixray v0.1.0
+     Running `qemu-system-arm …`
+fixray-calibrate target=thumbv6m iterations=1000000 ok=true
+fixray-bench target=thumbv6m scene=table size=240x240 variant=i32f32 instructions=812264160 per_px=14101.8 checksum=272C01F9 stack_bytes=4392
+fixray-bench target=thumbv6m scene=table size=240x240 variant=i16f16-sat instructions=380495360 per_px=6605.8 checksum=6776133A stack_bytes=3336 flash_bytes=9000
+fixray-flash target=thumbv6m variant=i32f32 flash_bytes=12345
+fixray-flash target=thumbv7em variant=i32f32 flash_bytes=999
+";
+
+    #[test]
+    fn reads_bench_lines_and_merges_flash_lines() {
+        let records = parse_records(OUTPUT);
+        assert_eq!(records.len(), 5);
+        assert_eq!(records[0].kind, "calibrate");
+        let lines = bench_lines(&records, Target::M0).unwrap();
+        assert_eq!(lines.len(), 2);
+        let default = &lines["i32f32"];
+        assert_eq!(default.instructions, 812_264_160);
+        assert_eq!(default.per_px, 14101.8);
+        assert_eq!(default.checksum, 0x272C_01F9);
+        assert_eq!(default.stack_bytes, Some(4392));
+        assert_eq!(default.flash_bytes, Some(12345));
+        assert_eq!(lines["i16f16-sat"].flash_bytes, Some(9000));
+        // The M4F flash line has no bench line to go with.
+        assert!(bench_lines(&records, Target::M4F).unwrap().is_empty());
+    }
+
+    #[test]
+    fn a_bad_value_is_an_error_that_names_it() {
+        let records = parse_records(
+            "fixray-bench target=thumbv7em variant=x instructions=1 per_px=1 checksum=XYZ",
+        );
+        let err = bench_lines(&records, Target::M4F).unwrap_err();
+        assert!(err.0.contains("checksum=XYZ"), "{err}");
+    }
+}
