@@ -30,6 +30,7 @@
 
 mod camera;
 mod color;
+pub mod dither;
 mod error;
 pub mod interval;
 pub mod isqrt;

@@ -2,11 +2,12 @@
 
 use crate::camera::Basis;
 use crate::color::Scaled255;
+use crate::dither::dither;
 use crate::error::{Field, SceneError};
 use crate::vec3::{widen, Wide3, V3};
 use crate::{plane, sphere, Interval, Real, Rgb, Scene, MAX_ASPECT, MAX_SIDE};
 use core::ops::Range;
-use embedded_graphics_core::pixelcolor::Rgb888;
+use embedded_graphics_core::pixelcolor::{BinaryColor, Rgb888};
 use embedded_graphics_core::prelude::*;
 use embedded_graphics_core::primitives::Rectangle;
 use fixed::types::{I32F32, U1F31};
@@ -199,18 +200,61 @@ impl<const N: usize, T: Real + Default> Renderer<N, T> {
         D: DrawTarget,
         D::Color: From<Rgb888>,
     {
-        let mut line = [D::Color::from(Rgb888::BLACK); LINE_PIXELS];
+        self.draw_rows_mapped(display, rows, |rgb, _, _| D::Color::from(rgb))
+    }
+
+    /// Draws the whole frame on a 1-bit display through 4×4 ordered
+    /// dithering on luma ([`dither`](crate::dither::dither)).
+    ///
+    /// ```
+    /// # use embedded_graphics::{mock_display::MockDisplay, pixelcolor::BinaryColor, prelude::*};
+    /// let scene = fixray::scenes::table();
+    /// let renderer = fixray::Renderer::new(&scene, Size::new(16, 8))?;
+    /// let mut display: MockDisplay<BinaryColor> = MockDisplay::new();
+    /// renderer.draw_dithered(&mut display).unwrap();
+    /// # Ok::<(), fixray::SceneError>(())
+    /// ```
+    pub fn draw_dithered<D>(&self, display: &mut D) -> Result<(), D::Error>
+    where
+        D: DrawTarget<Color = BinaryColor>,
+    {
+        self.draw_rows_dithered(display, 0..self.size.height)
+    }
+
+    /// [`Renderer::draw_rows`] for a 1-bit display, dithered: the row index
+    /// feeds the matrix, so rows can be drawn in any order or range.
+    pub fn draw_rows_dithered<D>(&self, display: &mut D, rows: Range<u32>) -> Result<(), D::Error>
+    where
+        D: DrawTarget<Color = BinaryColor>,
+    {
+        self.draw_rows_mapped(display, rows, dither)
+    }
+
+    /// The scanline loop: each pixel's `Rgb888` (hit or sky) goes through
+    /// `colour(rgb, col, row)` into the line buffer, then one
+    /// `fill_contiguous` per [`LINE_PIXELS`] columns.
+    fn draw_rows_mapped<D, F>(
+        &self,
+        display: &mut D,
+        rows: Range<u32>,
+        colour: F,
+    ) -> Result<(), D::Error>
+    where
+        D: DrawTarget,
+        F: Fn(Rgb888, u32, u32) -> D::Color,
+    {
+        let mut line = [colour(Rgb888::BLACK, 0, 0); LINE_PIXELS];
         let width = self.size.width as usize;
         for row in rows.start..rows.end.min(self.size.height) {
-            let sky = D::Color::from(self.sky_row(row));
+            let sky = self.sky_row(row);
             let row_base = self.basis.row_base(row as i32);
             let mut col_start = 0;
             while col_start < width {
                 let count = LINE_PIXELS.min(width - col_start);
                 for (offset, pixel) in line[..count].iter_mut().enumerate() {
-                    let col = (col_start + offset) as i32;
-                    let dir = self.basis.direction(row_base, col);
-                    *pixel = self.trace(dir).map_or(sky, D::Color::from);
+                    let col = (col_start + offset) as u32;
+                    let dir = self.basis.direction(row_base, col as i32);
+                    *pixel = colour(self.trace(dir).unwrap_or(sky), col, row);
                 }
                 let area = Rectangle::new(
                     Point::new(col_start as i32, row as i32),
