@@ -44,6 +44,6 @@ pub fn intersect<T: Real>(offset: T, n_dot_v: T, range: Interval<T>) -> Option<T
         return None;
     }
     // A tiny N·V makes the quotient overflow: checked_div says so.
-    let t = (-offset).checked_div(n_dot_v)?;
+    let t = T::ZERO.checked_sub(offset.checked_div(n_dot_v)?)?;
     range.contains(t).then_some(t)
 }

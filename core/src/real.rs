@@ -38,6 +38,10 @@ pub trait Real:
     /// `self · k` for a small integer (a pixel offset), exact where the
     /// format allows.
     fn mul_int(self, k: i32) -> Self;
+    /// `self + rhs`, or `None` on overflow.
+    fn checked_add(self, rhs: Self) -> Option<Self>;
+    /// `self − rhs`, or `None` on overflow.
+    fn checked_sub(self, rhs: Self) -> Option<Self>;
     /// `self / rhs`, or `None` on division by zero or overflow.
     fn checked_div(self, rhs: Self) -> Option<Self>;
     /// `√(B² − AC)` for the ray–sphere discriminant, or `None` if it is
@@ -89,6 +93,14 @@ impl Real for I32F32 {
 
     fn mul_int(self, k: i32) -> Self {
         I32F32::from_bits(self.to_bits() * k as i64)
+    }
+
+    fn checked_add(self, rhs: Self) -> Option<Self> {
+        I32F32::checked_add(self, rhs)
+    }
+
+    fn checked_sub(self, rhs: Self) -> Option<Self> {
+        I32F32::checked_sub(self, rhs)
     }
 
     fn checked_div(self, rhs: Self) -> Option<Self> {

@@ -97,7 +97,11 @@ pub fn intersect<T: Real>(a: T, b: T, c: T, range: Interval<T>) -> Option<T> {
     }
     let root = T::root_disc(a, b, c)?;
     // q = −(B + sign(B)·√disc), taking sign(0) = +1.
-    let q = if b < T::ZERO { root - b } else { -(b + root) };
+    let q = if b < T::ZERO {
+        root.checked_sub(b)?
+    } else {
+        T::ZERO.checked_sub(b.checked_add(root)?)?
+    };
     // q = 0 only if B = 0 and disc = 0, i.e. C = 0: the ray grazes the
     // sphere at its own origin, t = 0, which no range accepts.
     if q == T::ZERO {

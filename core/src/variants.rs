@@ -90,6 +90,12 @@ impl Real for I32F32Root16 {
     fn mul_int(self, k: i32) -> Self {
         Self(self.0.mul_int(k))
     }
+    fn checked_add(self, rhs: Self) -> Option<Self> {
+        self.0.checked_add(rhs.0).map(Self)
+    }
+    fn checked_sub(self, rhs: Self) -> Option<Self> {
+        self.0.checked_sub(rhs.0).map(Self)
+    }
     fn checked_div(self, rhs: Self) -> Option<Self> {
         self.0.checked_div(rhs.0).map(Self)
     }
@@ -144,6 +150,14 @@ impl Real for Sat16F16 {
     fn mul_int(self, k: i32) -> Self {
         Self(self.0.saturating_mul_int(k))
     }
+    /// Saturates, so never `None`.
+    fn checked_add(self, rhs: Self) -> Option<Self> {
+        Some(self + rhs)
+    }
+    /// Saturates, so never `None`.
+    fn checked_sub(self, rhs: Self) -> Option<Self> {
+        Some(self - rhs)
+    }
     fn checked_div(self, rhs: Self) -> Option<Self> {
         self.0.checked_div(rhs.0).map(Self)
     }
@@ -196,6 +210,14 @@ mod float {
                 }
                 fn mul_int(self, k: i32) -> Self {
                     Self(self.0 * k as f32)
+                }
+                fn checked_add(self, rhs: Self) -> Option<Self> {
+                    let sum = self.0 + rhs.0;
+                    sum.is_finite().then_some(Self(sum))
+                }
+                fn checked_sub(self, rhs: Self) -> Option<Self> {
+                    let difference = self.0 - rhs.0;
+                    difference.is_finite().then_some(Self(difference))
                 }
                 fn checked_div(self, rhs: Self) -> Option<Self> {
                     let quotient = self.0 / rhs.0;

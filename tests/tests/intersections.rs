@@ -272,3 +272,18 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    /// The kernels are total: any bits at all (including MIN, MAX, zero and
+    /// negative `A`) give an answer, never a panic. Tests build with
+    /// overflow checks on, so a wrap would panic here.
+    #[test]
+    fn kernels_never_panic(a: i64, b: i64, c: i64, lo: i64, hi: i64) {
+        let range = Interval::new(fx(lo), fx(hi));
+        let _ = sphere::intersect(fx(a), fx(b), fx(c), range);
+        let _ = sphere::occludes(fx(a), fx(b), fx(c));
+        let _ = plane::intersect(fx(a), fx(b), range);
+        let _ = plane::intersect(fx(i64::MIN), fx(b), range);
+        let _ = sphere::intersect(fx(a), fx(i64::MIN), fx(c), range);
+    }
+}
