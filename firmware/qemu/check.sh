@@ -6,9 +6,11 @@
 # same frame checksum on both targets (the i32f32 one also the expected
 # one, if given). The f32 variants are compared too, but a difference is
 # only reported: IEEE f32 is bit-identical on both targets only as long as
-# the compiler does not contract a*b+c into a fused multiply-add.
+# the compiler does not contract a*b+c into a fused multiply-add. The 1-bit
+# frame (the one fixray-bench-binary line) must have a flash_bytes and the
+# same checksum on both targets (also the expected one, if given).
 #
-#   firmware/qemu/check.sh [EXPECTED_I32F32_CHECKSUM]
+#   firmware/qemu/check.sh [EXPECTED_I32F32_CHECKSUM [EXPECTED_BINARY_CHECKSUM]]
 #
 # Needs qemu-system-arm and binutils-arm-none-eabi (Debian: apt-get install
 # -y qemu-system-arm binutils-arm-none-eabi) and the rustup targets
@@ -17,6 +19,7 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 
 expected_checksum="${1:-}"
+expected_binary_checksum="${2:-}"
 variants="i32f32 i32f32-root16 i16f16-sat f32-libm f32-micromath"
 fixed_point="i32f32 i32f32-root16 i16f16-sat"
 for tool in qemu-system-arm arm-none-eabi-readelf; do
@@ -33,6 +36,11 @@ failed=0
 # The value of key= on the fixray-bench line of variant in file.
 field() {
     sed -n "s/^fixray-bench .* variant=$2 .*\<$3=\([^ ]*\).*/\1/p" "$1"
+}
+
+# The value of key= on the fixray-bench-binary line in file.
+binary_field() {
+    sed -n "s/^fixray-bench-binary .*\<$2=\([^ ]*\).*/\1/p" "$1"
 }
 
 for alias in qemu-m0 qemu-m4f; do
@@ -72,6 +80,13 @@ for alias in qemu-m0 qemu-m4f; do
             failed=1
         fi
     done
+    if [ "$(grep -c '^fixray-bench-binary ' "$out/$alias.1")" -ne 1 ]; then
+        echo "FAIL $alias: not exactly one fixray-bench-binary line" >&2
+        failed=1
+    elif [ -z "$(binary_field "$out/$alias.1" flash_bytes)" ]; then
+        echo "FAIL $alias: no flash_bytes on the fixray-bench-binary line" >&2
+        failed=1
+    fi
 done
 
 for variant in $variants; do
@@ -86,6 +101,18 @@ for variant in $variants; do
         echo "check.sh: note: $variant (f32) checksums differ between the targets: M0 $m0, M4F $m4f" >&2
     fi
 done
+m0="$(binary_field "$out/qemu-m0.1" checksum)"
+m4f="$(binary_field "$out/qemu-m4f.1" checksum)"
+if [ -n "$m0" ] && [ "$m0" = "$m4f" ]; then
+    echo "check.sh: 1-bit frame checksum $m0 on both targets"
+else
+    echo "FAIL: the 1-bit frame checksums differ between the targets: M0 $m0, M4F $m4f" >&2
+    failed=1
+fi
+if [ -n "$expected_binary_checksum" ] && [ "$m0" != "$expected_binary_checksum" ]; then
+    echo "FAIL: 1-bit frame checksum $m0, expected $expected_binary_checksum" >&2
+    failed=1
+fi
 if [ -n "$expected_checksum" ]; then
     for alias in qemu-m0 qemu-m4f; do
         sum="$(field "$out/$alias.1" i32f32 checksum)"

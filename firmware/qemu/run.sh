@@ -5,7 +5,8 @@
 #
 # Runs the QEMU command line it is given (the ELF last, as Cargo appends
 # it), passes QEMU's output through with `flash_bytes=<n>` appended to each
-# `fixray-bench` line, then prints flash-sizes.sh's `fixray-flash` and
+# `fixray-bench` and `fixray-bench-binary` line (by its variant=), then
+# prints flash-sizes.sh's `fixray-flash` and
 # `fixray-flash-elf` lines for the same ELF. The flash sizes are read from
 # the ELF before QEMU starts; the firmware itself does not print them.
 #
@@ -36,7 +37,7 @@ fi
             bytes[v] = f
         }
     }
-    /^fixray-bench / {
+    /^fixray-bench(-binary)? / {
         v = $0; sub(/.* variant=/, "", v); sub(/ .*/, "", v)
         if (v in bytes) {
             sub(/\r?$/, " flash_bytes=" bytes[v])

@@ -3,11 +3,19 @@
 //! Rgb565 is what the target displays take, so two frames with the same
 //! checksum look the same on the device; big-endian is the byte order they
 //! are sent over SPI in.
+//!
+//! A 1-bit (`BinaryColor`) frame, as drawn by `Renderer::draw_dithered`,
+//! is checksummed the same way after converting each pixel to Rgb565 with
+//! embedded-graphics' own conversion: on is `Rgb565::WHITE` (`FFFF`), off
+//! is `Rgb565::BLACK` (`0000`) ([`checksum_binary`]). So one CRC routine
+//! serves both, and the firmware, the simulator (`--checksum` with
+//! `--display ssd1306-128x64` or `--color binary`) and the tests agree on
+//! it. (It is not the CRC of the SSD1306's packed page bytes.)
 
 use crc::{Crc, CRC_32_ISO_HDLC};
 use embedded_graphics::pixelcolor::{
     raw::{RawData, RawU16},
-    Rgb565,
+    BinaryColor, Rgb565,
 };
 
 /// zlib's CRC-32: the one `crc32` in zlib, PNG and gzip compute.
@@ -38,9 +46,23 @@ pub fn checksum_rgb565(pixels: impl IntoIterator<Item = Rgb565>) -> u32 {
     digest.finalize()
 }
 
+/// The checksum of a 1-bit frame: [`checksum_rgb565`] of its pixels with
+/// on as `Rgb565::WHITE` and off as `Rgb565::BLACK`, pixels in the order
+/// given (row-major for a frame).
+///
+/// ```
+/// use embedded_graphics::pixelcolor::BinaryColor;
+/// let frame = [BinaryColor::On, BinaryColor::Off];
+/// assert_eq!(fixray_sim::checksum_binary(frame), fixray_sim::crc32(&[0xFF, 0xFF, 0x00, 0x00]));
+/// ```
+pub fn checksum_binary(pixels: impl IntoIterator<Item = BinaryColor>) -> u32 {
+    checksum_rgb565(pixels.into_iter().map(Rgb565::from))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use embedded_graphics::pixelcolor::RgbColor;
 
     #[test]
     fn crc32_check_value() {
@@ -52,6 +74,17 @@ mod tests {
     fn crc32_of_nothing_is_zero() {
         assert_eq!(crc32(&[]), 0);
         assert_eq!(checksum_rgb565([]), 0);
+        assert_eq!(checksum_binary([]), 0);
+    }
+
+    #[test]
+    fn binary_on_is_white_and_off_is_black() {
+        assert_eq!(Rgb565::from(BinaryColor::On), Rgb565::WHITE);
+        assert_eq!(Rgb565::from(BinaryColor::Off), Rgb565::BLACK);
+        assert_eq!(
+            checksum_binary([BinaryColor::Off, BinaryColor::On]),
+            crc32(&[0x00, 0x00, 0xFF, 0xFF])
+        );
     }
 
     #[test]

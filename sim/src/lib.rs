@@ -8,5 +8,5 @@
 pub mod checksum;
 pub mod orbit;
 
-pub use checksum::{checksum_rgb565, crc32};
+pub use checksum::{checksum_binary, checksum_rgb565, crc32};
 pub use orbit::Orbit;

@@ -36,8 +36,9 @@ fn main() -> ExitCode {
 fn run<const N: usize>(scene: &Scene<N>, cli: &Cli) -> Result<(), Failure> {
     // Ask the core about the size before anything else, so that every mode
     // refuses it the same way (exit 2), before a window or a file exists.
-    Renderer::new(scene, cli.size.0)
-        .map_err(|err| Failure::usage(format!("--size {}: {err}", cli.size)))?;
+    // (A --display profile's size always passes.)
+    let size = cli.frame_size();
+    Renderer::new(scene, size.0).map_err(|err| Failure::usage(format!("--size {size}: {err}")))?;
     if cli.headless() {
         headless::run(scene, cli)
     } else {

@@ -7,9 +7,9 @@ use std::{
 };
 
 use embedded_graphics::pixelcolor::{BinaryColor, Gray8, Rgb565, Rgb888};
-use embedded_graphics::prelude::*;
 use embedded_graphics_simulator::{
-    sdl2::Keycode, OutputSettingsBuilder, SimulatorDisplay, SimulatorEvent, Window,
+    sdl2::Keycode, BinaryColorTheme, OutputSettings, OutputSettingsBuilder, SimulatorDisplay,
+    SimulatorEvent, Window,
 };
 use fixray::Scene;
 use fixray_sim::Orbit;
@@ -17,7 +17,7 @@ use fixray_sim::Orbit;
 use crate::{
     cli::{Cli, ColorKind},
     failure::Failure,
-    frame,
+    frame::{self, Paint},
 };
 
 /// The keys, for the title bar and the start-up line.
@@ -40,10 +40,27 @@ pub fn run<const N: usize>(scene: &Scene<N>, cli: &Cli) -> Result<(), Failure> {
             "no display available (SDL: {sdl}); use --out FILE to render headless"
         ))
     })?;
-    match cli.color {
-        ColorKind::Rgb565 => animate::<Rgb565, N>(scene, cli),
-        ColorKind::Rgb888 => animate::<Rgb888, N>(scene, cli),
-        ColorKind::Gray8 => animate::<Gray8, N>(scene, cli),
+    let settings = output_settings(cli.color_kind(), cli.window_scale());
+    match cli.color_kind() {
+        ColorKind::Rgb565 => animate::<Rgb565, N>(scene, cli, &settings),
+        ColorKind::Rgb888 => animate::<Rgb888, N>(scene, cli, &settings),
+        ColorKind::Gray8 => animate::<Gray8, N>(scene, cli, &settings),
+        ColorKind::Binary => animate::<BinaryColor, N>(scene, cli, &settings),
+    }
+}
+
+/// How the window shows the display: `scale` screen pixels per display
+/// pixel; a 1-bit display in the simulator's blue OLED colours, with a
+/// one-pixel gap between its pixels once they are big enough (scale ≥ 3)
+/// for the gap to read as a pixel grid rather than as stripes.
+fn output_settings(color: ColorKind, scale: u32) -> OutputSettings {
+    let builder = OutputSettingsBuilder::new().scale(scale);
+    match color {
+        ColorKind::Binary => builder
+            .theme(BinaryColorTheme::OledBlue)
+            .pixel_spacing(u32::from(scale >= 3))
+            .build(),
+        ColorKind::Rgb565 | ColorKind::Rgb888 | ColorKind::Gray8 => builder.build(),
     }
 }
 
@@ -121,14 +138,14 @@ fn command(event: SimulatorEvent) -> Option<Command> {
     }
 }
 
-fn animate<C, const N: usize>(scene: &Scene<N>, cli: &Cli) -> Result<(), Failure>
-where
-    C: PixelColor + From<BinaryColor> + From<Rgb888> + Into<Rgb888>,
-{
-    let mut display = SimulatorDisplay::<C>::new(cli.size.0);
-    let settings = OutputSettingsBuilder::new().scale(cli.scale).build();
-    let what = format!("{} {} {}", cli.scene, cli.size, cli.color);
-    let mut window = Window::new(&format!("fixray-sim: {what} | {KEYS}"), &settings);
+fn animate<C: Paint, const N: usize>(
+    scene: &Scene<N>,
+    cli: &Cli,
+    settings: &OutputSettings,
+) -> Result<(), Failure> {
+    let mut display = SimulatorDisplay::<C>::new(cli.frame_size().0);
+    let what = cli.describe();
+    let mut window = Window::new(&format!("fixray-sim: {what} | {KEYS}"), settings);
     // Informational only: a closed stdout is no reason to stop.
     let _ = writeln!(io::stdout(), "fixray-sim: {what}; keys: {KEYS}");
 
@@ -196,6 +213,17 @@ mod tests {
         assert_eq!(command(key(Keycode::S, false)), Some(Command::Step));
         assert_eq!(command(key(Keycode::RIGHT, true)), Some(Command::Step));
         assert_eq!(command(key(Keycode::A, false)), None);
+    }
+
+    #[test]
+    fn a_binary_display_looks_like_an_oled() {
+        let oled = output_settings(ColorKind::Binary, 4);
+        assert_eq!(oled.theme, BinaryColorTheme::OledBlue);
+        assert_eq!((oled.scale, oled.pixel_spacing), (4, 1));
+        assert_eq!(output_settings(ColorKind::Binary, 2).pixel_spacing, 0);
+        let tft = output_settings(ColorKind::Rgb565, 2);
+        assert_eq!(tft.theme, BinaryColorTheme::Default);
+        assert_eq!((tft.scale, tft.pixel_spacing), (2, 0));
     }
 
     #[test]

@@ -8,7 +8,7 @@ use std::{
     time::{Duration, Instant},
 };
 
-use embedded_graphics::pixelcolor::{Rgb565, Rgb888};
+use embedded_graphics::pixelcolor::{BinaryColor, Rgb565, Rgb888};
 
 const BIN: &str = env!("CARGO_BIN_EXE_fixray-sim");
 
@@ -125,6 +125,127 @@ fn checksum_is_that_of_the_rgb565_png() {
     );
 }
 
+/// The display profiles: name, PNG size, whether the frame is 1-bit.
+const PROFILES: [(&str, (u32, u32), bool); 4] = [
+    ("st7789-240x240", (240, 240), false),
+    ("ili9341-320x240", (320, 240), false),
+    ("st7735-160x128", (160, 128), false),
+    ("ssd1306-128x64", (128, 64), true),
+];
+
+#[test]
+fn each_display_profile_saves_a_png_of_its_size_and_prints_its_checksum() {
+    let dir = temp_dir("profiles");
+    for (profile, (width, height), binary) in PROFILES {
+        let path = dir.join(format!("{profile}.png"));
+        let printed = checksum(&[
+            "--display",
+            profile,
+            "--out",
+            path.to_str().unwrap(),
+            "--checksum",
+        ]);
+        let image = image::open(&path).expect("a PNG").to_rgb8();
+        assert_eq!(image.dimensions(), (width, height), "{profile}");
+        // The same frame as the flags it stands for.
+        let size = format!("{width}x{height}");
+        let color = if binary { "binary" } else { "rgb565" };
+        assert_eq!(
+            checksum(&["--size", &size, "--color", color, "--checksum"]),
+            printed,
+            "{profile}"
+        );
+        // And the checksum is that of the PNG's pixels.
+        let from_png = if binary {
+            // Only pure black and white: no theme, no grey.
+            assert!(
+                image.pixels().all(|p| p.0 == [0; 3] || p.0 == [255; 3]),
+                "{profile}: not black and white"
+            );
+            let lit = image.pixels().filter(|p| p.0 == [255; 3]).count();
+            assert!(
+                lit > 0 && lit < image.pixels().len(),
+                "{profile}: {lit} lit"
+            );
+            fixray_sim::checksum_binary(image.pixels().map(|p| BinaryColor::from(p.0 == [255; 3])))
+        } else {
+            fixray_sim::checksum_rgb565(
+                image
+                    .pixels()
+                    .map(|p| Rgb565::from(Rgb888::new(p.0[0], p.0[1], p.0[2]))),
+            )
+        };
+        assert_eq!(printed, format!("{from_png:08X}"), "{profile}");
+    }
+}
+
+#[test]
+fn the_binary_checksum_is_not_the_rgb565_one() {
+    let binary = checksum(&["--display", "ssd1306-128x64", "--checksum"]);
+    assert_ne!(checksum(&["--size", "128x64", "--checksum"]), binary);
+    // The window scale of a profile does not apply to --out or --checksum.
+    assert_eq!(
+        checksum(&["--display", "ssd1306-128x64", "--scale", "3", "--checksum"]),
+        binary
+    );
+}
+
+#[test]
+fn scale_applies_to_out_when_given() {
+    let dir = temp_dir("scale");
+    let one = dir.join("x1.png");
+    let four = dir.join("x4.png");
+    for (path, scale) in [(&one, "1"), (&four, "4")] {
+        let output = sim(&[
+            "--display",
+            "ssd1306-128x64",
+            "--scale",
+            scale,
+            "--out",
+            path.to_str().unwrap(),
+        ]);
+        assert_eq!(output.status.code(), Some(0), "stderr: {}", stderr(&output));
+    }
+    let one = image::open(&one).expect("a PNG").to_rgb8();
+    let four = image::open(&four).expect("a PNG").to_rgb8();
+    assert_eq!(four.dimensions(), (512, 256));
+    // Each display pixel is a 4×4 block, with no gap between blocks.
+    for (x, y, pixel) in four.enumerate_pixels() {
+        assert_eq!(pixel, one.get_pixel(x / 4, y / 4), "({x}, {y})");
+    }
+}
+
+#[test]
+fn display_with_size_or_color_exits_2() {
+    for extra in [
+        &["--size", "240x240"][..],
+        &["--color", "rgb565"],
+        &["--size", "128x64", "--color", "binary"],
+    ] {
+        for mode in [&["--checksum"][..], &[]] {
+            let args = [&["--display", "st7789-240x240"][..], extra, mode].concat();
+            let output = sim(&args);
+            assert_eq!(output.status.code(), Some(2), "{args:?}");
+            let err = stderr(&output);
+            assert!(
+                err.contains("'--display <PROFILE>' cannot be used with"),
+                "{args:?}: {err}"
+            );
+            assert!(output.stdout.is_empty());
+        }
+    }
+}
+
+#[test]
+fn unknown_display_exits_2_listing_the_profiles() {
+    let output = sim(&["--display", "hd44780-16x2", "--checksum"]);
+    assert_eq!(output.status.code(), Some(2));
+    let err = stderr(&output);
+    for (profile, _, _) in PROFILES {
+        assert!(err.contains(profile), "{err}");
+    }
+}
+
 #[test]
 fn bad_flags_and_values_exit_2() {
     for args in [
@@ -192,6 +313,7 @@ fn help_documents_every_flag() {
     let help = stdout(&output);
     for flag in [
         "--scene",
+        "--display",
         "--size",
         "--color",
         "--out",
@@ -203,11 +325,22 @@ fn help_documents_every_flag() {
     ] {
         assert!(help.contains(flag), "--help lacks {flag}");
     }
+    for (profile, _, _) in PROFILES {
+        assert!(help.contains(profile), "--help lacks {profile}");
+    }
+    assert!(help.contains("binary"), "--help lacks --color binary");
 }
 
 #[test]
 fn window_without_a_display_fails_fast_in_one_line() {
+    for args in [&[][..], &["--display", "ssd1306-128x64"]] {
+        window_fails_fast(args);
+    }
+}
+
+fn window_fails_fast(args: &[&str]) {
     let mut child = Command::new(BIN)
+        .args(args)
         .env_remove("DISPLAY")
         .env_remove("WAYLAND_DISPLAY")
         .env_remove("SDL_VIDEODRIVER")

@@ -1,6 +1,9 @@
 //! The fixed-point variants draw the same frame on Cortex-M0, Cortex-M4F
 //! and the host, bit for bit: the checksum the QEMU firmware prints for
-//! each (`cargo qemu-m0`, `cargo qemu-m4f`) equals the host render's.
+//! each (`cargo qemu-m0`, `cargo qemu-m4f`) equals the host render's. So
+//! does the 1-bit frame, `table` at 128×64 through `draw_dithered` (the
+//! firmware's `fixray-bench-binary` line; checksum as
+//! `fixray_sim::checksum_binary`: on white, off black, as Rgb565).
 //!
 //! Needs `qemu-system-arm` (and the thumb rustup targets). Without it the
 //! test says "skipped" and passes, except on CI (`CI` set), where it fails:
@@ -13,9 +16,17 @@
 //! not wait on the build lock of the `cargo test` that runs this.
 
 use std::io::Write;
+use std::sync::OnceLock;
 use std::thread;
 
+use embedded_graphics::pixelcolor::BinaryColor;
+use embedded_graphics::prelude::*;
+use fixray_tests::report::qemu::TargetRun;
 use fixray_tests::report::{frame_checksum, qemu, Target, Variant, FRAME_SIZE};
+use fixray_tests::FrameBuffer;
+
+/// The 1-bit frame the firmware renders: an SSD1306's 128×64.
+const BINARY_SIZE: (u32, u32) = (128, 64);
 
 /// Writes to stderr past libtest's capture (which takes only `print!` and
 /// `eprint!`), so that a plain `cargo test` shows it.
@@ -27,8 +38,11 @@ fn on_ci() -> bool {
     std::env::var("CI").is_ok_and(|value| !matches!(value.as_str(), "" | "0" | "false"))
 }
 
-#[test]
-fn fixed_point_frames_are_bit_identical_on_m0_m4f_and_host() {
+/// Both targets' firmware runs, once for all the tests here (they run on
+/// libtest's threads; the first to ask runs the firmware, the others wait
+/// for it). `None`: QEMU is missing, and this is not CI.
+fn firmware_runs() -> Option<&'static [TargetRun; 2]> {
+    static RUNS: OnceLock<Result<[TargetRun; 2], String>> = OnceLock::new();
     if qemu::qemu_on_path().is_none() {
         assert!(
             !on_ci(),
@@ -37,23 +51,40 @@ fn fixed_point_frames_are_bit_identical_on_m0_m4f_and_host() {
              this test runs"
         );
         say("skipped: qemu-system-arm not found on PATH (install it to run this test)\n");
-        return;
+        return None;
     }
-
-    // Both firmware runs at once; the host frames meanwhile.
-    let root = qemu::workspace_root();
-    let runs = Target::ALL.map(|target| {
-        let root = root.clone();
-        thread::spawn(move || qemu::run(&root, target))
+    let runs = RUNS.get_or_init(|| {
+        // Both firmware runs at once.
+        let root = qemu::workspace_root();
+        let runs = Target::ALL.map(|target| {
+            let root = root.clone();
+            thread::spawn(move || qemu::run(&root, target))
+        });
+        let mut done = Vec::new();
+        for handle in runs {
+            match handle.join() {
+                Ok(Ok(run)) => done.push(run),
+                Ok(Err(err)) => return Err(err.to_string()),
+                Err(_) => return Err("a firmware thread panicked".to_owned()),
+            }
+        }
+        Ok(done.try_into().expect("one run per target"))
     });
+    match runs {
+        Ok(runs) => Some(runs),
+        Err(err) => panic!("{err}"),
+    }
+}
+
+#[test]
+fn fixed_point_frames_are_bit_identical_on_m0_m4f_and_host() {
+    // The host frames first: the firmware may be running meanwhile, for
+    // the other test.
     let (width, height) = FRAME_SIZE;
     let host = Variant::ALL.map(|variant| frame_checksum(&variant.render(width, height)));
-    let runs = runs.map(|handle| {
-        handle
-            .join()
-            .expect("a firmware thread panicked")
-            .unwrap_or_else(|err| panic!("{err}"))
-    });
+    let Some(runs) = firmware_runs() else {
+        return;
+    };
 
     let mut failures = Vec::new();
     let mut report = String::from("checksums (CRC-32 of the Rgb565 frame):\n");
@@ -99,4 +130,99 @@ fn fixed_point_frames_are_bit_identical_on_m0_m4f_and_host() {
         "fixed-point frames differ between targets:\n  {}",
         failures.join("\n  ")
     );
+}
+
+/// The host's 1-bit frame: `Renderer::new` (`I32F32`) and `draw_dithered`
+/// into a Vec-backed `BinaryColor` target, checksummed with on as white
+/// and off as black.
+fn host_binary_checksum() -> u32 {
+    let (width, height) = BINARY_SIZE;
+    let scene = fixray::scenes::table();
+    let mut frame = FrameBuffer::new(width, height, BinaryColor::Off);
+    fixray::Renderer::new(&scene, Size::new(width, height))
+        .expect("table renders at 128x64")
+        .draw_dithered(&mut frame)
+        .unwrap_or_else(|never| match never {});
+    fixray_sim::checksum_binary(frame.pixels().iter().copied())
+}
+
+#[test]
+fn dithered_128x64_frame_is_bit_identical_on_m0_m4f_and_host() {
+    let host = host_binary_checksum();
+    let Some(runs) = firmware_runs() else {
+        return;
+    };
+    let (width, height) = BINARY_SIZE;
+    let mut report =
+        format!("1-bit frame {width}x{height} (CRC-32 of on = white, off = black, as Rgb565):\n");
+    let mut failures = Vec::new();
+    for run in runs {
+        let lines: Vec<_> = run
+            .records
+            .iter()
+            .filter(|record| {
+                record.kind == "bench-binary" && record.get("target") == Some(run.target.printed())
+            })
+            .collect();
+        let [line] = lines[..] else {
+            failures.push(format!(
+                "`{}` printed {} fixray-bench-binary lines, not one",
+                run.command,
+                lines.len()
+            ));
+            continue;
+        };
+        let expect = |key: &str, value: &str| {
+            (line.get(key) != Some(value)).then(|| {
+                format!(
+                    "{}: fixray-bench-binary {key}={:?}, expected {value}",
+                    run.target.label(),
+                    line.get(key)
+                )
+            })
+        };
+        failures.extend(expect("size", &format!("{width}x{height}")));
+        failures.extend(expect("color", "binary"));
+        failures.extend(expect("variant", "i32f32-dithered"));
+        let sum = line
+            .get("checksum")
+            .and_then(|hex| u32::from_str_radix(hex, 16).ok());
+        let shown = sum.map_or_else(|| "(none)".to_owned(), |sum| format!("{sum:08X}"));
+        report += &format!("  {:<4} {shown}  host {host:08X}\n", run.target.label());
+        if sum != Some(host) {
+            failures.push(format!(
+                "{}: 1-bit checksum {shown}, host {host:08X}",
+                run.target.label()
+            ));
+        }
+    }
+    say(&report);
+    assert!(
+        failures.is_empty(),
+        "the dithered frame differs between targets:\n  {}",
+        failures.join("\n  ")
+    );
+}
+
+/// The report's reader of the firmware's lines (`cargo speed-vs-error`)
+/// keys `fixray-bench` lines by variant: the 1-bit frame's line, which
+/// has a kind of its own, and its `fixray-flash` line must stay out of
+/// them. (No QEMU needed.)
+#[test]
+fn the_binary_line_is_not_read_as_a_variant() {
+    let output = "\
+fixray-bench target=thumbv6m scene=table size=240x240 variant=i32f32 instructions=862843880 per_px=14979.9 checksum=272C01F9 stack_bytes=3488 flash_bytes=48478
+fixray-bench-binary target=thumbv6m scene=table size=128x64 variant=i32f32-dithered color=binary instructions=116598960 per_px=14233.3 checksum=92AD9998 stack_bytes=3488 flash_bytes=41578
+fixray-flash target=thumbv6m variant=i32f32 flash_bytes=48478 code_bytes=48478 rodata_bytes=0 exclusive_bytes=8462 shared_bytes=32828
+fixray-flash target=thumbv6m variant=i32f32-dithered flash_bytes=41578 code_bytes=41578 rodata_bytes=0 exclusive_bytes=8750 shared_bytes=32828
+";
+    let records = qemu::parse_records(output);
+    let lines = qemu::bench_lines(&records, Target::M0).expect("the lines parse");
+    assert_eq!(lines.keys().collect::<Vec<_>>(), ["i32f32"]);
+    assert_eq!(lines["i32f32"].flash_bytes, Some(48478));
+    let binary = records
+        .iter()
+        .find(|record| record.kind == "bench-binary")
+        .expect("the binary line is a record");
+    assert_eq!(binary.get("checksum"), Some("92AD9998"));
 }

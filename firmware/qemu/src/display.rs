@@ -6,6 +6,13 @@
 //! order (fixray sends whole rows top to bottom with `fill_contiguous`), so
 //! a checksum it reports is the frame's.
 //!
+//! The display's colour type is a parameter, `Rgb565` by default; any other
+//! is converted to Rgb565 by embedded-graphics before it is folded. For the
+//! 1-bit frame (`CrcDisplay<BinaryColor>`, drawn by `draw_dithered`) that is
+//! on → `Rgb565::WHITE`, off → `Rgb565::BLACK`, the checksum
+//! `fixray_sim::checksum_binary` and `fixray-sim --display ssd1306-128x64
+//! --checksum` compute.
+//!
 //! # Keeping the display out of the count
 //! The work of each `DrawTarget` call is timed with two [`counter::now`]
 //! reads and added up in [`CrcDisplay::excluded_ticks`]; the benchmark
@@ -29,6 +36,7 @@
 use crate::counter;
 use core::convert::Infallible;
 use core::hint::black_box;
+use core::marker::PhantomData;
 use crc::{Crc, Digest, CRC_32_ISO_HDLC};
 use embedded_graphics_core::pixelcolor::raw::{RawData, RawU16};
 use embedded_graphics_core::pixelcolor::Rgb565;
@@ -37,7 +45,7 @@ use embedded_graphics_core::primitives::Rectangle;
 
 static CRC32: Crc<u32> = Crc::<u32>::new(&CRC_32_ISO_HDLC);
 
-pub struct CrcDisplay {
+pub struct CrcDisplay<C = Rgb565> {
     digest: Digest<'static, u32>,
     size: Size,
     /// Fold pixels into the CRC (else drop them: the display does no work).
@@ -47,9 +55,10 @@ pub struct CrcDisplay {
     in_order: bool,
     pixels: u32,
     excluded_ticks: u64,
+    colour: PhantomData<C>,
 }
 
-impl CrcDisplay {
+impl<C: PixelColor + Into<Rgb565>> CrcDisplay<C> {
     pub fn new(size: Size, crc: bool) -> Self {
         Self {
             digest: CRC32.digest(),
@@ -59,6 +68,7 @@ impl CrcDisplay {
             in_order: true,
             pixels: 0,
             excluded_ticks: 0,
+            colour: PhantomData,
         }
     }
 
@@ -76,14 +86,14 @@ impl CrcDisplay {
 
     /// Folds `colors`, which cover `area` row by row, into the CRC.
     #[inline(never)]
-    fn fold_row(&mut self, area: &Rectangle, mut colors: impl Iterator<Item = Rgb565>) {
+    fn fold_row(&mut self, area: &Rectangle, mut colors: impl Iterator<Item = C>) {
         if !self.crc {
             return;
         }
         'rows: for y in area.rows() {
             for x in area.columns() {
                 match colors.next() {
-                    Some(colour) => self.fold(Point::new(x, y), colour),
+                    Some(colour) => self.fold(Point::new(x, y), colour.into()),
                     None => {
                         self.in_order = false;
                         break 'rows;
@@ -95,12 +105,12 @@ impl CrcDisplay {
 
     /// Folds single pixels (fixray does not use `draw_iter`).
     #[inline(never)]
-    fn fold_pixels(&mut self, pixels: impl Iterator<Item = Pixel<Rgb565>>) {
+    fn fold_pixels(&mut self, pixels: impl Iterator<Item = Pixel<C>>) {
         if !self.crc {
             return;
         }
         for Pixel(at, colour) in pixels {
-            self.fold(at, colour);
+            self.fold(at, colour.into());
         }
     }
 
@@ -119,14 +129,14 @@ impl CrcDisplay {
     }
 }
 
-impl OriginDimensions for CrcDisplay {
+impl<C> OriginDimensions for CrcDisplay<C> {
     fn size(&self) -> Size {
         self.size
     }
 }
 
-impl DrawTarget for CrcDisplay {
-    type Color = Rgb565;
+impl<C: PixelColor + Into<Rgb565>> DrawTarget for CrcDisplay<C> {
+    type Color = C;
     type Error = Infallible;
 
     fn draw_iter<I>(&mut self, pixels: I) -> Result<(), Self::Error>

@@ -9,12 +9,14 @@
 //! fixray-calibrate target=… iterations=… insns_per_iter=4 expected=… measured=… overhead=… tolerance=… ok=…
 //! fixray-io target=… size=240x240 crc_instructions=… residual_instructions=… without_crc=… leak=… leak_bound=… ok=…
 //! fixray-bench target=… scene=table size=240x240 variant=<name> instructions=… per_px=… checksum=… stack_bytes=…
+//! fixray-bench-binary target=… scene=table size=128x64 variant=i32f32-dithered color=binary instructions=… per_px=… checksum=… stack_bytes=…
 //! ```
 //!
-//! (one `fixray-bench` line per variant, see [`variants!`]) and exits QEMU
-//! with status 0, or 1 if a check failed (after printing everything). The
-//! runner, `run.sh`, adds `flash_bytes=…` to the bench lines from the ELF's
-//! symbols. See README.md for how the counting works.
+//! (one `fixray-bench` line per variant, see [`variants!`]; then the 1-bit
+//! frame, see [`render_i32f32_dithered`]) and exits QEMU with status 0, or
+//! 1 if a check failed (after printing everything). The runner, `run.sh`,
+//! adds `flash_bytes=…` to the bench lines from the ELF's symbols. See
+//! README.md for how the counting works.
 
 #![no_std]
 #![no_main]
@@ -34,6 +36,8 @@
 mod counter;
 mod display;
 mod stack;
+#[cfg(feature = "i32f32-dithered")]
+mod twin;
 
 use core::arch::asm;
 use core::fmt::{self, Write};
@@ -44,6 +48,8 @@ use cortex_m_rt::{entry, exception, ExceptionFrame};
 use cortex_m_semihosting::{debug, heprintln, hprint};
 use counter::{instructions, Counter, INSNS_PER_TICK};
 use display::CrcDisplay;
+#[cfg(feature = "i32f32-dithered")]
+use embedded_graphics_core::pixelcolor::BinaryColor;
 use embedded_graphics_core::pixelcolor::Rgb565;
 use embedded_graphics_core::prelude::*;
 use embedded_graphics_core::primitives::Rectangle;
@@ -55,6 +61,12 @@ const TARGET: &str = env!("FIXRAY_TARGET");
 /// The benchmark frame.
 const WIDTH: u32 = 240;
 const HEIGHT: u32 = 240;
+
+/// The 1-bit frame: an SSD1306's 128×64, `BinaryColor`, dithered.
+#[cfg(feature = "i32f32-dithered")]
+const BINARY_WIDTH: u32 = 128;
+#[cfg(feature = "i32f32-dithered")]
+const BINARY_HEIGHT: u32 = 64;
 
 /// Instructions per iteration of [`spin`]'s loop: `nop; nop; subs; bne`
 /// (see its disassembly, `arm-none-eabi-objdump -d`).
@@ -266,8 +278,10 @@ fn draw<T: fixray::Real + Default>(renderer: &fixray::Renderer<3, T>, display: &
     }
 }
 
-/// A variant's measured function: [`render_in`] for one format.
-type RenderFn = fn(&fixray::Scene<3>, Size, &mut CrcDisplay) -> Result<(), fixray::SceneError>;
+/// A variant's measured function: [`render_in`] for one format (or, with
+/// `C = BinaryColor`, [`render_i32f32_dithered`]).
+type RenderFn<C = Rgb565> =
+    fn(&fixray::Scene<3>, Size, &mut CrcDisplay<C>) -> Result<(), fixray::SceneError>;
 
 /// One number format of the renderer, as the `variant=` of its line.
 struct Variant {
@@ -311,6 +325,38 @@ variants! {
     "f32-micromath" => "f32-micromath", render_f32_micromath, fixray::variants::F32Micromath;
 }
 
+/// The 1-bit frame's measured function: the default format's set-up and
+/// `Renderer::draw_dithered` into a `BinaryColor` display, out of line like
+/// the variants' functions, and for the same reasons. It traces in
+/// [`twin::I32F32Twin`], `I32F32` under another name, so that it does not
+/// share (and change the inlining of) `render_i32f32`'s tracer; its frame
+/// is the `I32F32` frame bit for bit. Its name makes `flash-sizes.sh` count
+/// its flash as that of a variant `i32f32-dithered`.
+#[cfg(feature = "i32f32-dithered")]
+#[inline(never)]
+fn render_i32f32_dithered(
+    scene: &fixray::Scene<3>,
+    size: Size,
+    display: &mut CrcDisplay<BinaryColor>,
+) -> Result<(), fixray::SceneError> {
+    let renderer = prepare::<twin::I32F32Twin>(scene, size)?;
+    draw_dithered(&renderer, display);
+    Ok(())
+}
+
+/// `Renderer::draw_dithered`, out of line: see [`draw`].
+#[cfg(feature = "i32f32-dithered")]
+#[inline(never)]
+fn draw_dithered(
+    renderer: &fixray::Renderer<3, twin::I32F32Twin>,
+    display: &mut CrcDisplay<BinaryColor>,
+) {
+    match renderer.draw_dithered(display) {
+        Ok(()) => {}
+        Err(never) => match never {},
+    }
+}
+
 /// The variant that `fixray-io` checks the display exclusion on.
 const IO_VARIANT: &str = "i32f32";
 
@@ -328,8 +374,9 @@ struct Bench {
 }
 
 /// Counts `render` (a variant's [`render_in`]) of `fixray::scenes::table()`
-/// at 240×240 into a [`CrcDisplay`], less the instructions spent inside the
-/// display (see `display.rs`): `Renderer::in_format` plus `Renderer::draw`.
+/// at `size` (240×240; 128×64 for the 1-bit frame) into a [`CrcDisplay`],
+/// less the instructions spent inside the display (see `display.rs`):
+/// `Renderer::in_format` plus `Renderer::draw` (or `draw_dithered`).
 /// The stack is painted before the count starts and scanned after it ends.
 /// With `crc` off the display drops the pixels, for the leak check of
 /// `fixray-io`.
@@ -338,11 +385,16 @@ struct Bench {
 /// the same code for every variant, and this function is not specialised
 /// (nor `render` inlined) per variant.
 #[inline(never)]
-fn bench_render(counter: &mut Counter, render: RenderFn, crc: bool) -> Bench {
+fn bench_render<C: PixelColor + Into<Rgb565>>(
+    counter: &mut Counter,
+    render: RenderFn<C>,
+    size: Size,
+    crc: bool,
+) -> Bench {
     let render = black_box(render);
     let scene = black_box(fixray::scenes::table());
-    let size = black_box(Size::new(WIDTH, HEIGHT));
-    let mut display = CrcDisplay::new(size, crc);
+    let size = black_box(size);
+    let mut display = CrcDisplay::<C>::new(size, crc);
     // The display's address escapes: the compiler must keep its updates in
     // order with the counter reads (asm with a memory clobber).
     black_box(&mut display);
@@ -354,7 +406,10 @@ fn bench_render(counter: &mut Counter, render: RenderFn, crc: bool) -> Bench {
         (drawn, end - start)
     });
     if let Err(err) = drawn {
-        panic!("the table scene does not render at {WIDTH}x{HEIGHT}: {err:?}");
+        panic!(
+            "the table scene does not render at {}x{}: {err:?}",
+            size.width, size.height
+        );
     }
     let excluded = display.excluded_ticks();
     Bench {
@@ -384,7 +439,7 @@ fn bench_io(counter: &mut Counter, bench: &Bench, without_crc: &Bench) -> bool {
         *pixel = Rgb565::new(x as u8 & 31, (x * 7) as u8 & 63, (x * 3) as u8 & 31);
     }
     let row = black_box(row);
-    let mut display = CrcDisplay::new(size, true);
+    let mut display = CrcDisplay::<Rgb565>::new(size, true);
     black_box(&mut display);
     let total = measure(counter, || {
         for y in 0..HEIGHT as i32 {
@@ -428,6 +483,33 @@ fn report(name: &str, bench: &Bench) -> bool {
     bench.checksum.is_some() && bench.stack_bytes.is_some()
 }
 
+/// Prints the 1-bit frame's `fixray-bench-binary` line (a name of its
+/// own, so that readers of the `fixray-bench` lines, which key them by
+/// variant, see exactly the five variants); false if its frame or stack
+/// could not be measured.
+#[cfg(feature = "i32f32-dithered")]
+fn report_binary(bench: &Bench) -> bool {
+    let pixels = u64::from(BINARY_WIDTH * BINARY_HEIGHT);
+    let tenths = (bench.instructions * 10 + pixels / 2) / pixels;
+    let checksum = bench.checksum.unwrap_or(0);
+    let stack_bytes = bench.stack_bytes.unwrap_or(u32::MAX);
+    emit!(
+        "fixray-bench-binary target={TARGET} scene=table size={BINARY_WIDTH}x{BINARY_HEIGHT} variant=i32f32-dithered color=binary instructions={} per_px={}.{} checksum={checksum:08X} stack_bytes={stack_bytes}",
+        bench.instructions,
+        tenths / 10,
+        tenths % 10,
+    );
+    if bench.checksum.is_none() {
+        heprintln!(
+            "fixray-qemu: i32f32-dithered: the display did not get one row-major {BINARY_WIDTH}x{BINARY_HEIGHT} frame"
+        );
+    }
+    if bench.stack_bytes.is_none() {
+        heprintln!("fixray-qemu: i32f32-dithered: the stack reached the bottom of RAM");
+    }
+    bench.checksum.is_some() && bench.stack_bytes.is_some()
+}
+
 #[entry]
 fn main() -> ! {
     let peripherals = cortex_m::Peripherals::take().unwrap();
@@ -439,10 +521,11 @@ fn main() -> ! {
 
     // The display-exclusion check, on the default format only: its run with
     // the CRC on is also that variant's benchmark.
+    let size = Size::new(WIDTH, HEIGHT);
     let mut io_bench = None;
     if let Some(variant) = VARIANTS.iter().find(|v| v.name == IO_VARIANT) {
-        let without_crc = bench_render(&mut counter, variant.render, false);
-        let bench = bench_render(&mut counter, variant.render, true);
+        let without_crc = bench_render(&mut counter, variant.render, size, false);
+        let bench = bench_render(&mut counter, variant.render, size, true);
         ok &= bench_io(&mut counter, &bench, &without_crc);
         io_bench = Some(bench);
     }
@@ -452,8 +535,18 @@ fn main() -> ! {
         } else {
             None
         };
-        let bench = measured.unwrap_or_else(|| bench_render(&mut counter, variant.render, true));
+        let bench =
+            measured.unwrap_or_else(|| bench_render(&mut counter, variant.render, size, true));
         ok &= report(variant.name, &bench);
+    }
+
+    // The 1-bit frame, after every variant, so that their runs are as
+    // before it existed.
+    #[cfg(feature = "i32f32-dithered")]
+    {
+        let size = Size::new(BINARY_WIDTH, BINARY_HEIGHT);
+        let bench = bench_render(&mut counter, render_i32f32_dithered, size, true);
+        ok &= report_binary(&bench);
     }
 
     debug::exit(if ok {
