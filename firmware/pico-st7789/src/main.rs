@@ -1,0 +1,154 @@
+//! fixray on a Raspberry Pi Pico: the standard scene `table`, its camera
+//! orbiting the target, traced row by row straight into a 240×240 ST7789
+//! over SPI (no framebuffer: one fixray line buffer and mipidsi's SPI
+//! buffer). Each frame is timed with the RP2040's 1 MHz timer and its fps
+//! drawn in the bottom-left corner.
+//!
+//! Build: `cargo build --release` in this directory. Flash: see README.md.
+#![no_std]
+#![no_main]
+
+mod label;
+mod orbit;
+
+use embedded_graphics::{pixelcolor::Rgb565, prelude::*};
+use embedded_hal::{digital::OutputPin, spi::MODE_3};
+use embedded_hal_bus::spi::ExclusiveDevice;
+use fugit::RateExtU32;
+use mipidsi::{interface::SpiInterface, models::ST7789, options::ColorInversion, Builder};
+use orbit::Orbit;
+use panic_halt as _;
+use rp2040_hal::{
+    self as hal,
+    clocks::Clock,
+    gpio::{bank0, FunctionSioOutput, FunctionSpi, Pin, PullNone},
+    pac,
+};
+
+// ---- Wiring --------------------------------------------------------------
+// The pins of Waveshare's Pico-LCD-1.3 (a 240×240 ST7789 board that plugs
+// onto the Pico); a loose ST7789 module wired the same way works too:
+//
+//   display  Pico
+//   VCC      3V3(OUT) (pin 36)
+//   GND      GND      (pin 38)
+//   SCL/CLK  GP10     (pin 14)  SPI1 SCK
+//   SDA/DIN  GP11     (pin 15)  SPI1 TX
+//   CS       GP9      (pin 12)  (modules without CS: leave it; SPI mode 3)
+//   DC       GP8      (pin 11)
+//   RES/RST  GP12     (pin 16)
+//   BLK/BL   GP13     (pin 17)  driven high: backlight on
+//
+// rp2040-hal's pins are types: each alias below must match the `pins.gpioN`
+// field taken in `main`, or the build fails.
+type LcdSpi = pac::SPI1;
+type LcdSck = bank0::Gpio10;
+type LcdMosi = bank0::Gpio11;
+type LcdCs = bank0::Gpio9;
+type LcdDc = bank0::Gpio8;
+type LcdRst = bank0::Gpio12;
+type LcdBacklight = bank0::Gpio13;
+
+/// The SPI clock: the RP2040's fastest (clk_peri / 2 at the default
+/// 125 MHz), within the ST7789's 16 ns write cycle. Lower it for long wires.
+const SPI_HZ: u32 = 62_500_000;
+/// SPI mode 3 (idle high, sample on the rising edge) is what CS-less
+/// 240×240 modules need; modules with CS accept it too.
+const SPI_MODE: embedded_hal::spi::Mode = MODE_3;
+/// Most 240×240 ST7789 IPS panels show a negative without inversion; set
+/// `ColorInversion::Normal` if the sky comes out orange.
+const INVERSION: ColorInversion = ColorInversion::Inverted;
+// ---------------------------------------------------------------------------
+
+/// The Pico's crystal.
+const XTAL_FREQ_HZ: u32 = 12_000_000;
+/// The frame, which is the whole panel.
+const WIDTH: u16 = 240;
+const HEIGHT: u16 = 240;
+/// Frames per turn of the orbit (4° a frame). A step per frame, not per
+/// second: at well under one frame a second, a time-based orbit would jump.
+const ORBIT_STEPS: u32 = 90;
+/// mipidsi's SPI buffer: one 240-pixel Rgb565 row, so each fixray row is
+/// one SPI write.
+const SPI_BUFFER_BYTES: usize = WIDTH as usize * 2;
+
+/// The second-stage bootloader for the Pico's W25Q16JV flash, at the start
+/// of flash (`.boot2` in memory.x).
+#[link_section = ".boot2"]
+#[used]
+pub static BOOT2_FIRMWARE: [u8; 256] = rp2040_boot2::BOOT_LOADER_W25Q080;
+
+#[hal::entry]
+fn main() -> ! {
+    let mut pac = pac::Peripherals::take().unwrap();
+    let mut watchdog = hal::Watchdog::new(pac.WATCHDOG);
+    let clocks = hal::clocks::init_clocks_and_plls(
+        XTAL_FREQ_HZ,
+        pac.XOSC,
+        pac.CLOCKS,
+        pac.PLL_SYS,
+        pac.PLL_USB,
+        &mut pac.RESETS,
+        &mut watchdog,
+    )
+    .ok()
+    .unwrap();
+    let sio = hal::Sio::new(pac.SIO);
+    let pins = hal::gpio::Pins::new(
+        pac.IO_BANK0,
+        pac.PADS_BANK0,
+        sio.gpio_bank0,
+        &mut pac.RESETS,
+    );
+    let mut timer = hal::Timer::new(pac.TIMER, &mut pac.RESETS, &clocks);
+
+    let sck: Pin<LcdSck, FunctionSpi, PullNone> = pins.gpio10.reconfigure();
+    let mosi: Pin<LcdMosi, FunctionSpi, PullNone> = pins.gpio11.reconfigure();
+    let cs: Pin<LcdCs, FunctionSioOutput, PullNone> = pins.gpio9.reconfigure();
+    let dc: Pin<LcdDc, FunctionSioOutput, PullNone> = pins.gpio8.reconfigure();
+    let rst: Pin<LcdRst, FunctionSioOutput, PullNone> = pins.gpio12.reconfigure();
+    let mut backlight: Pin<LcdBacklight, FunctionSioOutput, PullNone> = pins.gpio13.reconfigure();
+    let Ok(()) = backlight.set_high();
+
+    let spi_bus = hal::Spi::<_, LcdSpi, _, 8>::new(pac.SPI1, (mosi, sck)).init(
+        &mut pac.RESETS,
+        clocks.peripheral_clock.freq(),
+        SPI_HZ.Hz(),
+        SPI_MODE,
+    );
+    let Ok(spi) = ExclusiveDevice::new(spi_bus, cs, timer);
+    let mut spi_buffer = [0u8; SPI_BUFFER_BYTES];
+    let interface = SpiInterface::new(spi, dc, &mut spi_buffer);
+    let mut display = Builder::new(ST7789, interface)
+        .display_size(WIDTH, HEIGHT)
+        .invert_colors(INVERSION)
+        .reset_pin(rst)
+        .init(&mut timer)
+        .unwrap();
+
+    let scene = fixray::scenes::table();
+    let orbit = Orbit::new(*scene.camera());
+    let size = Size::new(WIDTH.into(), HEIGHT.into());
+    let mut step = 0;
+    loop {
+        let this_step = step;
+        step = (step + 1) % ORBIT_STEPS;
+        let start = timer.get_counter();
+        // An invalid camera (or renderer) skips the frame: the last one
+        // stays on screen and the orbit moves on.
+        let Some(renderer) = orbit
+            .camera_at(this_step, ORBIT_STEPS)
+            .and_then(|camera| scene.with_camera(camera).ok())
+            .and_then(|scene| fixray::Renderer::new(&scene, size).ok())
+        else {
+            continue;
+        };
+        if renderer.draw(&mut display).is_err() {
+            continue;
+        }
+        let frame_us = (timer.get_counter() - start).to_micros();
+        // The label covers the bottom-left corner until the next frame's
+        // last rows are traced over it, then it is redrawn.
+        let _ = label::draw_fps(&mut display, frame_us, Rgb565::WHITE, Rgb565::BLACK);
+    }
+}
