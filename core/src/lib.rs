@@ -35,6 +35,8 @@ mod error;
 pub mod interval;
 pub mod isqrt;
 mod light;
+#[cfg(feature = "orbit")]
+pub mod orbit;
 pub mod plane;
 mod real;
 mod render;

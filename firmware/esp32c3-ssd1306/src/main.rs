@@ -14,7 +14,6 @@
 #![no_main]
 
 mod label;
-mod orbit;
 
 use embedded_graphics::{pixelcolor::BinaryColor, prelude::*};
 use esp_backtrace as _;
@@ -25,7 +24,7 @@ use esp_hal::{
     time::{Instant, Rate},
 };
 use esp_println::println;
-use orbit::Orbit;
+use fixray::orbit::Orbit;
 use ssd1306::{prelude::*, I2CDisplayInterface, Ssd1306};
 
 // ---- Wiring --------------------------------------------------------------
@@ -95,8 +94,9 @@ fn main() -> ! {
         // An invalid camera (or renderer) skips the frame: the last one
         // stays on screen and the orbit moves on.
         let Some(renderer) = orbit
-            .camera_at(this_step, ORBIT_STEPS)
-            .and_then(|camera| scene.with_camera(camera).ok())
+            .camera_at_step(this_step, ORBIT_STEPS)
+            .and_then(|camera| scene.with_camera(camera))
+            .ok()
             .and_then(|scene| fixray::Renderer::new(&scene, size).ok())
         else {
             println!("frame {this_step}: camera out of range, skipped");

@@ -9,14 +9,13 @@
 #![no_main]
 
 mod label;
-mod orbit;
 
 use embedded_graphics::{pixelcolor::Rgb565, prelude::*};
 use embedded_hal::{digital::OutputPin, spi::MODE_3};
 use embedded_hal_bus::spi::ExclusiveDevice;
+use fixray::orbit::Orbit;
 use fugit::RateExtU32;
 use mipidsi::{interface::SpiInterface, models::ST7789, options::ColorInversion, Builder};
-use orbit::Orbit;
 use panic_halt as _;
 use rp2040_hal::{
     self as hal,
@@ -137,8 +136,9 @@ fn main() -> ! {
         // An invalid camera (or renderer) skips the frame: the last one
         // stays on screen and the orbit moves on.
         let Some(renderer) = orbit
-            .camera_at(this_step, ORBIT_STEPS)
-            .and_then(|camera| scene.with_camera(camera).ok())
+            .camera_at_step(this_step, ORBIT_STEPS)
+            .and_then(|camera| scene.with_camera(camera))
+            .ok()
             .and_then(|scene| fixray::Renderer::new(&scene, size).ok())
         else {
             continue;

@@ -1,18 +1,19 @@
-//! The camera orbit of the simulator window: the eye circles the target
-//! about the vertical axis, keeping its height and horizontal radius.
+//! The camera orbit that the simulator window and the board firmwares
+//! animate: the eye circles the target about the vertical axis, keeping its
+//! height and horizontal radius. Behind the `orbit` feature.
 //!
-//! The angle maths is `f32` through [`micromath`] (no `std`), so the same
-//! code can animate a device that has an FPU; the camera it yields is plain
-//! fixed point and is validated like any other.
+//! The angle maths is `f32` through [`micromath`], once per frame: it never
+//! touches the fixed-point pixel path. The camera it yields is plain fixed
+//! point and is validated like any other.
 
-use fixray::{Camera, Field, SceneError, Vec3, I16F16};
+use crate::{Camera, Field, SceneError, Vec3, I16F16};
 use micromath::F32Ext;
 
 /// An orbit through a camera's eye around its target.
 ///
 /// ```
 /// let camera = *fixray::scenes::table().camera();
-/// let orbit = fixray_sim::Orbit::new(camera);
+/// let orbit = fixray::orbit::Orbit::new(camera);
 /// assert_eq!(orbit.camera_at(0.0)?, camera);
 /// let quarter = orbit.camera_at(core::f32::consts::FRAC_PI_2)?;
 /// // A quarter turn from (0, 2.2, −7) around (0, 0.6, 0): now at x ≈ 7.
@@ -63,6 +64,14 @@ impl Orbit {
         Ok(camera)
     }
 
+    /// The camera after `step` of `steps` equal steps of one turn, for a
+    /// device that moves the orbit a step per frame (at a frame or less a
+    /// second, a time-based orbit would jump). Step 0 is the start camera.
+    pub fn camera_at_step(&self, step: u32, steps: u32) -> Result<Camera, SceneError> {
+        let steps = steps.max(1);
+        self.camera_at((step % steps) as f32 * core::f32::consts::TAU / steps as f32)
+    }
+
     /// The angle reached after `time_s` seconds at one turn per
     /// `period_s` seconds, wrapped into [0, 2π) so that `f32` keeps its
     /// precision however long the window runs.
@@ -89,7 +98,7 @@ mod tests {
     use core::f32::consts::{FRAC_PI_2, PI, TAU};
 
     fn start() -> Camera {
-        *fixray::scenes::table().camera()
+        *crate::scenes::table().camera()
     }
 
     fn eye_f32(camera: &Camera) -> (f32, f32, f32) {
@@ -142,6 +151,15 @@ mod tests {
         assert!((Orbit::angle_at(-5.0, 20.0) - 3.0 * FRAC_PI_2).abs() < 1e-5);
         let late = Orbit::angle_at(1.0e6 + 5.0, 20.0);
         assert!((0.0..TAU).contains(&late));
+    }
+
+    #[test]
+    fn steps_go_round_once() {
+        let orbit = Orbit::new(start());
+        assert_eq!(orbit.camera_at_step(0, 90), Ok(start()));
+        assert_eq!(orbit.camera_at_step(90, 90), Ok(start()));
+        assert_eq!(orbit.camera_at_step(45, 90), orbit.camera_at(PI));
+        assert_eq!(orbit.camera_at_step(3, 0), Ok(start()));
     }
 
     #[test]
