@@ -226,3 +226,57 @@ fixray-flash target=thumbv6m variant=i32f32-dithered flash_bytes=41578 code_byte
         .expect("the binary line is a record");
     assert_eq!(binary.get("checksum"), Some("92AD9998"));
 }
+
+/// The counting itself: on both targets the SysTick factor (40
+/// instructions per tick under `-icount shift=0`) measures the firmware's
+/// 4-instruction asm loop exactly, within two ticks plus the call, and the
+/// counter never runs back across wraps. A wrong factor or a QEMU without
+/// `-icount` fails here (the firmware also exits non-zero then).
+#[test]
+fn instruction_counting_is_calibrated_on_both_targets() {
+    let Some(runs) = firmware_runs() else { return };
+    for run in runs {
+        let calibrations: Vec<_> = run
+            .records
+            .iter()
+            .filter(|r| r.kind == "calibrate")
+            .collect();
+        assert!(
+            !calibrations.is_empty(),
+            "{}: no fixray-calibrate line",
+            run.command
+        );
+        for line in calibrations {
+            let number = |key: &str| -> i64 {
+                line.get(key)
+                    .and_then(|v| v.parse().ok())
+                    .unwrap_or_else(|| panic!("{}: no {key}", run.command))
+            };
+            let error = number("measured") - number("overhead") - number("expected");
+            say(&format!(
+                "{}: calibrate expected {} measured {} (tolerance {})\n",
+                run.command,
+                number("expected"),
+                number("measured"),
+                number("tolerance")
+            ));
+            assert!(
+                error.abs() <= number("tolerance"),
+                "{}: {line:?}",
+                run.command
+            );
+            assert_eq!(line.get("ok"), Some("true"));
+        }
+        let selftest = run
+            .records
+            .iter()
+            .find(|r| r.kind == "selftest")
+            .expect("a fixray-selftest line");
+        assert_eq!(
+            selftest.get("ok"),
+            Some("true"),
+            "{}: {selftest:?}",
+            run.command
+        );
+    }
+}
