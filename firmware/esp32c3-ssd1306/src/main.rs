@@ -13,8 +13,6 @@
 #![no_std]
 #![no_main]
 
-mod label;
-
 use embedded_graphics::{pixelcolor::BinaryColor, prelude::*};
 use esp_backtrace as _;
 use esp_hal::{
@@ -25,6 +23,7 @@ use esp_hal::{
 };
 use esp_println::println;
 use fixray::orbit::Orbit;
+use fixray_demo::{label, renderer_at_step};
 use ssd1306::{prelude::*, I2CDisplayInterface, Ssd1306};
 
 // ---- Wiring --------------------------------------------------------------
@@ -93,12 +92,7 @@ fn main() -> ! {
         let start = Instant::now();
         // An invalid camera (or renderer) skips the frame: the last one
         // stays on screen and the orbit moves on.
-        let Some(renderer) = orbit
-            .camera_at_step(this_step, ORBIT_STEPS)
-            .and_then(|camera| scene.with_camera(camera))
-            .ok()
-            .and_then(|scene| fixray::Renderer::new(&scene, size).ok())
-        else {
+        let Some(renderer) = renderer_at_step(&scene, &orbit, this_step, ORBIT_STEPS, size) else {
             println!("frame {this_step}: camera out of range, skipped");
             continue;
         };

@@ -8,12 +8,11 @@
 #![no_std]
 #![no_main]
 
-mod label;
-
 use embedded_graphics::{pixelcolor::Rgb565, prelude::*};
 use embedded_hal::{digital::OutputPin, spi::MODE_3};
 use embedded_hal_bus::spi::ExclusiveDevice;
 use fixray::orbit::Orbit;
+use fixray_demo::{label, renderer_at_step};
 use fugit::RateExtU32;
 use mipidsi::{interface::SpiInterface, models::ST7789, options::ColorInversion, Builder};
 use panic_halt as _;
@@ -135,12 +134,7 @@ fn main() -> ! {
         let start = timer.get_counter();
         // An invalid camera (or renderer) skips the frame: the last one
         // stays on screen and the orbit moves on.
-        let Some(renderer) = orbit
-            .camera_at_step(this_step, ORBIT_STEPS)
-            .and_then(|camera| scene.with_camera(camera))
-            .ok()
-            .and_then(|scene| fixray::Renderer::new(&scene, size).ok())
-        else {
+        let Some(renderer) = renderer_at_step(&scene, &orbit, this_step, ORBIT_STEPS, size) else {
             continue;
         };
         if renderer.draw(&mut display).is_err() {
