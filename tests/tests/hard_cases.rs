@@ -263,3 +263,80 @@ fn far_hits_near_the_horizon() {
     println!("horizon 96x72:\n{comparison}");
     assert_eq!(comparison.off_away_from_boundary, 0, "{comparison}");
 }
+
+/// Renders `scene` with the core and the reference and checks the
+/// no-speckle rule, plus that pixel `(col, row)` is exactly the
+/// reference's. For axis-aligned cameras whose pixel centres land exactly
+/// on checker lines, the exact share is not meaningful (each such centre
+/// is a parity tie that either side may take, a whole column of them), so
+/// it is printed, not held to 99.5 %.
+fn no_speckles_and_exact_at<const N: usize>(
+    name: &str,
+    scene: &Scene<N>,
+    size: u32,
+    (col, row): (u32, u32),
+) -> fixray_tests::RefPixel {
+    let comparison = compare(scene, size, size);
+    println!("{name} {size}x{size}:\n{comparison}");
+    assert_eq!(comparison.off_away_from_boundary, 0, "{name}: {comparison}");
+    let renderer = Renderer::new(scene, Size::new(size, size)).unwrap();
+    let mut frame = FrameBuffer::new(size, size, Rgb565::BLACK);
+    renderer
+        .draw(&mut frame)
+        .unwrap_or_else(|never| match never {});
+    let reference = render_reference(&ref_scene(scene), size, size);
+    let expected = *reference.get(col, row);
+    assert_eq!(
+        frame.get(col, row),
+        Some(expected.rgb565()),
+        "{name} at ({col}, {row})"
+    );
+    expected
+}
+
+/// Case 10: direction components exactly zero. With odd sizes and a
+/// camera looking straight along +z, the middle column has `D.x = 0` and
+/// the middle row `D.y = 0` exactly (`2i + 1 − W = 0`), so the centre ray
+/// is `D = f = (0, 0, 1)`: parallel to the table (`N·V = 0`), straight at
+/// a sphere centre.
+#[test]
+fn direction_components_exactly_zero() {
+    let ball = Sphere::new(Vec3::lit("0", "1", "3"), I16F16::lit("0.5"), white());
+    let level = scene(
+        camera(Vec3::lit("0", "1", "-5"), Vec3::lit("0", "1", "0"), "40"),
+        table(),
+        [ball],
+        light(),
+    );
+    let renderer = Renderer::new(&level, Size::new(97, 97)).unwrap();
+    let [x, y, _] = renderer.primary_dir(48, 48);
+    assert_eq!((x, y), (fixray::I32F32::ZERO, fixray::I32F32::ZERO));
+    let centre = no_speckles_and_exact_at("zero components", &level, 97, (48, 48));
+    assert_eq!(centre.id.surface, fixray_tests::Surface::Sphere(0));
+}
+
+/// Case 5: the contact point of a resting sphere, seen from under the
+/// table. Table points around the contact send shadow rays that start just
+/// outside the sphere and head into it (C ≈ 0, B < 0), where a rounding
+/// slip would light a point the reference shadows. Shadow rays from a
+/// sphere's own surface skip that sphere by the spec, so self-intersection
+/// ("acne") cannot arise there.
+#[test]
+fn contact_point_of_a_resting_sphere() {
+    let resting = Sphere::new(Vec3::lit("0", "1", "0"), I16F16::lit("1"), white());
+    let from_below = scene(
+        camera(Vec3::lit("0", "-2", "-2"), Vec3::lit("0", "0", "0"), "40"),
+        table(),
+        [resting],
+        light(),
+    );
+    // The centre pixel of an odd frame looks exactly at the target: the
+    // contact point.
+    let contact = no_speckles_and_exact_at("contact from below", &from_below, 97, (48, 48));
+    // Table and sphere meet there: both are hit at t = 2√2, a tie in exact
+    // arithmetic, and the core shows what the reference shows (the
+    // sphere's underside, in ambient light). The exact contact decision
+    // (C = 0, B < 0 counts as shadowed) is pinned in intersections.rs.
+    let t = contact.t.expect("the contact point is hit");
+    assert!((t - 8f64.sqrt()).abs() < 1e-9, "{contact:?}");
+}
