@@ -462,25 +462,7 @@ fn bench_io(counter: &mut Counter, bench: &Bench, without_crc: &Bench) -> bool {
 /// Prints a variant's `fixray-bench` line; false if its frame or stack
 /// could not be measured.
 fn report(name: &str, bench: &Bench) -> bool {
-    let pixels = u64::from(WIDTH * HEIGHT);
-    let tenths = (bench.instructions * 10 + pixels / 2) / pixels;
-    let checksum = bench.checksum.unwrap_or(0);
-    let stack_bytes = bench.stack_bytes.unwrap_or(u32::MAX);
-    emit!(
-        "fixray-bench target={TARGET} scene=table size={WIDTH}x{HEIGHT} variant={name} instructions={} per_px={}.{} checksum={checksum:08X} stack_bytes={stack_bytes}",
-        bench.instructions,
-        tenths / 10,
-        tenths % 10,
-    );
-    if bench.checksum.is_none() {
-        heprintln!(
-            "fixray-qemu: {name}: the display did not get one row-major {WIDTH}x{HEIGHT} frame"
-        );
-    }
-    if bench.stack_bytes.is_none() {
-        heprintln!("fixray-qemu: {name}: the stack reached the bottom of RAM");
-    }
-    bench.checksum.is_some() && bench.stack_bytes.is_some()
+    report_line("fixray-bench", name, "", (WIDTH, HEIGHT), bench)
 }
 
 /// Prints the 1-bit frame's `fixray-bench-binary` line (a name of its
@@ -489,23 +471,42 @@ fn report(name: &str, bench: &Bench) -> bool {
 /// could not be measured.
 #[cfg(feature = "i32f32-dithered")]
 fn report_binary(bench: &Bench) -> bool {
-    let pixels = u64::from(BINARY_WIDTH * BINARY_HEIGHT);
+    report_line(
+        "fixray-bench-binary",
+        "i32f32-dithered",
+        " color=binary",
+        (BINARY_WIDTH, BINARY_HEIGHT),
+        bench,
+    )
+}
+
+/// One measurement line, `<kind> target=… scene=table size=WxH
+/// variant=<name><extra> instructions=… per_px=… checksum=… stack_bytes=…`,
+/// and a message for each figure that could not be measured; false then.
+fn report_line(
+    kind: &str,
+    name: &str,
+    extra: &str,
+    (width, height): (u32, u32),
+    bench: &Bench,
+) -> bool {
+    let pixels = u64::from(width * height);
     let tenths = (bench.instructions * 10 + pixels / 2) / pixels;
     let checksum = bench.checksum.unwrap_or(0);
     let stack_bytes = bench.stack_bytes.unwrap_or(u32::MAX);
     emit!(
-        "fixray-bench-binary target={TARGET} scene=table size={BINARY_WIDTH}x{BINARY_HEIGHT} variant=i32f32-dithered color=binary instructions={} per_px={}.{} checksum={checksum:08X} stack_bytes={stack_bytes}",
+        "{kind} target={TARGET} scene=table size={width}x{height} variant={name}{extra} instructions={} per_px={}.{} checksum={checksum:08X} stack_bytes={stack_bytes}",
         bench.instructions,
         tenths / 10,
         tenths % 10,
     );
     if bench.checksum.is_none() {
         heprintln!(
-            "fixray-qemu: i32f32-dithered: the display did not get one row-major {BINARY_WIDTH}x{BINARY_HEIGHT} frame"
+            "fixray-qemu: {name}: the display did not get one row-major {width}x{height} frame"
         );
     }
     if bench.stack_bytes.is_none() {
-        heprintln!("fixray-qemu: i32f32-dithered: the stack reached the bottom of RAM");
+        heprintln!("fixray-qemu: {name}: the stack reached the bottom of RAM");
     }
     bench.checksum.is_some() && bench.stack_bytes.is_some()
 }
