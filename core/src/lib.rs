@@ -8,7 +8,7 @@
 //! ```
 //! # use embedded_graphics::{mock_display::MockDisplay, pixelcolor::Rgb565, prelude::*};
 //! let scene = fixray::scenes::table();
-//! let renderer = fixray::Renderer::new(&scene, Size::new(64, 48))?;
+//! let renderer = fixray::ExactRenderer::new(&scene, Size::new(64, 48))?;
 //! # let mut display: MockDisplay<Rgb565> = MockDisplay::new();
 //! renderer.draw(&mut display).unwrap();
 //! # Ok::<(), fixray::SceneError>(())
@@ -39,7 +39,7 @@ mod light;
 pub mod orbit;
 pub mod plane;
 mod real;
-mod render;
+mod exact;
 pub mod scene;
 pub mod scenes;
 pub mod sphere;
@@ -55,7 +55,7 @@ pub use fixed::types::{I16F16, I32F32, U1F31};
 pub use interval::Interval;
 pub use light::{Light, Sky};
 pub use real::Real;
-pub use render::{Renderer, LINE_PIXELS};
+pub use exact::{ExactRenderer, LINE_PIXELS};
 pub use scene::Scene;
 pub use sphere::Sphere;
 pub use table::Table;

@@ -1,5 +1,5 @@
 //! Other number formats for the same renderer, for the speed-vs-error
-//! report: each is a [`Real`] that [`Renderer::in_format`] traces in.
+//! report: each is a [`Real`] that [`ExactRenderer::in_format`] traces in.
 //!
 //! | type | format | discriminant root | what it shows |
 //! |---|---|---|---|
@@ -23,16 +23,16 @@
 //!
 //! ```
 //! # use embedded_graphics::{mock_display::MockDisplay, pixelcolor::Rgb565, prelude::*};
-//! use fixray::{variants::Sat16F16, Renderer};
+//! use fixray::{variants::Sat16F16, ExactRenderer};
 //! let scene = fixray::scenes::table();
-//! let narrow = Renderer::<3, Sat16F16>::in_format(&scene, Size::new(16, 12))?;
+//! let narrow = ExactRenderer::<3, Sat16F16>::in_format(&scene, Size::new(16, 12))?;
 //! let mut display: MockDisplay<Rgb565> = MockDisplay::new();
 //! narrow.draw(&mut display).unwrap();
 //! # Ok::<(), fixray::SceneError>(())
 //! ```
 //!
 //! [`sphere::intersect`]: crate::sphere::intersect
-//! [`Renderer::in_format`]: crate::Renderer::in_format
+//! [`ExactRenderer::in_format`]: crate::ExactRenderer::in_format
 
 use crate::isqrt::{isqrt_u32, isqrt_u64};
 use crate::Real;

@@ -4,7 +4,7 @@
 //! checksum look the same on the device; big-endian is the byte order they
 //! are sent over SPI in.
 //!
-//! A 1-bit (`BinaryColor`) frame, as drawn by `Renderer::draw_dithered`,
+//! A 1-bit (`BinaryColor`) frame, as drawn by `ExactRenderer::draw_dithered`,
 //! is checksummed the same way after converting each pixel to Rgb565 with
 //! embedded-graphics' own conversion: on is `Rgb565::WHITE` (`FFFF`), off
 //! is `Rgb565::BLACK` (`0000`) ([`checksum_binary`]). So one CRC routine

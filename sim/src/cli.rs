@@ -49,7 +49,7 @@ pub struct Cli {
     /// The colour type of the simulated display, for the window and for
     /// --out. The core yields Rgb888; embedded-graphics converts it (gray8
     /// is its luma); binary is 1-bit, dithered by the core
-    /// (Renderer::draw_dithered: 4x4 Bayer on luma).
+    /// (ExactRenderer::draw_dithered: 4x4 Bayer on luma).
     #[arg(long, value_enum, default_value_t = ColorKind::Rgb565)]
     pub color: ColorKind,
 
@@ -196,7 +196,7 @@ pub enum ColorKind {
     /// 8-bit grey.
     Gray8,
     /// 1-bit (on/off), as on SSD1306 OLEDs: the core dithers the luma
-    /// with a 4x4 Bayer matrix (`Renderer::draw_dithered`).
+    /// with a 4x4 Bayer matrix (`ExactRenderer::draw_dithered`).
     Binary,
 }
 
@@ -212,7 +212,7 @@ impl fmt::Display for ColorKind {
 }
 
 /// A `WIDTHxHEIGHT` size. Only its syntax is checked here; whether the
-/// core can trace it is the core's call ([`fixray::Renderer::new`]).
+/// core can trace it is the core's call ([`fixray::ExactRenderer::new`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct FrameSize(pub Size);
 

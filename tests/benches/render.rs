@@ -1,5 +1,5 @@
-//! Host time of one 240×240 frame of `table` per variant: `Renderer::in_format`
-//! plus `Renderer::draw` into a Vec-backed Rgb565 frame, the same work the
+//! Host time of one 240×240 frame of `table` per variant: `ExactRenderer::in_format`
+//! plus `ExactRenderer::draw` into a Vec-backed Rgb565 frame, the same work the
 //! firmware counts on Cortex-M.
 //!
 //! `cargo bench -p fixray-tests --bench render` (about a minute); results

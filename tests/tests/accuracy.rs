@@ -21,7 +21,7 @@ use embedded_graphics::{
     prelude::*,
     primitives::Rectangle,
 };
-use fixray::{scenes, Renderer};
+use fixray::{scenes, ExactRenderer};
 use fixray_tests::{
     compare::near_boundary_map, compare_rgb565, compare_rgb888, render_reference, Comparison,
     FrameBuffer, RefFrame, RefScene,
@@ -36,7 +36,7 @@ where
     C: PixelColor + From<Rgb888>,
 {
     let scene = scenes::table();
-    let renderer = Renderer::new(&scene, Size::new(width, height)).expect("valid frame size");
+    let renderer = ExactRenderer::new(&scene, Size::new(width, height)).expect("valid frame size");
     let mut frame = FrameBuffer::new(width, height, background);
     renderer
         .draw(&mut frame)
@@ -211,7 +211,7 @@ fn draw_rows_draws_only_those_rows_and_matches_full_frame() {
     let (width, height) = (240, 240);
     let full = render_core(width, height, Rgb565::BLACK);
     let scene = scenes::table();
-    let renderer = Renderer::new(&scene, Size::new(width, height)).expect("valid frame size");
+    let renderer = ExactRenderer::new(&scene, Size::new(width, height)).expect("valid frame size");
 
     // A band of rows on a white background: only that band changes.
     let mut band = FrameBuffer::new(width, height, Rgb565::WHITE);

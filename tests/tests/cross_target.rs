@@ -132,14 +132,14 @@ fn fixed_point_frames_are_bit_identical_on_m0_m4f_and_host() {
     );
 }
 
-/// The host's 1-bit frame: `Renderer::new` (`I32F32`) and `draw_dithered`
+/// The host's 1-bit frame: `ExactRenderer::new` (`I32F32`) and `draw_dithered`
 /// into a Vec-backed `BinaryColor` target, checksummed with on as white
 /// and off as black.
 fn host_binary_checksum() -> u32 {
     let (width, height) = BINARY_SIZE;
     let scene = fixray::scenes::table();
     let mut frame = FrameBuffer::new(width, height, BinaryColor::Off);
-    fixray::Renderer::new(&scene, Size::new(width, height))
+    fixray::ExactRenderer::new(&scene, Size::new(width, height))
         .expect("table renders at 128x64")
         .draw_dithered(&mut frame)
         .unwrap_or_else(|never| match never {});

@@ -14,13 +14,13 @@
 //! every 4×4 tile lights the share of its pixels that its luma asks for,
 //! to within half a level of the matrix's 16
 //! ([`dithered_tiles_light_their_luma_share`]), and each pixel is the
-//! dither of the colour `Renderer::draw` gives it
+//! dither of the colour `ExactRenderer::draw` gives it
 //! ([`dithered_frame_is_the_dither_of_the_colour_frame`]).
 
 use embedded_graphics::pixelcolor::{Rgb565, Rgb888};
 use embedded_graphics::prelude::*;
 use embedded_graphics::{mock_display::MockDisplay, pixelcolor::BinaryColor};
-use fixray::{scenes, Renderer};
+use fixray::{scenes, ExactRenderer};
 use fixray_tests::{compare_rgb565, render_reference, FrameBuffer, RefScene};
 
 /// The checksum of the 32×16 dithered golden, as `fixray-sim --size 32x16
@@ -32,7 +32,7 @@ const GOLDEN: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/golden/table-32x24.pn
 fn render_rgb888(width: u32, height: u32) -> FrameBuffer<Rgb888> {
     let scene = scenes::table();
     let mut frame = FrameBuffer::new(width, height, Rgb888::BLACK);
-    Renderer::new(&scene, Size::new(width, height))
+    ExactRenderer::new(&scene, Size::new(width, height))
         .unwrap()
         .draw(&mut frame)
         .unwrap_or_else(|never| match never {});
@@ -42,7 +42,7 @@ fn render_rgb888(width: u32, height: u32) -> FrameBuffer<Rgb888> {
 fn render_dithered(width: u32, height: u32) -> FrameBuffer<BinaryColor> {
     let scene = scenes::table();
     let mut frame = FrameBuffer::new(width, height, BinaryColor::Off);
-    Renderer::new(&scene, Size::new(width, height))
+    ExactRenderer::new(&scene, Size::new(width, height))
         .unwrap()
         .draw_dithered(&mut frame)
         .unwrap_or_else(|never| match never {});
@@ -52,7 +52,7 @@ fn render_dithered(width: u32, height: u32) -> FrameBuffer<BinaryColor> {
 fn render_rgb565(width: u32, height: u32) -> FrameBuffer<Rgb565> {
     let scene = scenes::table();
     let mut frame = FrameBuffer::new(width, height, Rgb565::BLACK);
-    Renderer::new(&scene, Size::new(width, height))
+    ExactRenderer::new(&scene, Size::new(width, height))
         .unwrap()
         .draw(&mut frame)
         .unwrap_or_else(|never| match never {});
@@ -99,7 +99,7 @@ fn golden_frame_meets_the_accuracy_bar() {
 #[test]
 fn mock_display_sees_each_pixel_once() {
     let scene = scenes::table();
-    let renderer = Renderer::new(&scene, Size::new(8, 6)).unwrap();
+    let renderer = ExactRenderer::new(&scene, Size::new(8, 6)).unwrap();
     let mut display: MockDisplay<Rgb565> = MockDisplay::new();
     renderer.draw(&mut display).unwrap();
     assert_eq!(display.affected_area().size, Size::new(8, 6));
@@ -114,7 +114,7 @@ fn mock_display_sees_each_pixel_once() {
     ]);
 }
 
-/// The 1-bit frame of `table` at 32×16 through `Renderer::draw_dithered`
+/// The 1-bit frame of `table` at 32×16 through `ExactRenderer::draw_dithered`
 /// into `MockDisplay` (which also panics on a pixel drawn twice): `#` on,
 /// `.` off. Rows 0–3 are the upper sky, about half lit (luma ≈ 125: the
 /// 4×4 matrix's checkerboard); the horizon brightens row 4; the red
@@ -124,7 +124,7 @@ fn mock_display_sees_each_pixel_once() {
 #[test]
 fn table_32x16_dithered_is_pinned() {
     let scene = scenes::table();
-    let renderer = Renderer::new(&scene, Size::new(32, 16)).unwrap();
+    let renderer = ExactRenderer::new(&scene, Size::new(32, 16)).unwrap();
     let mut display: MockDisplay<BinaryColor> = MockDisplay::new();
     renderer.draw_dithered(&mut display).unwrap();
     assert_eq!(display.affected_area().size, Size::new(32, 16));

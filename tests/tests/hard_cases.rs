@@ -11,14 +11,14 @@
 use embedded_graphics::pixelcolor::Rgb565;
 use embedded_graphics::prelude::*;
 use fixray::{
-    scenes, Camera, Light, Renderer, Rgb, Scene, Sky, Sphere, Table, Vec3, I16F16, U1F31,
+    scenes, Camera, Light, ExactRenderer, Rgb, Scene, Sky, Sphere, Table, Vec3, I16F16, U1F31,
 };
 use fixray_tests::{compare_rgb565, ref_scene, render_reference, Comparison, FrameBuffer};
 
 const EXACT_PERCENT_MIN: f64 = 99.5;
 
 fn compare<const N: usize>(scene: &Scene<N>, width: u32, height: u32) -> Comparison {
-    let renderer = Renderer::new(scene, Size::new(width, height)).expect("valid frame");
+    let renderer = ExactRenderer::new(scene, Size::new(width, height)).expect("valid frame");
     let mut frame = FrameBuffer::new(width, height, Rgb565::BLACK);
     renderer
         .draw(&mut frame)
@@ -279,7 +279,7 @@ fn no_speckles_and_exact_at<const N: usize>(
     let comparison = compare(scene, size, size);
     println!("{name} {size}x{size}:\n{comparison}");
     assert_eq!(comparison.off_away_from_boundary, 0, "{name}: {comparison}");
-    let renderer = Renderer::new(scene, Size::new(size, size)).unwrap();
+    let renderer = ExactRenderer::new(scene, Size::new(size, size)).unwrap();
     let mut frame = FrameBuffer::new(size, size, Rgb565::BLACK);
     renderer
         .draw(&mut frame)
@@ -308,7 +308,7 @@ fn direction_components_exactly_zero() {
         [ball],
         light(),
     );
-    let renderer = Renderer::new(&level, Size::new(97, 97)).unwrap();
+    let renderer = ExactRenderer::new(&level, Size::new(97, 97)).unwrap();
     let [x, y, _] = renderer.primary_dir(48, 48);
     assert_eq!((x, y), (fixray::I32F32::ZERO, fixray::I32F32::ZERO));
     let centre = no_speckles_and_exact_at("zero components", &level, 97, (48, 48));

@@ -3,7 +3,7 @@
 
 use embedded_graphics::prelude::Size;
 use fixray::{
-    scenes, Camera, Field, Light, Renderer, Rgb, Scene, SceneError, Sphere, Vec3, I16F16, U1F31,
+    scenes, Camera, Field, Light, ExactRenderer, Rgb, Scene, SceneError, Sphere, Vec3, I16F16, U1F31,
 };
 
 fn standard_spheres() -> [Sphere; 3] {
@@ -130,7 +130,7 @@ fn light_must_have_a_direction_and_ambient_at_most_one() {
 fn frame_sizes_are_validated() {
     let scene = scenes::table();
     let refused = |width, height| {
-        Renderer::new(&scene, Size::new(width, height))
+        ExactRenderer::new(&scene, Size::new(width, height))
             .unwrap_err()
             .field()
     };
@@ -141,7 +141,7 @@ fn frame_sizes_are_validated() {
     assert_eq!(refused(1, 17), Field::Height);
     for (width, height) in [(1, 1), (16, 1), (1, 16), (4096, 4096), (4096, 256)] {
         assert!(
-            Renderer::new(&scene, Size::new(width, height)).is_ok(),
+            ExactRenderer::new(&scene, Size::new(width, height)).is_ok(),
             "{width}x{height}"
         );
     }
@@ -189,7 +189,7 @@ fn extreme_valid_scenes_render_without_overflow() {
         let scene = Scene::new(camera, Some(table), spheres, light, *scenes::table().sky())
             .expect("a scene at the limits is valid");
         for (width, height) in [(64, 4), (4, 64), (33, 17)] {
-            let renderer = Renderer::new(&scene, Size::new(width, height)).unwrap();
+            let renderer = ExactRenderer::new(&scene, Size::new(width, height)).unwrap();
             let mut frame = FrameBuffer::new(width, height, Rgb565::new(1, 2, 3));
             renderer
                 .draw(&mut frame)

@@ -4,7 +4,7 @@
 
 use embedded_graphics::pixelcolor::Rgb565;
 use embedded_graphics::prelude::*;
-use fixray::{Camera, Light, Renderer, Rgb, Scene, Sky, Sphere, Table, Vec3, I16F16, U1F31};
+use fixray::{Camera, Light, ExactRenderer, Rgb, Scene, Sky, Sphere, Table, Vec3, I16F16, U1F31};
 use fixray_tests::FrameBuffer;
 use proptest::prelude::*;
 
@@ -63,7 +63,7 @@ proptest! {
     #[test]
     fn valid_scenes_render_without_panic(scene in scene(), width in 1u32..24, height in 1u32..24) {
         let Some(scene) = scene else { return Ok(()) };
-        let Ok(renderer) = Renderer::new(&scene, Size::new(width, height)) else { return Ok(()) };
+        let Ok(renderer) = ExactRenderer::new(&scene, Size::new(width, height)) else { return Ok(()) };
         let mut frame = FrameBuffer::new(width, height, Rgb565::BLACK);
         renderer.draw(&mut frame).unwrap_or_else(|never| match never {});
     }

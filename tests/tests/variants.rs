@@ -6,12 +6,12 @@
 use embedded_graphics::pixelcolor::Rgb565;
 use embedded_graphics::prelude::*;
 use fixray::variants::{F32Libm, F32Micromath, I32F32Root16, Sat16F16};
-use fixray::{scenes, Real, Renderer, I32F32};
+use fixray::{scenes, Real, ExactRenderer, I32F32};
 use fixray_tests::{compare_rgb565, render_reference, Comparison, FrameBuffer, RefScene};
 
 fn compare<T: Real + Default>(width: u32, height: u32) -> Comparison {
     let scene = scenes::table();
-    let renderer = Renderer::<3, T>::in_format(&scene, Size::new(width, height)).unwrap();
+    let renderer = ExactRenderer::<3, T>::in_format(&scene, Size::new(width, height)).unwrap();
     let mut frame = FrameBuffer::new(width, height, Rgb565::BLACK);
     renderer
         .draw(&mut frame)

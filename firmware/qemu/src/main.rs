@@ -251,16 +251,16 @@ fn render_in<T: fixray::Real + Default>(
     Ok(())
 }
 
-/// `Renderer::in_format`, out of line: see [`draw`].
+/// `ExactRenderer::in_format`, out of line: see [`draw`].
 #[inline(never)]
 fn prepare<T: fixray::Real + Default>(
     scene: &fixray::Scene<3>,
     size: Size,
-) -> Result<fixray::Renderer<3, T>, fixray::SceneError> {
-    fixray::Renderer::<3, T>::in_format(scene, size)
+) -> Result<fixray::ExactRenderer<3, T>, fixray::SceneError> {
+    fixray::ExactRenderer::<3, T>::in_format(scene, size)
 }
 
-/// `Renderer::draw`, out of line and apart from the set-up.
+/// `ExactRenderer::draw`, out of line and apart from the set-up.
 ///
 /// The set-up calls non-generic code that every variant shares
 /// (`Basis::new`, in `I32F32`, 13–17 KB), and LLVM inlines such a function
@@ -271,7 +271,7 @@ fn prepare<T: fixray::Real + Default>(
 /// a build with one variant counts the same as the build with all of them,
 /// to within the tick rounding (see README.md).
 #[inline(never)]
-fn draw<T: fixray::Real + Default>(renderer: &fixray::Renderer<3, T>, display: &mut CrcDisplay) {
+fn draw<T: fixray::Real + Default>(renderer: &fixray::ExactRenderer<3, T>, display: &mut CrcDisplay) {
     match renderer.draw(display) {
         Ok(()) => {}
         Err(never) => match never {},
@@ -326,7 +326,7 @@ variants! {
 }
 
 /// The 1-bit frame's measured function: the default format's set-up and
-/// `Renderer::draw_dithered` into a `BinaryColor` display, out of line like
+/// `ExactRenderer::draw_dithered` into a `BinaryColor` display, out of line like
 /// the variants' functions, and for the same reasons. It traces in
 /// [`twin::I32F32Twin`], `I32F32` under another name, so that it does not
 /// share (and change the inlining of) `render_i32f32`'s tracer; its frame
@@ -344,11 +344,11 @@ fn render_i32f32_dithered(
     Ok(())
 }
 
-/// `Renderer::draw_dithered`, out of line: see [`draw`].
+/// `ExactRenderer::draw_dithered`, out of line: see [`draw`].
 #[cfg(feature = "i32f32-dithered")]
 #[inline(never)]
 fn draw_dithered(
-    renderer: &fixray::Renderer<3, twin::I32F32Twin>,
+    renderer: &fixray::ExactRenderer<3, twin::I32F32Twin>,
     display: &mut CrcDisplay<BinaryColor>,
 ) {
     match renderer.draw_dithered(display) {
@@ -376,7 +376,7 @@ struct Bench {
 /// Counts `render` (a variant's [`render_in`]) of `fixray::scenes::table()`
 /// at `size` (240×240; 128×64 for the 1-bit frame) into a [`CrcDisplay`],
 /// less the instructions spent inside the display (see `display.rs`):
-/// `Renderer::in_format` plus `Renderer::draw` (or `draw_dithered`).
+/// `ExactRenderer::in_format` plus `ExactRenderer::draw` (or `draw_dithered`).
 /// The stack is painted before the count starts and scanned after it ends.
 /// With `crc` off the display drops the pixels, for the leak check of
 /// `fixray-io`.

@@ -1,9 +1,9 @@
 //! [`I32F32Twin`]: `I32F32` under another name, for the 1-bit frame.
 //!
 //! The 1-bit frame (`render_i32f32_dithered`) is the default `I32F32`
-//! path drawn with `Renderer::draw_dithered`. Drawn with `I32F32` itself,
+//! path drawn with `ExactRenderer::draw_dithered`. Drawn with `I32F32` itself,
 //! it would be a second caller of the tracer's `I32F32` functions
-//! (`Renderer::<3, I32F32>::trace`, `nearest`, `shadowed`, …, which are
+//! (`ExactRenderer::<3, I32F32>::trace`, `nearest`, `shadowed`, …, which are
 //! generic over the number format only), and with fat LTO that changes how
 //! they are inlined into `render_i32f32`'s pixel loop: its count moved by
 //! +1.3 % on M0 and −1.0 % on M4F when the 1-bit frame was added that way.
@@ -15,7 +15,7 @@
 //! Every operation is `I32F32`'s own, by delegation (including the trait's
 //! overridden `dot3`), so the frame is bit for bit the `I32F32` frame; the
 //! cross-target test checks that its checksum equals the host's
-//! `Renderer::new(…).draw_dithered(…)`.
+//! `ExactRenderer::new(…).draw_dithered(…)`.
 
 use core::ops::{Add, Mul, Neg, Sub};
 use fixray::{Real, I32F32};

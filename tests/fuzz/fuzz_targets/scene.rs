@@ -9,7 +9,7 @@ use core::convert::Infallible;
 use embedded_graphics_core::pixelcolor::Rgb565;
 use embedded_graphics_core::prelude::*;
 use fixray::{
-    plane, sphere, Camera, Interval, Light, Renderer, Rgb, Scene, Sky, Sphere, Table, Vec3, I16F16,
+    plane, sphere, Camera, Interval, Light, ExactRenderer, Rgb, Scene, Sky, Sphere, Table, Vec3, I16F16,
     I32F32, U1F31,
 };
 use libfuzzer_sys::fuzz_target;
@@ -121,7 +121,7 @@ fuzz_target!(|input: Input| {
     };
     // Small frames keep the fuzzer fast; 0 and extreme aspects are refused.
     let size = Size::new(input.width as u32 % 48, input.height as u32 % 48);
-    let Ok(renderer) = Renderer::new(&scene, size) else {
+    let Ok(renderer) = ExactRenderer::new(&scene, size) else {
         return;
     };
     let mut sink = Sink(size, 0);

@@ -5,7 +5,7 @@
 use embedded_graphics::pixelcolor::{Rgb565, RgbColor};
 use embedded_graphics::prelude::Size;
 use fixray::variants::{F32Libm, F32Micromath, I32F32Root16, Sat16F16};
-use fixray::{scenes, Real, Renderer, I32F32};
+use fixray::{scenes, Real, ExactRenderer, I32F32};
 
 use crate::framebuffer::FrameBuffer;
 
@@ -81,8 +81,8 @@ impl Variant {
     }
 
     /// Prepares `scenes::table()` for `size` in this format and draws it
-    /// into `frame`: what the firmware counts (`Renderer::in_format` plus
-    /// `Renderer::draw`) and the benchmark times.
+    /// into `frame`: what the firmware counts (`ExactRenderer::in_format` plus
+    /// `ExactRenderer::draw`) and the benchmark times.
     pub fn draw(self, size: Size, frame: &mut FrameBuffer<Rgb565>) {
         with_type!(self, draw_in(size, frame))
     }
@@ -95,15 +95,15 @@ impl Variant {
     }
 
     /// For each pixel of a `width` × `height` frame of `table`, row-major,
-    /// the core's `t` of the primary hit ([`Renderer::hit_t`]) as `f64`,
+    /// the core's `t` of the primary hit ([`ExactRenderer::hit_t`]) as `f64`,
     /// `None` for sky.
     pub fn hit_ts(self, width: u32, height: u32) -> Vec<Option<f64>> {
         with_type!(self, hit_ts_in(width, height))
     }
 }
 
-fn renderer<T: Real + Default>(size: Size) -> Renderer<3, T> {
-    Renderer::<3, T>::in_format(&scenes::table(), size)
+fn renderer<T: Real + Default>(size: Size) -> ExactRenderer<3, T> {
+    ExactRenderer::<3, T>::in_format(&scenes::table(), size)
         .unwrap_or_else(|err| panic!("table does not render at {size:?}: {err}"))
 }
 

@@ -56,7 +56,7 @@ enum Hit<T> {
 /// ```
 /// # use embedded_graphics::{mock_display::MockDisplay, pixelcolor::Rgb565, prelude::*};
 /// let scene = fixray::scenes::table();
-/// let renderer = fixray::Renderer::new(&scene, Size::new(16, 12))?;
+/// let renderer = fixray::ExactRenderer::new(&scene, Size::new(16, 12))?;
 /// let mut display: MockDisplay<Rgb565> = MockDisplay::new();
 /// renderer.draw(&mut display).unwrap();
 /// // The top-left corner is blue sky; above the centre, the lit red sphere.
@@ -66,7 +66,7 @@ enum Hit<T> {
 /// # Ok::<(), fixray::SceneError>(())
 /// ```
 #[derive(Clone, Copy, Debug)]
-pub struct Renderer<const N: usize, T = I32F32> {
+pub struct ExactRenderer<const N: usize, T = I32F32> {
     basis: Basis<T>,
     spheres: [PreparedSphere<T>; N],
     table: Option<PreparedTable<T>>,
@@ -83,7 +83,7 @@ pub struct Renderer<const N: usize, T = I32F32> {
     size: Size,
 }
 
-impl<const N: usize> Renderer<N> {
+impl<const N: usize> ExactRenderer<N> {
     /// Prepares `scene` for a `size` frame, tracing in the default format
     /// `I32F32`.
     ///
@@ -95,7 +95,7 @@ impl<const N: usize> Renderer<N> {
     }
 }
 
-impl<const N: usize, T: Real + Default> Renderer<N, T> {
+impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
     /// Prepares `scene` for a `size` frame, tracing in format `T` (see
     /// [`crate::variants`]). The set-up runs in `I32F32` whatever `T` is.
     pub fn in_format(scene: &Scene<N>, size: Size) -> Result<Self, SceneError> {
@@ -209,7 +209,7 @@ impl<const N: usize, T: Real + Default> Renderer<N, T> {
     /// ```
     /// # use embedded_graphics::{mock_display::MockDisplay, pixelcolor::BinaryColor, prelude::*};
     /// let scene = fixray::scenes::table();
-    /// let renderer = fixray::Renderer::new(&scene, Size::new(16, 8))?;
+    /// let renderer = fixray::ExactRenderer::new(&scene, Size::new(16, 8))?;
     /// let mut display: MockDisplay<BinaryColor> = MockDisplay::new();
     /// renderer.draw_dithered(&mut display).unwrap();
     /// # Ok::<(), fixray::SceneError>(())
@@ -221,7 +221,7 @@ impl<const N: usize, T: Real + Default> Renderer<N, T> {
         self.draw_rows_dithered(display, 0..self.size.height)
     }
 
-    /// [`Renderer::draw_rows`] for a 1-bit display, dithered: the row index
+    /// [`ExactRenderer::draw_rows`] for a 1-bit display, dithered: the row index
     /// feeds the matrix, so rows can be drawn in any order or range.
     pub fn draw_rows_dithered<D>(&self, display: &mut D, rows: Range<u32>) -> Result<(), D::Error>
     where
