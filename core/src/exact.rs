@@ -19,33 +19,33 @@ pub const LINE_PIXELS: usize = 320;
 
 /// A sphere with everything that does not change during a frame.
 #[derive(Clone, Copy, Debug, Default)]
-struct PreparedSphere<T> {
-    centre: V3<T>,
+pub(crate) struct PreparedSphere<T> {
+    pub(crate) centre: V3<T>,
     /// `eye − centre`.
-    oc: V3<T>,
+    pub(crate) oc: V3<T>,
     /// `|oc|² − r²` (exact in `I32F32`).
-    c: T,
+    pub(crate) c: T,
     /// `r²` (exact in `I32F32`).
-    radius_sq: T,
+    pub(crate) radius_sq: T,
     /// `1/r` (within one `DELTA` in `I32F32`).
-    inv_radius: T,
-    colour: Scaled255,
+    pub(crate) inv_radius: T,
+    pub(crate) colour: Scaled255,
 }
 
 /// The table with its per-frame terms.
 #[derive(Clone, Copy, Debug)]
-struct PreparedTable<T> {
+pub(crate) struct PreparedTable<T> {
     /// The seed's `N·Po − D` for the eye: `eye.y − height`.
-    offset: T,
-    height: T,
-    half_extent: T,
-    even: Scaled255,
-    odd: Scaled255,
+    pub(crate) offset: T,
+    pub(crate) height: T,
+    pub(crate) half_extent: T,
+    pub(crate) even: Scaled255,
+    pub(crate) odd: Scaled255,
 }
 
 /// What a primary ray hit first, and where along the ray.
 #[derive(Clone, Copy, Debug)]
-enum Hit<T> {
+pub(crate) enum Hit<T> {
     Sphere { index: usize, t: T },
     Table { t: T, x: T, z: T, colour: Scaled255 },
 }
@@ -67,20 +67,20 @@ enum Hit<T> {
 /// ```
 #[derive(Clone, Copy, Debug)]
 pub struct ExactRenderer<const N: usize, T = I32F32> {
-    basis: Basis<T>,
-    spheres: [PreparedSphere<T>; N],
-    table: Option<PreparedTable<T>>,
+    pub(crate) basis: Basis<T>,
+    pub(crate) spheres: [PreparedSphere<T>; N],
+    pub(crate) table: Option<PreparedTable<T>>,
     /// `L`, the unit vector toward the light.
-    light: V3<T>,
+    pub(crate) light: V3<T>,
     /// `L·L`, the `A` of every shadow ray (1 within a few `DELTA`).
-    light_sq: T,
+    pub(crate) light_sq: T,
     /// `k_a`.
-    ambient: T,
+    pub(crate) ambient: T,
     /// `1 − k_a`.
-    diffuse: T,
-    zenith: Rgb,
-    horizon: Rgb,
-    size: Size,
+    pub(crate) diffuse: T,
+    pub(crate) zenith: Rgb,
+    pub(crate) horizon: Rgb,
+    pub(crate) size: Size,
 }
 
 impl<const N: usize> ExactRenderer<N> {
@@ -287,7 +287,7 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
     }
 
     /// The nearest hit along `dir`, if any.
-    fn nearest(&self, dir: V3<T>) -> Option<Hit<T>> {
+    pub(crate) fn nearest(&self, dir: V3<T>) -> Option<Hit<T>> {
         let a = dir.dot(dir);
         let mut range = Interval::primary();
         let mut hit = None;
@@ -312,7 +312,7 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
     }
 
     /// The shaded colour of the nearest hit along `dir`, or `None` for sky.
-    fn trace(&self, dir: V3<T>) -> Option<Rgb888> {
+    pub(crate) fn trace(&self, dir: V3<T>) -> Option<Rgb888> {
         match self.nearest(dir)? {
             Hit::Sphere { index, t } => {
                 let sphere = &self.spheres[index];
@@ -334,7 +334,7 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
 
     /// Whether the ray from `point` toward the light meets a sphere other
     /// than `except`, decided on squares alone ([`sphere::occludes`]).
-    fn shadowed(&self, point: V3<T>, except: Option<usize>) -> bool {
+    pub(crate) fn shadowed(&self, point: V3<T>, except: Option<usize>) -> bool {
         self.spheres.iter().enumerate().any(|(index, sphere)| {
             if Some(index) == except {
                 return false;
@@ -347,7 +347,7 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
     }
 
     /// The spec's `k_a + (1 − k_a)·max(0, n·L)·s` as Q31 in [0, 1].
-    fn shade(&self, n_dot_l: T, lit: bool) -> u32 {
+    pub(crate) fn shade(&self, n_dot_l: T, lit: bool) -> u32 {
         let diffuse = if lit && n_dot_l > T::ZERO {
             let n_dot_l = if n_dot_l > T::ONE { T::ONE } else { n_dot_l };
             self.diffuse * n_dot_l
@@ -360,7 +360,7 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
     /// The sky colour of `row`: `zenith + (horizon − zenith)·j/(H−1)`,
     /// rounded exactly (integer arithmetic on the Q31 channels). A
     /// one-row frame shows the zenith.
-    fn sky_row(&self, row: u32) -> Rgb888 {
+    pub(crate) fn sky_row(&self, row: u32) -> Rgb888 {
         let span = (self.size.height as i64 - 1).max(1);
         let j = (row as i64).min(span);
         let blend = |zenith: U1F31, horizon: U1F31| {

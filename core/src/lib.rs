@@ -29,9 +29,12 @@
 #![deny(missing_docs)]
 
 mod camera;
+mod checker;
 mod color;
+mod conic;
 pub mod dither;
 mod error;
+mod exact;
 pub mod interval;
 pub mod isqrt;
 mod light;
@@ -39,7 +42,7 @@ mod light;
 pub mod orbit;
 pub mod plane;
 mod real;
-mod exact;
+mod render;
 pub mod scene;
 pub mod scenes;
 pub mod sphere;
@@ -51,11 +54,12 @@ mod vec3;
 pub use camera::Camera;
 pub use color::Rgb;
 pub use error::{Field, SceneError};
+pub use exact::{ExactRenderer, LINE_PIXELS};
 pub use fixed::types::{I16F16, I32F32, U1F31};
 pub use interval::Interval;
 pub use light::{Light, Sky};
 pub use real::Real;
-pub use exact::{ExactRenderer, LINE_PIXELS};
+pub use render::Renderer;
 pub use scene::Scene;
 pub use sphere::Sphere;
 pub use table::Table;

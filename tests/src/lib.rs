@@ -3,6 +3,7 @@
 //! * [`reference`]: an f64 raytracer written straight from the spec of the
 //!   standard scene `table`, sharing no code with the core.
 //! * [`framebuffer`]: an in-memory `DrawTarget` that records how it was drawn.
+//! * [`bounds`]: the core's documented error bounds, evaluated per ray.
 //! * [`compare`]: the figures that hold a core frame to a reference frame.
 //! * [`report`]: the speed-vs-error report of the number formats
 //!   (`cargo speed-vs-error`).
@@ -14,6 +15,7 @@
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
+pub mod bounds;
 pub mod compare;
 pub mod convert;
 pub mod framebuffer;

@@ -21,7 +21,7 @@ use embedded_graphics::{
     prelude::*,
     primitives::Rectangle,
 };
-use fixray::{scenes, ExactRenderer};
+use fixray::{scenes, ExactRenderer, Renderer};
 use fixray_tests::{
     compare::near_boundary_map, compare_rgb565, compare_rgb888, render_reference, Comparison,
     FrameBuffer, RefFrame, RefScene,
@@ -30,17 +30,41 @@ use fixray_tests::{
 /// Minimum share of exactly equal Rgb565 pixels, in percent.
 const EXACT_PERCENT_MIN: f64 = 99.5;
 
+/// Which of the core's renderers draws.
+#[derive(Clone, Copy, Debug)]
+enum Path {
+    /// [`Renderer`], the default, scanline-coherent one.
+    Fast,
+    /// [`ExactRenderer`], every pixel traced from scratch.
+    Exact,
+}
+
 /// Renders the core's `table` scene into a fresh `FrameBuffer` of `C`.
 fn render_core<C>(width: u32, height: u32, background: C) -> FrameBuffer<C>
 where
     C: PixelColor + From<Rgb888>,
 {
+    render_core_by(Path::Fast, width, height, background)
+}
+
+fn render_core_by<C>(path: Path, width: u32, height: u32, background: C) -> FrameBuffer<C>
+where
+    C: PixelColor + From<Rgb888>,
+{
     let scene = scenes::table();
-    let renderer = ExactRenderer::new(&scene, Size::new(width, height)).expect("valid frame size");
+    let size = Size::new(width, height);
     let mut frame = FrameBuffer::new(width, height, background);
-    renderer
-        .draw(&mut frame)
-        .unwrap_or_else(|never| match never {});
+    let drawn = match path {
+        Path::Fast => {
+            let renderer = Renderer::new(&scene, size).expect("valid frame size");
+            assert!(renderer.is_fast(), "table takes the fast path");
+            renderer.draw(&mut frame)
+        }
+        Path::Exact => ExactRenderer::new(&scene, size)
+            .expect("valid frame size")
+            .draw(&mut frame),
+    };
+    drawn.unwrap_or_else(|never| match never {});
     frame
 }
 
@@ -66,7 +90,7 @@ fn rgb_image<C: Copy>(
 /// Writes reference, core and an error map (black exact, grey one step,
 /// orange more near a boundary, magenta more away from one) for a person to
 /// look at. Returns the folder.
-fn write_pngs(reference: &RefFrame, core: &FrameBuffer<Rgb888>) -> PathBuf {
+fn write_pngs(path: Path, reference: &RefFrame, core: &FrameBuffer<Rgb888>) -> PathBuf {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("accuracy");
     std::fs::create_dir_all(&dir).expect("create PNG folder");
     let (width, height) = (reference.width(), reference.height());
@@ -83,7 +107,8 @@ fn write_pngs(reference: &RefFrame, core: &FrameBuffer<Rgb888>) -> PathBuf {
             (_, false) => [255, 0, 255],
         }
     };
-    let name = |kind: &str| dir.join(format!("{kind}_{width}x{height}.png"));
+    let name =
+        |kind: &str| dir.join(format!("{kind}_{path:?}_{width}x{height}.png").to_lowercase());
     rgb_image(width, height, |c, r| reference.get(c, r).rgb, rgb)
         .save(name("reference"))
         .expect("write reference PNG");
@@ -96,22 +121,22 @@ fn write_pngs(reference: &RefFrame, core: &FrameBuffer<Rgb888>) -> PathBuf {
     dir
 }
 
-fn check_accuracy(width: u32, height: u32) {
+fn check_accuracy(path: Path, width: u32, height: u32) {
     let reference = render_reference(&RefScene::table(), width, height);
-    let core_565 = render_core(width, height, Rgb565::BLACK);
-    let core_888 = render_core(width, height, Rgb888::BLACK);
+    let core_565 = render_core_by(path, width, height, Rgb565::BLACK);
+    let core_888 = render_core_by(path, width, height, Rgb888::BLACK);
 
     let by_565 = compare_rgb565(&core_565, &reference);
     let by_888 = compare_rgb888(&core_888, &reference);
     print_figures(
-        &format!("core Rgb565 vs reference, {width}x{height}:"),
+        &format!("core ({path:?}) Rgb565 vs reference, {width}x{height}:"),
         &by_565,
     );
     print_figures(
-        &format!("core Rgb888 vs reference, {width}x{height}:"),
+        &format!("core ({path:?}) Rgb888 vs reference, {width}x{height}:"),
         &by_888,
     );
-    let png_dir = write_pngs(&reference, &core_888);
+    let png_dir = write_pngs(path, &reference, &core_888);
     println!("PNGs in {}", png_dir.display());
 
     assert!(
@@ -127,12 +152,22 @@ fn check_accuracy(width: u32, height: u32) {
 
 #[test]
 fn table_240x240_matches_reference() {
-    check_accuracy(240, 240);
+    check_accuracy(Path::Fast, 240, 240);
 }
 
 #[test]
 fn table_320x240_matches_reference() {
-    check_accuracy(320, 240);
+    check_accuracy(Path::Fast, 320, 240);
+}
+
+#[test]
+fn exact_table_240x240_matches_reference() {
+    check_accuracy(Path::Exact, 240, 240);
+}
+
+#[test]
+fn exact_table_320x240_matches_reference() {
+    check_accuracy(Path::Exact, 320, 240);
 }
 
 #[test]

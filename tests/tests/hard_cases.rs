@@ -11,7 +11,7 @@
 use embedded_graphics::pixelcolor::Rgb565;
 use embedded_graphics::prelude::*;
 use fixray::{
-    scenes, Camera, Light, ExactRenderer, Rgb, Scene, Sky, Sphere, Table, Vec3, I16F16, U1F31,
+    scenes, Camera, ExactRenderer, Light, Rgb, Scene, Sky, Sphere, Table, Vec3, I16F16, U1F31,
 };
 use fixray_tests::{compare_rgb565, ref_scene, render_reference, Comparison, FrameBuffer};
 

@@ -3,7 +3,8 @@
 
 use embedded_graphics::prelude::Size;
 use fixray::{
-    scenes, Camera, Field, Light, ExactRenderer, Rgb, Scene, SceneError, Sphere, Vec3, I16F16, U1F31,
+    scenes, Camera, ExactRenderer, Field, Light, Rgb, Scene, SceneError, Sphere, Vec3, I16F16,
+    U1F31,
 };
 
 fn standard_spheres() -> [Sphere; 3] {

@@ -4,7 +4,7 @@
 
 use embedded_graphics::pixelcolor::Rgb565;
 use embedded_graphics::prelude::*;
-use fixray::{Camera, Light, ExactRenderer, Rgb, Scene, Sky, Sphere, Table, Vec3, I16F16, U1F31};
+use fixray::{Camera, ExactRenderer, Light, Rgb, Scene, Sky, Sphere, Table, Vec3, I16F16, U1F31};
 use fixray_tests::FrameBuffer;
 use proptest::prelude::*;
 

@@ -6,7 +6,7 @@
 use embedded_graphics::pixelcolor::Rgb565;
 use embedded_graphics::prelude::*;
 use fixray::variants::{F32Libm, F32Micromath, I32F32Root16, Sat16F16};
-use fixray::{scenes, Real, ExactRenderer, I32F32};
+use fixray::{scenes, ExactRenderer, Real, I32F32};
 use fixray_tests::{compare_rgb565, render_reference, Comparison, FrameBuffer, RefScene};
 
 fn compare<T: Real + Default>(width: u32, height: u32) -> Comparison {

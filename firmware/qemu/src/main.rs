@@ -24,6 +24,7 @@
 // README.md) leaves the render functions unused.
 #![cfg_attr(
     not(any(
+        feature = "fast",
         feature = "i32f32",
         feature = "i32f32-root16",
         feature = "i16f16-sat",
@@ -317,6 +318,49 @@ macro_rules! variants {
     };
 }
 
+/// The default renderer, `fixray::Renderer` (scanline-coherent; it traces
+/// in `I32F32` where it traces), set up and drawn out of line like the
+/// variants: its line is `variant=fast`.
+#[cfg(feature = "fast")]
+#[inline(never)]
+fn render_fast(
+    scene: &fixray::Scene<3>,
+    size: Size,
+    display: &mut CrcDisplay,
+) -> Result<(), fixray::SceneError> {
+    let renderer = prepare_fast(scene, size)?;
+    draw_fast(&renderer, display);
+    Ok(())
+}
+
+/// `Renderer::new`, out of line: see [`draw`].
+#[cfg(feature = "fast")]
+#[inline(never)]
+fn prepare_fast(
+    scene: &fixray::Scene<3>,
+    size: Size,
+) -> Result<fixray::Renderer<3>, fixray::SceneError> {
+    fixray::Renderer::new(scene, size)
+}
+
+/// `Renderer::draw`, out of line: see [`draw`].
+#[cfg(feature = "fast")]
+#[inline(never)]
+fn draw_fast(renderer: &fixray::Renderer<3>, display: &mut CrcDisplay) {
+    match renderer.draw(display) {
+        Ok(()) => {}
+        Err(never) => match never {},
+    }
+}
+
+#[cfg(feature = "fast")]
+const FAST: &[Variant] = &[Variant {
+    name: "fast",
+    render: render_fast,
+}];
+#[cfg(not(feature = "fast"))]
+const FAST: &[Variant] = &[];
+
 variants! {
     "i32f32" => "i32f32", render_i32f32, fixray::I32F32;
     "i32f32-root16" => "i32f32-root16", render_i32f32_root16, fixray::variants::I32F32Root16;
@@ -530,7 +574,7 @@ fn main() -> ! {
         ok &= bench_io(&mut counter, &bench, &without_crc);
         io_bench = Some(bench);
     }
-    for variant in VARIANTS {
+    for variant in FAST.iter().chain(VARIANTS) {
         let measured = if variant.name == IO_VARIANT {
             io_bench.take()
         } else {

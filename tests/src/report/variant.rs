@@ -5,7 +5,7 @@
 use embedded_graphics::pixelcolor::{Rgb565, RgbColor};
 use embedded_graphics::prelude::Size;
 use fixray::variants::{F32Libm, F32Micromath, I32F32Root16, Sat16F16};
-use fixray::{scenes, Real, ExactRenderer, I32F32};
+use fixray::{scenes, ExactRenderer, Real, I32F32};
 
 use crate::framebuffer::FrameBuffer;
 

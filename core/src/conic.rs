@@ -1,0 +1,250 @@
+//! Quadratic forms over the pixel grid, solved once per row.
+//!
+//! A primary ray's direction is linear in the pixel coordinates
+//! `u = 2·col + 1 − W` and `v = H − 2·row − 1` (see `camera::Basis`):
+//! `D = F + u·step_col + v·step_row`. So a product of two dot products with
+//! `D` is a quadratic form in `(u, v)`, a *conic*: a sphere's discriminant
+//! `B² − A·C` (the silhouette is where it is ≥ 0), or the shadow test of the
+//! table point a pixel sees, scaled by `w²`. Per row it is a quadratic in
+//! `u`, and where its `u²` coefficient is negative the pixels where it is
+//! ≥ 0 form one span, solved once per row instead of tested per pixel.
+//!
+//! Everything here is exact integer arithmetic on `I32F32` bits (Q32, in
+//! `i64`) and `I64F64` bits (Q64, in `i128`), checked: a form that does not
+//! fit returns `None`, and the renderer then traces that frame per pixel.
+
+use crate::isqrt::isqrt_u128_top;
+
+/// A linear form `c + u·du + v·dv` over the pixel grid, Q32.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) struct Lin {
+    pub c: i64,
+    pub u: i64,
+    pub v: i64,
+}
+
+impl Lin {
+    /// On row `v`: `(value at u = 0, change per unit of u)`, Q32.
+    pub fn row(&self, v: i32) -> Option<(i64, i64)> {
+        let base = self.v.checked_mul(v as i64)?.checked_add(self.c)?;
+        Some((base, self.u))
+    }
+
+    /// The form times `k` (Q32), rounded toward −∞.
+    pub fn scale(&self, k: i64) -> Option<Self> {
+        let mul = |x: i64| i64::try_from((x as i128 * k as i128) >> 32).ok();
+        Some(Self {
+            c: mul(self.c)?,
+            u: mul(self.u)?,
+            v: mul(self.v)?,
+        })
+    }
+
+    /// `self + rhs`.
+    pub fn add(&self, rhs: &Self) -> Option<Self> {
+        Some(Self {
+            c: self.c.checked_add(rhs.c)?,
+            u: self.u.checked_add(rhs.u)?,
+            v: self.v.checked_add(rhs.v)?,
+        })
+    }
+}
+
+/// `q(u, v) = uu·u² + uv·u·v + vv·v² + u_·u + v_·v + c`, Q64.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) struct Conic {
+    pub uu: i128,
+    pub uv: i128,
+    pub vv: i128,
+    pub u: i128,
+    pub v: i128,
+    pub c: i128,
+}
+
+impl Conic {
+    /// `a·b`, exact (Q32 · Q32 = Q64; every product of two `i64` fits).
+    pub fn product(a: &Lin, b: &Lin) -> Option<Self> {
+        let m = |x: i64, y: i64| x as i128 * y as i128;
+        Some(Self {
+            uu: m(a.u, b.u),
+            uv: m(a.u, b.v).checked_add(m(a.v, b.u))?,
+            vv: m(a.v, b.v),
+            u: m(a.c, b.u).checked_add(m(a.u, b.c))?,
+            v: m(a.c, b.v).checked_add(m(a.v, b.c))?,
+            c: m(a.c, b.c),
+        })
+    }
+
+    fn zip(&self, rhs: &Self, op: impl Fn(i128, i128) -> Option<i128>) -> Option<Self> {
+        Some(Self {
+            uu: op(self.uu, rhs.uu)?,
+            uv: op(self.uv, rhs.uv)?,
+            vv: op(self.vv, rhs.vv)?,
+            u: op(self.u, rhs.u)?,
+            v: op(self.v, rhs.v)?,
+            c: op(self.c, rhs.c)?,
+        })
+    }
+
+    /// `self + rhs`.
+    pub fn add(&self, rhs: &Self) -> Option<Self> {
+        self.zip(rhs, i128::checked_add)
+    }
+
+    /// `self − rhs`.
+    pub fn sub(&self, rhs: &Self) -> Option<Self> {
+        self.zip(rhs, i128::checked_sub)
+    }
+
+    /// The form times `k` (Q32), rounded toward −∞.
+    pub fn scale(&self, k: i64) -> Option<Self> {
+        let mul = |x: i128| Some(x.checked_mul(k as i128)? >> 32);
+        Some(Self {
+            uu: mul(self.uu)?,
+            uv: mul(self.uv)?,
+            vv: mul(self.vv)?,
+            u: mul(self.u)?,
+            v: mul(self.v)?,
+            c: mul(self.c)?,
+        })
+    }
+
+    /// The form divided by `|uu|`, if `uu < 0`: then on every row
+    /// `q/|uu| = ρ²(v) − (u − m(v))²`, one span `|u − m| ≤ ρ`.
+    pub fn spans(&self) -> Option<Spans> {
+        if self.uu >= 0 {
+            return None;
+        }
+        let scale = self.uu.checked_neg()?;
+        let twice = scale.checked_mul(2)?;
+        Some(Spans {
+            m_v: ratio_q32(self.uv, twice)?,
+            m_c: ratio_q32(self.u, twice)?,
+            g_vv: ratio_q32(self.vv, scale)?,
+            g_v: ratio_q32(self.v, scale)?,
+            g_c: ratio_q32(self.c, scale)?,
+            scale,
+        })
+    }
+}
+
+/// A conic with `uu < 0`, normalised: `q/|uu| = ρ²(v) − (u − m(v))²` with
+/// `m(v) = m_v·v + m_c` and `ρ² = m² + g_vv·v² + g_v·v + g_c` (all Q32, in
+/// units of `u`).
+///
+/// Each coefficient is the exact ratio rounded toward −∞, within one Q32
+/// unit; with `|v| < 2¹³` that puts `m` within 2¹³ units (2⁻¹⁹ of a pixel)
+/// and `ρ²` within about `2¹⁴·|m| + 2²⁷` units, far below the pixel: the
+/// span ends are used to within a pixel only (the renderer tests the pixels
+/// at a silhouette's ends itself).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) struct Spans {
+    m_v: i64,
+    m_c: i64,
+    g_vv: i64,
+    g_v: i64,
+    g_c: i64,
+    /// `|uu|`, Q64: `q = |uu|·(ρ² − (u − m)²)`.
+    pub scale: i128,
+}
+
+/// One row of a [`Spans`]: the conic is `|uu|·(ρ² − (u − m)²)`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) struct RowSpan {
+    /// `m`, Q32.
+    pub m: i64,
+    /// `ρ²`, Q64 (≥ 0).
+    pub rho_sq: i128,
+    /// `ρ`, Q32, rounded down.
+    pub rho: i64,
+}
+
+impl Spans {
+    /// Row `v`'s span, or `None` if the conic is negative on the whole row
+    /// (or too large to evaluate: then the caller treats the row as
+    /// untraceable here).
+    pub fn row(&self, v: i32) -> Result<Option<RowSpan>, Overflow> {
+        let v = v as i128;
+        let q32 = |x: i64| x as i128;
+        let m = q32(self.m_v)
+            .checked_mul(v)
+            .and_then(|x| x.checked_add(q32(self.m_c)))
+            .ok_or(Overflow)?;
+        let m = i64::try_from(m).map_err(|_| Overflow)?;
+        let g = q32(self.g_vv)
+            .checked_mul(v * v)
+            .and_then(|x| x.checked_add(q32(self.g_v).checked_mul(v)?))
+            .and_then(|x| x.checked_add(q32(self.g_c)))
+            .ok_or(Overflow)?;
+        // ρ² in Q64: m² is Q64, g is Q32.
+        let rho_sq = (m as i128)
+            .checked_mul(m as i128)
+            .and_then(|m_sq| m_sq.checked_add(g.checked_mul(1 << 32)?))
+            .ok_or(Overflow)?;
+        if rho_sq < 0 {
+            return Ok(None);
+        }
+        let (rho, _) = isqrt_u128_top(rho_sq as u128);
+        let rho = i64::try_from(rho).map_err(|_| Overflow)?;
+        Ok(Some(RowSpan { m, rho_sq, rho }))
+    }
+}
+
+/// A form or value outside what the fast path computes in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Overflow;
+
+impl RowSpan {
+    /// The columns whose `u = 2·col + 1 − width` lies in `[m − ρ − 2·pad,
+    /// m + ρ + 2·pad]`, clipped to the row: `pad` pixels of margin each side.
+    pub fn cols(&self, width: u32, pad: i64) -> (u32, u32) {
+        let margin = (pad * 2) << 32;
+        let lo = self.m as i128 - self.rho as i128 - margin as i128;
+        let hi = self.m as i128 + self.rho as i128 + margin as i128;
+        // col = (u + W − 1)/2; first col with u ≥ lo, last with u ≤ hi.
+        let offset = ((width as i128) - 1) << 32;
+        let first = ceil_div_q33(lo + offset);
+        let last = floor_div_q33(hi + offset);
+        let clip = |col: i128| col.clamp(0, width as i128) as u32;
+        let end = if last < 0 { 0 } else { last + 1 };
+        (clip(first), clip(end))
+    }
+
+    /// `ρ² − (u − m)²` at pixel coordinate `u`, Q64: the conic over `|uu|`.
+    pub fn inside(&self, u: i32) -> i128 {
+        let x = ((u as i64) << 32) as i128 - self.m as i128;
+        self.rho_sq - x * x
+    }
+}
+
+/// `⌈x / 2³³⌉` for a Q32 value `x`: a `u` bound halved into columns.
+fn ceil_div_q33(x: i128) -> i128 {
+    -((-x) >> 33)
+}
+
+/// `⌊x / 2³³⌋`.
+fn floor_div_q33(x: i128) -> i128 {
+    x >> 33
+}
+
+/// `num / den` as Q32 (for `num`, `den` of the same format), rounded
+/// toward −∞; `None` if it does not fit an `i64` or `den` is 0.
+pub(crate) fn ratio_q32(num: i128, den: i128) -> Option<i64> {
+    if den == 0 {
+        return None;
+    }
+    let (mut num, mut den) = if den < 0 {
+        (num.checked_neg()?, den.checked_neg()?)
+    } else {
+        (num, den)
+    };
+    // Keep `rem << 32` inside i128: den < 2⁹⁴.
+    while den >= 1 << 94 {
+        num >>= 1;
+        den >>= 1;
+    }
+    let whole = num.div_euclid(den);
+    let rem = num.rem_euclid(den);
+    let frac = (rem << 32) / den;
+    i64::try_from(whole.checked_mul(1 << 32)?.checked_add(frac)?).ok()
+}

@@ -1,0 +1,633 @@
+//! The default renderer: scanline-coherent, one line buffer, one
+//! `fill_contiguous` per row.
+//!
+//! It draws the same picture as [`ExactRenderer`] without tracing every
+//! pixel from scratch. Per frame it turns each sphere's silhouette and its
+//! shadow on the table into a conic over the pixel grid
+//! ([`conic`](crate::conic)); per row it solves those for spans, and walks
+//! the table's checker lines ([`checker`](crate::checker)); so sky and table
+//! pixels are runs of one colour, and only pixels inside a silhouette are
+//! shaded one by one.
+//!
+//! A frame the fast path does not cover is traced per pixel by the exact
+//! path, so every validated scene renders: see [`Renderer::is_fast`].
+
+use crate::checker::{Axis, AxisRow};
+use crate::color::Scaled255;
+use crate::conic::{Conic, Lin, Overflow, RowSpan, Spans};
+use crate::exact::ExactRenderer;
+use crate::isqrt::isqrt_u128_top;
+use crate::vec3::V3;
+use crate::{Scene, SceneError, LINE_PIXELS};
+use core::ops::Range;
+use embedded_graphics_core::pixelcolor::{BinaryColor, Rgb888};
+use embedded_graphics_core::prelude::*;
+use embedded_graphics_core::primitives::Rectangle;
+use fixed::types::I32F32;
+
+/// The scanline-coherent renderer of a scene for one frame size.
+///
+/// ```
+/// # use embedded_graphics::{mock_display::MockDisplay, pixelcolor::Rgb565, prelude::*};
+/// let scene = fixray::scenes::table();
+/// let renderer = fixray::Renderer::new(&scene, Size::new(16, 12))?;
+/// assert!(renderer.is_fast());
+/// let mut display: MockDisplay<Rgb565> = MockDisplay::new();
+/// renderer.draw(&mut display).unwrap();
+/// // The top-left corner is blue sky; above the centre, the lit red sphere.
+/// assert!(display.get_pixel(Point::new(0, 0)).unwrap().b() > 25);
+/// let ball = display.get_pixel(Point::new(7, 4)).unwrap();
+/// assert!(ball.r() > 20 && ball.b() < 8);
+/// # Ok::<(), fixray::SceneError>(())
+/// ```
+#[derive(Clone, Copy, Debug)]
+pub struct Renderer<const N: usize> {
+    exact: ExactRenderer<N>,
+    fast: Option<Fast<N>>,
+}
+
+/// Everything the fast path needs per frame.
+#[derive(Clone, Copy, Debug)]
+struct Fast<const N: usize> {
+    /// Sphere indices by increasing power of the eye, `|oc|² − r²`: for
+    /// disjoint spheres, a ray that meets two meets the first one first.
+    order: [usize; N],
+    /// Each visible sphere's silhouette (`None`: entirely behind the eye).
+    silhouettes: [Option<Silhouette>; N],
+    /// Each sphere's shadow on the table (all `None` if the table is never
+    /// lit).
+    shadows: [Option<Spans>; N],
+    table: Option<TableForms>,
+}
+
+/// A sphere in front of the eye, as forms over the pixel grid.
+#[derive(Clone, Copy, Debug)]
+struct Silhouette {
+    /// The discriminant `B² − A·C` over `|uu|`.
+    spans: Spans,
+    /// `√|uu|`, Q32: the discriminant's root is `sigma·√(ρ² − (u − m)²)`.
+    sigma: i64,
+    /// `B = D·oc`.
+    b: Lin,
+    /// `D·L`.
+    d_l: Lin,
+    /// `C = |oc|² − r²`.
+    c: I32F32,
+    /// `oc·L`.
+    oc_l: I32F32,
+    inv_radius: I32F32,
+    colour: Scaled255,
+}
+
+/// The table as forms over the pixel grid.
+#[derive(Clone, Copy, Debug)]
+struct TableForms {
+    offset: i64,
+    eye: (i64, i64),
+    half: i64,
+    dir: (Lin, Lin),
+    /// `w = −D_y`: the plane hit is `t = offset/w`.
+    w: Lin,
+    /// `[even, odd][shadowed, lit]`.
+    colours: [[Rgb888; 2]; 2],
+}
+
+impl<const N: usize> Renderer<N> {
+    /// Prepares `scene` for a `size` frame (the limits are those of
+    /// [`ExactRenderer::new`]).
+    pub fn new(scene: &Scene<N>, size: Size) -> Result<Self, SceneError> {
+        let exact = ExactRenderer::new(scene, size)?;
+        Ok(Self {
+            fast: Fast::new(&exact),
+            exact,
+        })
+    }
+
+    /// Whether this frame takes the scanline-coherent path. It does unless
+    /// a sphere straddles the plane of the eye, two spheres intersect, a
+    /// sphere can shadow another, a sphere crosses the table plane, or a
+    /// form does not fit the fast path's formats; then every pixel is traced
+    /// by [`ExactRenderer`] (the same picture, slower).
+    pub fn is_fast(&self) -> bool {
+        self.fast.is_some()
+    }
+
+    /// The frame size this renderer was prepared for.
+    pub fn size(&self) -> Size {
+        self.exact.size
+    }
+
+    /// Draws the whole frame at the display's origin.
+    pub fn draw<D>(&self, display: &mut D) -> Result<(), D::Error>
+    where
+        D: DrawTarget,
+        D::Color: From<Rgb888>,
+    {
+        self.draw_rows(display, 0..self.exact.size.height)
+    }
+
+    /// Draws rows `rows` (clipped to the frame), top to bottom, each as one
+    /// `fill_contiguous` per [`LINE_PIXELS`] columns.
+    pub fn draw_rows<D>(&self, display: &mut D, rows: Range<u32>) -> Result<(), D::Error>
+    where
+        D: DrawTarget,
+        D::Color: From<Rgb888>,
+    {
+        self.draw_rows_mapped(display, rows, true, |rgb, _, _| D::Color::from(rgb))
+    }
+
+    /// Draws the whole frame on a 1-bit display through 4×4 ordered
+    /// dithering on luma ([`dither`](crate::dither::dither)).
+    pub fn draw_dithered<D>(&self, display: &mut D) -> Result<(), D::Error>
+    where
+        D: DrawTarget<Color = BinaryColor>,
+    {
+        self.draw_rows_dithered(display, 0..self.exact.size.height)
+    }
+
+    /// [`Renderer::draw_rows`] for a 1-bit display, dithered.
+    pub fn draw_rows_dithered<D>(&self, display: &mut D, rows: Range<u32>) -> Result<(), D::Error>
+    where
+        D: DrawTarget<Color = BinaryColor>,
+    {
+        self.draw_rows_mapped(display, rows, false, crate::dither::dither)
+    }
+
+    /// The scanline loop. `uniform`: `colour` ignores the position, so a
+    /// run of one colour is converted once.
+    fn draw_rows_mapped<D, F>(
+        &self,
+        display: &mut D,
+        rows: Range<u32>,
+        uniform: bool,
+        colour: F,
+    ) -> Result<(), D::Error>
+    where
+        D: DrawTarget,
+        F: Fn(Rgb888, u32, u32) -> D::Color,
+    {
+        let mut line = [colour(Rgb888::BLACK, 0, 0); LINE_PIXELS];
+        let size = self.exact.size;
+        let width = size.width as usize;
+        for row in rows.start..rows.end.min(size.height) {
+            let mut walk = self
+                .fast
+                .as_ref()
+                .and_then(|fast| fast.row(&self.exact, row));
+            let mut col_start = 0;
+            while col_start < width {
+                let count = LINE_PIXELS.min(width - col_start);
+                let cols = col_start as u32..(col_start + count) as u32;
+                let buffer = &mut line[..count];
+                match walk.as_mut() {
+                    Some(walk) => walk.fill(self, cols, row, buffer, uniform, &colour),
+                    None => self.fill_exact(cols, row, buffer, &colour),
+                }
+                let area = Rectangle::new(
+                    Point::new(col_start as i32, row as i32),
+                    Size::new(count as u32, 1),
+                );
+                display.fill_contiguous(&area, line[..count].iter().copied())?;
+                col_start += count;
+            }
+        }
+        Ok(())
+    }
+
+    /// Pixel `(col, row)` traced by the exact path.
+    fn exact_pixel(&self, col: u32, row: u32) -> Rgb888 {
+        let dir = self.exact.primary_dir(col, row);
+        let rgb = self.exact.trace(V3::new(dir[0], dir[1], dir[2]));
+        rgb.unwrap_or_else(|| self.exact.sky_row(row))
+    }
+
+    /// Pixels `cols` of `row` traced one by one by the exact path.
+    fn fill_exact<C, F>(&self, cols: Range<u32>, row: u32, buffer: &mut [C], colour: &F)
+    where
+        F: Fn(Rgb888, u32, u32) -> C,
+    {
+        for (pixel, col) in buffer.iter_mut().zip(cols) {
+            *pixel = colour(self.exact_pixel(col, row), col, row);
+        }
+    }
+}
+
+impl<const N: usize> Fast<N> {
+    /// The per-frame forms, or `None` if the frame is outside the fast path.
+    fn new(exact: &ExactRenderer<N>) -> Option<Self> {
+        let basis = &exact.basis;
+        let bits = |x: I32F32| x.to_bits();
+        let dir = |f: I32F32, c: I32F32, r: I32F32| Lin {
+            c: bits(f),
+            u: bits(c),
+            v: bits(r),
+        };
+        let (f, sc, sr) = (basis.forward, basis.step_col, basis.step_row);
+        let d = [
+            dir(f.x, sc.x, sr.x),
+            dir(f.y, sc.y, sr.y),
+            dir(f.z, sc.z, sr.z),
+        ];
+        let dot_lin = |v: V3<I32F32>| -> Option<Lin> {
+            d[0].scale(bits(v.x))?
+                .add(&d[1].scale(bits(v.y))?)?
+                .add(&d[2].scale(bits(v.z))?)
+        };
+        let a = Conic::product(&d[0], &d[0])?
+            .add(&Conic::product(&d[1], &d[1])?)?
+            .add(&Conic::product(&d[2], &d[2])?)?;
+        let light = exact.light;
+        let margin = I32F32::from_bits(1 << 24);
+        let table = exact.table.as_ref();
+
+        let mut silhouettes = [None; N];
+        for (slot, sphere) in silhouettes.iter_mut().zip(&exact.spheres) {
+            let radius = radius_of(sphere.radius_sq);
+            // (centre − eye)·F: where the sphere is along the view.
+            let ahead = -sphere.oc.dot(f);
+            if ahead < -radius - margin {
+                continue; // entirely behind the eye: never seen
+            }
+            if ahead <= radius + margin {
+                return None; // straddles the plane of the eye
+            }
+            if let Some(table) = table {
+                let (bottom, top) = (sphere.centre.y - radius, sphere.centre.y + radius);
+                let same_side = if table.offset > I32F32::ZERO {
+                    bottom >= table.height
+                } else {
+                    top <= table.height
+                };
+                if !same_side {
+                    return None; // the table may hide part of it
+                }
+            }
+            let b = dot_lin(sphere.oc)?;
+            let disc = Conic::product(&b, &b)?.sub(&a.scale(bits(sphere.c))?)?;
+            let spans = disc.spans()?;
+            let (sigma, _) = isqrt_u128_top(spans.scale as u128);
+            *slot = Some(Silhouette {
+                spans,
+                sigma: i64::try_from(sigma).ok()?,
+                b,
+                d_l: dot_lin(light)?,
+                c: sphere.c,
+                oc_l: sphere.oc.dot(light),
+                inv_radius: sphere.inv_radius,
+                colour: sphere.colour,
+            });
+        }
+
+        // Disjoint spheres (touching allowed), none able to shadow another.
+        for (i, one) in exact.spheres.iter().enumerate() {
+            for other in &exact.spheres[i + 1..] {
+                let gap = one.centre.sub(other.centre);
+                let reach = radius_of(one.radius_sq) + radius_of(other.radius_sq);
+                let dist_sq = gap.x.wide_mul(gap.x) + gap.y.wide_mul(gap.y) + gap.z.wide_mul(gap.z);
+                if dist_sq < reach.wide_mul(reach) {
+                    return None;
+                }
+                // The other's shadow cylinder (along ±L) reaching this one.
+                let along = gap.dot(light);
+                let perp_sq = dist_sq - along.wide_mul(along);
+                let reach = reach + margin;
+                if perp_sq < reach.wide_mul(reach) {
+                    return None;
+                }
+            }
+        }
+
+        let mut shadows = [None; N];
+        let table = match table {
+            None => None,
+            Some(table) => {
+                let w = Lin {
+                    c: -d[1].c,
+                    u: -d[1].u,
+                    v: -d[1].v,
+                };
+                let offset = bits(table.offset);
+                if light.y > I32F32::ZERO {
+                    for (slot, sphere) in shadows.iter_mut().zip(&exact.spheres) {
+                        if sphere.centre.y - radius_of(sphere.radius_sq) < table.height {
+                            return None; // its line test would count rays below
+                        }
+                        // P − centre = q/w with q = w·oc + offset·D.
+                        let oc = [sphere.oc.x, sphere.oc.y, sphere.oc.z];
+                        let mut q = [Lin::default(); 3];
+                        for (q, (d, oc)) in q.iter_mut().zip(d.iter().zip(oc)) {
+                            *q = w.scale(bits(oc))?.add(&d.scale(offset)?)?;
+                        }
+                        let l_q = q[0]
+                            .scale(bits(light.x))?
+                            .add(&q[1].scale(bits(light.y))?)?
+                            .add(&q[2].scale(bits(light.z))?)?;
+                        let q_sq = Conic::product(&q[0], &q[0])?
+                            .add(&Conic::product(&q[1], &q[1])?)?
+                            .add(&Conic::product(&q[2], &q[2])?)?;
+                        let w_r = Conic::product(&w, &w)?.scale(bits(sphere.radius_sq))?;
+                        let shadow = Conic::product(&l_q, &l_q)?
+                            .sub(&q_sq.sub(&w_r)?.scale(bits(exact.light_sq))?)?;
+                        *slot = Some(shadow.spans()?);
+                    }
+                }
+                let shade = |colour: &Scaled255, lit| colour.shade(exact.shade(light.y, lit));
+                Some(TableForms {
+                    offset,
+                    eye: (bits(basis.eye.x), bits(basis.eye.z)),
+                    half: bits(table.half_extent),
+                    dir: (d[0], d[2]),
+                    w,
+                    colours: [
+                        [shade(&table.even, false), shade(&table.even, true)],
+                        [shade(&table.odd, false), shade(&table.odd, true)],
+                    ],
+                })
+            }
+        };
+
+        let mut order = [0; N];
+        for (index, slot) in order.iter_mut().enumerate() {
+            *slot = index;
+        }
+        order.sort_unstable_by_key(|&index| exact.spheres[index].c);
+        Some(Self {
+            order,
+            silhouettes,
+            shadows,
+            table,
+        })
+    }
+
+    /// Row `row`'s spans and table walk, or `None` to trace it per pixel.
+    fn row(&self, exact: &ExactRenderer<N>, row: u32) -> Option<RowWalk<N>> {
+        let size = exact.size;
+        let v = size.height as i32 - 2 * row as i32 - 1;
+        let mut spheres = [None; N];
+        for (slot, &index) in spheres.iter_mut().zip(&self.order) {
+            let Some(silhouette) = &self.silhouettes[index] else {
+                continue;
+            };
+            let Some(span) = silhouette.spans.row(v).ok()? else {
+                continue;
+            };
+            let (first, end) = span.cols(size.width, 1);
+            if first < end {
+                *slot = Some(SphereRow {
+                    index,
+                    first,
+                    end,
+                    span,
+                    b: silhouette.b.row(v)?,
+                    d_l: silhouette.d_l.row(v)?,
+                });
+            }
+        }
+        let mut shadows = [(0, 0); N];
+        for (slot, shadow) in shadows.iter_mut().zip(&self.shadows) {
+            if let Some(spans) = shadow {
+                if let Some(span) = spans.row(v).ok()? {
+                    *slot = span.cols(size.width, 0);
+                }
+            }
+        }
+        let table = match &self.table {
+            Some(table) => Some(TableRow::new(table, v, size.width)?),
+            None => None,
+        };
+        Some(RowWalk {
+            sky: exact.sky_row(row),
+            spheres,
+            shadows,
+            table,
+            width: size.width,
+        })
+    }
+}
+
+/// `r` from `r²` (exact: `r` is Q16, so `r²` is a perfect square in Q32).
+fn radius_of(radius_sq: I32F32) -> I32F32 {
+    let (root, _) = isqrt_u128_top((radius_sq.to_bits() as u128) << 32);
+    I32F32::from_bits(root as i64)
+}
+
+/// A sphere on one row: its (padded) columns and its forms there.
+#[derive(Clone, Copy, Debug)]
+struct SphereRow {
+    index: usize,
+    first: u32,
+    end: u32,
+    span: RowSpan,
+    b: (i64, i64),
+    d_l: (i64, i64),
+}
+
+/// The table on one row: its region and the two axes.
+#[derive(Clone, Copy, Debug)]
+struct TableRow {
+    first: u32,
+    end: u32,
+    axes: Option<(Axis, Axis)>,
+    colours: [[Rgb888; 2]; 2],
+}
+
+impl TableRow {
+    fn new(table: &TableForms, v: i32, width: u32) -> Option<Self> {
+        let w = table.w.row(v)?;
+        // The plane is hit with 0 < t = offset/w ≤ T_MAX where
+        // sign(offset)·w ≥ |offset|/T_MAX (rounded up).
+        let sign = table.offset.signum();
+        let floor = (table.offset.unsigned_abs() as i64 + 8191) >> 13;
+        let (a, b) = (sign * w.0, sign * w.1);
+        let u_bound = |threshold: i64| crate::conic::ratio_q32((threshold - a) as i128, b as i128);
+        let (first, end) = if table.offset == 0 {
+            (0, 0)
+        } else if b == 0 {
+            if a >= floor.max(1) {
+                (0, width)
+            } else {
+                (0, 0)
+            }
+        } else {
+            let bound = u_bound(floor.max(1))? as i128 + (((width as i128) - 1) << 32);
+            let clip = |col: i128| col.clamp(0, width as i128) as u32;
+            if b > 0 {
+                (clip(-((-bound) >> 33)), width)
+            } else {
+                (0, clip((bound >> 33) + 1))
+            }
+        };
+        let axes = if first < end {
+            let axis = |dir: &Lin, eye: i64| {
+                Axis::new(
+                    &AxisRow {
+                        offset: table.offset,
+                        dir: dir.row(v)?,
+                        w,
+                        eye,
+                        half: table.half,
+                        width,
+                    },
+                    first,
+                )
+            };
+            Some((
+                axis(&table.dir.0, table.eye.0)?,
+                axis(&table.dir.1, table.eye.1)?,
+            ))
+        } else {
+            None
+        };
+        Some(Self {
+            first,
+            end,
+            axes,
+            colours: table.colours,
+        })
+    }
+}
+
+/// One row being walked left to right.
+#[derive(Clone, Copy, Debug)]
+struct RowWalk<const N: usize> {
+    sky: Rgb888,
+    /// In power order.
+    spheres: [Option<SphereRow>; N],
+    /// Each sphere's shadow columns `[first, end)`.
+    shadows: [(u32, u32); N],
+    table: Option<TableRow>,
+    width: u32,
+}
+
+impl<const N: usize> RowWalk<N> {
+    /// Fills `buffer` with columns `cols` (which follow the last call's).
+    fn fill<C, F>(
+        &mut self,
+        renderer: &Renderer<N>,
+        cols: Range<u32>,
+        row: u32,
+        buffer: &mut [C],
+        uniform: bool,
+        colour: &F,
+    ) where
+        C: Copy,
+        F: Fn(Rgb888, u32, u32) -> C,
+    {
+        let base = cols.start;
+        let mut col = cols.start;
+        while col < cols.end {
+            let (background, background_end) = self.background(col);
+            let (covered, cover_end) = self.coverage(col);
+            let end = background_end.min(cover_end).min(cols.end).max(col + 1);
+            let pixels = &mut buffer[(col - base) as usize..(end - base) as usize];
+            if !covered {
+                if uniform {
+                    let converted = colour(background, col, row);
+                    pixels.fill(converted);
+                } else {
+                    for (pixel, c) in pixels.iter_mut().zip(col..end) {
+                        *pixel = colour(background, c, row);
+                    }
+                }
+            } else {
+                for (pixel, c) in pixels.iter_mut().zip(col..end) {
+                    let rgb = match self.sphere_pixel(renderer, c) {
+                        Ok(hit) => hit.unwrap_or(background),
+                        // A value outside the fast formats: trace it exactly.
+                        Err(Overflow) => renderer.exact_pixel(c, row),
+                    };
+                    *pixel = colour(rgb, c, row);
+                }
+            }
+            col = end;
+        }
+    }
+
+    /// The sky or table colour at `col`, and the first column after it
+    /// where that may change.
+    fn background(&mut self, col: u32) -> (Rgb888, u32) {
+        let Some(table) = self.table.as_mut() else {
+            return (self.sky, self.width);
+        };
+        if col < table.first {
+            return (self.sky, table.first);
+        }
+        if col >= table.end {
+            return (self.sky, self.width);
+        }
+        let Some((x, z)) = table.axes.as_mut() else {
+            return (self.sky, self.width);
+        };
+        for axis in [&mut *x, &mut *z] {
+            while axis.next_col <= col {
+                if axis.advance().is_none() {
+                    axis.next_col = u32::MAX;
+                }
+            }
+        }
+        let mut end = table.end.min(x.next_col).min(z.next_col);
+        if !(x.inside && z.inside) {
+            return (self.sky, end);
+        }
+        let mut lit = 1;
+        for &(first, stop) in &self.shadows {
+            if col < first {
+                end = end.min(first);
+            } else if col < stop {
+                lit = 0;
+                end = end.min(stop);
+            }
+        }
+        let parity = ((x.floor as i64 + z.floor as i64) & 1) as usize;
+        (table.colours[parity][lit], end)
+    }
+
+    /// Whether a silhouette's columns cover `col`, and the first column
+    /// after it where that may change.
+    fn coverage(&self, col: u32) -> (bool, u32) {
+        let mut covered = false;
+        let mut end = self.width;
+        for sphere in self.spheres.iter().flatten() {
+            if col < sphere.first {
+                end = end.min(sphere.first);
+            } else if col < sphere.end {
+                covered = true;
+                end = end.min(sphere.end);
+            }
+        }
+        (covered, end)
+    }
+
+    /// The first sphere (in power order) that pixel `col` hits, shaded.
+    fn sphere_pixel(&self, renderer: &Renderer<N>, col: u32) -> Result<Option<Rgb888>, Overflow> {
+        let fast = renderer.fast.as_ref().ok_or(Overflow)?;
+        let u = 2 * col as i32 + 1 - self.width as i32;
+        for sphere in self.spheres.iter().flatten() {
+            if col < sphere.first || col >= sphere.end {
+                continue;
+            }
+            let inside = sphere.span.inside(u);
+            if inside < 0 {
+                continue;
+            }
+            let silhouette = fast.silhouettes[sphere.index].as_ref().ok_or(Overflow)?;
+            let (root, _) = isqrt_u128_top(inside as u128);
+            // √(B² − AC) = σ·√(ρ² − (u − m)²), Q32.
+            let root = (silhouette.sigma as i128 * root as i128) >> 32;
+            let at = |form: (i64, i64)| form.0 as i128 + form.1 as i128 * u as i128;
+            // The near root t = (−B − √disc)/A, as C/(√disc − B): B < 0.
+            let fit = |x: i128| {
+                i64::try_from(x)
+                    .map(I32F32::from_bits)
+                    .map_err(|_| Overflow)
+            };
+            let den = fit(root - at(sphere.b))?;
+            let t = silhouette.c.checked_div(den).ok_or(Overflow)?;
+            let d_l = fit(at(sphere.d_l))?;
+            let n_dot_l = (silhouette.oc_l + t * d_l) * silhouette.inv_radius;
+            let exact = &renderer.exact;
+            return Ok(Some(silhouette.colour.shade(exact.shade(n_dot_l, true))));
+        }
+        Ok(None)
+    }
+}
