@@ -144,7 +144,12 @@ impl Basis<I32F32> {
     pub fn new(camera: &Camera, width: u32, height: u32) -> Option<Self> {
         let eye = Wide3::from_scene(camera.eye);
         let forward = Wide3::from_scene(camera.target).sub(eye).normalized()?;
-        let right = Wide3::from_scene(camera.up).cross(forward).normalized()?;
+        // `up` is normalised first: a short `up` (down to one Q16 DELTA) would
+        // otherwise make `up × f` a few hundred Q32 DELTA long, and its
+        // direction only that precise (a bug found by hard case
+        // `shortest_up_vector_keeps_the_camera_basis_precise`).
+        let up_unit = Wide3::from_scene(camera.up).normalized()?;
+        let right = up_unit.cross(forward).normalized()?;
         let up = forward.cross(right);
         let h: I32F32 = tan_half_fov(camera.fov_deg);
         Some(Self {

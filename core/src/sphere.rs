@@ -16,6 +16,78 @@
 //! `t₀ = q/A`, `t₁ = C/q`. `|q| = |B| + √disc` is a sum of magnitudes, so
 //! the near root `C/q` of a distant sphere keeps its precision instead of
 //! cancelling `−B + √disc`.
+//!
+//! # Error bound of the pipeline
+//!
+//! [`intersect`]'s own bound takes `A`, `B`, `C` as exact. A primary ray
+//! of [`ExactRenderer`](crate::ExactRenderer) (`I32F32`) has inexact
+//! inputs too; this is the whole chain, from the spec's exact ray to the
+//! returned `t`, the hit/miss decision and the shading value `n·L`. Write
+//! `D` for the spec's exact direction of a pixel, `D̃` for the one traced
+//! ([`primary_dir`](crate::ExactRenderer::primary_dir)), `ε = |D̃ − D|`,
+//! `oc = eye − centre`, `A = D·D`, `B = D·oc`, `C = |oc|² − r²` and
+//! `disc = B² − AC`, all exact.
+//!
+//! 1. **Inputs.** `eye`, `centre` and `r` are `I16F16`, so `oc` and `C`
+//!    are exact in `I32F32` (Q16 squares are Q32). `D̃` carries the camera
+//!    basis' error, set once per frame; for the standard scene at 240×240
+//!    `ε` is at most 237 `DELTA` (5.5·10⁻⁸). `Ã = D̃·D̃` and `B̃ = D̃·oc` are
+//!    summed exactly and rounded down once ([`Real::dot3`]):
+//!    ```text
+//!    |Ã − A| ≤ δA = 2|D|·ε + ε² + DELTA
+//!    |B̃ − B| ≤ δB = ε·|oc| + DELTA
+//!    ```
+//! 2. **Decision.** `disc̃ = B̃² − ÃC` is exact in Q64 ([`Real::root_disc`]),
+//!    so `|disc̃ − disc| ≤ |B̃² − B²| + |Ã − A|·|C|`:
+//!    ```text
+//!    |disc̃ − disc| ≤ Δ = δB·(2|B| + δB) + δA·|C|
+//!    ```
+//!    The line's hit/miss is the spec's wherever `|disc| > Δ`. Since
+//!    `disc = A·(r² − ρ²)`, `ρ` the distance from the centre to the line,
+//!    the band where it may differ is `|r − ρ| ≲ Δ/(2rA)`: at most
+//!    1.1·10⁻⁵ scene units for the standard scene at 240×240, a thousandth
+//!    of a pixel.
+//! 3. **t.** For the same root (`±`), with `s = min(√Δ, Δ/√disc)` (from
+//!    `|√x − √y| ≤ √|x − y|` and `≤ |x − y|/(√x + √y)`):
+//!    ```text
+//!    |t̃ − t| ≤ (δB + s)/(A − δA) + t·δA/(A − δA) + K
+//!    ```
+//!    where `K = DELTA + max(U/Ã, t*·U/(|q*| − U))`,
+//!    `U = max(DELTA, √disc̃·2⁻³⁰)`, is [`intersect`]'s own bound. Away from
+//!    tangency this is first order in `ε`. Near tangency `s = √Δ` takes
+//!    over and the error grows like `√Δ/A`, the square root of the
+//!    discriminant's error. That comes from the geometry (moving a tangent
+//!    line by `Δ` moves its double root by `√Δ/A`), not from the rounding.
+//!    For the standard scene at 240×240 the bound is 5·10⁻⁷·t (median) and
+//!    5·10⁻⁵·t at worst, at the silhouettes. A root within its bound of an
+//!    end of the range (`t` near 0: the eye within that of the surface) may
+//!    be taken or dropped either way. `T_MAX` is above every hit of a
+//!    validated scene.
+//! 4. **Shading, `n·L`.** The renderer forms `((oc + t̃·D̃)·L̃)·(1/r)`:
+//!    three rounded products, a dot product rounded once, `1/r` within one
+//!    `DELTA`, and one more rounded product. `L̃` is the light direction
+//!    normalised once per frame: its length is an integer root in Q32
+//!    (exact to one `DELTA` below 1, to 2⁻³⁰ relative above), then each
+//!    component is divided (within one `DELTA`), so
+//!    `ε_L = |L̃ − L| ≤ max(DELTA/|toward|, 2⁻³⁰) + √3·DELTA`. With
+//!    `p = oc + t·D` (`|p| = r`) and `|p̃ − p| ≤ √3·DELTA + |t̃ − t|·|D̃| + t·ε`:
+//!    ```text
+//!    |n·L̃ − n·L| ≤ (|p̃ − p|·(1 + ε_L) + r·ε_L + DELTA)·(1/r + DELTA) + r·DELTA + DELTA
+//!    ```
+//!    The `|t̃ − t|·|D|/r` term dominates. For the standard scene at
+//!    240×240 the bound is 4·10⁻⁶ (median) and 6·10⁻⁴ at worst, at a
+//!    silhouette: 0.15 of an 8-bit step. Clamping to [0, 1] cannot increase
+//!    the error, and the conversion to Q31 truncates by less than 2⁻³¹.
+//!
+//! `tests/tests/agreement.rs` holds random valid scenes to exactly these
+//! bounds against the f64 reference, with `ε` measured per pixel, and
+//! `tests/tests/hard_cases.rs` does the same at the silhouette of every
+//! radius from 2⁻¹⁶ to 1024. The camera basis itself is not bounded here:
+//! `ε` is an input. For a valid but very short `up` vector (|up| of a few
+//! `DELTA` at a small angle to the view) `ε` reaches 10⁻³, because
+//! `up × f` is rounded to Q32 before it is normalised
+//! (`shortest_up_vector_keeps_the_camera_basis_precise`, ignored until
+//! that is fixed).
 
 use crate::{Interval, Real, Rgb, Vec3};
 use fixed::types::I16F16;

@@ -46,7 +46,7 @@ use fixray::{Camera, ExactRenderer, Light, Rgb, Scene, Sky, Sphere, Vec3, I16F16
 use fixray_tests::bounds::{self, check_nearest, sphere_ray, Expect, DELTA};
 use fixray_tests::{ref_scene, FrameBuffer, Vec3 as F3};
 use proptest::prelude::*;
-use proptest::test_runner::{Config, FileFailurePersistence, TestRunner};
+use proptest::test_runner::{Config, FileFailurePersistence, TestRng, TestRunner};
 
 const COORD_BITS: i64 = 1 << 26; // 1024 in I16F16
 
@@ -257,7 +257,7 @@ fn config(cases: u32) -> Config {
 }
 
 proptest! {
-    #![proptest_config(config(256))]
+    #![proptest_config(config(1024))]
 
     /// Hit/miss, `t` and n·L of every pixel of random valid one-sphere
     /// scenes, within the pipeline's bounds. Guards against any slip that
@@ -270,15 +270,84 @@ proptest! {
     }
 }
 
+/// A one-sphere case with two more spheres within a few radii of the
+/// first (overlapping, touching or apart), of any radius.
+fn case3() -> impl Strategy<Value = Option<(Scene<3>, u32, u32)>> {
+    let offset = || [-3.0f64..3.0, -3.0f64..3.0, -3.0f64..3.0];
+    (case(), [(offset(), radius()), (offset(), radius())]).prop_map(|(case, extra)| {
+        let scene = case.scene?;
+        let first = scene.spheres()[0];
+        let c = first.centre;
+        let centre = [c.x, c.y, c.z].map(|x| x.to_bits() as i64);
+        let r = first.radius.to_bits() as i64;
+        let [one, two] = extra.map(|(offset, radius)| {
+            Sphere::new(
+                vec3(near(centre, r, offset)),
+                I16F16::from_bits(radius as i32),
+                first.albedo,
+            )
+        });
+        let spheres = [first, one, two];
+        Scene::new(*scene.camera(), None, spheres, *scene.light(), *scene.sky())
+            .ok()
+            .map(|scene| (scene, case.width, case.height))
+    })
+}
+
+/// The nearest of three spheres: every pixel's hit/miss and `t` against
+/// the reference's nearest hit, by [`check_nearest`].
+fn check_three(scene: &Scene<3>, width: u32, height: u32) -> Result<(), TestCaseError> {
+    let Ok(renderer) = ExactRenderer::new(scene, Size::new(width, height)) else {
+        return Ok(());
+    };
+    let reference = ref_scene(scene);
+    let eye = reference.camera.eye;
+    for row in 0..height {
+        for col in 0..width {
+            let dir = reference.camera.primary_ray_dir(col, row, width, height);
+            let dir_core = f3(renderer.primary_dir(col, row));
+            let verdicts: Vec<Expect> = reference
+                .spheres
+                .iter()
+                .map(|s| sphere_ray(eye, s.centre, s.radius, dir, dir_core).expect)
+                .collect();
+            let core_t = renderer.hit_t(col, row).map(|t| t.to_num::<f64>());
+            check_nearest(core_t, &verdicts).map_err(|e| {
+                TestCaseError::fail(format!(
+                    "{e}; pixel ({col}, {row}) of {width}x{height}: {verdicts:?}"
+                ))
+            })?;
+        }
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(config(512))]
+
+    /// Three spheres, often overlapping or touching: the nearest hit's
+    /// `t` within the largest of the bounds, and hit/miss decided as for
+    /// one. Guards against a slip in the range narrowing between spheres
+    /// (`range.max = t`) that drops a nearer hit or keeps a farther one.
+    #[test]
+    fn nearest_of_three_spheres_agrees_with_f64_within_the_bound(case in case3()) {
+        if let Some((scene, width, height)) = case {
+            check_three(&scene, width, height)?;
+        }
+    }
+}
+
 /// The same check over a fixed sample, printing how close the core comes
 /// to its bounds (run with `--nocapture`): the bound is not vacuous when
 /// the worst `|t̃ − t|/bound` is not far below 1.
 #[test]
 fn agreement_report() {
-    let mut runner = TestRunner::new(Config {
+    let config = Config {
         failure_persistence: None,
         ..Config::with_cases(64)
-    });
+    };
+    let rng = TestRng::deterministic_rng(config.rng_algorithm);
+    let mut runner = TestRunner::new_with_rng(config, rng);
     let total = std::cell::RefCell::new(Stats::default());
     runner
         .run(&case(), |case| {
@@ -296,128 +365,4 @@ fn agreement_report() {
         })
         .unwrap();
     println!("{:#?}", total.borrow());
-}
-
-#[test]
-fn zz_explore_basis() {
-    let white = Rgb::new(U1F31::ONE, U1F31::ONE, U1F31::ONE);
-    let sphere = Sphere::new(Vec3::lit("0", "0", "0"), I16F16::lit("1"), white);
-    let light = Light::new(Vec3::lit("0", "1", "0"), U1F31::ZERO);
-    let d = I16F16::DELTA;
-    let cams = [
-        (
-            "standard",
-            Camera::new(
-                Vec3::lit("0.3", "0.7", "-5"),
-                Vec3::lit("0", "0", "0"),
-                Vec3::lit("0", "1", "0"),
-                I16F16::lit("40"),
-            ),
-        ),
-        (
-            "tiny up",
-            Camera::new(
-                Vec3::lit("0.3", "0.7", "-5"),
-                Vec3::lit("0", "0", "0"),
-                Vec3::new(d, d * 3, d),
-                I16F16::lit("40"),
-            ),
-        ),
-        (
-            "tiny view",
-            Camera::new(
-                Vec3::lit("0.3", "0.7", "-5"),
-                Vec3::new(
-                    I16F16::lit("0.3") + d,
-                    I16F16::lit("0.7") + d * 2,
-                    I16F16::lit("-5") + d * 3,
-                ),
-                Vec3::lit("0", "1", "0"),
-                I16F16::lit("40"),
-            ),
-        ),
-        (
-            "up near view, tiny",
-            Camera::new(
-                Vec3::lit("0", "0", "-5"),
-                Vec3::lit("0", "0", "0"),
-                Vec3::new(d, d * 2, d * 256),
-                I16F16::lit("40"),
-            ),
-        ),
-        (
-            "down, up = DELTA",
-            Camera::new(
-                Vec3::lit("0", "5", "0"),
-                Vec3::lit("0.0225", "0", "0.01"),
-                Vec3::new(I16F16::ZERO, d, I16F16::ZERO),
-                I16F16::lit("40"),
-            ),
-        ),
-        (
-            "down, up = 1",
-            Camera::new(
-                Vec3::lit("0", "5", "0"),
-                Vec3::lit("0.0225", "0", "0.01"),
-                Vec3::lit("0", "1", "0"),
-                I16F16::lit("40"),
-            ),
-        ),
-        (
-            "up near view, big",
-            Camera::new(
-                Vec3::lit("0", "0", "-5"),
-                Vec3::lit("0", "0", "0"),
-                Vec3::new(d * 65536, d * 65536 * 2, d * 65536 * 256),
-                I16F16::lit("40"),
-            ),
-        ),
-    ];
-    for (name, cam) in cams {
-        let Ok(scene) = Scene::new(cam, None, [sphere], light, Sky::new(white, white)) else {
-            println!("{name}: refused");
-            continue;
-        };
-        let r = ExactRenderer::new(&scene, Size::new(240, 240)).unwrap();
-        let reference = ref_scene(&scene);
-        let mut worst = 0f64;
-        for (c, row) in [(0, 0), (239, 0), (0, 239), (239, 239), (120, 120)] {
-            let dir = reference.camera.primary_ray_dir(c, row, 240, 240);
-            worst = worst.max((f3(r.primary_dir(c, row)) - dir).length());
-        }
-        println!(
-            "{name}: max |D~ - D| = {worst:e} = {} DELTA; pixel pitch {:e}",
-            worst / DELTA,
-            2.0 * 0.364 / 240.0
-        );
-    }
-}
-
-#[test]
-fn zz_explore_bar() {
-    use embedded_graphics::pixelcolor::Rgb565;
-    let d = I16F16::DELTA;
-    let base = fixray::scenes::table();
-    for (name, up) in [
-        ("up=DELTA", Vec3::new(I16F16::ZERO, d, I16F16::ZERO)),
-        ("up=1", Vec3::lit("0", "1", "0")),
-    ] {
-        let cam = Camera::new(
-            Vec3::lit("0", "6", "0"),
-            Vec3::lit("0.03", "0", "0.01"),
-            up,
-            I16F16::lit("40"),
-        );
-        let scene = base.with_camera(cam).unwrap();
-        for n in [240u32, 1024] {
-            let r = ExactRenderer::new(&scene, Size::new(n, n)).unwrap();
-            let mut frame = FrameBuffer::new(n, n, Rgb565::BLACK);
-            r.draw(&mut frame).unwrap_or_else(|never| match never {});
-            let c = fixray_tests::compare_rgb565(
-                &frame,
-                &fixray_tests::render_reference(&ref_scene(&scene), n, n),
-            );
-            println!("{name} {n}: {c}");
-        }
-    }
 }
