@@ -209,12 +209,6 @@ impl RowSpan {
         let end = if last < 0 { 0 } else { last + 1 };
         (clip(first), clip(end))
     }
-
-    /// `ρ² − (u − m)²` at pixel coordinate `u`, Q64: the conic over `|uu|`.
-    pub fn inside(&self, u: i32) -> i128 {
-        let x = ((u as i64) << 32) as i128 - self.m as i128;
-        self.rho_sq - x * x
-    }
 }
 
 /// `⌈x / 2³³⌉` for a Q32 value `x`: a `u` bound halved into columns.

@@ -38,6 +38,7 @@ mod exact;
 pub mod interval;
 pub mod isqrt;
 mod light;
+mod lut;
 #[cfg(feature = "orbit")]
 pub mod orbit;
 pub mod plane;
@@ -46,6 +47,7 @@ mod render;
 pub mod scene;
 pub mod scenes;
 pub mod sphere;
+mod sphere_row;
 mod table;
 pub mod trig;
 pub mod variants;

@@ -14,9 +14,10 @@
 
 use crate::checker::{Axis, AxisRow};
 use crate::color::Scaled255;
-use crate::conic::{Conic, Lin, Overflow, RowSpan, Spans};
+use crate::conic::{Conic, Lin, Overflow, Spans};
 use crate::exact::ExactRenderer;
 use crate::isqrt::isqrt_u128_top;
+use crate::sphere_row::{SphereForms, SphereStep};
 use crate::vec3::V3;
 use crate::{Scene, SceneError, LINE_PIXELS};
 use core::ops::Range;
@@ -65,17 +66,8 @@ struct Fast<const N: usize> {
 struct Silhouette {
     /// The discriminant `B² − A·C` over `|uu|`.
     spans: Spans,
-    /// `√|uu|`, Q32: the discriminant's root is `sigma·√(ρ² − (u − m)²)`.
-    sigma: i64,
-    /// `B = D·oc`.
-    b: Lin,
-    /// `D·L`.
-    d_l: Lin,
-    /// `C = |oc|² − r²`.
-    c: I32F32,
-    /// `oc·L`.
-    oc_l: I32F32,
-    inv_radius: I32F32,
+    /// What [`SphereStep`] needs.
+    forms: SphereForms,
     colour: Scaled255,
 }
 
@@ -236,6 +228,15 @@ impl<const N: usize> Fast<N> {
         let a = Conic::product(&d[0], &d[0])?
             .add(&Conic::product(&d[1], &d[1])?)?
             .add(&Conic::product(&d[2], &d[2])?)?;
+        // The pixel loop keeps A = D·D in [1, 2) (its 1/A table); A is
+        // convex, so its largest value is at a corner.
+        let (w, h) = (exact.size.width as i128, exact.size.height as i128);
+        for (u, v) in [(1 - w, 1 - h), (1 - w, h - 1), (w - 1, 1 - h), (w - 1, h - 1)] {
+            let at = a.uu * u * u + a.uv * u * v + a.vv * v * v + a.u * u + a.v * v + a.c;
+            if at >= 2 << 64 {
+                return None;
+            }
+        }
         let light = exact.light;
         let margin = I32F32::from_bits(1 << 24);
         let table = exact.table.as_ref();
@@ -263,17 +264,22 @@ impl<const N: usize> Fast<N> {
                 }
             }
             let b = dot_lin(sphere.oc)?;
+            let d_l = dot_lin(light)?;
             let disc = Conic::product(&b, &b)?.sub(&a.scale(bits(sphere.c))?)?;
             let spans = disc.spans()?;
             let (sigma, _) = isqrt_u128_top(spans.scale as u128);
+            let g = a
+                .scale(bits(sphere.oc.dot(light)))?
+                .sub(&Conic::product(&b, &d_l)?)?;
             *slot = Some(Silhouette {
                 spans,
-                sigma: i64::try_from(sigma).ok()?,
-                b,
-                d_l: dot_lin(light)?,
-                c: sphere.c,
-                oc_l: sphere.oc.dot(light),
-                inv_radius: sphere.inv_radius,
+                forms: SphereForms {
+                    g,
+                    a,
+                    d_l,
+                    sigma: i64::try_from(sigma).ok()?,
+                    inv_radius: bits(sphere.inv_radius),
+                },
                 colour: sphere.colour,
             });
         }
@@ -373,13 +379,12 @@ impl<const N: usize> Fast<N> {
             };
             let (first, end) = span.cols(size.width, 1);
             if first < end {
+                let u0 = 2 * first as i32 + 1 - size.width as i32;
                 *slot = Some(SphereRow {
                     index,
                     first,
                     end,
-                    span,
-                    b: silhouette.b.row(v)?,
-                    d_l: silhouette.d_l.row(v)?,
+                    step: SphereStep::new(&silhouette.forms, &span, v, u0),
                 });
             }
         }
@@ -411,15 +416,15 @@ fn radius_of(radius_sq: I32F32) -> I32F32 {
     I32F32::from_bits(root as i64)
 }
 
-/// A sphere on one row: its (padded) columns and its forms there.
+/// A sphere on one row: its (padded) columns and its stepped state.
 #[derive(Clone, Copy, Debug)]
 struct SphereRow {
     index: usize,
     first: u32,
     end: u32,
-    span: RowSpan,
-    b: (i64, i64),
-    d_l: (i64, i64),
+    /// `Err`: a value outside the fast formats; the exact path traces
+    /// these pixels.
+    step: Result<SphereStep, Overflow>,
 }
 
 /// The table on one row: its region and the two axes.
@@ -599,35 +604,25 @@ impl<const N: usize> RowWalk<N> {
     }
 
     /// The first sphere (in power order) that pixel `col` hits, shaded.
-    fn sphere_pixel(&self, renderer: &Renderer<N>, col: u32) -> Result<Option<Rgb888>, Overflow> {
+    /// Every sphere whose columns hold `col` steps once.
+    fn sphere_pixel(&mut self, renderer: &Renderer<N>, col: u32) -> Result<Option<Rgb888>, Overflow> {
         let fast = renderer.fast.as_ref().ok_or(Overflow)?;
-        let u = 2 * col as i32 + 1 - self.width as i32;
-        for sphere in self.spheres.iter().flatten() {
+        let mut hit = None;
+        for sphere in self.spheres.iter_mut().flatten() {
             if col < sphere.first || col >= sphere.end {
                 continue;
             }
-            let inside = sphere.span.inside(u);
-            if inside < 0 {
+            let step = sphere.step.as_mut().map_err(|overflow| *overflow)?;
+            let Some(n_dot_l) = step.next() else {
                 continue;
-            }
-            let silhouette = fast.silhouettes[sphere.index].as_ref().ok_or(Overflow)?;
-            let (root, _) = isqrt_u128_top(inside as u128);
-            // √(B² − AC) = σ·√(ρ² − (u − m)²), Q32.
-            let root = (silhouette.sigma as i128 * root as i128) >> 32;
-            let at = |form: (i64, i64)| form.0 as i128 + form.1 as i128 * u as i128;
-            // The near root t = (−B − √disc)/A, as C/(√disc − B): B < 0.
-            let fit = |x: i128| {
-                i64::try_from(x)
-                    .map(I32F32::from_bits)
-                    .map_err(|_| Overflow)
             };
-            let den = fit(root - at(sphere.b))?;
-            let t = silhouette.c.checked_div(den).ok_or(Overflow)?;
-            let d_l = fit(at(sphere.d_l))?;
-            let n_dot_l = (silhouette.oc_l + t * d_l) * silhouette.inv_radius;
-            let exact = &renderer.exact;
-            return Ok(Some(silhouette.colour.shade(exact.shade(n_dot_l, true))));
+            if hit.is_none() {
+                let silhouette = fast.silhouettes[sphere.index].as_ref().ok_or(Overflow)?;
+                let n_dot_l = I32F32::from_bits(n_dot_l << 2);
+                let exact = &renderer.exact;
+                hit = Some(silhouette.colour.shade(exact.shade(n_dot_l, true)));
+            }
         }
-        Ok(None)
+        Ok(hit)
     }
 }

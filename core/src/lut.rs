@@ -1,0 +1,83 @@
+//! The two lookup tables of the sphere pixel loop: `√(1 − ξ²)` and `1/a`.
+//!
+//! Both are built at compile time by integer arithmetic (no float), and read
+//! with linear interpolation, which replaces a square root and a division
+//! per pixel by one multiply each (on a Cortex-M0 both are library calls of
+//! hundreds of instructions). Each function states its error bound, tested
+//! against the exact value in `fixray-tests` (`lut.rs`) at every table knot
+//! and between.
+
+use crate::isqrt::isqrt_u64;
+
+/// Intervals of the circle table on `ξ ∈ [0, 1]`.
+const CIRCLE_STEPS: usize = 1024;
+/// Intervals of the reciprocal table on `a ∈ [1, 2)`.
+const RECIP_STEPS: usize = 1024;
+
+/// `√(1 − (i/1024)²)` in Q30, rounded down.
+static CIRCLE: [u32; CIRCLE_STEPS + 1] = circle_table();
+/// `1/(1 + i/1024)` in Q31, rounded down.
+static RECIP: [u32; RECIP_STEPS + 1] = recip_table();
+
+const fn circle_table() -> [u32; CIRCLE_STEPS + 1] {
+    let mut table = [0; CIRCLE_STEPS + 1];
+    let mut i = 0;
+    while i <= CIRCLE_STEPS {
+        // ξ = i/1024 in Q30 is i·2²⁰; 1 − ξ² in Q60.
+        let xi = (i as u64) << 20;
+        table[i] = isqrt_u64((1 << 60) - xi * xi);
+        i += 1;
+    }
+    table
+}
+
+const fn recip_table() -> [u32; RECIP_STEPS + 1] {
+    let mut table = [0; RECIP_STEPS + 1];
+    let mut i = 0;
+    while i <= RECIP_STEPS {
+        // a = 1 + i/1024 in Q30 is 2³⁰ + i·2²⁰; 1/a in Q31 is 2⁶¹/a.
+        let a = (1u64 << 30) + ((i as u64) << 20);
+        let q = (1u64 << 61) / a;
+        table[i] = if q > u32::MAX as u64 { u32::MAX } else { q as u32 };
+        i += 1;
+    }
+    table
+}
+
+/// `|ξ|` up to which [`circle`] is within its bound: beyond it the curve
+/// bends too fast for linear interpolation (its second derivative is
+/// `(1 − ξ²)^(−3/2)`), and the caller takes the exact root.
+pub(crate) const CIRCLE_LIMIT_Q30: u32 = 943 << 20; // ξ ≤ 0.9209
+
+/// `√(1 − ξ²)` for `ξ` in Q30 with `ξ ≤` [`CIRCLE_LIMIT_Q30`], in Q30.
+///
+/// Linear interpolation between knots `h = 1/1024` apart is within
+/// `h²/8 · max|f''| = h²/8 · (1 − 0.9219²)^(−3/2) < 2.1·10⁻⁶` of the
+/// curve (the last interval used ends at 944/1024 = 0.9219), plus two Q30
+/// units of rounding.
+pub(crate) fn circle(xi_q30: u32) -> u32 {
+    let index = (xi_q30 >> 20) as usize;
+    let frac = (xi_q30 >> 10) & 0x3ff;
+    let (Some(&left), Some(&right)) = (CIRCLE.get(index), CIRCLE.get(index + 1)) else {
+        return 0;
+    };
+    // The curve falls: left ≥ right, and (left − right)·frac < 2³² for
+    // every interval up to the limit (left − right < 2²².)
+    left - (((left - right) * frac) >> 10)
+}
+
+/// `1/a` for `a ∈ [1, 2)` in Q30 (`2³⁰ ≤ a < 2³¹`), in Q31.
+///
+/// Linear interpolation between knots `h = 1/1024` apart is within
+/// `h²/8 · max|f''| = h²/8 · 2 < 2.4·10⁻⁷` of `1/a`, plus two Q31 units of
+/// rounding. Values outside `[1, 2)` are clamped to it.
+pub(crate) fn recip(a_q30: u32) -> u32 {
+    let offset = a_q30.clamp(1 << 30, (1 << 31) - 1) - (1 << 30);
+    let index = (offset >> 20) as usize;
+    let frac = (offset >> 10) & 0x3ff;
+    let (Some(&left), Some(&right)) = (RECIP.get(index), RECIP.get(index + 1)) else {
+        return 1 << 30;
+    };
+    // left − right < 2²¹, so the product stays below 2³¹.
+    left - (((left - right) * frac) >> 10)
+}

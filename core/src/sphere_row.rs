@@ -1,0 +1,165 @@
+//! One sphere along one row: inside-ness and `n·L`, stepped pixel to pixel.
+//!
+//! On row `v`, with `u = 2·col + 1 − W`, the sphere's discriminant is
+//! `B² − A·C = σ²·(ρ² − (u − m)²)` ([`conic::Spans`](crate::conic)); with
+//! `ξ = (u − m)/ρ` its root is `σ·ρ·√(1 − ξ²)` and the pixel is inside the
+//! silhouette iff `|ξ| ≤ 1`. The near hit's normal gives
+//!
+//! `n·L = (G − σ·√disc·(D·L)/σ)/(r·A) = (g − √(1 − ξ²)·k)/A`
+//!
+//! with `G = A·(oc·L) − B·(D·L)` (quadratic in `u`), `g = G/r`,
+//! `k = σ·ρ·(D·L)/r` (linear) and `A = D·D` (quadratic). Written so, both
+//! terms are at most `A` in size: `g/A` is the component along `L` of the
+//! ray's closest approach to the centre over `r`, `k·√(1−ξ²)/A` that of
+//! half the chord. The textbook `(oc·L + t·(D·L))/r` adds two terms of size
+//! `|oc|/r` that cancel, and loses that factor in precision.
+//!
+//! Per pixel, `ξ` and `k` step by constant differences, `g` and `A` by
+//! second differences (exact integer additions: the only error is the
+//! rounding of the row's start values and differences, stated at each
+//! field); `√(1 − ξ²)` and `1/A` come from [`lut`](crate::lut).
+
+use crate::conic::{Conic, Lin, Overflow, RowSpan};
+use crate::isqrt::isqrt_u64;
+use crate::lut::{circle, recip, CIRCLE_LIMIT_Q30};
+
+/// The per-frame forms of one sphere that the row set-up needs.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct SphereForms {
+    /// `G = A·(oc·L) − B·(D·L)`, Q64.
+    pub g: Conic,
+    /// `A = D·D`, Q64.
+    pub a: Conic,
+    /// `D·L`, Q32.
+    pub d_l: Lin,
+    /// `σ = √|uu|` of the discriminant, Q32.
+    pub sigma: i64,
+    /// `1/r`, Q32.
+    pub inv_radius: i64,
+}
+
+/// The stepped state of one sphere on one row.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct SphereStep {
+    /// `ξ`, Q28. Its difference is rounded down by under one unit, so after
+    /// `n` pixels `ξ` is within `n + 1` units (`n·3.7·10⁻⁹`).
+    xi: i32,
+    d_xi: i32,
+    /// `g`, Q61, with first and second differences: after `n` pixels within
+    /// `n²` units of Q61 (`n²·4.3·10⁻¹⁹`, negligible for `n ≤ 4096`).
+    g: i64,
+    d_g: i64,
+    dd_g: i64,
+    /// `A`, Q61, likewise.
+    a: i64,
+    d_a: i64,
+    dd_a: i64,
+    /// `k`, Q29: within `n + 1` units after `n` pixels (`n·1.9·10⁻⁹`).
+    k: i32,
+    d_k: i32,
+}
+
+/// A polynomial `c2·u² + c1·u + c0` on one row (Q64), from a conic.
+fn row_poly(form: &Conic, v: i32) -> Option<(i128, i128, i128)> {
+    let v = v as i128;
+    let c1 = form.uv.checked_mul(v)?.checked_add(form.u)?;
+    let c0 = form
+        .vv
+        .checked_mul(v * v)?
+        .checked_add(form.v.checked_mul(v)?)?
+        .checked_add(form.c)?;
+    Some((form.uu, c1, c0))
+}
+
+/// Value, first and second difference (step 2 in `u`) at `u0`, Q64.
+fn differences((c2, c1, c0): (i128, i128, i128), u0: i32) -> Option<(i128, i128, i128)> {
+    let u0 = u0 as i128;
+    let value = c2
+        .checked_mul(u0 * u0)?
+        .checked_add(c1.checked_mul(u0)?)?
+        .checked_add(c0)?;
+    // q(u + 2) − q(u) = c2·(4u + 4) + 2·c1; its own difference is 8·c2.
+    let first = c2.checked_mul(4 * u0 + 4)?.checked_add(c1.checked_mul(2)?)?;
+    let second = c2.checked_mul(8)?;
+    Some((value, first, second))
+}
+
+impl SphereStep {
+    /// The state at pixel coordinate `u0` of row `v`.
+    pub fn new(forms: &SphereForms, span: &RowSpan, v: i32, u0: i32) -> Result<Self, Overflow> {
+        Self::try_new(forms, span, v, u0).ok_or(Overflow)
+    }
+
+    fn try_new(forms: &SphereForms, span: &RowSpan, v: i32, u0: i32) -> Option<Self> {
+        if span.rho < 1 << 31 {
+            // ρ under half a `u` unit (a quarter pixel): ξ would leave Q28's
+            // range within the padded span. The exact path takes it.
+            return None;
+        }
+        let rho = span.rho as i128;
+        let to_i32 = |x: i128| i32::try_from(x).ok();
+        let to_i64 = |x: i128| i64::try_from(x).ok();
+        // ξ = (u − m)/ρ in Q28: (Q32 · 2²⁸)/Q32.
+        let offset = ((u0 as i128) << 32) - span.m as i128;
+        let xi = to_i32(offset.checked_mul(1 << 28)? / rho)?;
+        let d_xi = to_i32((2i128 << 60) / rho)?;
+        // g = G/r: Q64 · Q32 (1/r) = Q96, to Q61.
+        let by_radius = |x: i128| -> Option<i64> {
+            let wide = x.checked_mul(forms.inv_radius as i128)?;
+            to_i64(wide >> 35)
+        };
+        let (g, d_g, dd_g) = differences(row_poly(&forms.g, v)?, u0)?;
+        let (a, d_a, dd_a) = differences(row_poly(&forms.a, v)?, u0)?;
+        // k = ρ·σ·(D·L)/r: ρ·σ (Q64 → Q32), times 1/r (Q32), times D·L.
+        let rho_sigma = rho.checked_mul(forms.sigma as i128)? >> 32;
+        let factor = rho_sigma.checked_mul(forms.inv_radius as i128)? >> 32;
+        let (d_l, d_l_u) = forms.d_l.row(v)?;
+        let d_l_at = (d_l as i128).checked_add((d_l_u as i128).checked_mul(u0 as i128)?)?;
+        // Q32 · Q32 = Q64, to Q29.
+        let k = to_i32(factor.checked_mul(d_l_at)? >> 35)?;
+        let d_k = to_i32(factor.checked_mul(2 * d_l_u as i128)? >> 35)?;
+        Some(Self {
+            xi,
+            d_xi,
+            g: by_radius(g)?,
+            d_g: by_radius(d_g)?,
+            dd_g: by_radius(dd_g)?,
+            a: to_i64(a >> 3)?,
+            d_a: to_i64(d_a >> 3)?,
+            dd_a: to_i64(dd_a >> 3)?,
+            k,
+            d_k,
+        })
+    }
+
+    /// `n·L` (Q30) at the current pixel if it is inside the silhouette,
+    /// then steps to the next pixel.
+    pub fn next(&mut self) -> Option<i64> {
+        let xi = self.xi.unsigned_abs();
+        let g = self.g;
+        let a = self.a;
+        let k = self.k;
+        self.xi = self.xi.wrapping_add(self.d_xi);
+        self.g = self.g.wrapping_add(self.d_g);
+        self.d_g = self.d_g.wrapping_add(self.dd_g);
+        self.a = self.a.wrapping_add(self.d_a);
+        self.d_a = self.d_a.wrapping_add(self.dd_a);
+        self.k = self.k.wrapping_add(self.d_k);
+        if xi > 1 << 28 {
+            return None;
+        }
+        let xi = xi << 2; // Q30
+        let root = if xi <= CIRCLE_LIMIT_Q30 {
+            circle(xi)
+        } else {
+            // Near the rim the curve is too steep for the table.
+            let xi = xi as u64;
+            isqrt_u64((1 << 60) - xi * xi)
+        };
+        // Q30 · Q29 → Q30.
+        let chord = (root as i64 * k as i64) >> 29;
+        let num = (g >> 31) - chord;
+        let inv_a = recip((a >> 31) as u32) as i64; // Q31
+        Some((num * inv_a) >> 31)
+    }
+}
