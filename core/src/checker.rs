@@ -3,30 +3,98 @@
 //!
 //! On a row, the table point of pixel `u` has coordinate
 //! `x(u) = e + offset·D(u)/w(u)` (`e` the eye's coordinate, `w = −D_y`,
-//! both `D` and `w` linear in `u`), a Möbius function: monotone wherever
-//! `w` keeps its sign, which it does across the row's table region. So the
-//! floor of `x` and whether `|x| ≤ half_extent` change only at a few
-//! *breakpoints*, the integers and `±half_extent`. [`Axis`] walks them in
-//! the order the row meets them, one division per breakpoint: `x(u) = X`
-//! is the linear equation `offset·D(u) + (e − X)·w(u) = 0`, solved exactly
-//! in Q64 and rounded to Q32 of `u` (2⁻³³ of a pixel), so a pixel changes
-//! side only if its centre is within that of the exact crossing.
+//! both `D` and `w` linear in `u`), monotone wherever `w` keeps its sign,
+//! which it does across the row's table region. So the floor of `x` and
+//! whether `|x| ≤ half_extent` change only at a few *breakpoints*, the
+//! integers and `±half_extent`, and [`Axis`] walks them in the order the row
+//! meets them.
+//!
+//! - Without roll (`w` constant along every row, as for any camera whose
+//!   `up` is vertical) the row has one depth `t = offset/w`, `x(u)` is linear
+//!   (`x_c + slope·u`), and the breakpoint `X` is crossed at
+//!   `u* = (X − x_c)·u_step` with `u_step = 1/slope = w/(offset·D_u)`: one
+//!   multiply per breakpoint, and one addition from an integer to the next.
+//! - With roll, `x(u)` is a Möbius function and `u*` solves
+//!   `offset·D(u) + (e − X)·w(u) = 0` exactly in Q64: one division per
+//!   breakpoint.
+//!
+//! Either way `u*` is Q32 of `u` (2⁻³³ of a pixel): a pixel changes side
+//! only if its centre is that close to the exact crossing.
 
 use crate::conic::ratio_q32;
+
+/// How `x(u)` depends on `u` along the row.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum AxisMap {
+    /// `x = c + slope·u` (Q32), crossed at `u* = (X − c)·u_step` (Q32).
+    Linear { c: i64, slope: i64, u_step: i64 },
+    /// `x = e + offset·D(u)/w(u)`: `offset·D` (Q64) and `w` (Q32) at `u = 0`
+    /// and per unit of `u`.
+    Mobius {
+        off_d: (i128, i128),
+        w: (i64, i64),
+        eye: i64,
+    },
+}
+
+impl AxisMap {
+    /// `x` at pixel coordinate `u`, Q32.
+    fn value(&self, u: i64) -> Option<i64> {
+        match *self {
+            AxisMap::Linear { c, slope, .. } => {
+                i64::try_from(c as i128 + slope as i128 * u as i128).ok()
+            }
+            AxisMap::Mobius { off_d, w, eye } => {
+                let num = off_d.0.checked_add(off_d.1.checked_mul(u as i128)?)?;
+                let den = (w.0 as i128 + w.1 as i128 * u as i128).checked_mul(1 << 32)?;
+                ratio_q32(num, den)?.checked_add(eye)
+            }
+        }
+    }
+
+    /// Whether `x` grows with `u`, or `None` if it is constant on the row.
+    fn increasing(&self, offset_positive: bool) -> Option<bool> {
+        let slope = match *self {
+            AxisMap::Linear { slope, .. } => slope as i128,
+            // dx/du has the sign of offset·(D_u·w_0 − D_0·w_u), for every u.
+            AxisMap::Mobius { off_d, w, .. } => {
+                let slope = (off_d.1 >> 32) * w.0 as i128 - (off_d.0 >> 32) * w.1 as i128;
+                if offset_positive {
+                    slope
+                } else {
+                    -slope
+                }
+            }
+        };
+        (slope != 0).then_some(slope > 0)
+    }
+
+    /// The `u` (Q32) where `x(u) = value`, if the row reaches it.
+    fn crossing(&self, value: i64) -> Option<Option<i64>> {
+        match *self {
+            AxisMap::Linear { c, u_step, .. } => {
+                let gap = value as i128 - c as i128;
+                Some(i64::try_from((gap * u_step as i128) >> 32).ok())
+            }
+            AxisMap::Mobius { off_d, w, eye } => {
+                // offset·D(u) + (e − X)·w(u) = α + β·u, Q64.
+                let gap = eye.checked_sub(value)? as i128;
+                let alpha = off_d.0.checked_add(gap.checked_mul(w.0 as i128)?)?;
+                let beta = off_d.1.checked_add(gap.checked_mul(w.1 as i128)?)?;
+                Some(ratio_q32(alpha.checked_neg()?, beta))
+            }
+        }
+    }
+}
 
 /// One table coordinate (x or z) along one row.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Axis {
-    /// `offset·D` at `u = 0` and per unit of `u`, Q64.
-    off_d: (i128, i128),
-    /// `w` at `u = 0` and per unit of `u`, Q32.
-    w: (i64, i64),
-    /// The eye's coordinate, Q32.
-    eye: i64,
+    map: AxisMap,
     /// `half_extent`, Q32.
     half: i64,
-    /// Whether the coordinate grows with the column.
-    increasing: bool,
+    /// Whether the coordinate grows with the column (`None`: constant).
+    increasing: Option<bool>,
     width: u32,
     /// A value just past the last breakpoint (or the first pixel's value).
     probe: i64,
@@ -37,75 +105,58 @@ pub(crate) struct Axis {
     /// The first column past the next breakpoint (`u32::MAX`: none).
     pub next_col: u32,
     next_value: i64,
-}
-
-/// The parts of one axis on one row (all Q32 unless said otherwise).
-pub(crate) struct AxisRow {
-    /// `offset` (the eye's height over the table).
-    pub offset: i64,
-    /// `D`'s component on this row: at `u = 0`, per unit of `u`.
-    pub dir: (i64, i64),
-    /// `w = −D_y` on this row: at `u = 0`, per unit of `u`.
-    pub w: (i64, i64),
-    pub eye: i64,
-    pub half: i64,
-    pub width: u32,
+    /// The last integer breakpoint and its `u*`, for stepping to the next
+    /// one by `u_step` (linear map only).
+    last_line: Option<(i64, i64)>,
 }
 
 impl Axis {
     /// The axis from column `first_col` on (a column of the table region).
-    pub fn new(parts: &AxisRow, first_col: u32) -> Option<Self> {
-        let off_d = (
-            parts.offset as i128 * parts.dir.0 as i128,
-            parts.offset as i128 * parts.dir.1 as i128,
-        );
-        // dx/du has the sign of offset·(D_u·w_0 − D_0·w_u), for every u.
-        let slope =
-            parts.dir.1 as i128 * parts.w.0 as i128 - parts.dir.0 as i128 * parts.w.1 as i128;
-        let increasing = (slope > 0) == (parts.offset > 0) && slope != 0;
-        let constant = slope == 0;
-        let u = 2 * first_col as i64 + 1 - parts.width as i64;
-        let num = off_d.0.checked_add(off_d.1.checked_mul(u as i128)?)?;
-        let den = (parts.w.0 as i128 + parts.w.1 as i128 * u as i128).checked_mul(1 << 32)?;
-        let value = ratio_q32(num, den)?.checked_add(parts.eye)?;
+    pub fn new(
+        map: AxisMap,
+        offset_positive: bool,
+        half: i64,
+        width: u32,
+        first_col: u32,
+    ) -> Option<Self> {
+        let u = 2 * first_col as i64 + 1 - width as i64;
         let mut axis = Self {
-            off_d,
-            w: parts.w,
-            eye: parts.eye,
-            half: parts.half,
-            increasing,
-            width: parts.width,
-            probe: value,
+            map,
+            half,
+            increasing: map.increasing(offset_positive),
+            width,
+            probe: map.value(u)?,
             floor: 0,
             inside: false,
             next_col: u32::MAX,
             next_value: 0,
+            last_line: None,
         };
-        axis.settle(constant)?;
+        axis.settle()?;
         Some(axis)
     }
 
     /// Steps over the next breakpoint (call when `next_col` is reached).
     pub fn advance(&mut self) -> Option<()> {
-        self.probe = if self.increasing {
+        self.probe = if self.increasing? {
             self.next_value.checked_add(1)?
         } else {
             self.next_value.checked_sub(1)?
         };
-        self.settle(false)
+        self.settle()
     }
 
     /// Sets `floor`, `inside` and the next breakpoint from `probe`.
-    fn settle(&mut self, constant: bool) -> Option<()> {
+    fn settle(&mut self) -> Option<()> {
         let probe = self.probe;
         self.floor = (probe >> 32) as i32;
         self.inside = -self.half <= probe && probe <= self.half;
         self.next_col = u32::MAX;
-        if constant {
+        let Some(increasing) = self.increasing else {
             return Some(());
-        }
+        };
         // Outside the table only its edge matters: skip the lines there.
-        let next = if self.increasing {
+        let next = if increasing {
             if probe < -self.half {
                 Some(-self.half)
             } else if probe > self.half {
@@ -126,34 +177,37 @@ impl Axis {
             return Some(());
         };
         self.next_value = value;
-        self.next_col = self.crossing_col(value)?;
-        Some(())
-    }
-
-    /// The first column past `x(u) = value`, in the walking direction.
-    fn crossing_col(&self, value: i64) -> Option<u32> {
-        // offset·D(u) + (e − X)·w(u) = α + β·u, Q64.
-        let gap = self.eye.checked_sub(value)? as i128;
-        let alpha = self
-            .off_d
-            .0
-            .checked_add(gap.checked_mul(self.w.0 as i128)?)?;
-        let beta = self
-            .off_d
-            .1
-            .checked_add(gap.checked_mul(self.w.1 as i128)?)?;
-        let Some(u_star) = ratio_q32(alpha.checked_neg()?, beta) else {
-            // β = 0: x never reaches the value on this row.
-            return Some(u32::MAX);
+        let u_star = self.crossing_u(value)?;
+        let Some(u_star) = u_star else {
+            // The row never reaches it.
+            return Some(());
         };
+        if value & 0xFFFF_FFFF == 0 {
+            self.last_line = Some((value, u_star));
+        }
         // col = (u + W − 1)/2: the first column with u ≥ u* (x rising) or
         // u > u* (x falling).
         let shifted = u_star as i128 + (((self.width as i128) - 1) << 32);
-        let col = if self.increasing {
+        let col = if increasing {
             -((-shifted) >> 33)
         } else {
             (shifted >> 33) + 1
         };
-        Some(col.clamp(0, u32::MAX as i128) as u32)
+        self.next_col = col.clamp(0, u32::MAX as i128) as u32;
+        Some(())
+    }
+
+    /// `u*` of breakpoint `value`: one addition from the last integer
+    /// breakpoint when the map is linear, else [`AxisMap::crossing`].
+    fn crossing_u(&self, value: i64) -> Option<Option<i64>> {
+        if let (AxisMap::Linear { u_step, .. }, Some((line, u_line))) = (self.map, self.last_line) {
+            if value == line + (1 << 32) {
+                return Some(u_line.checked_add(u_step));
+            }
+            if value == line - (1 << 32) {
+                return Some(u_line.checked_sub(u_step));
+            }
+        }
+        self.map.crossing(value)
     }
 }

@@ -232,6 +232,15 @@ pub(crate) fn ratio_q32(num: i128, den: i128) -> Option<i64> {
     } else {
         (num, den)
     };
+    if let Some(scaled) = num.checked_mul(1 << 32) {
+        // One division: ⌊num·2³²/den⌋ (den > 0).
+        let quotient = if scaled >= 0 {
+            scaled / den
+        } else {
+            -((-scaled + den - 1) / den)
+        };
+        return i64::try_from(quotient).ok();
+    }
     // Keep `rem << 32` inside i128: den < 2⁹⁴.
     while den >= 1 << 94 {
         num >>= 1;
@@ -241,4 +250,22 @@ pub(crate) fn ratio_q32(num: i128, den: i128) -> Option<i64> {
     let rem = num.rem_euclid(den);
     let frac = (rem << 32) / den;
     i64::try_from(whole.checked_mul(1 << 32)?.checked_add(frac)?).ok()
+}
+
+/// `2⁶⁴/d` as `(mantissa, shift)`, the value `mantissa·2^−shift` with
+/// `|mantissa|` in `(2⁶⁰, 2⁶²]` (relative error under 2⁻⁶⁰): a per-frame
+/// divisor turned into a multiplier for the rows.
+pub(crate) fn recip_scaled(d: i128) -> Option<(i64, u32)> {
+    let bits = 128 - d.unsigned_abs().leading_zeros();
+    if bits < 2 {
+        return None;
+    }
+    let shift = bits - 2;
+    let mantissa = if 64 + shift <= 126 {
+        (1i128 << (64 + shift)) / d
+    } else {
+        let k = 64 + shift - 126;
+        (1i128 << 126) / (d >> k)
+    };
+    Some((i64::try_from(mantissa).ok()?, shift))
 }

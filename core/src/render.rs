@@ -12,9 +12,9 @@
 //! A frame the fast path does not cover is traced per pixel by the exact
 //! path, so every validated scene renders: see [`Renderer::is_fast`].
 
-use crate::checker::{Axis, AxisRow};
+use crate::checker::{Axis, AxisMap};
 use crate::color::Scaled255;
-use crate::conic::{Conic, Lin, Overflow, Spans};
+use crate::conic::{ratio_q32, recip_scaled, Conic, Lin, Overflow, Spans};
 use crate::exact::ExactRenderer;
 use crate::isqrt::isqrt_u128_top;
 use crate::sphere_row::{SphereForms, SphereStep};
@@ -80,6 +80,9 @@ struct TableForms {
     dir: (Lin, Lin),
     /// `w = −D_y`: the plane hit is `t = offset/w`.
     w: Lin,
+    /// Per axis, `2⁶⁴/(offset·D_u)` as from [`recip_scaled`] (`None` if
+    /// `D_u = 0`): without roll, a row's `u_step` is `w` times it.
+    u_step_per_w: (Option<(i64, u32)>, Option<(i64, u32)>),
     /// `[even, odd][shadowed, lit]`.
     colours: [[Rgb888; 2]; 2],
 }
@@ -338,12 +341,14 @@ impl<const N: usize> Fast<N> {
                     }
                 }
                 let shade = |colour: &Scaled255, lit| colour.shade(exact.shade(light.y, lit));
+                let per_w = |dir: &Lin| recip_scaled(offset as i128 * dir.u as i128);
                 Some(TableForms {
                     offset,
                     eye: (bits(basis.eye.x), bits(basis.eye.z)),
                     half: bits(table.half_extent),
                     dir: (d[0], d[2]),
                     w,
+                    u_step_per_w: (per_w(&d[0]), per_w(&d[2])),
                     colours: [
                         [shade(&table.even, false), shade(&table.even, true)],
                         [shade(&table.odd, false), shade(&table.odd, true)],
@@ -444,7 +449,7 @@ impl TableRow {
         let sign = table.offset.signum();
         let floor = (table.offset.unsigned_abs() as i64 + 8191) >> 13;
         let (a, b) = (sign * w.0, sign * w.1);
-        let u_bound = |threshold: i64| crate::conic::ratio_q32((threshold - a) as i128, b as i128);
+        let u_bound = |threshold: i64| ratio_q32((threshold - a) as i128, b as i128);
         let (first, end) = if table.offset == 0 {
             (0, 0)
         } else if b == 0 {
@@ -463,22 +468,40 @@ impl TableRow {
             }
         };
         let axes = if first < end {
-            let axis = |dir: &Lin, eye: i64| {
-                Axis::new(
-                    &AxisRow {
-                        offset: table.offset,
-                        dir: dir.row(v)?,
+            // Without roll (w constant along the row) the row has one depth
+            // t = offset/w and x(u) is linear.
+            let depth = if w.1 == 0 {
+                Some(ratio_q32(table.offset as i128, w.0 as i128)?)
+            } else {
+                None
+            };
+            let axis = |dir: &Lin, eye: i64, per_w: Option<(i64, u32)>| {
+                let (d_row, d_u) = dir.row(v)?;
+                let map = match depth {
+                    Some(t) => AxisMap::Linear {
+                        c: eye.checked_add(i64::try_from((t as i128 * d_row as i128) >> 32).ok()?)?,
+                        slope: i64::try_from((t as i128 * d_u as i128) >> 32).ok()?,
+                        u_step: match per_w {
+                            Some((mantissa, shift)) => {
+                                i64::try_from((w.0 as i128 * mantissa as i128) >> shift).ok()?
+                            }
+                            None => 0,
+                        },
+                    },
+                    None => AxisMap::Mobius {
+                        off_d: (
+                            table.offset as i128 * d_row as i128,
+                            table.offset as i128 * d_u as i128,
+                        ),
                         w,
                         eye,
-                        half: table.half,
-                        width,
                     },
-                    first,
-                )
+                };
+                Axis::new(map, table.offset > 0, table.half, width, first)
             };
             Some((
-                axis(&table.dir.0, table.eye.0)?,
-                axis(&table.dir.1, table.eye.1)?,
+                axis(&table.dir.0, table.eye.0, table.u_step_per_w.0)?,
+                axis(&table.dir.1, table.eye.1, table.u_step_per_w.1)?,
             ))
         } else {
             None
