@@ -13,7 +13,7 @@
 //! path, so every validated scene renders: see [`Renderer::is_fast`].
 
 use crate::checker::{Axis, AxisMap};
-use crate::color::Scaled255;
+use crate::color::{QuickShade, Scaled255};
 use crate::conic::{ratio_q32, recip_scaled, Conic, Lin, Overflow, Spans};
 use crate::exact::ExactRenderer;
 use crate::isqrt::isqrt_u128_top;
@@ -68,7 +68,7 @@ struct Silhouette {
     spans: Spans,
     /// What [`SphereStep`] needs.
     forms: SphereForms,
-    colour: Scaled255,
+    colour: QuickShade,
 }
 
 /// The table as forms over the pixel grid.
@@ -93,7 +93,7 @@ impl<const N: usize> Renderer<N> {
     pub fn new(scene: &Scene<N>, size: Size) -> Result<Self, SceneError> {
         let exact = ExactRenderer::new(scene, size)?;
         Ok(Self {
-            fast: Fast::new(&exact),
+            fast: Fast::new(&exact, scene),
             exact,
         })
     }
@@ -209,7 +209,7 @@ impl<const N: usize> Renderer<N> {
 
 impl<const N: usize> Fast<N> {
     /// The per-frame forms, or `None` if the frame is outside the fast path.
-    fn new(exact: &ExactRenderer<N>) -> Option<Self> {
+    fn new(exact: &ExactRenderer<N>, scene: &Scene<N>) -> Option<Self> {
         let basis = &exact.basis;
         let bits = |x: I32F32| x.to_bits();
         let dir = |f: I32F32, c: I32F32, r: I32F32| Lin {
@@ -245,7 +245,10 @@ impl<const N: usize> Fast<N> {
         let table = exact.table.as_ref();
 
         let mut silhouettes = [None; N];
-        for (slot, sphere) in silhouettes.iter_mut().zip(&exact.spheres) {
+        let ambient = scene.light().ambient;
+        let prepared = exact.spheres.iter().zip(scene.spheres());
+        for (slot, (sphere, spec)) in silhouettes.iter_mut().zip(prepared) {
+            let albedo = spec.albedo;
             let radius = radius_of(sphere.radius_sq);
             // (centre − eye)·F: where the sphere is along the view.
             let ahead = -sphere.oc.dot(f);
@@ -283,7 +286,7 @@ impl<const N: usize> Fast<N> {
                     sigma: i64::try_from(sigma).ok()?,
                     inv_radius: bits(sphere.inv_radius),
                 },
-                colour: sphere.colour,
+                colour: QuickShade::new(albedo, ambient),
             });
         }
 
@@ -641,9 +644,7 @@ impl<const N: usize> RowWalk<N> {
             };
             if hit.is_none() {
                 let silhouette = fast.silhouettes[sphere.index].as_ref().ok_or(Overflow)?;
-                let n_dot_l = I32F32::from_bits(n_dot_l << 2);
-                let exact = &renderer.exact;
-                hit = Some(silhouette.colour.shade(exact.shade(n_dot_l, true)));
+                hit = Some(silhouette.colour.rgb(n_dot_l));
             }
         }
         Ok(hit)

@@ -1,0 +1,68 @@
+#!/usr/bin/env python3
+"""Instruction counts per function of a firmware/qemu run, from QEMU's log.
+
+    cargo build --manifest-path firmware/qemu/Cargo.toml --release \
+        --target thumbv6m-none-eabi --no-default-features --features fast
+    firmware/qemu/profile.py firmware/qemu/target/thumbv6m-none-eabi/release/fixray-qemu
+
+Runs the ELF under QEMU (mps2-an385, -icount shift=0) with
+`-d in_asm,exec,nochain`, which prints each translation block once when it is
+translated (its instructions) and once per execution (`Trace` lines, with
+the function's symbol). Summing the block lengths per execution gives the
+instructions each function ran, for the whole run (set-up, calibration and
+every benchmark in the build): build with one variant for a clean picture.
+The log is large (about 200 bytes per executed block); it goes to a
+temporary file that is deleted afterwards.
+"""
+import collections
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+def main():
+    if len(sys.argv) < 2:
+        sys.exit(__doc__)
+    elf = sys.argv[1]
+    top = int(sys.argv[2]) if len(sys.argv) > 2 else 40
+    machine = "mps2-an386" if "thumbv7em" in elf else "mps2-an385"
+    cpu = "cortex-m4" if "thumbv7em" in elf else "cortex-m3"
+    with tempfile.TemporaryDirectory() as tmp:
+        log = os.path.join(tmp, "exec.log")
+        subprocess.run(
+            ["qemu-system-arm", "-machine", machine, "-cpu", cpu, "-nographic",
+             "-semihosting-config", "enable=on,target=native",
+             "-icount", "shift=0,align=off,sleep=off",
+             "-d", "in_asm,exec,nochain", "-D", log, "-kernel", elf],
+            check=True, stdout=subprocess.DEVNULL)
+        length = {}
+        counts = collections.Counter()
+        block_pc = None
+        insn = re.compile(r"^0x([0-9a-f]{8}):")
+        trace = re.compile(r"^Trace \d+: 0x[0-9a-f]+ \[[0-9a-f]+/([0-9a-f]+)/[0-9a-f]+/[0-9a-f]+\] ?(.*)$")
+        with open(log, errors="replace") as lines:
+            for line in lines:
+                if line.startswith("IN:"):
+                    block_pc, n = None, 0
+                    continue
+                m = insn.match(line)
+                if m:
+                    pc = int(m.group(1), 16)
+                    if block_pc is None:
+                        block_pc, n = pc, 0
+                    n += 1
+                    length[block_pc] = n
+                    continue
+                m = trace.match(line)
+                if m:
+                    pc = int(m.group(1), 16)
+                    counts[m.group(2).strip() or hex(pc)] += length.get(pc, 0)
+    total = sum(counts.values())
+    print(f"{total} instructions in all")
+    demangle = subprocess.run(["arm-none-eabi-c++filt"], input="\n".join(n for n, _ in counts.most_common(top)),
+                              capture_output=True, text=True).stdout.split("\n")
+    for (name, count), pretty in zip(counts.most_common(top), demangle):
+        print(f"{count:>12} {100 * count / total:5.1f} %  {pretty[:110]}")
+
+main()
