@@ -11,11 +11,15 @@ use crate::isqrt::isqrt_u64;
 
 /// Intervals of the circle table on `ξ ∈ [0, 1]`.
 const CIRCLE_STEPS: usize = 1024;
+/// Intervals of the root table on `p ∈ [1/4, 1]` (of 256 on `[0, 1]`).
+const ROOT_STEPS: usize = 192;
 /// Intervals of the reciprocal table on `a ∈ [1, 2)`.
 const RECIP_STEPS: usize = 1024;
 
 /// `√(1 − (i/1024)²)` in Q30, rounded down.
 static CIRCLE: [u32; CIRCLE_STEPS + 1] = circle_table();
+/// `√((64 + i)/256)` in Q30, rounded down.
+static ROOT: [u32; ROOT_STEPS + 1] = root_table();
 /// `1/(1 + i/1024)` in Q31, rounded down.
 static RECIP: [u32; RECIP_STEPS + 1] = recip_table();
 
@@ -26,6 +30,17 @@ const fn circle_table() -> [u32; CIRCLE_STEPS + 1] {
         // ξ = i/1024 in Q30 is i·2²⁰; 1 − ξ² in Q60.
         let xi = (i as u64) << 20;
         table[i] = isqrt_u64((1 << 60) - xi * xi);
+        i += 1;
+    }
+    table
+}
+
+const fn root_table() -> [u32; ROOT_STEPS + 1] {
+    let mut table = [0; ROOT_STEPS + 1];
+    let mut i = 0;
+    while i <= ROOT_STEPS {
+        // p = (64 + i)/256 in Q60 is (64 + i)·2⁵²; its root is Q30.
+        table[i] = isqrt_u64(((64 + i) as u64) << 52);
         i += 1;
     }
     table
@@ -64,6 +79,33 @@ pub(crate) fn circle(xi_q30: u32) -> u32 {
     // The curve falls: left ≥ right, and (left − right)·frac < 2³² for
     // every interval up to the limit (left − right < 2²².)
     left - (((left - right) * frac) >> 10)
+}
+
+/// `√p` for `p ∈ [0, 1]` in Q30 (`p ≤ 2³⁰`), in Q30: for the rim of a
+/// silhouette, where `p = 1 − ξ²` is small.
+///
+/// `p` is first scaled by 4ᵉ into `[1/4, 1]` (the root then by 2ᵉ), where
+/// linear interpolation between knots `1/256` apart is within
+/// `h²/8 · max|f''| = h²/8 · 2 < 3.9·10⁻⁶` of `√p`, relative error under
+/// 7.7·10⁻⁶ (the root is at least 1/2 there), plus rounding.
+pub(crate) fn rim(p_q30: u32) -> u32 {
+    if p_q30 == 0 {
+        return 0;
+    }
+    let mut p = p_q30.min(1 << 30);
+    let mut shift = 0;
+    while p < 1 << 28 {
+        p <<= 2;
+        shift += 1;
+    }
+    // p ∈ [2²⁸, 2³⁰]: the index (p >> 22) − 64 is in 0..=192.
+    let index = ((p >> 22) - 64) as usize;
+    let frac = (p >> 12) & 0x3ff;
+    let (Some(&left), Some(&right)) = (ROOT.get(index), ROOT.get(index + 1)) else {
+        return 1 << 30 >> shift;
+    };
+    // The root rises; right − left < 2²¹, so the product stays below 2³¹.
+    (left + (((right - left) * frac) >> 10)) >> shift
 }
 
 /// `1/a` for `a ∈ [1, 2)` in Q30 (`2³⁰ ≤ a < 2³¹`), in Q31.

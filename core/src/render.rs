@@ -522,7 +522,7 @@ impl TableRow {
 #[derive(Clone, Copy, Debug)]
 struct RowWalk<const N: usize> {
     sky: Rgb888,
-    /// In power order.
+    /// In power order (`None`: not on this row).
     spheres: [Option<SphereRow>; N],
     /// Each sphere's shadow columns `[first, end)`.
     shadows: [(u32, u32); N],
@@ -561,14 +561,7 @@ impl<const N: usize> RowWalk<N> {
                     }
                 }
             } else {
-                for (pixel, c) in pixels.iter_mut().zip(col..end) {
-                    let rgb = match self.sphere_pixel(renderer, c) {
-                        Ok(hit) => hit.unwrap_or(background),
-                        // A value outside the fast formats: trace it exactly.
-                        Err(Overflow) => renderer.exact_pixel(c, row),
-                    };
-                    *pixel = colour(rgb, c, row);
-                }
+                self.fill_spheres(renderer, col, row, pixels, background, colour);
             }
             col = end;
         }
@@ -629,24 +622,73 @@ impl<const N: usize> RowWalk<N> {
         (covered, end)
     }
 
-    /// The first sphere (in power order) that pixel `col` hits, shaded.
-    /// Every sphere whose columns hold `col` steps once.
-    fn sphere_pixel(&mut self, renderer: &Renderer<N>, col: u32) -> Result<Option<Rgb888>, Overflow> {
-        let fast = renderer.fast.as_ref().ok_or(Overflow)?;
-        let mut hit = None;
-        for sphere in self.spheres.iter_mut().flatten() {
-            if col < sphere.first || col >= sphere.end {
-                continue;
-            }
-            let step = sphere.step.as_mut().map_err(|overflow| *overflow)?;
-            let Some(n_dot_l) = step.next() else {
-                continue;
-            };
-            if hit.is_none() {
-                let silhouette = fast.silhouettes[sphere.index].as_ref().ok_or(Overflow)?;
-                hit = Some(silhouette.colour.rgb(n_dot_l));
+    /// Pixels from `col` on, inside the columns of one or more spheres
+    /// (the same ones for all of them): each pixel takes the first sphere,
+    /// in power order, whose silhouette holds it, else `background`. Every
+    /// sphere whose columns these are steps once per pixel.
+    fn fill_spheres<C, F>(
+        &mut self,
+        renderer: &Renderer<N>,
+        col: u32,
+        row: u32,
+        pixels: &mut [C],
+        background: Rgb888,
+        colour: &F,
+    ) where
+        F: Fn(Rgb888, u32, u32) -> C,
+    {
+        let Some(fast) = renderer.fast.as_ref() else {
+            return;
+        };
+        let mut active = [(SphereStep::default(), QuickShade::default()); N];
+        let mut count = 0;
+        for sphere in self.spheres.iter().flatten() {
+            if sphere.first <= col && col < sphere.end {
+                let (Ok(step), Some(silhouette)) = (&sphere.step, &fast.silhouettes[sphere.index])
+                else {
+                    // A value outside the fast formats: trace these exactly.
+                    for (pixel, c) in pixels.iter_mut().zip(col..) {
+                        *pixel = colour(renderer.exact_pixel(c, row), c, row);
+                    }
+                    self.skip_spheres(col, pixels.len() as u32);
+                    return;
+                };
+                active[count] = (*step, silhouette.colour);
+                count += 1;
             }
         }
-        Ok(hit)
+        let active = &mut active[..count];
+        for (pixel, c) in pixels.iter_mut().zip(col..) {
+            let mut rgb = None;
+            for (step, shade) in active.iter_mut() {
+                if let Some(n_dot_l) = step.next() {
+                    rgb = rgb.or_else(|| Some(shade.rgb(n_dot_l)));
+                }
+            }
+            *pixel = colour(rgb.unwrap_or(background), c, row);
+        }
+        // Write the stepped states back.
+        let mut stepped = active.iter();
+        for sphere in self.spheres.iter_mut().flatten() {
+            if sphere.first <= col && col < sphere.end {
+                if let (Ok(step), Some((state, _))) = (&mut sphere.step, stepped.next()) {
+                    *step = *state;
+                }
+            }
+        }
+    }
+
+    /// Steps the spheres whose columns hold `col` over `count` pixels that
+    /// were traced exactly.
+    fn skip_spheres(&mut self, col: u32, count: u32) {
+        for sphere in self.spheres.iter_mut().flatten() {
+            if sphere.first <= col && col < sphere.end {
+                if let Ok(step) = &mut sphere.step {
+                    for _ in 0..count {
+                        step.next();
+                    }
+                }
+            }
+        }
     }
 }

@@ -20,8 +20,7 @@
 //! field); `√(1 − ξ²)` and `1/A` come from [`lut`](crate::lut).
 
 use crate::conic::{Conic, Lin, Overflow, RowSpan};
-use crate::isqrt::isqrt_u64;
-use crate::lut::{circle, recip, CIRCLE_LIMIT_Q30};
+use crate::lut::{circle, recip, rim, CIRCLE_LIMIT_Q30};
 
 /// The per-frame forms of one sphere that the row set-up needs.
 #[derive(Clone, Copy, Debug)]
@@ -152,9 +151,10 @@ impl SphereStep {
         let root = if xi <= CIRCLE_LIMIT_Q30 {
             circle(xi)
         } else {
-            // Near the rim the curve is too steep for the table.
-            let xi = xi as u64;
-            isqrt_u64((1 << 60) - xi * xi)
+            // Near the rim the curve is too steep for the circle table:
+            // root 1 − ξ² instead.
+            let xi_sq = (mul_hi(xi as i32, xi << 1) as u32) << 1; // Q29 · Q31 → Q30
+            rim((1 << 30) - xi_sq)
         };
         // Q29 · Q31 (root ≤ 2³⁰, so root·2 fits a u32) → Q28, to Q30.
         let chord = mul_hi(k, root << 1) << 2;

@@ -26,6 +26,10 @@ def main():
         sys.exit(__doc__)
     elf = sys.argv[1]
     top = int(sys.argv[2]) if len(sys.argv) > 2 else 40
+    # With a third argument, a part of a symbol's name: also the hottest
+    # blocks of the functions that match, with the source line of each
+    # (addr2line, inlined frames included).
+    focus = sys.argv[3] if len(sys.argv) > 3 else None
     machine = "mps2-an386" if "thumbv7em" in elf else "mps2-an385"
     cpu = "cortex-m4" if "thumbv7em" in elf else "cortex-m3"
     with tempfile.TemporaryDirectory() as tmp:
@@ -38,6 +42,7 @@ def main():
             check=True, stdout=subprocess.DEVNULL)
         length = {}
         counts = collections.Counter()
+        blocks = collections.Counter()
         block_pc = None
         insn = re.compile(r"^0x([0-9a-f]{8}):")
         trace = re.compile(r"^Trace \d+: 0x[0-9a-f]+ \[[0-9a-f]+/([0-9a-f]+)/[0-9a-f]+/[0-9a-f]+\] ?(.*)$")
@@ -57,12 +62,25 @@ def main():
                 m = trace.match(line)
                 if m:
                     pc = int(m.group(1), 16)
-                    counts[m.group(2).strip() or hex(pc)] += length.get(pc, 0)
+                    name = m.group(2).strip() or hex(pc)
+                    counts[name] += length.get(pc, 0)
+                    if focus and focus in name:
+                        blocks[pc] += length.get(pc, 0)
     total = sum(counts.values())
     print(f"{total} instructions in all")
     demangle = subprocess.run(["arm-none-eabi-c++filt"], input="\n".join(n for n, _ in counts.most_common(top)),
                               capture_output=True, text=True).stdout.split("\n")
     for (name, count), pretty in zip(counts.most_common(top), demangle):
         print(f"{count:>12} {100 * count / total:5.1f} %  {pretty[:110]}")
+    if focus:
+        hot = blocks.most_common(top)
+        where = subprocess.run(["arm-none-eabi-addr2line", "-e", elf, "-i", "-s", "-C"] + [hex(pc) for pc, _ in hot],
+                               capture_output=True, text=True).stdout
+        # addr2line prints one or more lines per address (inlined frames);
+        # run it per address to keep them apart.
+        for pc, count in hot:
+            frames = subprocess.run(["arm-none-eabi-addr2line", "-e", elf, "-i", "-s", hex(pc)],
+                                    capture_output=True, text=True).stdout.split()
+            print(f"{count:>12} {100 * count / total:5.1f} %  {pc:#010x} len={length.get(pc, 0):<3} {' < '.join(frames[:4])}")
 
 main()
