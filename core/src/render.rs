@@ -392,7 +392,7 @@ impl<const N: usize> Fast<N> {
                     index,
                     first,
                     end,
-                    step: SphereStep::new(&silhouette.forms, &span, v, u0),
+                    step: SphereStep::new(&silhouette.forms, &span, v, u0, end - first),
                 });
             }
         }

@@ -44,18 +44,63 @@ pub(crate) struct SphereStep {
     /// `n` pixels `ξ` is within `n + 1` units (`n·3.7·10⁻⁹`).
     xi: i32,
     d_xi: i32,
-    /// `g`, Q61, with first and second differences: after `n` pixels within
-    /// `n²` units of Q61 (`n²·4.3·10⁻¹⁹`, negligible for `n ≤ 4096`).
-    g: i64,
-    d_g: i64,
-    dd_g: i64,
-    /// `A`, Q61, likewise.
-    a: i64,
-    d_a: i64,
-    dd_a: i64,
     /// `k`, Q29: within `n + 1` units after `n` pixels (`n·1.9·10⁻⁹`).
     k: i32,
     d_k: i32,
+    /// `g`, stepped by a [`Quad`].
+    g: Quad,
+    /// `A`, stepped by a [`Quad`].
+    a: Quad,
+}
+
+/// A quadratic stepped by 32-bit additions: `value` in Q30, its first and
+/// second differences in Q(30 + `shift`), `shift` (0–8) as large as the
+/// row's differences allow.
+///
+/// Each step adds `first >> shift`, which rounds down by under one Q30
+/// unit, and `first` itself is off by under `n/2` units of Q(30 + shift)
+/// after `n` steps; so after `n` pixels `value` is within `n + n²/2⁽ˢʰⁱᶠᵗ⁺¹⁾`
+/// Q30 units of the polynomial (for 240 pixels and shift 8, under 353 units,
+/// 3.3·10⁻⁷).
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Quad {
+    value: i32,
+    first: i32,
+    second: i32,
+    shift: u32,
+}
+
+impl Quad {
+    /// From the value and differences in Q61, for `pixels` steps.
+    fn new(value: i64, first: i64, second: i64, pixels: u32) -> Option<Self> {
+        let value = i32::try_from(value >> 31).ok()?;
+        // The largest first difference over the row, Q61.
+        let last = (first as i128 + second as i128 * pixels as i128).unsigned_abs();
+        let largest = last.max(first.unsigned_abs() as u128);
+        let mut shift = 8;
+        while shift > 0 && largest >> (31 - shift) >= 1 << 30 {
+            shift -= 1;
+        }
+        let narrow = |x: i64| i32::try_from(x >> (31 - shift)).ok();
+        if largest >> (31 - shift) >= 1 << 30 {
+            return None;
+        }
+        Some(Self {
+            value,
+            first: narrow(first)?,
+            second: narrow(second)?,
+            shift,
+        })
+    }
+
+    /// The current value (Q30), then one step.
+    #[inline(always)]
+    fn step(&mut self) -> i32 {
+        let value = self.value;
+        self.value = value.wrapping_add(self.first >> self.shift);
+        self.first = self.first.wrapping_add(self.second);
+        value
+    }
 }
 
 /// A polynomial `c2·u² + c1·u + c0` on one row (Q64), from a conic.
@@ -85,11 +130,24 @@ fn differences((c2, c1, c0): (i128, i128, i128), u0: i32) -> Option<(i128, i128,
 
 impl SphereStep {
     /// The state at pixel coordinate `u0` of row `v`.
-    pub fn new(forms: &SphereForms, span: &RowSpan, v: i32, u0: i32) -> Result<Self, Overflow> {
-        Self::try_new(forms, span, v, u0).ok_or(Overflow)
+    /// The state at pixel coordinate `u0` of row `v`, for `pixels` steps.
+    pub fn new(
+        forms: &SphereForms,
+        span: &RowSpan,
+        v: i32,
+        u0: i32,
+        pixels: u32,
+    ) -> Result<Self, Overflow> {
+        Self::try_new(forms, span, v, u0, pixels).ok_or(Overflow)
     }
 
-    fn try_new(forms: &SphereForms, span: &RowSpan, v: i32, u0: i32) -> Option<Self> {
+    fn try_new(
+        forms: &SphereForms,
+        span: &RowSpan,
+        v: i32,
+        u0: i32,
+        pixels: u32,
+    ) -> Option<Self> {
         if span.rho < 1 << 31 {
             // ρ under half a `u` unit (a quarter pixel): ξ would leave Q28's
             // range within the padded span. The exact path takes it.
@@ -120,29 +178,22 @@ impl SphereStep {
         Some(Self {
             xi,
             d_xi,
-            g: by_radius(g)?,
-            d_g: by_radius(d_g)?,
-            dd_g: by_radius(dd_g)?,
-            a: to_i64(a >> 3)?,
-            d_a: to_i64(d_a >> 3)?,
-            dd_a: to_i64(dd_a >> 3)?,
             k,
             d_k,
+            g: Quad::new(by_radius(g)?, by_radius(d_g)?, by_radius(dd_g)?, pixels)?,
+            a: Quad::new(to_i64(a >> 3)?, to_i64(d_a >> 3)?, to_i64(dd_a >> 3)?, pixels)?,
         })
     }
 
     /// `n·L` (Q30) at the current pixel if it is inside the silhouette,
     /// then steps to the next pixel.
+    #[inline(always)]
     pub fn next(&mut self) -> Option<i64> {
         let xi = self.xi.unsigned_abs();
-        let g = self.g;
-        let a = self.a;
         let k = self.k;
+        let g = self.g.step();
+        let a = self.a.step();
         self.xi = self.xi.wrapping_add(self.d_xi);
-        self.g = self.g.wrapping_add(self.d_g);
-        self.d_g = self.d_g.wrapping_add(self.dd_g);
-        self.a = self.a.wrapping_add(self.d_a);
-        self.d_a = self.d_a.wrapping_add(self.dd_a);
         self.k = self.k.wrapping_add(self.d_k);
         if xi > 1 << 28 {
             return None;
@@ -158,8 +209,8 @@ impl SphereStep {
         };
         // Q29 · Q31 (root ≤ 2³⁰, so root·2 fits a u32) → Q28, to Q30.
         let chord = mul_hi(k, root << 1) << 2;
-        let num = ((g >> 31) as i32).wrapping_sub(chord);
-        let inv_a = recip((a >> 31) as u32); // Q31
+        let num = g.wrapping_sub(chord);
+        let inv_a = recip(a as u32); // Q31
         // Q30 · Q31 → Q29, back to Q30.
         Some((mul_hi(num, inv_a) as i64) << 1)
     }
