@@ -13,7 +13,6 @@
 //! `i64`) and `I64F64` bits (Q64, in `i128`), checked: a form that does not
 //! fit returns `None`, and the renderer then traces that frame per pixel.
 
-use crate::isqrt::isqrt_u128_top;
 
 /// A linear form `c + u·du + v·dv` over the pixel grid, Q32.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -153,41 +152,87 @@ pub(crate) struct Spans {
 pub(crate) struct RowSpan {
     /// `m`, Q32.
     pub m: i64,
-    /// `ρ²`, Q64 (≥ 0).
-    pub rho_sq: i128,
     /// `ρ`, Q32, rounded down.
     pub rho: i64,
 }
 
 impl Spans {
-    /// Row `v`'s span, or `None` if the conic is negative on the whole row
-    /// (or too large to evaluate: then the caller treats the row as
-    /// untraceable here).
-    pub fn row(&self, v: i32) -> Result<Option<RowSpan>, Overflow> {
-        let v = v as i128;
+    /// The rows' spans from row `v0` on, stepped row by row.
+    pub fn rows(&self, v0: i32) -> Result<SpanRows, Overflow> {
+        self.try_rows(v0).ok_or(Overflow)
+    }
+
+    fn try_rows(&self, v0: i32) -> Option<SpanRows> {
         let q32 = |x: i64| x as i128;
-        let m = q32(self.m_v)
-            .checked_mul(v)
-            .and_then(|x| x.checked_add(q32(self.m_c)))
-            .ok_or(Overflow)?;
-        let m = i64::try_from(m).map_err(|_| Overflow)?;
-        let g = q32(self.g_vv)
-            .checked_mul(v * v)
-            .and_then(|x| x.checked_add(q32(self.g_v).checked_mul(v)?))
-            .and_then(|x| x.checked_add(q32(self.g_c)))
-            .ok_or(Overflow)?;
-        // ρ² in Q64: m² is Q64, g is Q32.
-        let rho_sq = (m as i128)
-            .checked_mul(m as i128)
-            .and_then(|m_sq| m_sq.checked_add(g.checked_mul(1 << 32)?))
-            .ok_or(Overflow)?;
+        // ρ²(v) = m(v)² + g(v) = p2·v² + p1·v + p0, exactly, in Q64.
+        let p2 = q32(self.m_v)
+            .checked_mul(q32(self.m_v))?
+            .checked_add(q32(self.g_vv).checked_mul(1 << 32)?)?;
+        let p1 = q32(self.m_v)
+            .checked_mul(q32(self.m_c))?
+            .checked_mul(2)?
+            .checked_add(q32(self.g_v).checked_mul(1 << 32)?)?;
+        let p0 = q32(self.m_c)
+            .checked_mul(q32(self.m_c))?
+            .checked_add(q32(self.g_c).checked_mul(1 << 32)?)?;
+        let v = v0 as i128;
+        let m = q32(self.m_v).checked_mul(v)?.checked_add(q32(self.m_c))?;
+        let rho_sq = p2
+            .checked_mul(v * v)?
+            .checked_add(p1.checked_mul(v)?)?
+            .checked_add(p0)?;
+        // Rows step v by −2: ρ²(v − 2) − ρ²(v) = p2·(4 − 4v) − 2·p1, whose
+        // own difference is 8·p2. Integer additions: no drift.
+        let first = p2.checked_mul(4 - 4 * v)?.checked_sub(p1.checked_mul(2)?)?;
+        Some(SpanRows {
+            m: i64::try_from(m).ok()?,
+            d_m: self.m_v.checked_mul(-2)?,
+            rho_sq,
+            first,
+            second: p2.checked_mul(8)?,
+        })
+    }
+}
+
+/// The spans of a [`Spans`], row after row (each step is the next row
+/// down: `v − 2`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) struct SpanRows {
+    /// `m`, Q32.
+    m: i64,
+    d_m: i64,
+    /// `ρ²`, Q64, with its first and second differences.
+    rho_sq: i128,
+    first: i128,
+    second: i128,
+}
+
+impl SpanRows {
+    /// This row's span (`Ok(None)` if the conic is negative on the whole
+    /// row), then a step to the next row.
+    pub fn next(&mut self) -> Result<Option<RowSpan>, Overflow> {
+        let (m, rho_sq) = (self.m, self.rho_sq);
+        self.m = self.m.checked_add(self.d_m).ok_or(Overflow)?;
+        self.rho_sq = self.rho_sq.checked_add(self.first).ok_or(Overflow)?;
+        self.first = self.first.checked_add(self.second).ok_or(Overflow)?;
         if rho_sq < 0 {
             return Ok(None);
         }
-        let (rho, _) = isqrt_u128_top(rho_sq as u128);
-        let rho = i64::try_from(rho).map_err(|_| Overflow)?;
-        Ok(Some(RowSpan { m, rho_sq, rho }))
+        Ok(Some(RowSpan {
+            m,
+            rho: root_q64(rho_sq as u128).ok_or(Overflow)?,
+        }))
     }
+}
+
+/// `√x` for a Q64 `x`, in Q32 (rounded down, within one unit of its top 32
+/// bits): the 64-bit digit-by-digit root of `x`'s top bits.
+fn root_q64(x: u128) -> Option<i64> {
+    let bits = 128 - x.leading_zeros();
+    // An even shift that leaves at most 64 bits.
+    let shift = bits.saturating_sub(64).div_ceil(2) * 2;
+    let root = (crate::isqrt::isqrt_u64((x >> shift) as u64) as u128) << (shift / 2);
+    i64::try_from(root).ok()
 }
 
 /// A form or value outside what the fast path computes in.

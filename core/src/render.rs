@@ -14,7 +14,7 @@
 
 use crate::checker::{Axis, AxisMap};
 use crate::color::{QuickShade, Scaled255};
-use crate::conic::{ratio_q32, recip_scaled, Conic, Lin, Overflow, Spans};
+use crate::conic::{ratio_q32, recip_scaled, Conic, Lin, Overflow, SpanRows, Spans};
 use crate::exact::ExactRenderer;
 use crate::isqrt::isqrt_u128_top;
 use crate::sphere_row::{SphereForms, SphereStep};
@@ -164,11 +164,15 @@ impl<const N: usize> Renderer<N> {
         let mut line = [colour(Rgb888::BLACK, 0, 0); LINE_PIXELS];
         let size = self.exact.size;
         let width = size.width as usize;
+        let mut steppers = self
+            .fast
+            .as_ref()
+            .and_then(|fast| fast.steppers(size.height as i32 - 2 * rows.start as i32 - 1));
         for row in rows.start..rows.end.min(size.height) {
-            let mut walk = self
-                .fast
-                .as_ref()
-                .and_then(|fast| fast.row(&self.exact, row));
+            let mut walk = match (self.fast.as_ref(), steppers.as_mut()) {
+                (Some(fast), Some(steppers)) => fast.row(&self.exact, row, steppers),
+                _ => None,
+            };
             let mut col_start = 0;
             while col_start < width {
                 let count = LINE_PIXELS.min(width - col_start);
@@ -373,16 +377,45 @@ impl<const N: usize> Fast<N> {
         })
     }
 
-    /// Row `row`'s spans and table walk, or `None` to trace it per pixel.
-    fn row(&self, exact: &ExactRenderer<N>, row: u32) -> Option<RowWalk<N>> {
+    /// Every conic's spans from row coordinate `v0` on.
+    fn steppers(&self, v0: i32) -> Option<Steppers<N>> {
+        let mut steppers = Steppers {
+            silhouettes: [Ok(SpanRows::default()); N],
+            shadows: [Ok(SpanRows::default()); N],
+        };
+        for (slot, silhouette) in steppers.silhouettes.iter_mut().zip(&self.silhouettes) {
+            if let Some(silhouette) = silhouette {
+                *slot = silhouette.spans.rows(v0);
+            }
+        }
+        for (slot, shadow) in steppers.shadows.iter_mut().zip(&self.shadows) {
+            if let Some(spans) = shadow {
+                *slot = spans.rows(v0);
+            }
+        }
+        Some(steppers)
+    }
+
+    /// Row `row`'s spans and table walk, or `None` to trace it per pixel;
+    /// steps `steppers` to the next row.
+    fn row(&self, exact: &ExactRenderer<N>, row: u32, steppers: &mut Steppers<N>) -> Option<RowWalk<N>> {
         let size = exact.size;
         let v = size.height as i32 - 2 * row as i32 - 1;
+        // Step every conic to the next row, whatever happens to this one.
+        let mut silhouette_spans = [Ok(None); N];
+        for (span, stepper) in silhouette_spans.iter_mut().zip(&mut steppers.silhouettes) {
+            *span = stepper.as_mut().map_err(|e| *e).and_then(SpanRows::next);
+        }
+        let mut shadow_spans = [Ok(None); N];
+        for (span, stepper) in shadow_spans.iter_mut().zip(&mut steppers.shadows) {
+            *span = stepper.as_mut().map_err(|e| *e).and_then(SpanRows::next);
+        }
         let mut spheres = [None; N];
         for (slot, &index) in spheres.iter_mut().zip(&self.order) {
             let Some(silhouette) = &self.silhouettes[index] else {
                 continue;
             };
-            let Some(span) = silhouette.spans.row(v).ok()? else {
+            let Some(span) = silhouette_spans[index].ok()? else {
                 continue;
             };
             let (first, end) = span.cols(size.width, 1);
@@ -397,9 +430,9 @@ impl<const N: usize> Fast<N> {
             }
         }
         let mut shadows = [(0, 0); N];
-        for (slot, shadow) in shadows.iter_mut().zip(&self.shadows) {
-            if let Some(spans) = shadow {
-                if let Some(span) = spans.row(v).ok()? {
+        for ((slot, shadow), span) in shadows.iter_mut().zip(&self.shadows).zip(shadow_spans) {
+            if shadow.is_some() {
+                if let Some(span) = span.ok()? {
                     *slot = span.cols(size.width, 0);
                 }
             }
@@ -416,6 +449,13 @@ impl<const N: usize> Fast<N> {
             width: size.width,
         })
     }
+}
+
+/// Every conic's row-to-row state during one `draw_rows` call.
+#[derive(Clone, Copy, Debug)]
+struct Steppers<const N: usize> {
+    silhouettes: [Result<SpanRows, Overflow>; N],
+    shadows: [Result<SpanRows, Overflow>; N],
 }
 
 /// `r` from `r²` (exact: `r` is Q16, so `r²` is a perfect square in Q32).
