@@ -17,7 +17,7 @@ use crate::color::{QuickShade, Scaled255};
 use crate::conic::{ratio_q32, recip_scaled, Conic, Lin, Overflow, SpanRows, Spans};
 use crate::exact::ExactRenderer;
 use crate::isqrt::isqrt_u128_top;
-use crate::sphere_row::{SphereForms, SphereStep};
+use crate::sphere_row::{PolyRows, SphereForms, SphereStep};
 use crate::vec3::V3;
 use crate::{Scene, SceneError, LINE_PIXELS};
 use core::ops::Range;
@@ -278,17 +278,23 @@ impl<const N: usize> Fast<N> {
             let disc = Conic::product(&b, &b)?.sub(&a.scale(bits(sphere.c))?)?;
             let spans = disc.spans()?;
             let (sigma, _) = isqrt_u128_top(spans.scale as u128);
+            // g = G/r, G = A·(oc·L) − B·(D·L).
             let g = a
                 .scale(bits(sphere.oc.dot(light)))?
-                .sub(&Conic::product(&b, &d_l)?)?;
+                .sub(&Conic::product(&b, &d_l)?)?
+                .scale(bits(sphere.inv_radius))?;
+            if !PolyRows::fits(&g) || !PolyRows::fits(&a) {
+                return None;
+            }
+            let sigma = i64::try_from(sigma).ok()?;
+            let sigma_over_r = i64::try_from((sigma as i128 * bits(sphere.inv_radius) as i128) >> 32).ok()?;
             *slot = Some(Silhouette {
                 spans,
                 forms: SphereForms {
                     g,
                     a,
                     d_l,
-                    sigma: i64::try_from(sigma).ok()?,
-                    inv_radius: bits(sphere.inv_radius),
+                    sigma_over_r,
                 },
                 colour: QuickShade::new(albedo, ambient),
             });
@@ -381,11 +387,17 @@ impl<const N: usize> Fast<N> {
     fn steppers(&self, v0: i32) -> Option<Steppers<N>> {
         let mut steppers = Steppers {
             silhouettes: [Ok(SpanRows::default()); N],
+            polys: [(PolyRows::default(), PolyRows::default()); N],
             shadows: [Ok(SpanRows::default()); N],
         };
-        for (slot, silhouette) in steppers.silhouettes.iter_mut().zip(&self.silhouettes) {
+        let spheres = steppers.silhouettes.iter_mut().zip(&mut steppers.polys);
+        for ((slot, polys), silhouette) in spheres.zip(&self.silhouettes) {
             if let Some(silhouette) = silhouette {
                 *slot = silhouette.spans.rows(v0);
+                *polys = (
+                    PolyRows::new(&silhouette.forms.g, v0),
+                    PolyRows::new(&silhouette.forms.a, v0),
+                );
             }
         }
         for (slot, shadow) in steppers.shadows.iter_mut().zip(&self.shadows) {
@@ -411,23 +423,38 @@ impl<const N: usize> Fast<N> {
             *span = stepper.as_mut().map_err(|e| *e).and_then(SpanRows::next);
         }
         let mut spheres = [None; N];
+        let mut failed = false;
         for (slot, &index) in spheres.iter_mut().zip(&self.order) {
             let Some(silhouette) = &self.silhouettes[index] else {
                 continue;
             };
-            let Some(span) = silhouette_spans[index].ok()? else {
-                continue;
-            };
-            let (first, end) = span.cols(size.width, 1);
-            if first < end {
-                let u0 = 2 * first as i32 + 1 - size.width as i32;
-                *slot = Some(SphereRow {
-                    index,
-                    first,
-                    end,
-                    step: SphereStep::new(&silhouette.forms, &span, v, u0, end - first),
-                });
+            let polys = &mut steppers.polys[index];
+            // A span that could not be stepped: this row is traced per
+            // pixel, but the forms still step (rows below need them).
+            let span = silhouette_spans[index].unwrap_or_else(|_| {
+                failed = true;
+                None
+            });
+            let cols = span.map(|span| (span, span.cols(size.width, 1)));
+            match cols {
+                Some((span, (first, end))) if first < end => {
+                    let u0 = 2 * first as i32 + 1 - size.width as i32;
+                    let at = (v, u0, end - first);
+                    *slot = Some(SphereRow {
+                        index,
+                        first,
+                        end,
+                        step: SphereStep::new(&silhouette.forms, polys, &span, at),
+                    });
+                }
+                _ => {
+                    polys.0.skip();
+                    polys.1.skip();
+                }
             }
+        }
+        if failed {
+            return None;
         }
         let mut shadows = [(0, 0); N];
         for ((slot, shadow), span) in shadows.iter_mut().zip(&self.shadows).zip(shadow_spans) {
@@ -455,6 +482,8 @@ impl<const N: usize> Fast<N> {
 #[derive(Clone, Copy, Debug)]
 struct Steppers<const N: usize> {
     silhouettes: [Result<SpanRows, Overflow>; N],
+    /// Each silhouette's `g` and `A` along the rows.
+    polys: [(PolyRows, PolyRows); N],
     shadows: [Result<SpanRows, Overflow>; N],
 }
 

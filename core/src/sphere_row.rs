@@ -25,16 +25,14 @@ use crate::lut::{circle, recip, rim, CIRCLE_LIMIT_Q30};
 /// The per-frame forms of one sphere that the row set-up needs.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct SphereForms {
-    /// `G = A·(oc·L) − B·(D·L)`, Q64.
+    /// `g = G/r = (A·(oc·L) − B·(D·L))/r`, Q64.
     pub g: Conic,
     /// `A = D·D`, Q64.
     pub a: Conic,
     /// `D·L`, Q32.
     pub d_l: Lin,
-    /// `σ = √|uu|` of the discriminant, Q32.
-    pub sigma: i64,
-    /// `1/r`, Q32.
-    pub inv_radius: i64,
+    /// `σ/r`, with `σ = √|uu|` of the discriminant, Q32.
+    pub sigma_over_r: i64,
 }
 
 /// The stepped state of one sphere on one row.
@@ -103,85 +101,114 @@ impl Quad {
     }
 }
 
-/// A polynomial `c2·u² + c1·u + c0` on one row (Q64), from a conic.
-fn row_poly(form: &Conic, v: i32) -> Option<(i128, i128, i128)> {
-    let v = v as i128;
-    let c1 = form.uv.checked_mul(v)?.checked_add(form.u)?;
-    let c0 = form
-        .vv
-        .checked_mul(v * v)?
-        .checked_add(form.v.checked_mul(v)?)?
-        .checked_add(form.c)?;
-    Some((form.uu, c1, c0))
+/// One form's polynomial `c2·u² + c1(v)·u + c0(v)` along the rows, stepped
+/// from row to row (`v` to `v − 2`) by exact differences.
+///
+/// The caller keeps every coefficient of the form under 2⁹⁶ in size
+/// ([`PolyRows::fits`]), so that for `|u|, |v| < 2¹³` no sum or product
+/// here reaches 2¹²⁶: plain integer arithmetic, which cannot wrap.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct PolyRows {
+    c2: i128,
+    c1: i128,
+    d_c1: i128,
+    c0: i128,
+    d_c0: i128,
+    dd_c0: i128,
 }
 
-/// Value, first and second difference (step 2 in `u`) at `u0`, Q64.
-fn differences((c2, c1, c0): (i128, i128, i128), u0: i32) -> Option<(i128, i128, i128)> {
-    let u0 = u0 as i128;
-    let value = c2
-        .checked_mul(u0 * u0)?
-        .checked_add(c1.checked_mul(u0)?)?
-        .checked_add(c0)?;
-    // q(u + 2) − q(u) = c2·(4u + 4) + 2·c1; its own difference is 8·c2.
-    let first = c2.checked_mul(4 * u0 + 4)?.checked_add(c1.checked_mul(2)?)?;
-    let second = c2.checked_mul(8)?;
-    Some((value, first, second))
+impl PolyRows {
+    /// Whether every coefficient of `form` is under 2⁹⁶ in size.
+    pub fn fits(form: &Conic) -> bool {
+        [form.uu, form.uv, form.vv, form.u, form.v, form.c]
+            .iter()
+            .all(|c| c.unsigned_abs() < 1 << 96)
+    }
+
+    /// At row coordinate `v0`, for a form that [`fits`](Self::fits).
+    pub fn new(form: &Conic, v0: i32) -> Self {
+        let v = v0 as i128;
+        Self {
+            c2: form.uu,
+            c1: form.uv * v + form.u,
+            d_c1: -2 * form.uv,
+            c0: form.vv * v * v + form.v * v + form.c,
+            // c0(v − 2) − c0(v) = vv·(4 − 4v) − 2·v_, and its own
+            // difference is 8·vv.
+            d_c0: form.vv * (4 - 4 * v) - 2 * form.v,
+            dd_c0: 8 * form.vv,
+        }
+    }
+
+    /// This row's value, first and second difference (steps of 2 in `u`)
+    /// at `u0` (Q64), then a step to the next row.
+    fn next(&mut self, u0: i32) -> (i128, i128, i128) {
+        let (c2, c1, c0) = (self.c2, self.c1, self.c0);
+        self.skip();
+        let u0 = u0 as i128;
+        let value = c2 * (u0 * u0) + c1 * u0 + c0;
+        // q(u + 2) − q(u) = c2·(4u + 4) + 2·c1; its own difference is 8·c2.
+        let first = c2 * (4 * u0 + 4) + 2 * c1;
+        (value, first, 8 * c2)
+    }
+
+    /// A step to the next row without evaluating.
+    pub fn skip(&mut self) {
+        self.c1 += self.d_c1;
+        self.c0 += self.d_c0;
+        self.d_c0 += self.dd_c0;
+    }
 }
 
 impl SphereStep {
-    /// The state at pixel coordinate `u0` of row `v`.
-    /// The state at pixel coordinate `u0` of row `v`, for `pixels` steps.
+    /// The state at pixel coordinate `u0` of this row, for `pixels` steps;
+    /// steps `rows` (the forms `g` and `A`) to the next row.
     pub fn new(
         forms: &SphereForms,
+        rows: &mut (PolyRows, PolyRows),
         span: &RowSpan,
-        v: i32,
-        u0: i32,
-        pixels: u32,
+        (v, u0, pixels): (i32, i32, u32),
     ) -> Result<Self, Overflow> {
-        Self::try_new(forms, span, v, u0, pixels).ok_or(Overflow)
+        let g = rows.0.next(u0);
+        let a = rows.1.next(u0);
+        Self::try_new(forms, g, a, span, (v, u0, pixels)).ok_or(Overflow)
     }
 
     fn try_new(
         forms: &SphereForms,
+        (g, d_g, dd_g): (i128, i128, i128),
+        (a, d_a, dd_a): (i128, i128, i128),
         span: &RowSpan,
-        v: i32,
-        u0: i32,
-        pixels: u32,
+        (v, u0, pixels): (i32, i32, u32),
     ) -> Option<Self> {
         if span.rho < 1 << 31 {
             // ρ under half a `u` unit (a quarter pixel): ξ would leave Q28's
             // range within the padded span. The exact path takes it.
             return None;
         }
-        let rho = span.rho as i128;
         let to_i32 = |x: i128| i32::try_from(x).ok();
         let to_i64 = |x: i128| i64::try_from(x).ok();
-        // ξ = (u − m)/ρ in Q28: (Q32 · 2²⁸)/Q32.
-        let offset = ((u0 as i128) << 32) - span.m as i128;
-        let xi = to_i32(offset.checked_mul(1 << 28)? / rho)?;
-        let d_xi = to_i32((2i128 << 60) / rho)?;
-        // g = G/r: Q64 · Q32 (1/r) = Q96, to Q61.
-        let by_radius = |x: i128| -> Option<i64> {
-            let wide = x.checked_mul(forms.inv_radius as i128)?;
-            to_i64(wide >> 35)
-        };
-        let (g, d_g, dd_g) = differences(row_poly(&forms.g, v)?, u0)?;
-        let (a, d_a, dd_a) = differences(row_poly(&forms.a, v)?, u0)?;
-        // k = ρ·σ·(D·L)/r: ρ·σ (Q64 → Q32), times 1/r (Q32), times D·L.
-        let rho_sigma = rho.checked_mul(forms.sigma as i128)? >> 32;
-        let factor = rho_sigma.checked_mul(forms.inv_radius as i128)? >> 32;
+        // 2³⁰/ρ from one 64-bit division (ρ ≥ 2⁻¹ so it is at most 2³¹):
+        // then dξ = 2/ρ is 2²⁹/ρ in Q28, and ξ = (u − m)/ρ.
+        let inv = (1u64 << 62) / span.rho as u64;
+        let d_xi = to_i32((inv >> 1) as i128)?;
+        let offset = ((u0 as i64) << 32).checked_sub(span.m)?;
+        let xi = to_i32((offset as i128 * inv as i128) >> 34)?;
+        // k = ρ·(σ/r)·(D·L): Q32 · Q32 → Q32, times D·L (Q32) → Q64, to Q29.
+        let factor = (span.rho as i128 * forms.sigma_over_r as i128) >> 32;
         let (d_l, d_l_u) = forms.d_l.row(v)?;
-        let d_l_at = (d_l as i128).checked_add((d_l_u as i128).checked_mul(u0 as i128)?)?;
-        // Q32 · Q32 = Q64, to Q29.
+        let d_l_at = d_l as i128 + d_l_u as i128 * u0 as i128;
         let k = to_i32(factor.checked_mul(d_l_at)? >> 35)?;
         let d_k = to_i32(factor.checked_mul(2 * d_l_u as i128)? >> 35)?;
+        // g and A from Q64 to Q61.
+        let q61 = |x: i128| to_i64(x >> 3);
         Some(Self {
             xi,
             d_xi,
             k,
             d_k,
-            g: Quad::new(by_radius(g)?, by_radius(d_g)?, by_radius(dd_g)?, pixels)?,
-            a: Quad::new(to_i64(a >> 3)?, to_i64(d_a >> 3)?, to_i64(dd_a >> 3)?, pixels)?,
+            g: Quad::new(q61(g)?, q61(d_g)?, q61(dd_g)?, pixels)?,
+            a: Quad::new(q61(a)?, q61(d_a)?, q61(dd_a)?, pixels)?,
         })
     }
 

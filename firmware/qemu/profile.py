@@ -30,6 +30,11 @@ def main():
     # blocks of the functions that match, with the source line of each
     # (addr2line, inlined frames included).
     focus = sys.argv[3] if len(sys.argv) > 3 else None
+    # With a fourth argument, a callee's name: the blocks that ran just
+    # before it (its callers), by how often.
+    callee = sys.argv[4] if len(sys.argv) > 4 else None
+    callers = collections.Counter()
+    previous = None
     machine = "mps2-an386" if "thumbv7em" in elf else "mps2-an385"
     cpu = "cortex-m4" if "thumbv7em" in elf else "cortex-m3"
     with tempfile.TemporaryDirectory() as tmp:
@@ -63,6 +68,9 @@ def main():
                 if m:
                     pc = int(m.group(1), 16)
                     name = m.group(2).strip() or hex(pc)
+                    if callee and callee in name and previous is not None and callee not in previous[1]:
+                        callers[previous[0]] += 1
+                    previous = (pc, name)
                     counts[name] += length.get(pc, 0)
                     if focus and focus in name:
                         blocks[pc] += length.get(pc, 0)
@@ -72,6 +80,10 @@ def main():
                               capture_output=True, text=True).stdout.split("\n")
     for (name, count), pretty in zip(counts.most_common(top), demangle):
         print(f"{count:>12} {100 * count / total:5.1f} %  {pretty[:110]}")
+    for pc, count in callers.most_common(top):
+        frames = subprocess.run(["arm-none-eabi-addr2line", "-e", elf, "-i", "-s", hex(pc)],
+                                capture_output=True, text=True).stdout.split()
+        print(f"caller {count:>9} calls  {pc:#010x} {' < '.join(frames[:5])}")
     if focus:
         hot = blocks.most_common(top)
         where = subprocess.run(["arm-none-eabi-addr2line", "-e", elf, "-i", "-s", "-C"] + [hex(pc) for pc, _ in hot],
