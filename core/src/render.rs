@@ -542,11 +542,7 @@ impl TableRow {
         let axes = if first < end {
             // Without roll (w constant along the row) the row has one depth
             // t = offset/w and x(u) is linear.
-            let depth = if w.1 == 0 {
-                Some(ratio_q32(table.offset as i128, w.0 as i128)?)
-            } else {
-                None
-            };
+            let depth = if w.1 == 0 { Some(depth(table.offset, w.0)?) } else { None };
             let axis = |dir: &Lin, eye: i64, per_w: Option<(i64, u32)>| {
                 let (d_row, d_u) = dir.row(v)?;
                 let map = match depth {
@@ -585,6 +581,18 @@ impl TableRow {
             colours: table.colours,
         })
     }
+}
+
+/// `t = offset/w` (both Q32, of one sign: a row of the table region), Q32,
+/// from one 64-bit division: `2⁶³/|w|` is exact to one unit, so `t` is
+/// within `t·2⁻³⁰` (the row's depth, used for its table coordinates).
+fn depth(offset: i64, w: i64) -> Option<i64> {
+    let magnitude = w.unsigned_abs();
+    if magnitude == 0 || (offset < 0) != (w < 0) {
+        return None;
+    }
+    let inv = (1u64 << 63) / magnitude; // 2³¹/w, Q32
+    i64::try_from((offset.unsigned_abs() as u128 * inv as u128) >> 31).ok()
 }
 
 /// One row being walked left to right.

@@ -146,9 +146,11 @@ impl PolyRows {
         let (c2, c1, c0) = (self.c2, self.c1, self.c0);
         self.skip();
         let u0 = u0 as i128;
-        let value = c2 * (u0 * u0) + c1 * u0 + c0;
+        // Horner: two multiplies for the value and the difference.
+        let c2_u0 = c2 * u0;
+        let value = (c2_u0 + c1) * u0 + c0;
         // q(u + 2) − q(u) = c2·(4u + 4) + 2·c1; its own difference is 8·c2.
-        let first = c2 * (4 * u0 + 4) + 2 * c1;
+        let first = 4 * c2_u0 + 4 * c2 + 2 * c1;
         (value, first, 8 * c2)
     }
 
@@ -195,11 +197,12 @@ impl SphereStep {
         let offset = ((u0 as i64) << 32).checked_sub(span.m)?;
         let xi = to_i32((offset as i128 * inv as i128) >> 34)?;
         // k = ρ·(σ/r)·(D·L): Q32 · Q32 → Q32, times D·L (Q32) → Q64, to Q29.
-        let factor = (span.rho as i128 * forms.sigma_over_r as i128) >> 32;
+        // (Products of two i64 always fit an i128.)
+        let factor = to_i64((span.rho as i128 * forms.sigma_over_r as i128) >> 32)?;
         let (d_l, d_l_u) = forms.d_l.row(v)?;
-        let d_l_at = d_l as i128 + d_l_u as i128 * u0 as i128;
-        let k = to_i32(factor.checked_mul(d_l_at)? >> 35)?;
-        let d_k = to_i32(factor.checked_mul(2 * d_l_u as i128)? >> 35)?;
+        let d_l_at = d_l.checked_add(d_l_u.checked_mul(u0 as i64)?)?;
+        let k = to_i32((factor as i128 * d_l_at as i128) >> 35)?;
+        let d_k = to_i32((factor as i128 * d_l_u as i128) >> 34)?;
         // g and A from Q64 to Q61.
         let q61 = |x: i128| to_i64(x >> 3);
         Some(Self {
