@@ -110,7 +110,7 @@ impl QuickShade {
     /// The lit colour for `n·L` in Q30.
     pub fn rgb(&self, n_dot_l_q30: i64) -> Rgb888 {
         let n_dot_l = n_dot_l_q30.clamp(0, 1 << 30) as u32 >> 15; // Q15
-        // Q15 · Q15 = Q30 < 2³¹.
+                                                                  // Q15 · Q15 = Q30 < 2³¹.
         let k = self.ambient + ((self.diffuse * n_dot_l + (1 << 14)) >> 15);
         // Q15 · Q8 = Q23 < 2³¹ (k ≤ 2¹⁵, q8 < 2¹⁶).
         let round = |q8: u32| ((k * q8 + (1 << 22)) >> 23).min(255) as u8;

@@ -13,7 +13,6 @@
 //! `i64`) and `I64F64` bits (Q64, in `i128`), checked: a form that does not
 //! fit returns `None`, and the renderer then traces that frame per pixel.
 
-
 /// A linear form `c + u·du + v·dv` over the pixel grid, Q32.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub(crate) struct Lin {

@@ -53,7 +53,11 @@ const fn recip_table() -> [u32; RECIP_STEPS + 1] {
         // a = 1 + i/1024 in Q30 is 2³⁰ + i·2²⁰; 1/a in Q31 is 2⁶¹/a.
         let a = (1u64 << 30) + ((i as u64) << 20);
         let q = (1u64 << 61) / a;
-        table[i] = if q > u32::MAX as u64 { u32::MAX } else { q as u32 };
+        table[i] = if q > u32::MAX as u64 {
+            u32::MAX
+        } else {
+            q as u32
+        };
         i += 1;
     }
     table

@@ -238,7 +238,12 @@ impl<const N: usize> Fast<N> {
         // The pixel loop keeps A = D·D in [1, 2) (its 1/A table); A is
         // convex, so its largest value is at a corner.
         let (w, h) = (exact.size.width as i128, exact.size.height as i128);
-        for (u, v) in [(1 - w, 1 - h), (1 - w, h - 1), (w - 1, 1 - h), (w - 1, h - 1)] {
+        for (u, v) in [
+            (1 - w, 1 - h),
+            (1 - w, h - 1),
+            (w - 1, 1 - h),
+            (w - 1, h - 1),
+        ] {
             let at = a.uu * u * u + a.uv * u * v + a.vv * v * v + a.u * u + a.v * v + a.c;
             if at >= 2 << 64 {
                 return None;
@@ -287,7 +292,8 @@ impl<const N: usize> Fast<N> {
                 return None;
             }
             let sigma = i64::try_from(sigma).ok()?;
-            let sigma_over_r = i64::try_from((sigma as i128 * bits(sphere.inv_radius) as i128) >> 32).ok()?;
+            let sigma_over_r =
+                i64::try_from((sigma as i128 * bits(sphere.inv_radius) as i128) >> 32).ok()?;
             *slot = Some(Silhouette {
                 spans,
                 forms: SphereForms {
@@ -410,7 +416,12 @@ impl<const N: usize> Fast<N> {
 
     /// Row `row`'s spans and table walk, or `None` to trace it per pixel;
     /// steps `steppers` to the next row.
-    fn row(&self, exact: &ExactRenderer<N>, row: u32, steppers: &mut Steppers<N>) -> Option<RowWalk<N>> {
+    fn row(
+        &self,
+        exact: &ExactRenderer<N>,
+        row: u32,
+        steppers: &mut Steppers<N>,
+    ) -> Option<RowWalk<N>> {
         let size = exact.size;
         let v = size.height as i32 - 2 * row as i32 - 1;
         // Step every conic to the next row, whatever happens to this one.
@@ -542,12 +553,17 @@ impl TableRow {
         let axes = if first < end {
             // Without roll (w constant along the row) the row has one depth
             // t = offset/w and x(u) is linear.
-            let depth = if w.1 == 0 { Some(depth(table.offset, w.0)?) } else { None };
+            let depth = if w.1 == 0 {
+                Some(depth(table.offset, w.0)?)
+            } else {
+                None
+            };
             let axis = |dir: &Lin, eye: i64, per_w: Option<(i64, u32)>| {
                 let (d_row, d_u) = dir.row(v)?;
                 let map = match depth {
                     Some(t) => AxisMap::Linear {
-                        c: eye.checked_add(i64::try_from((t as i128 * d_row as i128) >> 32).ok()?)?,
+                        c: eye
+                            .checked_add(i64::try_from((t as i128 * d_row as i128) >> 32).ok()?)?,
                         slope: i64::try_from((t as i128 * d_u as i128) >> 32).ok()?,
                         u_step: match per_w {
                             Some((mantissa, shift)) => {

@@ -241,7 +241,7 @@ impl SphereStep {
         let chord = mul_hi(k, root << 1) << 2;
         let num = g.wrapping_sub(chord);
         let inv_a = recip(a as u32); // Q31
-        // Q30 · Q31 → Q29, back to Q30.
+                                     // Q30 · Q31 → Q29, back to Q30.
         Some((mul_hi(num, inv_a) as i64) << 1)
     }
 }
@@ -258,7 +258,7 @@ fn mul_hi(a: i32, b: u32) -> i32 {
     let cross_signed = a_hi.wrapping_mul(b_lo as i32); // |·| < 2³¹
     let cross_unsigned = a_lo * b_hi; // < 2³²
     let low = a_lo * b_lo; // < 2³²
-    // The bits below 2¹⁶ of the cross terms and the top of `low` carry.
+                           // The bits below 2¹⁶ of the cross terms and the top of `low` carry.
     let carry = ((cross_signed as u32 & 0xFFFF) + (cross_unsigned & 0xFFFF) + (low >> 16)) >> 16;
     high.wrapping_add(cross_signed >> 16)
         .wrapping_add((cross_unsigned >> 16) as i32)

@@ -11,12 +11,14 @@
 use embedded_graphics::pixelcolor::Rgb565;
 use embedded_graphics::prelude::*;
 use fixray::{
-    scenes, Camera, ExactRenderer, Light, Rgb, Scene, Sky, Sphere, Table, Vec3, I16F16, U1F31,
+    scenes, Camera, ExactRenderer, Light, Renderer, Rgb, Scene, Sky, Sphere, Table, Vec3, I16F16,
+    U1F31,
 };
 use fixray_tests::{compare_rgb565, ref_scene, render_reference, Comparison, FrameBuffer};
 
 const EXACT_PERCENT_MIN: f64 = 99.5;
 
+/// The exact renderer's frame against the reference.
 fn compare<const N: usize>(scene: &Scene<N>, width: u32, height: u32) -> Comparison {
     let renderer = ExactRenderer::new(scene, Size::new(width, height)).expect("valid frame");
     let mut frame = FrameBuffer::new(width, height, Rgb565::BLACK);
@@ -26,7 +28,20 @@ fn compare<const N: usize>(scene: &Scene<N>, width: u32, height: u32) -> Compari
     compare_rgb565(&frame, &render_reference(&ref_scene(scene), width, height))
 }
 
-/// Renders, prints the figures, and holds the frame to the bar.
+/// The default (scanline-coherent) renderer's frame against the reference,
+/// and whether it took its fast path.
+fn compare_fast<const N: usize>(scene: &Scene<N>, width: u32, height: u32) -> (Comparison, bool) {
+    let renderer = Renderer::new(scene, Size::new(width, height)).expect("valid frame");
+    let mut frame = FrameBuffer::new(width, height, Rgb565::BLACK);
+    renderer
+        .draw(&mut frame)
+        .unwrap_or_else(|never| match never {});
+    let reference = render_reference(&ref_scene(scene), width, height);
+    (compare_rgb565(&frame, &reference), renderer.is_fast())
+}
+
+/// Renders with both renderers, prints the figures, and holds both frames
+/// to the bar; returns the exact renderer's figures.
 fn holds_bar<const N: usize>(name: &str, scene: &Scene<N>, width: u32, height: u32) -> Comparison {
     let comparison = compare(scene, width, height);
     println!("{name} {width}x{height}:\n{comparison}");
@@ -34,6 +49,16 @@ fn holds_bar<const N: usize>(name: &str, scene: &Scene<N>, width: u32, height: u
     assert!(
         comparison.exact_percent() >= EXACT_PERCENT_MIN,
         "{name}: {comparison}"
+    );
+    let (fast, took_fast_path) = compare_fast(scene, width, height);
+    println!("{name} {width}x{height}, default renderer (fast path: {took_fast_path}):\n{fast}");
+    assert_eq!(
+        fast.off_away_from_boundary, 0,
+        "{name} (default renderer): {fast}"
+    );
+    assert!(
+        fast.exact_percent() >= EXACT_PERCENT_MIN,
+        "{name} (default renderer): {fast}"
     );
     comparison
 }

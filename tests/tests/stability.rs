@@ -4,7 +4,9 @@
 
 use embedded_graphics::pixelcolor::Rgb565;
 use embedded_graphics::prelude::*;
-use fixray::{Camera, ExactRenderer, Light, Rgb, Scene, Sky, Sphere, Table, Vec3, I16F16, U1F31};
+use fixray::{
+    Camera, ExactRenderer, Light, Renderer, Rgb, Scene, Sky, Sphere, Table, Vec3, I16F16, U1F31,
+};
 use fixray_tests::FrameBuffer;
 use proptest::prelude::*;
 
@@ -66,5 +68,9 @@ proptest! {
         let Ok(renderer) = ExactRenderer::new(&scene, Size::new(width, height)) else { return Ok(()) };
         let mut frame = FrameBuffer::new(width, height, Rgb565::BLACK);
         renderer.draw(&mut frame).unwrap_or_else(|never| match never {});
+        // The default, scanline-coherent renderer accepts the same frames.
+        let fast = Renderer::new(&scene, Size::new(width, height)).expect("same limits");
+        let mut frame = FrameBuffer::new(width, height, Rgb565::BLACK);
+        fast.draw(&mut frame).unwrap_or_else(|never| match never {});
     }
 }
