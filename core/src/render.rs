@@ -167,7 +167,7 @@ impl<const N: usize> Renderer<N> {
         let mut steppers = self
             .fast
             .as_ref()
-            .and_then(|fast| fast.steppers(size.height as i32 - 2 * rows.start as i32 - 1));
+            .and_then(|fast| fast.steppers(&self.exact, rows.start));
         for row in rows.start..rows.end.min(size.height) {
             let mut walk = match (self.fast.as_ref(), steppers.as_mut()) {
                 (Some(fast), Some(steppers)) => fast.row(&self.exact, row, steppers),
@@ -389,9 +389,11 @@ impl<const N: usize> Fast<N> {
         })
     }
 
-    /// Every conic's spans from row coordinate `v0` on.
-    fn steppers(&self, v0: i32) -> Option<Steppers<N>> {
+    /// Every conic's spans, and the sky, from row `row` on.
+    fn steppers(&self, exact: &ExactRenderer<N>, row: u32) -> Option<Steppers<N>> {
+        let v0 = exact.size.height as i32 - 2 * row as i32 - 1;
         let mut steppers = Steppers {
+            sky: SkyRows::new(exact.zenith, exact.horizon, exact.size.height, row),
             silhouettes: [Ok(SpanRows::default()); N],
             polys: [(PolyRows::default(), PolyRows::default()); N],
             shadows: [Ok(SpanRows::default()); N],
@@ -424,6 +426,7 @@ impl<const N: usize> Fast<N> {
     ) -> Option<RowWalk<N>> {
         let size = exact.size;
         let v = size.height as i32 - 2 * row as i32 - 1;
+        let sky = steppers.sky.next();
         // Step every conic to the next row, whatever happens to this one.
         let mut silhouette_spans = [Ok(None); N];
         for (span, stepper) in silhouette_spans.iter_mut().zip(&mut steppers.silhouettes) {
@@ -480,7 +483,7 @@ impl<const N: usize> Fast<N> {
             None => None,
         };
         Some(RowWalk {
-            sky: exact.sky_row(row),
+            sky,
             spheres,
             shadows,
             table,
@@ -489,9 +492,79 @@ impl<const N: usize> Fast<N> {
     }
 }
 
+/// The sky colour row after row: [`ExactRenderer::sky_row`]'s exact
+/// rounding of `zenith + (horizon − zenith)·j/(H−1)`, each channel's
+/// quotient and remainder stepped by one addition per row instead of a
+/// 64-bit division per row (the same values: integer arithmetic both ways).
+#[derive(Clone, Copy, Debug)]
+struct SkyRows {
+    /// Per channel: `⌊(num + den/2)/den⌋`, the remainder, and their steps.
+    quotient: [i64; 3],
+    remainder: [i64; 3],
+    step_quotient: [i64; 3],
+    step_remainder: [i64; 3],
+    den: i64,
+    /// `H − 1` (at least 1): the blend stops there.
+    span: i64,
+    /// The row whose colour `next` gives.
+    row: i64,
+}
+
+impl SkyRows {
+    fn new(zenith: crate::Rgb, horizon: crate::Rgb, height: u32, row: u32) -> Self {
+        let span = (height as i64 - 1).max(1);
+        let den = span << 31;
+        let j = (row as i64).min(span);
+        let pairs = [(zenith.r, horizon.r), (zenith.g, horizon.g), (zenith.b, horizon.b)];
+        let mut sky = Self {
+            quotient: [0; 3],
+            remainder: [0; 3],
+            step_quotient: [0; 3],
+            step_remainder: [0; 3],
+            den,
+            span,
+            row: j,
+        };
+        for (channel, (zenith, horizon)) in pairs.into_iter().enumerate() {
+            let (zenith, horizon) = (zenith.to_bits() as i64, horizon.to_bits() as i64);
+            // Q31 · 4095 · 255 < 2⁵¹: no overflow.
+            let num = (zenith * (span - j) + horizon * j) * 255 + den / 2;
+            let step = (horizon - zenith) * 255;
+            sky.quotient[channel] = num.div_euclid(den);
+            sky.remainder[channel] = num.rem_euclid(den);
+            sky.step_quotient[channel] = step.div_euclid(den);
+            sky.step_remainder[channel] = step.rem_euclid(den);
+        }
+        sky
+    }
+
+    /// This row's colour, then a step to the next row.
+    fn next(&mut self) -> Rgb888 {
+        let channel = |q: i64| q.clamp(0, 255) as u8;
+        let colour = Rgb888::new(
+            channel(self.quotient[0]),
+            channel(self.quotient[1]),
+            channel(self.quotient[2]),
+        );
+        if self.row < self.span {
+            for c in 0..3 {
+                self.remainder[c] += self.step_remainder[c];
+                self.quotient[c] += self.step_quotient[c];
+                if self.remainder[c] >= self.den {
+                    self.remainder[c] -= self.den;
+                    self.quotient[c] += 1;
+                }
+            }
+        }
+        self.row += 1;
+        colour
+    }
+}
+
 /// Every conic's row-to-row state during one `draw_rows` call.
 #[derive(Clone, Copy, Debug)]
 struct Steppers<const N: usize> {
+    sky: SkyRows,
     silhouettes: [Result<SpanRows, Overflow>; N],
     /// Each silhouette's `g` and `A` along the rows.
     polys: [(PolyRows, PolyRows); N],

@@ -5,22 +5,22 @@ use embedded_graphics::{
     prelude::*,
 };
 use embedded_graphics_simulator::SimulatorDisplay;
-use fixray::{ExactRenderer, Scene, SceneError};
+use fixray::{Renderer, Scene, SceneError};
 
 /// A colour type the simulator can show, and how the core draws into it.
 pub trait Paint:
     PixelColor + From<BinaryColor> + From<Rgb888> + Into<Rgb888> + Into<Rgb565>
 {
     /// Draws the whole frame of `renderer` on `display`.
-    fn paint<const N: usize>(renderer: &ExactRenderer<N>, display: &mut SimulatorDisplay<Self>);
+    fn paint<const N: usize>(renderer: &Renderer<N>, display: &mut SimulatorDisplay<Self>);
 }
 
 /// The colour types that take the core's `Rgb888` through
-/// embedded-graphics' own conversion (`ExactRenderer::draw`).
+/// embedded-graphics' own conversion (`Renderer::draw`).
 macro_rules! paint_converted {
     ($($colour:ty),*) => {$(
         impl Paint for $colour {
-            fn paint<const N: usize>(renderer: &ExactRenderer<N>, display: &mut SimulatorDisplay<Self>) {
+            fn paint<const N: usize>(renderer: &Renderer<N>, display: &mut SimulatorDisplay<Self>) {
                 // A SimulatorDisplay cannot fail to draw: its error type is Infallible.
                 let Ok(()) = renderer.draw(display);
             }
@@ -30,9 +30,9 @@ macro_rules! paint_converted {
 
 paint_converted!(Rgb565, Rgb888, Gray8);
 
-/// 1-bit: the core's ordered dithering (`ExactRenderer::draw_dithered`).
+/// 1-bit: the core's ordered dithering (`Renderer::draw_dithered`).
 impl Paint for BinaryColor {
-    fn paint<const N: usize>(renderer: &ExactRenderer<N>, display: &mut SimulatorDisplay<Self>) {
+    fn paint<const N: usize>(renderer: &Renderer<N>, display: &mut SimulatorDisplay<Self>) {
         let Ok(()) = renderer.draw_dithered(display);
     }
 }
@@ -52,7 +52,7 @@ pub fn draw<C: Paint, const N: usize>(
     scene: &Scene<N>,
     display: &mut SimulatorDisplay<C>,
 ) -> Result<(), SceneError> {
-    let renderer = ExactRenderer::new(scene, display.size())?;
+    let renderer = Renderer::new(scene, display.size())?;
     C::paint(&renderer, display);
     Ok(())
 }

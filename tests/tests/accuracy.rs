@@ -56,9 +56,9 @@ where
     let mut frame = FrameBuffer::new(width, height, background);
     let drawn = match path {
         Path::Fast => {
-            let renderer = Renderer::new(&scene, size).expect("valid frame size");
-            assert!(renderer.is_fast(), "table takes the fast path");
-            renderer.draw(&mut frame)
+            Renderer::new(&scene, size)
+                .expect("valid frame size")
+                .draw(&mut frame)
         }
         Path::Exact => ExactRenderer::new(&scene, size)
             .expect("valid frame size")
@@ -122,6 +122,10 @@ fn write_pngs(path: Path, reference: &RefFrame, core: &FrameBuffer<Rgb888>) -> P
 }
 
 fn check_accuracy(path: Path, width: u32, height: u32) {
+    if let Path::Fast = path {
+        let renderer = Renderer::new(&scenes::table(), Size::new(width, height)).unwrap();
+        assert!(renderer.is_fast(), "table takes the fast path at {width}x{height}");
+    }
     let reference = render_reference(&RefScene::table(), width, height);
     let core_565 = render_core_by(path, width, height, Rgb565::BLACK);
     let core_888 = render_core_by(path, width, height, Rgb888::BLACK);
@@ -246,7 +250,7 @@ fn draw_rows_draws_only_those_rows_and_matches_full_frame() {
     let (width, height) = (240, 240);
     let full = render_core(width, height, Rgb565::BLACK);
     let scene = scenes::table();
-    let renderer = ExactRenderer::new(&scene, Size::new(width, height)).expect("valid frame size");
+    let renderer = Renderer::new(&scene, Size::new(width, height)).expect("valid frame size");
 
     // A band of rows on a white background: only that band changes.
     let mut band = FrameBuffer::new(width, height, Rgb565::WHITE);
@@ -274,3 +278,4 @@ fn draw_rows_draws_only_those_rows_and_matches_full_frame() {
     }
     assert!(banded.pixels() == full.pixels());
 }
+

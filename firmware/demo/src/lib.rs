@@ -8,7 +8,7 @@ pub mod label;
 
 use embedded_graphics::prelude::Size;
 use fixray::orbit::Orbit;
-use fixray::{ExactRenderer, Scene};
+use fixray::{Renderer, Scene};
 
 /// The renderer for `step` of `steps` of the orbit of `scene`'s camera, or
 /// `None` if that camera or the frame size is out of range (a firmware then
@@ -19,8 +19,8 @@ pub fn renderer_at_step<const N: usize>(
     step: u32,
     steps: u32,
     size: Size,
-) -> Option<ExactRenderer<N>> {
+) -> Option<Renderer<N>> {
     let camera = orbit.camera_at_step(step, steps).ok()?;
     let scene = scene.with_camera(camera).ok()?;
-    ExactRenderer::new(&scene, size).ok()
+    Renderer::new(&scene, size).ok()
 }

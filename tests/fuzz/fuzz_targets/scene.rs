@@ -9,7 +9,7 @@ use core::convert::Infallible;
 use embedded_graphics_core::pixelcolor::Rgb565;
 use embedded_graphics_core::prelude::*;
 use fixray::{
-    plane, sphere, Camera, Interval, Light, ExactRenderer, Rgb, Scene, Sky, Sphere, Table, Vec3, I16F16,
+    plane, sphere, Camera, ExactRenderer, Interval, Light, Renderer, Rgb, Scene, Sky, Sphere, Table, Vec3, I16F16,
     I32F32, U1F31,
 };
 use libfuzzer_sys::fuzz_target;
@@ -128,5 +128,10 @@ fuzz_target!(|input: Input| {
     renderer
         .draw(&mut sink)
         .unwrap_or_else(|never| match never {});
+    assert_eq!(sink.1, (size.width * size.height) as usize);
+    // The default, scanline-coherent renderer: same limits, every pixel.
+    let fast = Renderer::new(&scene, size).expect("the exact renderer accepted this size");
+    let mut sink = Sink(size, 0);
+    fast.draw(&mut sink).unwrap_or_else(|never| match never {});
     assert_eq!(sink.1, (size.width * size.height) as usize);
 });

@@ -150,6 +150,14 @@ fn t_table(rows: &[Row]) -> String {
     );
     for row in rows {
         let (t, spec) = (&row.host.t_error, &row.host.t_error_spec);
+        if t.compared == 0 {
+            let _ = writeln!(
+                out,
+                "| `{}` | not measured: it computes no `t` | | | | | | | |",
+                row.variant().name()
+            );
+            continue;
+        }
         let worst = t
             .worst
             .map_or_else(|| MISSING.to_owned(), |(c, r)| format!("({c}, {r})"));
@@ -216,8 +224,9 @@ pub fn document(rows: &[Row], context: &Context) -> String {
         "\n## How each number was obtained\n\n\
          - **M0 / M4F instr/px** come from `cargo qemu-m0` and `cargo qemu-m4f` \
          (the firmware in `firmware/qemu`, release build, run under {qemu} with \
-         `-icount shift=0`): the instructions of `ExactRenderer::in_format` plus \
-         `ExactRenderer::draw` for the frame, with the display's own work (the CRC of \
+         `-icount shift=0`): the instructions of the set-up (`Renderer::new` for \
+         `fast`, `ExactRenderer::in_format` for the number formats) plus \
+         `draw` for the frame, with the display's own work (the CRC of \
          each row) left out, divided by {pixels}. **These are instructions, not \
          cycles**: on a real Cortex-M0 or M4F a multiply, a load, a taken branch \
          or a floating-point operation costs different numbers of cycles, so the \
@@ -234,7 +243,8 @@ pub fn document(rows: &[Row], context: &Context) -> String {
          - **exact %, > 1 step, of those away from edges, max channel error** \
          are measured on the host, as `cargo test -p fixray-tests --test \
          accuracy` does for the default: the variant's Rgb565 frame \
-         (`ExactRenderer::<3, T>::in_format` drawn into a `FrameBuffer<Rgb565>`) \
+         (`Renderer::new`, or `ExactRenderer::<3, T>::in_format`, drawn into a \
+         `FrameBuffer<Rgb565>`) \
          against the f64 reference tracer of `tests/src/reference.rs` \
          (`render_reference`, `compare_rgb565`), pixel by pixel. \"> 1 step\" \
          counts pixels more than one raw Rgb565 step off in any channel; \"away \
@@ -243,7 +253,8 @@ pub fn document(rows: &[Row], context: &Context) -> String {
          maximum channel error is in raw Rgb565 steps. The firmware's \
          frames are the same pixels wherever the checksums agree.\n\
          - **max rel. error of t**: `max |t_core − t_ref| / t_ref`, with \
-         `t_core` from `ExactRenderer::hit_t(col, row)` and `t_ref` the reference's \
+         `t_core` from `ExactRenderer::hit_t(col, row)` (the default renderer, \
+         `fast`, computes no `t`: not measured) and `t_ref` the reference's \
          `t` of the same pixel (the ray is `eye + t·D` with the spec's \
          unnormalised `D` in both). The reference here traces the scene as \
          the core holds it: the spec's decimals rounded to `I16F16` (2.2 is \

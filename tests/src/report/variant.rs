@@ -5,14 +5,18 @@
 use embedded_graphics::pixelcolor::{Rgb565, RgbColor};
 use embedded_graphics::prelude::Size;
 use fixray::variants::{F32Libm, F32Micromath, I32F32Root16, Sat16F16};
-use fixray::{scenes, ExactRenderer, Real, I32F32};
+use fixray::{scenes, ExactRenderer, Real, Renderer, I32F32};
 
 use crate::framebuffer::FrameBuffer;
 
-/// One of the core's number formats ([`fixray::variants`]).
+/// The core's default renderer ([`fixray::Renderer`], scanline-coherent),
+/// or the exact renderer in one of the core's number formats
+/// ([`fixray::variants`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Variant {
-    /// `fixray::I32F32`, the default.
+    /// `fixray::Renderer`, the default renderer.
+    Fast,
+    /// `fixray::ExactRenderer` in `fixray::I32F32`, its default format.
     I32F32,
     /// `fixray::variants::I32F32Root16`.
     I32F32Root16,
@@ -28,7 +32,7 @@ pub enum Variant {
 macro_rules! with_type {
     ($variant:expr, $f:ident($($arg:expr),*)) => {
         match $variant {
-            Variant::I32F32 => $f::<I32F32>($($arg),*),
+            Variant::I32F32 | Variant::Fast => $f::<I32F32>($($arg),*),
             Variant::I32F32Root16 => $f::<I32F32Root16>($($arg),*),
             Variant::Sat16F16 => $f::<Sat16F16>($($arg),*),
             Variant::F32Libm => $f::<F32Libm>($($arg),*),
@@ -39,7 +43,8 @@ macro_rules! with_type {
 
 impl Variant {
     /// Every variant, in the report's order.
-    pub const ALL: [Variant; 5] = [
+    pub const ALL: [Variant; 6] = [
+        Variant::Fast,
         Variant::I32F32,
         Variant::I32F32Root16,
         Variant::Sat16F16,
@@ -50,6 +55,7 @@ impl Variant {
     /// The name the firmware prints as `variant=` (and the benchmark's ID).
     pub fn name(self) -> &'static str {
         match self {
+            Variant::Fast => "fast",
             Variant::I32F32 => "i32f32",
             Variant::I32F32Root16 => "i32f32-root16",
             Variant::Sat16F16 => "i16f16-sat",
@@ -61,6 +67,7 @@ impl Variant {
     /// The Rust type that implements it.
     pub fn type_path(self) -> &'static str {
         match self {
+            Variant::Fast => "fixray::Renderer",
             Variant::I32F32 => "fixray::I32F32",
             Variant::I32F32Root16 => "fixray::variants::I32F32Root16",
             Variant::Sat16F16 => "fixray::variants::Sat16F16",
@@ -84,6 +91,13 @@ impl Variant {
     /// into `frame`: what the firmware counts (`ExactRenderer::in_format` plus
     /// `ExactRenderer::draw`) and the benchmark times.
     pub fn draw(self, size: Size, frame: &mut FrameBuffer<Rgb565>) {
+        if self == Variant::Fast {
+            Renderer::new(&scenes::table(), size)
+                .unwrap_or_else(|err| panic!("table does not render at {size:?}: {err}"))
+                .draw(frame)
+                .unwrap_or_else(|never| match never {});
+            return;
+        }
         with_type!(self, draw_in(size, frame))
     }
 
@@ -96,8 +110,13 @@ impl Variant {
 
     /// For each pixel of a `width` × `height` frame of `table`, row-major,
     /// the core's `t` of the primary hit ([`ExactRenderer::hit_t`]) as `f64`,
-    /// `None` for sky.
+    /// `None` for sky. The default renderer computes no `t` (it steps the
+    /// discriminant and the normal, not the hit point): all `None`, and the
+    /// report says "not measured".
     pub fn hit_ts(self, width: u32, height: u32) -> Vec<Option<f64>> {
+        if self == Variant::Fast {
+            return vec![None; (width * height) as usize];
+        }
         with_type!(self, hit_ts_in(width, height))
     }
 }
