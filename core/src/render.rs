@@ -71,6 +71,9 @@ struct Silhouette {
     colour: QuickShade,
 }
 
+/// A value `mantissa·2^−shift`, from [`recip_scaled`].
+type Scaled = (i64, u32);
+
 /// The table as forms over the pixel grid.
 #[derive(Clone, Copy, Debug)]
 struct TableForms {
@@ -82,7 +85,7 @@ struct TableForms {
     w: Lin,
     /// Per axis, `2⁶⁴/(offset·D_u)` as from [`recip_scaled`] (`None` if
     /// `D_u = 0`): without roll, a row's `u_step` is `w` times it.
-    u_step_per_w: (Option<(i64, u32)>, Option<(i64, u32)>),
+    u_step_per_w: (Option<Scaled>, Option<Scaled>),
     /// `[even, odd][shadowed, lit]`.
     colours: [[Rgb888; 2]; 2],
 }
@@ -515,7 +518,11 @@ impl SkyRows {
         let span = (height as i64 - 1).max(1);
         let den = span << 31;
         let j = (row as i64).min(span);
-        let pairs = [(zenith.r, horizon.r), (zenith.g, horizon.g), (zenith.b, horizon.b)];
+        let pairs = [
+            (zenith.r, horizon.r),
+            (zenith.g, horizon.g),
+            (zenith.b, horizon.b),
+        ];
         let mut sky = Self {
             quotient: [0; 3],
             remainder: [0; 3],
@@ -631,7 +638,7 @@ impl TableRow {
             } else {
                 None
             };
-            let axis = |dir: &Lin, eye: i64, per_w: Option<(i64, u32)>| {
+            let axis = |dir: &Lin, eye: i64, per_w: Option<Scaled>| {
                 let (d_row, d_u) = dir.row(v)?;
                 let map = match depth {
                     Some(t) => AxisMap::Linear {

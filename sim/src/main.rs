@@ -38,8 +38,7 @@ fn run<const N: usize>(scene: &Scene<N>, cli: &Cli) -> Result<(), Failure> {
     // refuses it the same way (exit 2), before a window or a file exists.
     // (A --display profile's size always passes.)
     let size = cli.frame_size();
-    Renderer::new(scene, size.0)
-        .map_err(|err| Failure::usage(format!("--size {size}: {err}")))?;
+    Renderer::new(scene, size.0).map_err(|err| Failure::usage(format!("--size {size}: {err}")))?;
     if cli.headless() {
         headless::run(scene, cli)
     } else {

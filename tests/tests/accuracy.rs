@@ -55,11 +55,9 @@ where
     let size = Size::new(width, height);
     let mut frame = FrameBuffer::new(width, height, background);
     let drawn = match path {
-        Path::Fast => {
-            Renderer::new(&scene, size)
-                .expect("valid frame size")
-                .draw(&mut frame)
-        }
+        Path::Fast => Renderer::new(&scene, size)
+            .expect("valid frame size")
+            .draw(&mut frame),
         Path::Exact => ExactRenderer::new(&scene, size)
             .expect("valid frame size")
             .draw(&mut frame),
@@ -124,7 +122,10 @@ fn write_pngs(path: Path, reference: &RefFrame, core: &FrameBuffer<Rgb888>) -> P
 fn check_accuracy(path: Path, width: u32, height: u32) {
     if let Path::Fast = path {
         let renderer = Renderer::new(&scenes::table(), Size::new(width, height)).unwrap();
-        assert!(renderer.is_fast(), "table takes the fast path at {width}x{height}");
+        assert!(
+            renderer.is_fast(),
+            "table takes the fast path at {width}x{height}"
+        );
     }
     let reference = render_reference(&RefScene::table(), width, height);
     let core_565 = render_core_by(path, width, height, Rgb565::BLACK);
@@ -278,4 +279,3 @@ fn draw_rows_draws_only_those_rows_and_matches_full_frame() {
     }
     assert!(banded.pixels() == full.pixels());
 }
-

@@ -272,7 +272,10 @@ fn prepare<T: fixray::Real + Default>(
 /// a build with one variant counts the same as the build with all of them,
 /// to within the tick rounding (see README.md).
 #[inline(never)]
-fn draw<T: fixray::Real + Default>(renderer: &fixray::ExactRenderer<3, T>, display: &mut CrcDisplay) {
+fn draw<T: fixray::Real + Default>(
+    renderer: &fixray::ExactRenderer<3, T>,
+    display: &mut CrcDisplay,
+) {
     match renderer.draw(display) {
         Ok(()) => {}
         Err(never) => match never {},
