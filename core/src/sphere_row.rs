@@ -20,7 +20,7 @@
 //! field); `√(1 − ξ²)` and `1/A` come from [`lut`](crate::lut).
 
 use crate::conic::{Conic, Lin, Overflow, RowSpan};
-use crate::lut::{circle, recip, rim, CIRCLE_LIMIT_Q30};
+use crate::lut::{circle, mul_hi, recip, rim, CIRCLE_LIMIT_Q30};
 
 /// The per-frame forms of one sphere that the row set-up needs.
 #[derive(Clone, Copy, Debug)]
@@ -246,21 +246,3 @@ impl SphereStep {
     }
 }
 
-/// `⌊a·b/2³²⌋` from four 16-bit products: what `(a as i64 * b as i64) >> 32`
-/// computes, without the library call a Cortex-M0 needs for it (no 32×32→64
-/// multiply instruction).
-#[inline(always)]
-fn mul_hi(a: i32, b: u32) -> i32 {
-    let (a_hi, a_lo) = (a >> 16, (a as u32) & 0xFFFF);
-    let (b_hi, b_lo) = (b >> 16, b & 0xFFFF);
-    // a·b = a_hi·b_hi·2³² + (a_hi·b_lo + a_lo·b_hi)·2¹⁶ + a_lo·b_lo.
-    let high = a_hi.wrapping_mul(b_hi as i32); // |·| < 2³¹
-    let cross_signed = a_hi.wrapping_mul(b_lo as i32); // |·| < 2³¹
-    let cross_unsigned = a_lo * b_hi; // < 2³²
-    let low = a_lo * b_lo; // < 2³²
-                           // The bits below 2¹⁶ of the cross terms and the top of `low` carry.
-    let carry = ((cross_signed as u32 & 0xFFFF) + (cross_unsigned & 0xFFFF) + (low >> 16)) >> 16;
-    high.wrapping_add(cross_signed >> 16)
-        .wrapping_add((cross_unsigned >> 16) as i32)
-        .wrapping_add(carry as i32)
-}

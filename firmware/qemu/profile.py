@@ -93,6 +93,6 @@ def main():
         for pc, count in hot:
             frames = subprocess.run(["arm-none-eabi-addr2line", "-e", elf, "-i", "-s", hex(pc)],
                                     capture_output=True, text=True).stdout.split()
-            print(f"{count:>12} {100 * count / total:5.1f} %  {pc:#010x} len={length.get(pc, 0):<3} {' < '.join(frames[:4])}")
+            print(f"{count:>12} {100 * count / total:5.1f} %  {pc:#010x} len={length.get(pc, 0):<3} {' < '.join(frames[:12])}")
 
 main()
