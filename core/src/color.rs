@@ -78,42 +78,42 @@ impl Scaled255 {
 }
 
 /// A sphere's shading for the scanline loop: `round(255·albedo·k)` per
-/// channel with `k = k_a + (1 − k_a)·clamp(n·L, 0, 1)`, in 32-bit
-/// multiplies only (a Cortex-M0 has no 32×32→64 multiply).
+/// channel with `k = k_a + (1 − k_a)·clamp(n·L, 0, 1)`, as
+/// `255·albedo·k_a + 255·albedo·(1 − k_a)·n·L`: one 32-bit multiply and an
+/// addition per channel (a Cortex-M0 has no 32×32→64 multiply).
 ///
-/// `k` is kept in Q15 (within 2⁻¹⁴ after its two roundings) and
-/// `255·albedo` in Q8 (within 2⁻⁹); the channel before rounding is so
-/// within 255·2⁻¹⁴ + 2⁻⁹ < 0.018 of a unit, so it rounds as the exact
-/// value does except within that of a half.
+/// The constant term is kept in Q23 (within 2⁻²³ of a unit), the slope in
+/// Q8 (within 2⁻⁹ of a unit at `n·L = 1`), `n·L` in Q15 (within
+/// 255·2⁻¹⁵ < 0.008 of a unit); the channel before rounding is so within
+/// 0.01 of a unit, and rounds as the exact value does except within that
+/// of a half.
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct QuickShade {
-    /// `255·albedo`, Q8 (≤ 65,280).
-    q8: [u32; 3],
-    /// `k_a`, Q15.
-    ambient: u32,
-    /// `1 − k_a`, Q15.
-    diffuse: u32,
+    /// `255·albedo·k_a`, Q23, plus one half (2²²) for the rounding.
+    base: [u32; 3],
+    /// `255·albedo·(1 − k_a)`, Q8 (≤ 65,280).
+    slope: [u32; 3],
 }
 
 impl QuickShade {
     /// From the albedo and `k_a` (both Q31).
     pub fn new(rgb: Rgb, ambient: U1F31) -> Self {
-        let q8 = |c: U1F31| ((c.to_bits() as u64 * 255 + (1 << 22)) >> 23) as u32;
-        let ambient = (ambient.to_bits() + (1 << 15)) >> 16;
+        let ambient = ambient.to_bits() as u128;
+        let diffuse = (1u128 << 31) - ambient;
+        // Q31 · Q31 · 255 = Q62 of the 0–255 scale.
+        let base = |c: U1F31| (((c.to_bits() as u128 * ambient * 255) >> 39) as u32) + (1 << 22);
+        let slope = |c: U1F31| ((c.to_bits() as u128 * diffuse * 255 + (1 << 53)) >> 54) as u32;
         Self {
-            q8: [q8(rgb.r), q8(rgb.g), q8(rgb.b)],
-            ambient,
-            diffuse: (1 << 15) - ambient,
+            base: [base(rgb.r), base(rgb.g), base(rgb.b)],
+            slope: [slope(rgb.r), slope(rgb.g), slope(rgb.b)],
         }
     }
 
     /// The lit colour for `n·L` in Q30.
     pub fn rgb(&self, n_dot_l_q30: i64) -> Rgb888 {
         let n_dot_l = n_dot_l_q30.clamp(0, 1 << 30) as u32 >> 15; // Q15
-                                                                  // Q15 · Q15 = Q30 < 2³¹.
-        let k = self.ambient + ((self.diffuse * n_dot_l + (1 << 14)) >> 15);
-        // Q15 · Q8 = Q23 < 2³¹ (k ≤ 2¹⁵, q8 < 2¹⁶).
-        let round = |q8: u32| ((k * q8 + (1 << 22)) >> 23).min(255) as u8;
-        Rgb888::new(round(self.q8[0]), round(self.q8[1]), round(self.q8[2]))
+        // Q8 · Q15 = Q23 < 2³¹; the sum stays under 255.5·2²³ < 2³¹.
+        let channel = |c: usize| ((self.base[c] + self.slope[c] * n_dot_l) >> 23) as u8;
+        Rgb888::new(channel(0), channel(1), channel(2))
     }
 }

@@ -146,3 +146,14 @@ pub(crate) fn mul_hi(a: i32, b: u32) -> i32 {
         .wrapping_add((cross_unsigned >> 16) as i32)
         .wrapping_add(carry as i32)
 }
+
+/// `⌊a·b/2¹⁶⌋` for `|a| < 2³¹` with `|a >> 16| < 2¹⁵`, and `b ≤ 2¹⁶`, exactly,
+/// from two 16-bit products: `a = a_hi·2¹⁶ + a_lo` gives
+/// `a·b/2¹⁶ = a_hi·b + a_lo·b/2¹⁶`, where `a_hi·b < 2³¹` and
+/// `a_lo·b < 2³²`. Half the work of [`mul_hi`], for a `b` of 16 bits.
+#[inline(always)]
+pub(crate) fn mul_q16(a: i32, b: u32) -> i32 {
+    let high = (a >> 16).wrapping_mul(b as i32);
+    let low = ((a as u32 & 0xFFFF) * b) >> 16;
+    high.wrapping_add(low as i32)
+}

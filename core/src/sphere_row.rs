@@ -20,7 +20,7 @@
 //! field); `√(1 − ξ²)` and `1/A` come from [`lut`](crate::lut).
 
 use crate::conic::{Conic, Lin, Overflow, RowSpan};
-use crate::lut::{circle, mul_hi, recip, rim, CIRCLE_LIMIT_Q30};
+use crate::lut::{circle, mul_hi, mul_q16, recip, rim, CIRCLE_LIMIT_Q30};
 
 /// The per-frame forms of one sphere that the row set-up needs.
 #[derive(Clone, Copy, Debug)]
@@ -237,12 +237,14 @@ impl SphereStep {
             let xi_sq = (mul_hi(xi as i32, xi << 1) as u32) << 1; // Q29 · Q31 → Q30
             rim((1 << 30) - xi_sq)
         };
-        // Q29 · Q31 (root ≤ 2³⁰, so root·2 fits a u32) → Q28, to Q30.
-        let chord = mul_hi(k, root << 1) << 2;
+        // k·root in Q30: k (Q29, |k| < 4) times root to 16 bits (Q16,
+        // ≤ 2¹⁶), two 16-bit products (`mul_q16`), within |k|·2⁻¹⁶.
+        let chord = mul_q16(k, root >> 14) << 1;
         let num = g.wrapping_sub(chord);
-        let inv_a = recip(a as u32); // Q31
-                                     // Q30 · Q31 → Q29, back to Q30.
-        Some((mul_hi(num, inv_a) as i64) << 1)
+        // num/A: num (Q30, |num| < 2³¹) times 1/A to 16 bits (Q16), within
+        // 2⁻¹⁶ relative: Q30 again.
+        let inv_a = recip(a as u32) >> 15;
+        Some(mul_q16(num, inv_a) as i64)
     }
 }
 
