@@ -187,13 +187,14 @@ impl Axis {
         }
         // col = (u + W − 1)/2: the first column with u ≥ u* (x rising) or
         // u > u* (x falling).
-        let shifted = u_star as i128 + (((self.width as i128) - 1) << 32);
+        // (|u*| beyond 2⁶² is far outside any row: saturating keeps it so.)
+        let shifted = u_star.saturating_add(((self.width as i64) - 1) << 32);
         let col = if increasing {
-            -((-shifted) >> 33)
+            -(shifted.saturating_neg() >> 33)
         } else {
             (shifted >> 33) + 1
         };
-        self.next_col = col.clamp(0, u32::MAX as i128) as u32;
+        self.next_col = col.clamp(0, u32::MAX as i64) as u32;
         Some(())
     }
 

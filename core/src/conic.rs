@@ -245,8 +245,8 @@ fn root_q64(x: u128) -> Option<i64> {
         (x >> (t - 62)) as u64
     };
     let r0 = rim((m >> 32) as u32); // √(m/2⁶²) in Q30, in [2²⁹, 2³⁰]
-    // r1 = r0 + (m/2⁶² − r0²)/(2·r0): the difference is Q60 and under
-    // 2⁴⁵ in size, so it fits an i32 as Q44.
+                                    // r1 = r0 + (m/2⁶² − r0²)/(2·r0): the difference is Q60 and under
+                                    // 2⁴⁵ in size, so it fits an i32 as Q44.
     let diff = (m >> 2) as i64 - (r0 as u64 * r0 as u64) as i64;
     let inv = recip(r0 << 1); // 1/(2·r0), Q31
     let correction = mul_hi((diff >> 16) as i32, inv) >> 13; // Q43 → Q30
@@ -278,7 +278,10 @@ mod tests {
                 let exact = (value as f64).sqrt();
                 let root = root_q64(value).unwrap() as f64;
                 // About 10⁻⁹ relative, plus one unit for the rounding.
-                assert!((root - exact).abs() <= exact * 2e-9 + 1.0, "{value}: {root} vs {exact}");
+                assert!(
+                    (root - exact).abs() <= exact * 2e-9 + 1.0,
+                    "{value}: {root} vs {exact}"
+                );
             }
             x <<= 1;
         }

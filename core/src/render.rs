@@ -646,6 +646,8 @@ impl TableRow {
                             .checked_add(i64::try_from((t as i128 * d_row as i128) >> 32).ok()?)?,
                         slope: i64::try_from((t as i128 * d_u as i128) >> 32).ok()?,
                         u_step: match per_w {
+                            // (Unused where the coordinate is constant.)
+                            Some(_) if d_u == 0 => 0,
                             Some((mantissa, shift)) => {
                                 i64::try_from((w.0 as i128 * mantissa as i128) >> shift).ok()?
                             }

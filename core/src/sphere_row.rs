@@ -247,4 +247,3 @@ impl SphereStep {
         Some(mul_q16(num, inv_a) as i64)
     }
 }
-
