@@ -21,6 +21,22 @@
 //! rounds to 2⁻²⁴ relative, and micromath's root is good to about 5 %
 //! before its refinement (see its docs).
 //!
+//! Ranges, per format, for the scenes [`Scene::new`](crate::Scene::new)
+//! accepts (coordinates ±1024, so `|oc| < 3548`, and `|D| < 61`, see
+//! [`crate::scene`]):
+//! - `I32F32` and `I32F32Root16` (the same format): every accepted scene,
+//!   by the range analysis in [`crate::scene`]; the root's precision is all
+//!   that differs.
+//! - `Sat16F16`: every value and product saturates at ±32768 instead of
+//!   wrapping, so accepted scenes where `B = D·oc`, `C = |oc|² − r²`, `t`
+//!   or a hit point leaves that range (for `C`: spheres farther than about
+//!   181 units) are traced wrong, never wrapped and never a panic (the
+//!   stability proptest renders random accepted scenes in it); its `DELTA`
+//!   of 2⁻¹⁶ also loses radii of a few `DELTA` and directions to within
+//!   2⁻¹⁶.
+//! - `F32Libm`, `F32Micromath`: ±3.4·10³⁸ holds every accepted scene; the
+//!   error is relative (2⁻²⁴ per operation), not a range.
+//!
 //! ```
 //! # use embedded_graphics::{mock_display::MockDisplay, pixelcolor::Rgb565, prelude::*};
 //! use fixray::{variants::Sat16F16, ExactRenderer};

@@ -4,6 +4,7 @@
 
 use embedded_graphics::pixelcolor::Rgb565;
 use embedded_graphics::prelude::*;
+use fixray::variants::Sat16F16;
 use fixray::{
     Camera, ExactRenderer, Light, Renderer, Rgb, Scene, Sky, Sphere, Table, Vec3, I16F16, U1F31,
 };
@@ -68,6 +69,11 @@ proptest! {
         let Ok(renderer) = ExactRenderer::new(&scene, Size::new(width, height)) else { return Ok(()) };
         let mut frame = FrameBuffer::new(width, height, Rgb565::BLACK);
         renderer.draw(&mut frame).unwrap_or_else(|never| match never {});
+        // The narrow saturating format: wrong pixels allowed, panics not.
+        let narrow = ExactRenderer::<3, Sat16F16>::in_format(&scene, Size::new(width, height))
+            .expect("same limits");
+        let mut frame = FrameBuffer::new(width, height, Rgb565::BLACK);
+        narrow.draw(&mut frame).unwrap_or_else(|never| match never {});
         // The default, scanline-coherent renderer accepts the same frames.
         let fast = Renderer::new(&scene, Size::new(width, height)).expect("same limits");
         let mut frame = FrameBuffer::new(width, height, Rgb565::BLACK);
