@@ -339,15 +339,22 @@ pub(crate) fn ratio_q32(num: i128, den: i128) -> Option<i64> {
         };
         return i64::try_from(quotient).ok();
     }
-    // Keep `rem << 32` inside i128: den < 2⁹⁴.
-    while den >= 1 << 94 {
-        num >>= 1;
-        den >>= 1;
+    // num·2³² overflows: drop the same low bits from both (den keeps at
+    // least 60 bits where the quotient fits an i64, so this costs under
+    // 2⁻⁵⁹ relative), then divide once.
+    let shift = 128 - num.unsigned_abs().leading_zeros() - 94;
+    num >>= shift;
+    den >>= shift;
+    if den == 0 {
+        return None;
     }
-    let whole = num.div_euclid(den);
-    let rem = num.rem_euclid(den);
-    let frac = (rem << 32) / den;
-    i64::try_from(whole.checked_mul(1 << 32)?.checked_add(frac)?).ok()
+    let scaled = num * (1 << 32);
+    let quotient = if scaled >= 0 {
+        scaled / den
+    } else {
+        -((-scaled + den - 1) / den)
+    };
+    i64::try_from(quotient).ok()
 }
 
 /// `2⁶⁴/d` as `(mantissa, shift)`, the value `mantissa·2^−shift` with

@@ -815,41 +815,60 @@ impl<const N: usize> RowWalk<N> {
         let Some(fast) = renderer.fast.as_ref() else {
             return;
         };
-        let mut active = [(SphereStep::default(), QuickShade::default()); N];
+        // The spheres whose columns these are, in power order.
+        let mut active = [0; N];
         let mut count = 0;
-        for sphere in self.spheres.iter().flatten() {
+        for (slot, sphere) in self.spheres.iter().enumerate() {
+            let Some(sphere) = sphere else { continue };
             if sphere.first <= col && col < sphere.end {
-                let (Ok(step), Some(silhouette)) = (&sphere.step, &fast.silhouettes[sphere.index])
-                else {
+                if sphere.step.is_err() || fast.silhouettes[sphere.index].is_none() {
                     // A value outside the fast formats: trace these exactly.
                     for (pixel, c) in pixels.iter_mut().zip(col..) {
                         *pixel = colour(renderer.exact_pixel(c, row), c, row);
                     }
                     self.skip_spheres(col, pixels.len() as u32);
                     return;
-                };
-                active[count] = (*step, silhouette.colour);
+                }
+                active[count] = slot;
                 count += 1;
             }
         }
-        let active = &mut active[..count];
+        if count == 1 {
+            // The common case: one sphere, its state in locals.
+            let Some(Some(sphere)) = self.spheres.get_mut(active[0]) else {
+                return;
+            };
+            let (Ok(step), Some(silhouette)) = (&mut sphere.step, &fast.silhouettes[sphere.index])
+            else {
+                return;
+            };
+            let (mut state, shade) = (*step, silhouette.colour);
+            for (pixel, c) in pixels.iter_mut().zip(col..) {
+                let rgb = match state.next() {
+                    Some(n_dot_l) => shade.rgb(n_dot_l),
+                    None => background,
+                };
+                *pixel = colour(rgb, c, row);
+            }
+            *step = state;
+            return;
+        }
         for (pixel, c) in pixels.iter_mut().zip(col..) {
             let mut rgb = None;
-            for (step, shade) in active.iter_mut() {
+            for &slot in &active[..count] {
+                let Some(Some(sphere)) = self.spheres.get_mut(slot) else {
+                    continue;
+                };
+                let (Ok(step), Some(silhouette)) =
+                    (&mut sphere.step, &fast.silhouettes[sphere.index])
+                else {
+                    continue;
+                };
                 if let Some(n_dot_l) = step.next() {
-                    rgb = rgb.or_else(|| Some(shade.rgb(n_dot_l)));
+                    rgb = rgb.or_else(|| Some(silhouette.colour.rgb(n_dot_l)));
                 }
             }
             *pixel = colour(rgb.unwrap_or(background), c, row);
-        }
-        // Write the stepped states back.
-        let mut stepped = active.iter();
-        for sphere in self.spheres.iter_mut().flatten() {
-            if sphere.first <= col && col < sphere.end {
-                if let (Ok(step), Some((state, _))) = (&mut sphere.step, stepped.next()) {
-                    *step = *state;
-                }
-            }
         }
     }
 
