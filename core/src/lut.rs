@@ -157,3 +157,45 @@ pub(crate) fn mul_q16(a: i32, b: u32) -> i32 {
     let low = ((a as u32 & 0xFFFF) * b) >> 16;
     high.wrapping_add(low as i32)
 }
+
+/// `2⁶²/d` for `d ≥ 1`, within about 2⁻³¹ relative: [`recip`]'s table for
+/// the top bits of `d`, then one Newton step. A 64-bit division is a
+/// library loop of some 500 instructions on a Cortex-M0; this is about 60.
+/// (Tested against the exact quotient in `fixray`'s unit tests.)
+pub(crate) fn recip_u64(d: u64) -> u64 {
+    if d == 0 {
+        return u64::MAX;
+    }
+    let zeros = d.leading_zeros();
+    let scaled = d << zeros; // m = scaled/2⁶³ in [1, 2)
+    let m31 = (scaled >> 32) as u32; // m in Q31
+    let y0 = recip(m31 >> 1); // 1/m in Q31, within 2.4·10⁻⁷
+    // y1 = y0·(2 − m·y0): m·y0 is Q62, within 2⁴¹ of 2⁶².
+    let error = (1u64 << 62).wrapping_sub(m31 as u64 * y0 as u64) as i64;
+    let y1 = (y0 as i64 + (((error >> 20) * y0 as i64) >> 42)) as u64;
+    // 2⁶²/d = (1/m)·2^(zeros − 1) = y1·2^(zeros − 32).
+    let quotient = ((y1 as u128) << zeros) >> 32;
+    quotient.min(u64::MAX as u128) as u64
+}
+
+#[cfg(test)]
+mod tests {
+    use super::recip_u64;
+
+    #[test]
+    fn recip_u64_is_within_its_bound() {
+        let mut seed: u64 = 0x2545_F491_4F6C_DD1D;
+        for bits in 0..64 {
+            for _ in 0..64 {
+                seed ^= seed << 13;
+                seed ^= seed >> 7;
+                seed ^= seed << 17;
+                let d = (1u64 << bits) | (seed >> (63 - bits));
+                let exact = (1u128 << 62) / d as u128;
+                let got = recip_u64(d) as u128;
+                let error = exact.abs_diff(got) as f64;
+                assert!(error <= exact as f64 * 1e-9 + 2.0, "{d}: {got} vs {exact}");
+            }
+        }
+    }
+}

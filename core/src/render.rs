@@ -682,15 +682,16 @@ impl TableRow {
 }
 
 /// `t = offset/w` (both Q32, of one sign: a row of the table region), Q32,
-/// from one 64-bit division: `2⁶³/|w|` is exact to one unit, so `t` is
-/// within `t·2⁻³⁰` (the row's depth, used for its table coordinates).
+/// with `2⁶²/|w|` from [`lut::recip_u64`](crate::lut) (within 2⁻³¹
+/// relative): `t` within `t·2⁻³⁰` (the row's depth, for its table
+/// coordinates).
 fn depth(offset: i64, w: i64) -> Option<i64> {
     let magnitude = w.unsigned_abs();
     if magnitude == 0 || (offset < 0) != (w < 0) {
         return None;
     }
-    let inv = (1u64 << 63) / magnitude; // 2³¹/w, Q32
-    i64::try_from((offset.unsigned_abs() as u128 * inv as u128) >> 31).ok()
+    let inv = crate::lut::recip_u64(magnitude); // 2³⁰/w, Q32
+    i64::try_from((offset.unsigned_abs() as u128 * inv as u128) >> 30).ok()
 }
 
 /// One row being walked left to right.

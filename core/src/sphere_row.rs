@@ -20,7 +20,7 @@
 //! field); `√(1 − ξ²)` and `1/A` come from [`lut`](crate::lut).
 
 use crate::conic::{Conic, Lin, Overflow, RowSpan};
-use crate::lut::{circle, mul_hi, mul_q16, recip, rim, CIRCLE_LIMIT_Q30};
+use crate::lut::{circle, mul_hi, mul_q16, recip, recip_u64, rim, CIRCLE_LIMIT_Q30};
 
 /// The per-frame forms of one sphere that the row set-up needs.
 #[derive(Clone, Copy, Debug)]
@@ -190,9 +190,9 @@ impl SphereStep {
         }
         let to_i32 = |x: i128| i32::try_from(x).ok();
         let to_i64 = |x: i128| i64::try_from(x).ok();
-        // 2³⁰/ρ from one 64-bit division (ρ ≥ 2⁻¹ so it is at most 2³¹):
+        // 2³⁰/ρ (ρ ≥ 2⁻¹ so it is at most 2³¹), within 2⁻³¹ relative:
         // then dξ = 2/ρ is 2²⁹/ρ in Q28, and ξ = (u − m)/ρ.
-        let inv = (1u64 << 62) / span.rho as u64;
+        let inv = recip_u64(span.rho as u64);
         let d_xi = to_i32((inv >> 1) as i128)?;
         let offset = ((u0 as i64) << 32).checked_sub(span.m)?;
         let xi = to_i32((offset as i128 * inv as i128) >> 34)?;
