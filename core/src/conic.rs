@@ -191,6 +191,7 @@ impl Spans {
             rho_sq,
             first,
             second: p2.checked_mul(8)?,
+            done: false,
         })
     }
 }
@@ -206,13 +207,24 @@ pub(crate) struct SpanRows {
     rho_sq: i128,
     first: i128,
     second: i128,
+    /// No span on this row or any below.
+    done: bool,
 }
 
 impl SpanRows {
     /// This row's span (`Ok(None)` if the conic is negative on the whole
     /// row), then a step to the next row.
     pub fn next(&mut self) -> Result<Option<RowSpan>, Overflow> {
+        if self.done {
+            return Ok(None);
+        }
         let (m, rho_sq) = (self.m, self.rho_sq);
+        if rho_sq < 0 && self.first < 0 && self.second <= 0 {
+            // Negative, falling, and its fall not slowing: ρ² stays negative
+            // on every row below (past the bottom of the silhouette).
+            self.done = true;
+            return Ok(None);
+        }
         self.m = self.m.checked_add(self.d_m).ok_or(Overflow)?;
         self.rho_sq = self.rho_sq.checked_add(self.first).ok_or(Overflow)?;
         self.first = self.first.checked_add(self.second).ok_or(Overflow)?;
