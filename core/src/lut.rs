@@ -180,7 +180,21 @@ pub(crate) fn recip_u64(d: u64) -> u64 {
 
 #[cfg(test)]
 mod tests {
-    use super::recip_u64;
+    use super::{mul_small, recip_u64};
+
+    #[test]
+    fn mul_small_is_the_product() {
+        let mut seed: u64 = 0x9E37_79B9_7F4A_7C15;
+        for _ in 0..10_000 {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            let a = ((seed as i128) << 40) ^ (seed as i128 >> 3);
+            let a = a >> (seed % 60);
+            let b = (seed >> 40) as i32 % 20_000;
+            assert_eq!(mul_small(a, b), a.wrapping_mul(b as i128), "{a} · {b}");
+        }
+    }
 
     #[test]
     fn recip_u64_is_within_its_bound() {
@@ -198,4 +212,20 @@ mod tests {
             }
         }
     }
+}
+
+/// `a·b` for an `a` under 2¹¹¹ in size and a `b` under 2¹⁴, from three
+/// 32×32→64-bit products (a general 128-bit product takes about seven on a
+/// Cortex-M0); any other `a`, `b` take the general product.
+#[inline]
+pub(crate) fn mul_small(a: i128, b: i32) -> i128 {
+    let high = (a >> 64) as i64;
+    if !(-(1 << 46)..1 << 46).contains(&high) || !(-(1 << 14)..1 << 14).contains(&b) {
+        return a.wrapping_mul(b as i128);
+    }
+    let (low, b) = (a as u64, b as i64);
+    // a·b = high·b·2⁶⁴ + low_hi·b·2³² + low_lo·b, each product exact in i64.
+    let low_lo = (low & 0xFFFF_FFFF) as i64 * b;
+    let low_hi = (low >> 32) as i64 * b;
+    (((high * b) as i128) << 64) + ((low_hi as i128) << 32) + low_lo as i128
 }

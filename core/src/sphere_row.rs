@@ -20,7 +20,7 @@
 //! field); `√(1 − ξ²)` and `1/A` come from [`lut`](crate::lut).
 
 use crate::conic::{Conic, Lin, Overflow, RowSpan};
-use crate::lut::{circle, mul_hi, mul_q16, recip, recip_u64, rim, CIRCLE_LIMIT_Q30};
+use crate::lut::{circle, mul_hi, mul_q16, mul_small, recip, recip_u64, rim, CIRCLE_LIMIT_Q30};
 
 /// The per-frame forms of one sphere that the row set-up needs.
 #[derive(Clone, Copy, Debug)]
@@ -145,10 +145,9 @@ impl PolyRows {
     fn next(&mut self, u0: i32) -> (i128, i128, i128) {
         let (c2, c1, c0) = (self.c2, self.c1, self.c0);
         self.skip();
-        let u0 = u0 as i128;
         // Horner: two multiplies for the value and the difference.
-        let c2_u0 = c2 * u0;
-        let value = (c2_u0 + c1) * u0 + c0;
+        let c2_u0 = mul_small(c2, u0);
+        let value = mul_small(c2_u0 + c1, u0) + c0;
         // q(u + 2) − q(u) = c2·(4u + 4) + 2·c1; its own difference is 8·c2.
         let first = 4 * c2_u0 + 4 * c2 + 2 * c1;
         (value, first, 8 * c2)
