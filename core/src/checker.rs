@@ -42,7 +42,13 @@ impl AxisMap {
     fn value(&self, u: i64) -> Option<i64> {
         match *self {
             AxisMap::Linear { c, slope, .. } => {
-                i64::try_from(c as i128 + slope as i128 * u as i128).ok()
+                // |u| < 2¹⁴: under 2⁴⁹, slope·u fits without a check.
+                let product = if slope.unsigned_abs() < 1 << 49 && u.unsigned_abs() < 1 << 14 {
+                    slope.wrapping_mul(u)
+                } else {
+                    slope.checked_mul(u)?
+                };
+                c.checked_add(product)
             }
             AxisMap::Mobius { off_d, w, eye } => {
                 let num = off_d.0.checked_add(off_d.1.checked_mul(u as i128)?)?;

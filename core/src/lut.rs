@@ -170,7 +170,7 @@ pub(crate) fn recip_u64(d: u64) -> u64 {
     let scaled = d << zeros; // m = scaled/2⁶³ in [1, 2)
     let m31 = (scaled >> 32) as u32; // m in Q31
     let y0 = recip(m31 >> 1); // 1/m in Q31, within 2.4·10⁻⁷
-    // y1 = y0·(2 − m·y0): m·y0 is Q62, within 2⁴¹ of 2⁶².
+                              // y1 = y0·(2 − m·y0): m·y0 is Q62, within 2⁴¹ of 2⁶².
     let error = (1u64 << 62).wrapping_sub(m31 as u64 * y0 as u64) as i64;
     let y1 = (y0 as i64 + (((error >> 20) * y0 as i64) >> 42)) as u64;
     // 2⁶²/d = (1/m)·2^(zeros − 1) = y1·2^(zeros − 32).

@@ -73,7 +73,7 @@ impl Quad {
     fn new(value: i64, first: i64, second: i64, pixels: u32) -> Option<Self> {
         let value = i32::try_from(value >> 31).ok()?;
         // The largest first difference over the row, Q61.
-        let last = (first as i128 + second as i128 * pixels as i128).unsigned_abs();
+        let last = (first as i128 + mul_small(second as i128, pixels as i32)).unsigned_abs();
         let largest = last.max(first.unsigned_abs() as u128);
         let mut shift = 8;
         while shift > 0 && largest >> (31 - shift) >= 1 << 30 {
