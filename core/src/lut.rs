@@ -178,6 +178,22 @@ pub(crate) fn recip_u64(d: u64) -> u64 {
     quotient.min(u64::MAX as u128) as u64
 }
 
+/// `a·b` for an `a` under 2¹¹¹ in size and a `b` under 2¹⁴, from three
+/// 32×32→64-bit products (a general 128-bit product takes about seven on a
+/// Cortex-M0); any other `a`, `b` take the general product.
+#[inline]
+pub(crate) fn mul_small(a: i128, b: i32) -> i128 {
+    let high = (a >> 64) as i64;
+    if !(-(1 << 46)..1 << 46).contains(&high) || !(-(1 << 14)..1 << 14).contains(&b) {
+        return a.wrapping_mul(b as i128);
+    }
+    let (low, b) = (a as u64, b as i64);
+    // a·b = high·b·2⁶⁴ + low_hi·b·2³² + low_lo·b, each product exact in i64.
+    let low_lo = (low & 0xFFFF_FFFF) as i64 * b;
+    let low_hi = (low >> 32) as i64 * b;
+    (((high * b) as i128) << 64) + ((low_hi as i128) << 32) + low_lo as i128
+}
+
 #[cfg(test)]
 mod tests {
     use super::{mul_small, recip_u64};
@@ -212,20 +228,4 @@ mod tests {
             }
         }
     }
-}
-
-/// `a·b` for an `a` under 2¹¹¹ in size and a `b` under 2¹⁴, from three
-/// 32×32→64-bit products (a general 128-bit product takes about seven on a
-/// Cortex-M0); any other `a`, `b` take the general product.
-#[inline]
-pub(crate) fn mul_small(a: i128, b: i32) -> i128 {
-    let high = (a >> 64) as i64;
-    if !(-(1 << 46)..1 << 46).contains(&high) || !(-(1 << 14)..1 << 14).contains(&b) {
-        return a.wrapping_mul(b as i128);
-    }
-    let (low, b) = (a as u64, b as i64);
-    // a·b = high·b·2⁶⁴ + low_hi·b·2³² + low_lo·b, each product exact in i64.
-    let low_lo = (low & 0xFFFF_FFFF) as i64 * b;
-    let low_hi = (low >> 32) as i64 * b;
-    (((high * b) as i128) << 64) + ((low_hi as i128) << 32) + low_lo as i128
 }
