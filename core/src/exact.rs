@@ -4,12 +4,12 @@ use crate::camera::Basis;
 use crate::color::Scaled255;
 use crate::dither::dither;
 use crate::error::{Field, SceneError};
+use crate::scanline::send_row;
 use crate::vec3::{widen, Wide3, V3};
 use crate::{plane, sphere, Interval, Real, Rgb, Scene, MAX_ASPECT, MAX_SIDE};
 use core::ops::Range;
 use embedded_graphics_core::pixelcolor::{BinaryColor, Rgb888};
 use embedded_graphics_core::prelude::*;
-use embedded_graphics_core::primitives::Rectangle;
 use fixed::types::{I32F32, U1F31};
 
 /// Pixels in the line buffer. A row wider than this is sent in several
@@ -244,25 +244,15 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
         F: Fn(Rgb888, u32, u32) -> D::Color,
     {
         let mut line = [colour(Rgb888::BLACK, 0, 0); LINE_PIXELS];
-        let width = self.size.width as usize;
         for row in rows.start..rows.end.min(self.size.height) {
             let sky = self.sky_row(row);
             let row_base = self.basis.row_base(row as i32);
-            let mut col_start = 0;
-            while col_start < width {
-                let count = LINE_PIXELS.min(width - col_start);
-                for (offset, pixel) in line[..count].iter_mut().enumerate() {
-                    let col = (col_start + offset) as u32;
+            send_row(display, &mut line, row, self.size.width, |cols, buffer| {
+                for (pixel, col) in buffer.iter_mut().zip(cols) {
                     let dir = self.basis.direction(row_base, col as i32);
                     *pixel = colour(self.trace(dir).unwrap_or(sky), col, row);
                 }
-                let area = Rectangle::new(
-                    Point::new(col_start as i32, row as i32),
-                    Size::new(count as u32, 1),
-                );
-                display.fill_contiguous(&area, line[..count].iter().copied())?;
-                col_start += count;
-            }
+            })?;
         }
         Ok(())
     }

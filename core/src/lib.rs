@@ -44,6 +44,7 @@ pub mod orbit;
 pub mod plane;
 mod real;
 mod render;
+mod scanline;
 pub mod scene;
 pub mod scenes;
 pub mod sphere;

@@ -17,13 +17,13 @@ use crate::color::{QuickShade, Scaled255};
 use crate::conic::{ratio_q32, recip_scaled, Conic, Lin, Overflow, SpanRows, Spans};
 use crate::exact::ExactRenderer;
 use crate::isqrt::isqrt_u128_top;
+use crate::scanline::send_row;
 use crate::sphere_row::{PolyRows, SphereForms, SphereStep};
 use crate::vec3::V3;
 use crate::{Scene, SceneError, LINE_PIXELS};
 use core::ops::Range;
 use embedded_graphics_core::pixelcolor::{BinaryColor, Rgb888};
 use embedded_graphics_core::prelude::*;
-use embedded_graphics_core::primitives::Rectangle;
 use fixed::types::I32F32;
 
 /// The scanline-coherent renderer of a scene for one frame size.
@@ -166,7 +166,6 @@ impl<const N: usize> Renderer<N> {
     {
         let mut line = [colour(Rgb888::BLACK, 0, 0); LINE_PIXELS];
         let size = self.exact.size;
-        let width = size.width as usize;
         let mut steppers = self
             .fast
             .as_ref()
@@ -176,22 +175,16 @@ impl<const N: usize> Renderer<N> {
                 (Some(fast), Some(steppers)) => fast.row(&self.exact, row, steppers),
                 _ => None,
             };
-            let mut col_start = 0;
-            while col_start < width {
-                let count = LINE_PIXELS.min(width - col_start);
-                let cols = col_start as u32..(col_start + count) as u32;
-                let buffer = &mut line[..count];
-                match walk.as_mut() {
+            send_row(
+                display,
+                &mut line,
+                row,
+                size.width,
+                |cols, buffer| match walk.as_mut() {
                     Some(walk) => walk.fill(self, cols, row, buffer, uniform, &colour),
                     None => self.fill_exact(cols, row, buffer, &colour),
-                }
-                let area = Rectangle::new(
-                    Point::new(col_start as i32, row as i32),
-                    Size::new(count as u32, 1),
-                );
-                display.fill_contiguous(&area, line[..count].iter().copied())?;
-                col_start += count;
-            }
+                },
+            )?;
         }
         Ok(())
     }
