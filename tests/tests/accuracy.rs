@@ -165,6 +165,13 @@ fn table_320x240_matches_reference() {
     check_accuracy(Path::Fast, 320, 240);
 }
 
+/// Wider than the line buffer (320): the default renderer's row walk goes
+/// on across two chunks of one row.
+#[test]
+fn table_400x240_matches_reference() {
+    check_accuracy(Path::Fast, 400, 240);
+}
+
 #[test]
 fn exact_table_240x240_matches_reference() {
     check_accuracy(Path::Exact, 240, 240);
