@@ -59,24 +59,20 @@ impl AxisMap {
     }
 
     /// Whether `x` grows with `u`, or `None` if it is constant on the row.
-    fn increasing(&self, offset_positive: bool) -> Option<bool> {
+    fn increasing(&self) -> Option<bool> {
         let slope = match *self {
             AxisMap::Linear { slope, .. } => slope as i128,
-            // dx/du has the sign of offset·(D_u·w_0 − D_0·w_u), for every u.
+            // dx/du has the sign of offset·(D_u·w_0 − D_0·w_u), for every u;
+            // `off_d` already holds the offset (and its sign).
             AxisMap::Mobius { off_d, w, .. } => {
-                let slope = (off_d.1 >> 32) * w.0 as i128 - (off_d.0 >> 32) * w.1 as i128;
-                if offset_positive {
-                    slope
-                } else {
-                    -slope
-                }
+                (off_d.1 >> 32) * w.0 as i128 - (off_d.0 >> 32) * w.1 as i128
             }
         };
         (slope != 0).then_some(slope > 0)
     }
 
     /// The `u` (Q32) where `x(u) = value`, if the row reaches it.
-    fn crossing(&self, value: i64) -> Option<Option<i64>> {
+    fn crossing(&self, value: i64, offset_positive: bool) -> Option<Option<i64>> {
         match *self {
             AxisMap::Linear { c, u_step, .. } => {
                 let gap = value as i128 - c as i128;
@@ -87,7 +83,17 @@ impl AxisMap {
                 let gap = eye.checked_sub(value)? as i128;
                 let alpha = off_d.0.checked_add(gap.checked_mul(w.0 as i128)?)?;
                 let beta = off_d.1.checked_add(gap.checked_mul(w.1 as i128)?)?;
-                Some(ratio_q32(alpha.checked_neg()?, beta))
+                let Some(u_star) = ratio_q32(alpha.checked_neg()?, beta) else {
+                    return Some(None);
+                };
+                // The line equation also has a root on the far branch of the
+                // Möbius function, past its pole (w = 0), where the table is
+                // not: a root where w has the other sign is never reached.
+                let w_at = (w.0 as i128)
+                    .checked_mul(1 << 32)?
+                    .checked_add((w.1 as i128).checked_mul(u_star as i128)?)?;
+                let reached = (w_at > 0) == offset_positive && w_at != 0;
+                Some(reached.then_some(u_star))
             }
         }
     }
@@ -101,6 +107,8 @@ pub(crate) struct Axis {
     half: i64,
     /// Whether the coordinate grows with the column (`None`: constant).
     increasing: Option<bool>,
+    /// Whether the eye is above the table (`w > 0` on the table region).
+    offset_positive: bool,
     width: u32,
     /// A value just past the last breakpoint (or the first pixel's value).
     probe: i64,
@@ -129,7 +137,8 @@ impl Axis {
         let mut axis = Self {
             map,
             half,
-            increasing: map.increasing(offset_positive),
+            increasing: map.increasing(),
+            offset_positive,
             width,
             probe: map.value(u)?,
             floor: 0,
@@ -215,6 +224,6 @@ impl Axis {
                 return Some(u_line.checked_sub(u_step));
             }
         }
-        self.map.crossing(value)
+        self.map.crossing(value, self.offset_positive)
     }
 }

@@ -286,3 +286,51 @@ fn draw_rows_draws_only_those_rows_and_matches_full_frame() {
     }
     assert!(banded.pixels() == full.pixels());
 }
+
+/// A rolled camera (`up` off vertical): the table's coordinates along a
+/// row are Möbius functions, not linear, and the checker crossings take
+/// the general path of `checker.rs`. Held to the same bar, on the fast path,
+/// from above the table and from below it. Guards against two bugs it
+/// found: a line's crossing on the far branch of the Möbius function (past
+/// its pole, never reached on the row) taken as reached, which blanked the
+/// rest of the row's table; and the direction of `x(u)` flipped twice when
+/// the eye is below the table.
+#[test]
+fn rolled_camera_meets_the_bar_on_the_fast_path() {
+    use fixray::{Camera, Light, Scene, Sphere, Vec3, I16F16};
+    let table = scenes::table();
+    // From below, the spheres mirrored under the table (so that none is
+    // hidden by it) and the light from below.
+    let mirrored = table.spheres().map(|sphere| {
+        let c = sphere.centre;
+        Sphere::new(Vec3::new(c.x, -c.y, c.z), sphere.radius, sphere.albedo)
+    });
+    let below_light = Light::new(Vec3::lit("-1", "-2", "-1.5"), table.light().ambient);
+    let views = [
+        (("0", "2.2", "-7"), ("0", "0.6", "0"), table.spheres().clone(), *table.light()),
+        (("0", "-2.2", "-7"), ("0", "-0.6", "0"), mirrored, below_light),
+    ];
+    for (eye, target, spheres, light) in views {
+        let camera = Camera::new(
+            Vec3::lit(eye.0, eye.1, eye.2),
+            Vec3::lit(target.0, target.1, target.2),
+            Vec3::lit("0.35", "1", "0"),
+            I16F16::lit("40"),
+        );
+        let scene = Scene::new(camera, table.table().copied(), spheres, light, *table.sky())
+            .expect("a valid scene");
+        let (width, height) = (160, 120);
+        let renderer = Renderer::new(&scene, Size::new(width, height)).unwrap();
+        assert!(renderer.is_fast(), "a rolled camera still takes the fast path");
+        let mut frame = FrameBuffer::new(width, height, Rgb565::BLACK);
+        renderer.draw(&mut frame).unwrap_or_else(|never| match never {});
+        let reference = render_reference(&fixray_tests::ref_scene(&scene), width, height);
+        let comparison = compare_rgb565(&frame, &reference);
+        print_figures(
+            &format!("rolled camera at y = {}, default renderer, 160x120:", eye.1),
+            &comparison,
+        );
+        assert!(comparison.exact_percent() >= EXACT_PERCENT_MIN, "{comparison}");
+        assert_eq!(comparison.off_away_from_boundary, 0, "{comparison}");
+    }
+}
