@@ -307,8 +307,18 @@ fn rolled_camera_meets_the_bar_on_the_fast_path() {
     });
     let below_light = Light::new(Vec3::lit("-1", "-2", "-1.5"), table.light().ambient);
     let views = [
-        (("0", "2.2", "-7"), ("0", "0.6", "0"), table.spheres().clone(), *table.light()),
-        (("0", "-2.2", "-7"), ("0", "-0.6", "0"), mirrored, below_light),
+        (
+            ("0", "2.2", "-7"),
+            ("0", "0.6", "0"),
+            table.spheres().clone(),
+            *table.light(),
+        ),
+        (
+            ("0", "-2.2", "-7"),
+            ("0", "-0.6", "0"),
+            mirrored,
+            below_light,
+        ),
     ];
     for (eye, target, spheres, light) in views {
         let camera = Camera::new(
@@ -321,16 +331,24 @@ fn rolled_camera_meets_the_bar_on_the_fast_path() {
             .expect("a valid scene");
         let (width, height) = (160, 120);
         let renderer = Renderer::new(&scene, Size::new(width, height)).unwrap();
-        assert!(renderer.is_fast(), "a rolled camera still takes the fast path");
+        assert!(
+            renderer.is_fast(),
+            "a rolled camera still takes the fast path"
+        );
         let mut frame = FrameBuffer::new(width, height, Rgb565::BLACK);
-        renderer.draw(&mut frame).unwrap_or_else(|never| match never {});
+        renderer
+            .draw(&mut frame)
+            .unwrap_or_else(|never| match never {});
         let reference = render_reference(&fixray_tests::ref_scene(&scene), width, height);
         let comparison = compare_rgb565(&frame, &reference);
         print_figures(
             &format!("rolled camera at y = {}, default renderer, 160x120:", eye.1),
             &comparison,
         );
-        assert!(comparison.exact_percent() >= EXACT_PERCENT_MIN, "{comparison}");
+        assert!(
+            comparison.exact_percent() >= EXACT_PERCENT_MIN,
+            "{comparison}"
+        );
         assert_eq!(comparison.off_away_from_boundary, 0, "{comparison}");
     }
 }
