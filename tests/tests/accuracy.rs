@@ -310,7 +310,7 @@ fn rolled_camera_meets_the_bar_on_the_fast_path() {
         (
             ("0", "2.2", "-7"),
             ("0", "0.6", "0"),
-            table.spheres().clone(),
+            *table.spheres(),
             *table.light(),
         ),
         (
