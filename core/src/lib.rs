@@ -3,7 +3,8 @@
 //! It traces rays against a checkered table and spheres in fixed-point
 //! arithmetic and streams the picture row by row into any
 //! [`embedded-graphics`](embedded_graphics_core) `DrawTarget`, so it needs no
-//! FPU, no heap and no framebuffer: RAM is one line buffer plus the scene.
+//! FPU, no heap and no framebuffer: RAM is one line buffer, the scene and
+//! the renderer's per-frame state, plus the stack.
 //!
 //! ```
 //! # use embedded_graphics::{mock_display::MockDisplay, pixelcolor::Rgb565, prelude::*};
