@@ -21,7 +21,7 @@
 //! Either way `u*` is Q32 of `u` (2⁻³³ of a pixel): a pixel changes side
 //! only if its centre is that close to the exact crossing.
 
-use crate::conic::ratio_q32;
+use crate::conic::{first_col_at, last_col_at, ratio_q32};
 
 /// How `x(u)` depends on `u` along the row.
 #[derive(Clone, Copy, Debug)]
@@ -200,14 +200,11 @@ impl Axis {
         if value & 0xFFFF_FFFF == 0 {
             self.last_line = Some((value, u_star));
         }
-        // col = (u + W − 1)/2: the first column with u ≥ u* (x rising) or
-        // u > u* (x falling).
-        // (|u*| beyond 2⁶² is far outside any row: saturating keeps it so.)
-        let shifted = u_star.saturating_add(((self.width as i64) - 1) << 32);
+        // The first column with u ≥ u* (x rising) or u > u* (x falling).
         let col = if increasing {
-            -(shifted.saturating_neg() >> 33)
+            first_col_at(u_star, self.width)
         } else {
-            (shifted >> 33) + 1
+            last_col_at(u_star, self.width) + 1
         };
         self.next_col = col.clamp(0, u32::MAX as i64) as u32;
         Some(())

@@ -309,26 +309,28 @@ impl RowSpan {
     /// m + ρ + 2·pad]`, clipped to the row: `pad` pixels of margin each side.
     pub fn cols(&self, width: u32, pad: i64) -> (u32, u32) {
         let margin = (pad * 2) << 32;
-        let lo = self.m as i128 - self.rho as i128 - margin as i128;
-        let hi = self.m as i128 + self.rho as i128 + margin as i128;
-        // col = (u + W − 1)/2; first col with u ≥ lo, last with u ≤ hi.
-        let offset = ((width as i128) - 1) << 32;
-        let first = ceil_div_q33(lo + offset);
-        let last = floor_div_q33(hi + offset);
-        let clip = |col: i128| col.clamp(0, width as i128) as u32;
-        let end = if last < 0 { 0 } else { last + 1 };
-        (clip(first), clip(end))
+        let lo = self.m.saturating_sub(self.rho).saturating_sub(margin);
+        let hi = self.m.saturating_add(self.rho).saturating_add(margin);
+        let clip = |col: i64| col.clamp(0, width as i64) as u32;
+        (
+            clip(first_col_at(lo, width)),
+            clip(last_col_at(hi, width) + 1),
+        )
     }
 }
 
-/// `⌈x / 2³³⌉` for a Q32 value `x`: a `u` bound halved into columns.
-fn ceil_div_q33(x: i128) -> i128 {
-    -((-x) >> 33)
+/// The first column whose pixel coordinate `u = 2·col + 1 − width` is at
+/// least `u` (Q32), not clipped to the row: `⌈(u + W − 1)/2⌉`. Saturating:
+/// a `u` beyond ±2⁶² is far outside any row either way.
+pub(crate) fn first_col_at(u: i64, width: u32) -> i64 {
+    let shifted = u.saturating_add(((width as i64) - 1) << 32);
+    -(shifted.saturating_neg() >> 33)
 }
 
-/// `⌊x / 2³³⌋`.
-fn floor_div_q33(x: i128) -> i128 {
-    x >> 33
+/// The last column whose pixel coordinate is at most `u` (Q32), not
+/// clipped: `⌊(u + W − 1)/2⌋`.
+pub(crate) fn last_col_at(u: i64, width: u32) -> i64 {
+    u.saturating_add(((width as i64) - 1) << 32) >> 33
 }
 
 /// `num / den` as Q32 (for `num`, `den` of the same format), rounded

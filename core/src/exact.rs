@@ -25,6 +25,8 @@ pub(crate) struct PreparedSphere<T> {
     pub(crate) oc: V3<T>,
     /// `|oc|² − r²` (exact in `I32F32`).
     pub(crate) c: T,
+    /// `r` (exact: a Q16 value).
+    pub(crate) radius: T,
     /// `r²` (exact in `I32F32`).
     pub(crate) radius_sq: T,
     /// `1/r` (within one `DELTA` in `I32F32`).
@@ -45,7 +47,7 @@ pub(crate) struct PreparedTable<T> {
 
 /// What a primary ray hit first, and where along the ray.
 #[derive(Clone, Copy, Debug)]
-pub(crate) enum Hit<T> {
+enum Hit<T> {
     Sphere { index: usize, t: T },
     Table { t: T, x: T, z: T, colour: Scaled255 },
 }
@@ -140,6 +142,7 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
                 centre: V3::from_wide(centre),
                 oc: V3::from_wide(oc),
                 c: T::from_i32f32(oc.dot(oc) - radius_sq),
+                radius: T::from_i32f32(radius),
                 radius_sq: T::from_i32f32(radius_sq),
                 inv_radius: T::from_i32f32(I32F32::ONE / radius),
                 colour: Scaled255::new(sphere.albedo),
@@ -245,16 +248,26 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
     {
         let mut line = [colour(Rgb888::BLACK, 0, 0); LINE_PIXELS];
         for row in rows.start..rows.end.min(self.size.height) {
-            let sky = self.sky_row(row);
-            let row_base = self.basis.row_base(row as i32);
             send_row(display, &mut line, row, self.size.width, |cols, buffer| {
-                for (pixel, col) in buffer.iter_mut().zip(cols) {
-                    let dir = self.basis.direction(row_base, col as i32);
-                    *pixel = colour(self.trace(dir).unwrap_or(sky), col, row);
-                }
+                self.fill_cols(cols, row, buffer, &colour)
             })?;
         }
         Ok(())
+    }
+
+    /// Pixels `cols` of `row`, each traced from scratch, through
+    /// `colour(rgb, col, row)` into `buffer` (also the default renderer's
+    /// path for what its fast path does not cover).
+    pub(crate) fn fill_cols<C, F>(&self, cols: Range<u32>, row: u32, buffer: &mut [C], colour: &F)
+    where
+        F: Fn(Rgb888, u32, u32) -> C,
+    {
+        let sky = self.sky_row(row);
+        let row_base = self.basis.row_base(row as i32);
+        for (pixel, col) in buffer.iter_mut().zip(cols) {
+            let dir = self.basis.direction(row_base, col as i32);
+            *pixel = colour(self.trace(dir).unwrap_or(sky), col, row);
+        }
     }
 
     /// The direction `D` of pixel `(col, row)`'s primary ray, as traced
@@ -277,7 +290,7 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
     }
 
     /// The nearest hit along `dir`, if any.
-    pub(crate) fn nearest(&self, dir: V3<T>) -> Option<Hit<T>> {
+    fn nearest(&self, dir: V3<T>) -> Option<Hit<T>> {
         let a = dir.dot(dir);
         let mut range = Interval::primary();
         let mut hit = None;
@@ -302,7 +315,7 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
     }
 
     /// The shaded colour of the nearest hit along `dir`, or `None` for sky.
-    pub(crate) fn trace(&self, dir: V3<T>) -> Option<Rgb888> {
+    fn trace(&self, dir: V3<T>) -> Option<Rgb888> {
         match self.nearest(dir)? {
             Hit::Sphere { index, t } => {
                 let sphere = &self.spheres[index];
@@ -324,7 +337,7 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
 
     /// Whether the ray from `point` toward the light meets a sphere other
     /// than `except`, decided on squares alone ([`sphere::occludes`]).
-    pub(crate) fn shadowed(&self, point: V3<T>, except: Option<usize>) -> bool {
+    fn shadowed(&self, point: V3<T>, except: Option<usize>) -> bool {
         self.spheres.iter().enumerate().any(|(index, sphere)| {
             if Some(index) == except {
                 return false;
@@ -350,7 +363,7 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
     /// The sky colour of `row`: `zenith + (horizon − zenith)·j/(H−1)`,
     /// rounded exactly (integer arithmetic on the Q31 channels). A
     /// one-row frame shows the zenith.
-    pub(crate) fn sky_row(&self, row: u32) -> Rgb888 {
+    fn sky_row(&self, row: u32) -> Rgb888 {
         let span = (self.size.height as i64 - 1).max(1);
         let j = (row as i64).min(span);
         let blend = |zenith: U1F31, horizon: U1F31| {

@@ -14,7 +14,9 @@
 
 use crate::checker::{Axis, AxisMap};
 use crate::color::{QuickShade, Scaled255};
-use crate::conic::{ratio_q32, recip_scaled, Conic, Lin, Overflow, SpanRows, Spans};
+use crate::conic::{
+    first_col_at, last_col_at, ratio_q32, recip_scaled, Conic, Lin, Overflow, SpanRows, Spans,
+};
 use crate::exact::ExactRenderer;
 use crate::isqrt::isqrt_u128_top;
 use crate::scanline::send_row;
@@ -182,28 +184,11 @@ impl<const N: usize> Renderer<N> {
                 size.width,
                 |cols, buffer| match walk.as_mut() {
                     Some(walk) => walk.fill(self, cols, row, buffer, uniform, &colour),
-                    None => self.fill_exact(cols, row, buffer, &colour),
+                    None => self.exact.fill_cols(cols, row, buffer, &colour),
                 },
             )?;
         }
         Ok(())
-    }
-
-    /// Pixel `(col, row)` traced by the exact path.
-    fn exact_pixel(&self, col: u32, row: u32) -> Rgb888 {
-        let dir = self.exact.primary_dir(col, row);
-        let rgb = self.exact.trace(V3::new(dir[0], dir[1], dir[2]));
-        rgb.unwrap_or_else(|| self.exact.sky_row(row))
-    }
-
-    /// Pixels `cols` of `row` traced one by one by the exact path.
-    fn fill_exact<C, F>(&self, cols: Range<u32>, row: u32, buffer: &mut [C], colour: &F)
-    where
-        F: Fn(Rgb888, u32, u32) -> C,
-    {
-        for (pixel, col) in buffer.iter_mut().zip(cols) {
-            *pixel = colour(self.exact_pixel(col, row), col, row);
-        }
     }
 }
 
@@ -254,7 +239,7 @@ impl<const N: usize> Fast<N> {
         let prepared = exact.spheres.iter().zip(scene.spheres());
         for (slot, (sphere, spec)) in silhouettes.iter_mut().zip(prepared) {
             let albedo = spec.albedo;
-            let radius = radius_of(sphere.radius_sq);
+            let radius = sphere.radius;
             // (centre − eye)·F: where the sphere is along the view.
             let ahead = -sphere.oc.dot(f);
             if ahead < -radius - margin {
@@ -306,7 +291,7 @@ impl<const N: usize> Fast<N> {
         for (i, one) in exact.spheres.iter().enumerate() {
             for other in &exact.spheres[i + 1..] {
                 let gap = one.centre.sub(other.centre);
-                let reach = radius_of(one.radius_sq) + radius_of(other.radius_sq);
+                let reach = one.radius + other.radius;
                 let dist_sq = gap.x.wide_mul(gap.x) + gap.y.wide_mul(gap.y) + gap.z.wide_mul(gap.z);
                 if dist_sq < reach.wide_mul(reach) {
                     return None;
@@ -333,7 +318,7 @@ impl<const N: usize> Fast<N> {
                 let offset = bits(table.offset);
                 if light.y > I32F32::ZERO {
                     for (slot, sphere) in shadows.iter_mut().zip(&exact.spheres) {
-                        if sphere.centre.y - radius_of(sphere.radius_sq) < table.height {
+                        if sphere.centre.y - sphere.radius < table.height {
                             return None; // its line test would count rays below
                         }
                         // P − centre = q/w with q = w·oc + offset·D.
@@ -571,12 +556,6 @@ struct Steppers<const N: usize> {
     shadows: [Result<SpanRows, Overflow>; N],
 }
 
-/// `r` from `r²` (exact: `r` is Q16, so `r²` is a perfect square in Q32).
-fn radius_of(radius_sq: I32F32) -> I32F32 {
-    let (root, _) = isqrt_u128_top((radius_sq.to_bits() as u128) << 32);
-    I32F32::from_bits(root as i64)
-}
-
 /// A sphere on one row: its (padded) columns and its stepped state.
 #[derive(Clone, Copy, Debug)]
 struct SphereRow {
@@ -615,12 +594,12 @@ impl TableRow {
                 (0, 0)
             }
         } else {
-            let bound = u_bound(floor.max(1))? as i128 + (((width as i128) - 1) << 32);
-            let clip = |col: i128| col.clamp(0, width as i128) as u32;
+            let bound = u_bound(floor.max(1))?;
+            let clip = |col: i64| col.clamp(0, width as i64) as u32;
             if b > 0 {
-                (clip(-((-bound) >> 33)), width)
+                (clip(first_col_at(bound, width)), width)
             } else {
-                (0, clip((bound >> 33) + 1))
+                (0, clip(last_col_at(bound, width) + 1))
             }
         };
         let axes = if first < end {
@@ -817,9 +796,8 @@ impl<const N: usize> RowWalk<N> {
             if sphere.first <= col && col < sphere.end {
                 if sphere.step.is_err() || fast.silhouettes[sphere.index].is_none() {
                     // A value outside the fast formats: trace these exactly.
-                    for (pixel, c) in pixels.iter_mut().zip(col..) {
-                        *pixel = colour(renderer.exact_pixel(c, row), c, row);
-                    }
+                    let cols = col..col + pixels.len() as u32;
+                    renderer.exact.fill_cols(cols, row, pixels, colour);
                     self.skip_spheres(col, pixels.len() as u32);
                     return;
                 }
