@@ -22,6 +22,7 @@
 //! only if its centre is that close to the exact crossing.
 
 use crate::conic::{first_col_at, last_col_at, ratio_q32};
+use crate::wide::mul_q32;
 
 /// How `x(u)` depends on `u` along the row.
 #[derive(Clone, Copy, Debug)]
@@ -74,10 +75,13 @@ impl AxisMap {
     /// The `u` (Q32) where `x(u) = value`, if the row reaches it.
     fn crossing(&self, value: i64, offset_positive: bool) -> Option<Option<i64>> {
         match *self {
-            AxisMap::Linear { c, u_step, .. } => {
-                let gap = value as i128 - c as i128;
-                Some(i64::try_from((gap * u_step as i128) >> 32).ok())
-            }
+            AxisMap::Linear { c, u_step, .. } => match value.checked_sub(c) {
+                Some(gap) => Some(mul_q32(gap, u_step)),
+                None => {
+                    let gap = value as i128 - c as i128;
+                    Some(i64::try_from((gap * u_step as i128) >> 32).ok())
+                }
+            },
             AxisMap::Mobius { off_d, w, eye } => {
                 // offset·D(u) + (e − X)·w(u) = α + β·u, Q64.
                 let gap = eye.checked_sub(value)? as i128;

@@ -14,6 +14,7 @@
 //! fit returns `None`, and the renderer then traces that frame per pixel.
 
 use crate::lut::{mul_hi, recip, rim};
+use crate::wide::mul_q32;
 
 /// A linear form `c + u·du + v·dv` over the pixel grid, Q32.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -26,7 +27,8 @@ pub(crate) struct Lin {
 impl Lin {
     /// On row `v`: `(value at u = 0, change per unit of u)`, Q32.
     pub fn row(&self, v: i32) -> Option<(i64, i64)> {
-        let base = self.v.checked_mul(v as i64)?.checked_add(self.c)?;
+        // (v·2³² through `mul_q32` is the exact product, checked.)
+        let base = mul_q32(self.v, (v as i64) << 32)?.checked_add(self.c)?;
         Some((base, self.u))
     }
 

@@ -45,6 +45,8 @@ pub mod orbit;
 pub mod plane;
 mod real;
 mod render;
+#[cfg(feature = "f32")]
+pub mod scan_f32;
 mod scanline;
 pub mod scene;
 pub mod scenes;
@@ -54,6 +56,7 @@ mod table;
 pub mod trig;
 pub mod variants;
 mod vec3;
+mod wide;
 
 pub use camera::Camera;
 pub use color::Rgb;

@@ -8,6 +8,7 @@
 //! and between.
 
 use crate::isqrt::isqrt_u64;
+use crate::wide::mul_u32_wide;
 
 /// Intervals of the circle table on `ξ ∈ [0, 1]`.
 const CIRCLE_STEPS: usize = 1024;
@@ -171,46 +172,20 @@ pub(crate) fn recip_u64(d: u64) -> u64 {
     let m31 = (scaled >> 32) as u32; // m in Q31
     let y0 = recip(m31 >> 1); // 1/m in Q31, within 2.4·10⁻⁷
                               // y1 = y0·(2 − m·y0): m·y0 is Q62, within 2⁴¹ of 2⁶².
-    let error = (1u64 << 62).wrapping_sub(m31 as u64 * y0 as u64) as i64;
-    let y1 = (y0 as i64 + (((error >> 20) * y0 as i64) >> 42)) as u64;
+    let error = (1u64 << 62).wrapping_sub(mul_u32_wide(m31, y0)) as i64;
+    // |error| < 2⁴¹, so error >> 20 is under 2²¹: a 32×32 product.
+    let small = error >> 20;
+    let magnitude = mul_u32_wide(small.unsigned_abs() as u32, y0) as i64;
+    let correction = if small < 0 { -magnitude } else { magnitude };
+    let y1 = (y0 as i64 + (correction >> 42)) as u64;
     // 2⁶²/d = (1/m)·2^(zeros − 1) = y1·2^(zeros − 32).
     let quotient = ((y1 as u128) << zeros) >> 32;
     quotient.min(u64::MAX as u128) as u64
 }
 
-/// `a·b` for an `a` under 2¹¹¹ in size and a `b` under 2¹⁴, from three
-/// 32×32→64-bit products (a general 128-bit product takes about seven on a
-/// Cortex-M0); any other `a`, `b` take the general product.
-#[inline]
-pub(crate) fn mul_small(a: i128, b: i32) -> i128 {
-    let high = (a >> 64) as i64;
-    if !(-(1 << 46)..1 << 46).contains(&high) || !(-(1 << 14)..1 << 14).contains(&b) {
-        return a.wrapping_mul(b as i128);
-    }
-    let (low, b) = (a as u64, b as i64);
-    // a·b = high·b·2⁶⁴ + low_hi·b·2³² + low_lo·b, each product exact in i64.
-    let low_lo = (low & 0xFFFF_FFFF) as i64 * b;
-    let low_hi = (low >> 32) as i64 * b;
-    (((high * b) as i128) << 64) + ((low_hi as i128) << 32) + low_lo as i128
-}
-
 #[cfg(test)]
 mod tests {
-    use super::{mul_small, recip_u64};
-
-    #[test]
-    fn mul_small_is_the_product() {
-        let mut seed: u64 = 0x9E37_79B9_7F4A_7C15;
-        for _ in 0..10_000 {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            let a = ((seed as i128) << 40) ^ (seed as i128 >> 3);
-            let a = a >> (seed % 60);
-            let b = (seed >> 40) as i32 % 20_000;
-            assert_eq!(mul_small(a, b), a.wrapping_mul(b as i128), "{a} · {b}");
-        }
-    }
+    use super::recip_u64;
 
     #[test]
     fn recip_u64_is_within_its_bound() {

@@ -22,6 +22,7 @@ use crate::isqrt::isqrt_u128_top;
 use crate::scanline::send_row;
 use crate::sphere_row::{PolyRows, SphereForms, SphereStep};
 use crate::vec3::V3;
+use crate::wide::mul_q32;
 use crate::{Scene, SceneError, LINE_PIXELS};
 use core::ops::Range;
 use embedded_graphics_core::pixelcolor::{BinaryColor, Rgb888};
@@ -614,12 +615,15 @@ impl TableRow {
                 let (d_row, d_u) = dir.row(v)?;
                 let map = match depth {
                     Some(t) => AxisMap::Linear {
-                        c: eye
-                            .checked_add(i64::try_from((t as i128 * d_row as i128) >> 32).ok()?)?,
-                        slope: i64::try_from((t as i128 * d_u as i128) >> 32).ok()?,
+                        c: eye.checked_add(mul_q32(t, d_row)?)?,
+                        slope: mul_q32(t, d_u)?,
                         u_step: match per_w {
                             // (Unused where the coordinate is constant.)
                             Some(_) if d_u == 0 => 0,
+                            // ⌊⌊x/2³²⌋/2ᵏ⌋ = ⌊x/2³²⁺ᵏ⌋.
+                            Some((mantissa, shift)) if shift >= 32 => {
+                                mul_q32(w.0, mantissa)? >> (shift - 32)
+                            }
                             Some((mantissa, shift)) => {
                                 i64::try_from((w.0 as i128 * mantissa as i128) >> shift).ok()?
                             }
@@ -663,7 +667,11 @@ fn depth(offset: i64, w: i64) -> Option<i64> {
         return None;
     }
     let inv = crate::lut::recip_u64(magnitude); // 2³⁰/w, Q32
-    i64::try_from((offset.unsigned_abs() as u128 * inv as u128) >> 30).ok()
+                                                // ⌊4·|offset|·inv/2³²⌋ = ⌊|offset|·inv/2³⁰⌋, while both fit an i64.
+    match (offset.unsigned_abs().checked_mul(4), i64::try_from(inv)) {
+        (Some(scaled), Ok(inv)) if scaled <= i64::MAX as u64 => mul_q32(scaled as i64, inv),
+        _ => i64::try_from((offset.unsigned_abs() as u128 * inv as u128) >> 30).ok(),
+    }
 }
 
 /// One row being walked left to right.

@@ -20,7 +20,8 @@
 //! field); `√(1 − ξ²)` and `1/A` come from [`lut`](crate::lut).
 
 use crate::conic::{Conic, Lin, Overflow, RowSpan};
-use crate::lut::{circle, mul_hi, mul_q16, mul_small, recip, recip_u64, rim, CIRCLE_LIMIT_Q30};
+use crate::lut::{circle, mul_hi, mul_q16, recip, recip_u64, rim, CIRCLE_LIMIT_Q30};
+use crate::wide::{mul_q32, mul_small};
 
 /// The per-frame forms of one sphere that the row set-up needs.
 #[derive(Clone, Copy, Debug)]
@@ -194,14 +195,15 @@ impl SphereStep {
         let inv = recip_u64(span.rho as u64);
         let d_xi = to_i32((inv >> 1) as i128)?;
         let offset = ((u0 as i64) << 32).checked_sub(span.m)?;
-        let xi = to_i32((offset as i128 * inv as i128) >> 34)?;
+        // inv ≤ 2³¹ (ρ ≥ 2³¹ in Q32), so it is an i64; ⌊⌊x/2³²⌋/4⌋ = ⌊x/2³⁴⌋.
+        let xi = i32::try_from(mul_q32(offset, inv as i64)? >> 2).ok()?;
         // k = ρ·(σ/r)·(D·L): Q32 · Q32 → Q32, times D·L (Q32) → Q64, to Q29.
-        // (Products of two i64 always fit an i128.)
-        let factor = to_i64((span.rho as i128 * forms.sigma_over_r as i128) >> 32)?;
+        let factor = mul_q32(span.rho, forms.sigma_over_r)?;
         let (d_l, d_l_u) = forms.d_l.row(v)?;
-        let d_l_at = d_l.checked_add(d_l_u.checked_mul(u0 as i64)?)?;
-        let k = to_i32((factor as i128 * d_l_at as i128) >> 35)?;
-        let d_k = to_i32((factor as i128 * d_l_u as i128) >> 34)?;
+        // x·2³² through `mul_q32` is the exact product x·u0, checked.
+        let d_l_at = d_l.checked_add(mul_q32(d_l_u, (u0 as i64) << 32)?)?;
+        let k = i32::try_from(mul_q32(factor, d_l_at)? >> 3).ok()?;
+        let d_k = i32::try_from(mul_q32(factor, d_l_u)? >> 2).ok()?;
         // g and A from Q64 to Q61.
         let q61 = |x: i128| to_i64(x >> 3);
         Some(Self {

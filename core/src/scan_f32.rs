@@ -1,0 +1,786 @@
+//! The default renderer's scanline algorithm in IEEE `f32`: a comparison
+//! variant only (issue E), to weigh [`Renderer`](crate::Renderer)'s fixed
+//! point against the same algorithm on a hardware FPU. Needs the `f32`
+//! feature; nothing else in the crate uses it.
+//!
+//! Per frame, each sphere's silhouette, its shading terms and its shadow on
+//! the table become forms over the pixel grid (`u = 2·col + 1 − W`,
+//! `v = H − 2·row − 1`, `D = F + u·S_c + v·S_r`). Two identities keep
+//! `f32` away from the large cancelling terms of the textbook formulas:
+//!
+//! - the discriminant `B² − A·C = r²·A − |D × oc|²`, with `D × oc` linear
+//!   in the pixel: on row `v` it is `p·u² + 2q·u + c` with
+//!   `p = r²·S_c·S_c − |S_c × oc|²` (per frame, `< 0`), so the silhouette
+//!   is `|u − m| ≤ ρ` with `m = −q/p` and `ρ = √(q² − p·c)/|p|` (one root
+//!   per sphere and row);
+//! - `G = A·(oc·L) − B·(D·L) = (D × oc)·(D × L)`, so `g = G/r` is a product
+//!   of two linear forms, quadratic in `u` along a row.
+//!
+//! Inside a row's span, with `ξ = (u − m)/ρ`, `k = √|p|·ρ·(D·L)/r` and
+//! `A = D·D`, the near hit's `n·L = (g − √(1 − ξ²)·k)/A`, exactly as in
+//! `sphere_row.rs`: `ξ` and `k` step linearly, `g` and `A` by second
+//! differences (`f32` additions), and a pixel costs one square root and one
+//! division. The table is one depth per row (no roll), so its checker
+//! lines and edges are crossing columns (one multiply each) and its
+//! shadows spans of the line test `|(P − c) × L|² ≤ r²·L·L` (one root per
+//! sphere and row): sky and table pixels are runs of one colour.
+//!
+//! The square root is a type parameter, [`SqrtF32`]. A `no_std` crate on
+//! stable Rust has no safe way to name the FPU's `vsqrt.f32` (`f32::sqrt`
+//! is `std`'s; `core::f32::math::sqrt` is nightly-only; `libm` 0.2.16 has
+//! no ARM path, so [`LibmSqrt`] is its software routine there), so a
+//! firmware that wants the instruction supplies it (`firmware/qemu` does).
+//! Every IEEE square root is correctly rounded, so the choice changes the
+//! cost, never the picture.
+//!
+//! Frames outside the scanline path (a sphere straddling the plane of the
+//! eye, intersecting spheres, a sphere that can shadow another or crosses
+//! the table plane, a rolled camera over a table) are traced per pixel by
+//! [`ExactRenderer`] in [`F32Libm`]: [`ScanF32Renderer::is_fast`].
+//!
+//! ```
+//! # use embedded_graphics::{mock_display::MockDisplay, pixelcolor::Rgb565, prelude::*};
+//! use fixray::scan_f32::ScanF32Renderer;
+//! let renderer = ScanF32Renderer::new(&fixray::scenes::table(), Size::new(16, 12))?;
+//! assert!(renderer.is_fast());
+//! let mut display: MockDisplay<Rgb565> = MockDisplay::new();
+//! renderer.draw(&mut display).unwrap();
+//! let ball = display.get_pixel(Point::new(7, 4)).unwrap();
+//! assert!(ball.r() > 20 && ball.b() < 8);
+//! # Ok::<(), fixray::SceneError>(())
+//! ```
+
+use crate::exact::ExactRenderer;
+use crate::scanline::send_row;
+use crate::variants::F32Libm;
+use crate::vec3::V3;
+use crate::{Rgb, Scene, SceneError, LINE_PIXELS};
+use core::marker::PhantomData;
+use core::ops::Range;
+use embedded_graphics_core::pixelcolor::Rgb888;
+use embedded_graphics_core::prelude::*;
+
+/// The square root the pixel loop calls (once per sphere pixel).
+pub trait SqrtF32 {
+    /// `√x` for `x ≥ 0`.
+    fn sqrt(x: f32) -> f32;
+}
+
+/// `libm::sqrtf`: correctly rounded; `sqrtss` on x86-64, a software routine
+/// on Cortex-M (M4F included).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct LibmSqrt;
+
+impl SqrtF32 for LibmSqrt {
+    #[inline(always)]
+    fn sqrt(x: f32) -> f32 {
+        libm::sqrtf(x)
+    }
+}
+
+/// The scanline renderer in `f32`, for comparison with [`Renderer`](crate::Renderer).
+#[derive(Clone, Copy, Debug)]
+pub struct ScanF32Renderer<const N: usize, S = LibmSqrt> {
+    exact: ExactRenderer<N, F32Libm>,
+    fast: Option<Frame<N>>,
+    sqrt: PhantomData<S>,
+}
+
+type V = [f32; 3];
+
+fn v3(v: V3<F32Libm>) -> V {
+    [v.x.0, v.y.0, v.z.0]
+}
+fn dot(a: V, b: V) -> f32 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+fn cross(a: V, b: V) -> V {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+fn add(a: V, b: V) -> V {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+fn scale(a: V, k: f32) -> V {
+    [a[0] * k, a[1] * k, a[2] * k]
+}
+/// `round(255·c)` per channel of `c` in [0, 1].
+fn rgb888(c: V) -> Rgb888 {
+    let q = |x: f32| (x * 255.0 + 0.5) as u8; // saturating
+    Rgb888::new(q(c[0]), q(c[1]), q(c[2]))
+}
+fn albedo(c: Rgb) -> V {
+    [c.r.to_num(), c.g.to_num(), c.b.to_num()]
+}
+/// `⌊x⌋`, saturating well inside `i32`.
+fn floor_i32(x: f32) -> i32 {
+    let x = x.clamp(-1.0e9, 1.0e9);
+    let t = x as i32;
+    t - ((t as f32) > x) as i32
+}
+/// The first column whose `u = 2·col + 1 − W` is at least `u`, clipped.
+fn first_col(u: f32, width: u32) -> u32 {
+    let half = (u + (width as f32 - 1.0)) * 0.5;
+    (-floor_i32(-half)).clamp(0, width as i32) as u32
+}
+/// One past the last column whose `u` is at most `u`, clipped.
+fn end_col(u: f32, width: u32) -> u32 {
+    (floor_i32((u + (width as f32 - 1.0)) * 0.5) + 1).clamp(0, width as i32) as u32
+}
+
+/// What the scanline path computes once per frame.
+#[derive(Clone, Copy, Debug)]
+struct Frame<const N: usize> {
+    /// Sphere indices by increasing power of the eye, `|oc|² − r²`.
+    order: [usize; N],
+    /// Each visible sphere's forms (`None`: entirely behind the eye).
+    spheres: [Option<Silhouette>; N],
+    table: Option<TableForms<N>>,
+    forward: V,
+    step_col: V,
+    step_row: V,
+    light: V,
+    /// `S_c × L`, `S_c·L`, `S_c·S_c`.
+    sc_l_cross: V,
+    sc_l: f32,
+    sc_sc: f32,
+    zenith: V,
+    horizon: V,
+}
+
+/// A sphere's per-frame forms.
+#[derive(Clone, Copy, Debug)]
+struct Silhouette {
+    oc: V,
+    r_sq: f32,
+    inv_r: f32,
+    /// `S_c × oc`.
+    eu: V,
+    /// `p`, `1/p` and `√|p|/r`.
+    p: f32,
+    inv_p: f32,
+    sigma_over_r: f32,
+    /// `(S_c × oc)·(S_c × L)/r`: `g`'s `u²` coefficient.
+    g_uu: f32,
+    shade: Shade,
+}
+
+/// `round(255·albedo·(k_a + (1 − k_a)·n·L))` as `base + slope·n·L`, with
+/// the rounding's half in `base`.
+#[derive(Clone, Copy, Debug)]
+struct Shade {
+    base: V,
+    slope: V,
+}
+
+impl Shade {
+    #[inline(always)]
+    fn rgb(&self, n_dot_l: f32) -> Rgb888 {
+        let n = n_dot_l.max(0.0).min(1.0); // NaN-proof: max drops it
+        let c = |i: usize| (self.base[i] + self.slope[i] * n) as u8;
+        Rgb888::new(c(0), c(1), c(2))
+    }
+}
+
+/// The table's per-frame terms.
+#[derive(Clone, Copy, Debug)]
+struct TableForms<const N: usize> {
+    eye: V,
+    offset: f32,
+    half: f32,
+    t_max: f32,
+    /// `[even, odd][shadowed, lit]`.
+    colours: [[Rgb888; 2]; 2],
+    /// Per sphere: `eye − centre` and `r²·L·L`, if shadows are cast.
+    shadows: [Option<(V, f32)>; N],
+}
+
+impl<const N: usize> ScanF32Renderer<N> {
+    /// Prepares `scene` for a `size` frame (limits of [`ExactRenderer::new`]),
+    /// with [`LibmSqrt`].
+    pub fn new(scene: &Scene<N>, size: Size) -> Result<Self, SceneError> {
+        Self::with_sqrt(scene, size)
+    }
+}
+
+impl<const N: usize, S: SqrtF32> ScanF32Renderer<N, S> {
+    /// [`ScanF32Renderer::new`] with the square root `S`.
+    pub fn with_sqrt(scene: &Scene<N>, size: Size) -> Result<Self, SceneError> {
+        let exact = ExactRenderer::<N, F32Libm>::in_format(scene, size)?;
+        Ok(Self {
+            fast: Frame::new::<S>(&exact, scene),
+            exact,
+            sqrt: PhantomData,
+        })
+    }
+
+    /// Whether this frame takes the scanline path (else every pixel is
+    /// traced by [`ExactRenderer`] in [`F32Libm`]).
+    pub fn is_fast(&self) -> bool {
+        self.fast.is_some()
+    }
+
+    /// The frame size this renderer was prepared for.
+    pub fn size(&self) -> Size {
+        self.exact.size
+    }
+
+    /// Draws the whole frame at the display's origin.
+    pub fn draw<D>(&self, display: &mut D) -> Result<(), D::Error>
+    where
+        D: DrawTarget,
+        D::Color: From<Rgb888>,
+    {
+        self.draw_rows(display, 0..self.exact.size.height)
+    }
+
+    /// Draws rows `rows` (clipped to the frame), each as one
+    /// `fill_contiguous` per [`LINE_PIXELS`] columns.
+    pub fn draw_rows<D>(&self, display: &mut D, rows: Range<u32>) -> Result<(), D::Error>
+    where
+        D: DrawTarget,
+        D::Color: From<Rgb888>,
+    {
+        let colour = |rgb: Rgb888, _: u32, _: u32| D::Color::from(rgb);
+        let mut line = [D::Color::from(Rgb888::BLACK); LINE_PIXELS];
+        let size = self.exact.size;
+        for row in rows.start..rows.end.min(size.height) {
+            let mut walk = self.fast.as_ref().and_then(|f| f.row::<S>(row, size));
+            send_row(display, &mut line, row, size.width, |cols, buffer| {
+                match (walk.as_mut(), self.fast.as_ref()) {
+                    (Some(walk), Some(frame)) => walk.fill::<S, _>(frame, cols, buffer),
+                    _ => self.exact.fill_cols(cols, row, buffer, &colour),
+                }
+            })?;
+        }
+        Ok(())
+    }
+}
+
+impl<const N: usize> Frame<N> {
+    /// The per-frame forms, or `None` if the frame is outside the path.
+    fn new<S: SqrtF32>(exact: &ExactRenderer<N, F32Libm>, scene: &Scene<N>) -> Option<Self> {
+        let basis = &exact.basis;
+        let (forward, step_col) = (v3(basis.forward), v3(basis.step_col));
+        let light = v3(exact.light);
+        let table = exact.table.as_ref();
+        if table.is_some() && step_col[1] != 0.0 {
+            return None; // roll: the table's depth varies along a row
+        }
+        let margin = 1.0 / 256.0;
+        let ambient: f32 = scene.light().ambient.to_num();
+        let sc_l_cross = cross(step_col, light);
+        let mut spheres = [None; N];
+        for ((slot, sphere), spec) in spheres.iter_mut().zip(&exact.spheres).zip(scene.spheres()) {
+            let (oc, r) = (v3(sphere.oc), sphere.radius.0);
+            let ahead = -dot(oc, forward);
+            if ahead < -r - margin {
+                continue; // entirely behind the eye
+            }
+            if ahead <= r + margin {
+                return None; // straddles the plane of the eye
+            }
+            if let Some(table) = table {
+                let (bottom, top) = (sphere.centre.y.0 - r, sphere.centre.y.0 + r);
+                let h = table.height.0;
+                if (table.offset.0 > 0.0 && bottom < h) || (table.offset.0 <= 0.0 && top > h) {
+                    return None; // the table may hide part of it
+                }
+            }
+            let r_sq = sphere.radius_sq.0;
+            let eu = cross(step_col, oc);
+            let p = r_sq * dot(step_col, step_col) - dot(eu, eu);
+            if !(p < 0.0) {
+                return None;
+            }
+            let a = albedo(spec.albedo);
+            *slot = Some(Silhouette {
+                oc,
+                r_sq,
+                inv_r: 1.0 / r,
+                eu,
+                p,
+                inv_p: 1.0 / p,
+                sigma_over_r: S::sqrt(-p) / r,
+                g_uu: dot(eu, sc_l_cross) / r,
+                shade: Shade {
+                    base: [0, 1, 2].map(|i| 255.0 * a[i] * ambient + 0.5),
+                    slope: [0, 1, 2].map(|i| 255.0 * a[i] * (1.0 - ambient)),
+                },
+            });
+        }
+        // Disjoint spheres (touching allowed), none able to shadow another.
+        for (i, one) in exact.spheres.iter().enumerate() {
+            for other in exact.spheres.iter().skip(i + 1) {
+                let gap = v3(one.centre.sub(other.centre));
+                let reach = one.radius.0 + other.radius.0;
+                let dist_sq = dot(gap, gap);
+                if dist_sq < reach * reach {
+                    return None;
+                }
+                let along = dot(gap, light);
+                let reach = reach + margin;
+                if dist_sq - along * along < reach * reach {
+                    return None;
+                }
+            }
+        }
+        let table = match table {
+            None => None,
+            Some(table) => {
+                let spec = scene.table()?;
+                let mut shadows = [None; N];
+                if light[1] > 0.0 {
+                    for (slot, sphere) in shadows.iter_mut().zip(&exact.spheres) {
+                        if sphere.centre.y.0 - sphere.radius.0 < table.height.0 {
+                            return None; // its line test would count rays below
+                        }
+                        *slot = Some((v3(sphere.oc), sphere.radius_sq.0 * exact.light_sq.0));
+                    }
+                }
+                let k_lit = ambient + (1.0 - ambient) * light[1].max(0.0).min(1.0);
+                let colour = |c: Rgb, lit: bool| {
+                    let k = if lit { k_lit } else { ambient };
+                    rgb888(scale(albedo(c), k))
+                };
+                Some(TableForms {
+                    eye: v3(basis.eye),
+                    offset: table.offset.0,
+                    half: table.half_extent.0,
+                    t_max: crate::T_MAX.to_num(),
+                    colours: [
+                        [colour(spec.even, false), colour(spec.even, true)],
+                        [colour(spec.odd, false), colour(spec.odd, true)],
+                    ],
+                    shadows,
+                })
+            }
+        };
+        let mut order = [0; N];
+        for (index, slot) in order.iter_mut().enumerate() {
+            *slot = index;
+        }
+        let power = |index: usize| exact.spheres.get(index).map_or(0.0, |s| s.c.0);
+        order.sort_unstable_by(|&a, &b| power(a).total_cmp(&power(b)));
+        Some(Self {
+            order,
+            spheres,
+            table,
+            forward,
+            step_col,
+            step_row: v3(basis.step_row),
+            light,
+            sc_l_cross,
+            sc_l: dot(step_col, light),
+            sc_sc: dot(step_col, step_col),
+            zenith: albedo(exact.zenith),
+            horizon: albedo(exact.horizon),
+        })
+    }
+
+    /// Row `row`'s spans and table walk (`None`: a value came out
+    /// non-finite; the row is traced per pixel).
+    fn row<S: SqrtF32>(&self, row: u32, size: Size) -> Option<RowWalk<N>> {
+        let width = size.width;
+        let v = (size.height as i32 - 2 * row as i32 - 1) as f32;
+        let span = (size.height.max(2) - 1) as f32;
+        let blend = (row as f32).min(span) / span;
+        let sky =
+            rgb888([0, 1, 2].map(|i| self.zenith[i] + (self.horizon[i] - self.zenith[i]) * blend));
+        let base = add(self.forward, scale(self.step_row, v));
+        let (r_sc, r_r, r_l) = (
+            dot(base, self.step_col),
+            dot(base, base),
+            dot(base, self.light),
+        );
+        let m0 = cross(base, self.light);
+        let mut spheres = [None; N];
+        for (slot, &index) in spheres.iter_mut().zip(&self.order) {
+            let Some(Some(s)) = self.spheres.get(index) else {
+                continue;
+            };
+            let e0 = cross(base, s.oc);
+            let q = s.r_sq * r_sc - dot(e0, s.eu);
+            let c = s.r_sq * r_r - dot(e0, e0);
+            let radicand = q * q - s.p * c;
+            if !(radicand > 0.0) {
+                continue; // not on this row
+            }
+            let rho = -S::sqrt(radicand) * s.inv_p;
+            let m = -q * s.inv_p;
+            // One pixel (two units of u) of margin each side: the pixel
+            // test |ξ| ≤ 1 decides.
+            let (first, end) = (
+                first_col(m - rho - 2.0, width),
+                end_col(m + rho + 2.0, width),
+            );
+            if first >= end {
+                continue;
+            }
+            let u0 = (2 * first as i32 + 1 - width as i32) as f32;
+            let inv_rho = 1.0 / rho;
+            let k = s.sigma_over_r * rho;
+            let g = Quad::at(
+                s.g_uu,
+                (dot(e0, self.sc_l_cross) + dot(s.eu, m0)) * s.inv_r,
+                dot(e0, m0) * s.inv_r,
+                u0,
+            );
+            let step = Step {
+                xi: (u0 - m) * inv_rho,
+                d_xi: 2.0 * inv_rho,
+                k: k * (r_l + u0 * self.sc_l),
+                d_k: 2.0 * k * self.sc_l,
+                g,
+                a: Quad::at(self.sc_sc, 2.0 * r_sc, r_r, u0),
+            };
+            if ![rho, m, step.xi, step.k, g.value, g.first]
+                .iter()
+                .all(|x| x.is_finite())
+            {
+                return None;
+            }
+            *slot = Some(SphereRow {
+                index,
+                first,
+                end,
+                step,
+            });
+        }
+        let mut shadows = [(0, 0); N];
+        let table = match &self.table {
+            Some(table) => self.table_row::<S>(table, base, width, &mut shadows)?,
+            None => None,
+        };
+        Some(RowWalk {
+            sky,
+            spheres,
+            shadows,
+            table,
+            width,
+        })
+    }
+
+    /// The table on a row with row base `base` (`Some(None)`: not on it),
+    /// and each sphere's shadow columns into `shadows`.
+    fn table_row<S: SqrtF32>(
+        &self,
+        table: &TableForms<N>,
+        base: V,
+        width: u32,
+        shadows: &mut [(u32, u32); N],
+    ) -> Option<Option<TableRow>> {
+        let w = -base[1];
+        if table.offset == 0.0 || (table.offset > 0.0) != (w > 0.0) || w == 0.0 {
+            return Some(None);
+        }
+        let t = table.offset / w;
+        if !(t <= table.t_max) {
+            return Some(None);
+        }
+        // The table point of pixel u is eye + t·base + u·(t·S_c).
+        let (p0, pu) = (scale(base, t), scale(self.step_col, t));
+        let ku = scale(self.sc_l_cross, t);
+        let kk = dot(ku, ku);
+        for (slot, shadow) in shadows.iter_mut().zip(&table.shadows) {
+            let Some((oc, reach_sq)) = *shadow else {
+                continue;
+            };
+            let k0 = cross(add(oc, p0), self.light);
+            if kk == 0.0 {
+                if dot(k0, k0) <= reach_sq {
+                    *slot = (0, width);
+                }
+                continue;
+            }
+            let perp = cross(k0, ku);
+            let radicand = kk * reach_sq - dot(perp, perp);
+            if radicand >= 0.0 {
+                let (centre, half) = (-dot(k0, ku) / kk, S::sqrt(radicand) / kk);
+                if !(centre.is_finite() && half.is_finite()) {
+                    return None;
+                }
+                *slot = (
+                    first_col(centre - half, width),
+                    end_col(centre + half, width),
+                );
+            }
+        }
+        let axis = |i: usize| Axis::new(table.eye[i] + p0[i], pu[i], table.half);
+        Some(Some(TableRow {
+            x: axis(0),
+            z: axis(2),
+            colours: table.colours,
+        }))
+    }
+}
+
+/// A quadratic in `u` stepped by two (one pixel): value and differences.
+#[derive(Clone, Copy, Debug)]
+struct Quad {
+    value: f32,
+    first: f32,
+    second: f32,
+}
+
+impl Quad {
+    /// `c2·u² + c1·u + c0` at `u0`.
+    fn at(c2: f32, c1: f32, c0: f32, u0: f32) -> Self {
+        Self {
+            value: (c2 * u0 + c1) * u0 + c0,
+            first: c2 * (4.0 * u0 + 4.0) + 2.0 * c1,
+            second: 8.0 * c2,
+        }
+    }
+
+    #[inline(always)]
+    fn step(&mut self) -> f32 {
+        let value = self.value;
+        self.value += self.first;
+        self.first += self.second;
+        value
+    }
+}
+
+/// One sphere's stepped state along a row.
+#[derive(Clone, Copy, Debug)]
+struct Step {
+    xi: f32,
+    d_xi: f32,
+    k: f32,
+    d_k: f32,
+    g: Quad,
+    a: Quad,
+}
+
+impl Step {
+    /// `n·L` at the current pixel if it is inside the silhouette, then a
+    /// step to the next pixel.
+    #[inline(always)]
+    fn next<S: SqrtF32>(&mut self) -> Option<f32> {
+        let (xi, k) = (self.xi, self.k);
+        let (g, a) = (self.g.step(), self.a.step());
+        self.xi += self.d_xi;
+        self.k += self.d_k;
+        let inside = 1.0 - xi * xi;
+        if inside >= 0.0 {
+            Some((g - S::sqrt(inside) * k) / a)
+        } else {
+            None
+        }
+    }
+}
+
+/// A sphere on one row.
+#[derive(Clone, Copy, Debug)]
+struct SphereRow {
+    index: usize,
+    first: u32,
+    end: u32,
+    step: Step,
+}
+
+/// One table coordinate along a row, `x = c + slope·u`.
+#[derive(Clone, Copy, Debug)]
+struct Axis {
+    c: f32,
+    slope: f32,
+    inv_slope: f32,
+    half: f32,
+    floor: i32,
+    inside: bool,
+    /// The first column where `floor` or `inside` may change.
+    next_col: u32,
+}
+
+impl Axis {
+    fn new(c: f32, slope: f32, half: f32) -> Self {
+        Self {
+            c,
+            slope,
+            inv_slope: 1.0 / slope,
+            half,
+            floor: 0,
+            inside: false,
+            next_col: 0,
+        }
+    }
+
+    /// Takes the state at `col`, and finds the next column where it changes.
+    fn at(&mut self, col: u32, width: u32) {
+        let x = self.c + self.slope * ((2 * col as i32 + 1 - width as i32) as f32);
+        self.floor = floor_i32(x);
+        self.inside = x.abs() <= self.half;
+        let (floor, half) = (self.floor as f32, self.half);
+        let next = if self.slope > 0.0 {
+            let edge = if x < -half {
+                -half
+            } else if x <= half {
+                half
+            } else {
+                f32::INFINITY
+            };
+            (floor + 1.0).min(edge)
+        } else if self.slope < 0.0 {
+            let edge = if x > half {
+                half
+            } else if x >= -half {
+                -half
+            } else {
+                f32::NEG_INFINITY
+            };
+            floor.max(edge)
+        } else {
+            self.next_col = u32::MAX;
+            return;
+        };
+        let u = (next - self.c) * self.inv_slope;
+        self.next_col = if u.is_finite() {
+            first_col(u, width)
+        } else {
+            width
+        };
+        self.next_col = self.next_col.max(col + 1);
+    }
+}
+
+/// The table on one row.
+#[derive(Clone, Copy, Debug)]
+struct TableRow {
+    x: Axis,
+    z: Axis,
+    colours: [[Rgb888; 2]; 2],
+}
+
+/// One row being walked left to right.
+#[derive(Clone, Copy, Debug)]
+struct RowWalk<const N: usize> {
+    sky: Rgb888,
+    /// In power order.
+    spheres: [Option<SphereRow>; N],
+    shadows: [(u32, u32); N],
+    table: Option<TableRow>,
+    width: u32,
+}
+
+impl<const N: usize> RowWalk<N> {
+    /// Fills `buffer` with columns `cols` (which follow the last call's).
+    fn fill<S: SqrtF32, C: From<Rgb888> + Copy>(
+        &mut self,
+        frame: &Frame<N>,
+        cols: Range<u32>,
+        buffer: &mut [C],
+    ) {
+        let base = cols.start;
+        let mut col = cols.start;
+        while col < cols.end {
+            let (background, background_end) = self.background(col);
+            let (covered, cover_end) = self.coverage(col);
+            let end = background_end.min(cover_end).min(cols.end).max(col + 1);
+            let Some(pixels) = buffer.get_mut((col - base) as usize..(end - base) as usize) else {
+                return;
+            };
+            if covered {
+                self.fill_spheres::<S, C>(frame, col, pixels, background);
+            } else {
+                pixels.fill(C::from(background));
+            }
+            col = end;
+        }
+    }
+
+    /// The sky or table colour at `col`, and the first column after it
+    /// where that may change.
+    fn background(&mut self, col: u32) -> (Rgb888, u32) {
+        let width = self.width;
+        let Some(table) = self.table.as_mut() else {
+            return (self.sky, width);
+        };
+        for axis in [&mut table.x, &mut table.z] {
+            if axis.next_col <= col {
+                axis.at(col, width);
+            }
+        }
+        let mut end = width.min(table.x.next_col).min(table.z.next_col);
+        if !(table.x.inside && table.z.inside) {
+            return (self.sky, end);
+        }
+        let mut lit = 1;
+        for &(first, stop) in &self.shadows {
+            if col < first {
+                end = end.min(first);
+            } else if col < stop {
+                lit = 0;
+                end = end.min(stop);
+            }
+        }
+        let parity = (table.x.floor.wrapping_add(table.z.floor) & 1) as usize;
+        (table.colours[parity][lit], end)
+    }
+
+    /// Whether a sphere's columns cover `col`, and the first column after
+    /// it where that may change.
+    fn coverage(&self, col: u32) -> (bool, u32) {
+        let mut covered = false;
+        let mut end = self.width;
+        for sphere in self.spheres.iter().flatten() {
+            if col < sphere.first {
+                end = end.min(sphere.first);
+            } else if col < sphere.end {
+                covered = true;
+                end = end.min(sphere.end);
+            }
+        }
+        (covered, end)
+    }
+
+    /// Pixels from `col` on inside the columns of the same spheres: each
+    /// takes the first sphere (in power order) whose silhouette holds it,
+    /// else `background`; each of those spheres steps once per pixel.
+    fn fill_spheres<S: SqrtF32, C: From<Rgb888>>(
+        &mut self,
+        frame: &Frame<N>,
+        col: u32,
+        pixels: &mut [C],
+        background: Rgb888,
+    ) {
+        let mut active: [Option<(&mut Step, Shade)>; N] = core::array::from_fn(|_| None);
+        let mut count = 0;
+        for (sphere, slot) in self.spheres.iter_mut().flatten().zip(active.iter_mut()) {
+            if sphere.first <= col && col < sphere.end {
+                if let Some(Some(forms)) = frame.spheres.get(sphere.index) {
+                    *slot = Some((&mut sphere.step, forms.shade));
+                    count += 1;
+                }
+            }
+        }
+        if count == 1 {
+            // The common case: one sphere, its state in locals.
+            let Some((step, shade)) = active.iter_mut().flatten().next() else {
+                return;
+            };
+            let mut state = **step;
+            for pixel in pixels.iter_mut() {
+                let rgb = match state.next::<S>() {
+                    Some(n_dot_l) => shade.rgb(n_dot_l),
+                    None => background,
+                };
+                *pixel = C::from(rgb);
+            }
+            **step = state;
+            return;
+        }
+        for pixel in pixels.iter_mut() {
+            let mut rgb = None;
+            for (step, shade) in active.iter_mut().flatten() {
+                if let Some(n_dot_l) = step.next::<S>() {
+                    rgb = rgb.or_else(|| Some(shade.rgb(n_dot_l)));
+                }
+            }
+            *pixel = C::from(rgb.unwrap_or(background));
+        }
+    }
+}

@@ -1,0 +1,158 @@
+//! Wide products from 16-bit pieces, for a core without a 64-bit multiply.
+//!
+//! A Cortex-M0's `MULS` gives the low 32 bits of a 32×32 product and
+//! nothing more, so Rust's `u64` product is a library call
+//! (`__aeabi_lmul`, 37 instructions) and an `i128` product of two `i64`
+//! about seven of them. The row set-up's products are built here instead
+//! from [`mul_u32_wide`] (four `MULS`, about 16 instructions), skipping the
+//! pieces whose high words are zero. Every function is exact, and tested
+//! against Rust's own product below.
+
+/// `a·b`, exactly, from four 16×16-bit products.
+#[inline(always)]
+pub(crate) fn mul_u32_wide(a: u32, b: u32) -> u64 {
+    let (a_hi, a_lo) = (a >> 16, a & 0xFFFF);
+    let (b_hi, b_lo) = (b >> 16, b & 0xFFFF);
+    let low = a_lo * b_lo;
+    // The two cross products, each under 2³², may carry out of 32 bits.
+    let (middle, carry) = (a_lo * b_hi).overflowing_add(a_hi * b_lo);
+    let (low, carry_low) = low.overflowing_add(middle << 16);
+    let high = a_hi * b_hi + (middle >> 16) + ((carry as u32) << 16) + carry_low as u32;
+    ((high as u64) << 32) | low as u64
+}
+
+/// `⌊a·b/2³²⌋` (rounded toward −∞, as `(a as i128 * b as i128) >> 32`), or
+/// `None` if it does not fit an `i64`: the product of two Q32 numbers in
+/// Q32. One to four [`mul_u32_wide`] products, as the magnitudes' high
+/// words are zero or not.
+#[inline]
+pub(crate) fn mul_q32(a: i64, b: i64) -> Option<i64> {
+    let negative = (a < 0) != (b < 0);
+    let (a, b) = (a.unsigned_abs(), b.unsigned_abs());
+    let (a_hi, a_lo) = ((a >> 32) as u32, a as u32);
+    let (b_hi, b_lo) = ((b >> 32) as u32, b as u32);
+    let low = mul_u32_wide(a_lo, b_lo);
+    // |a·b| = q·2³² + (low mod 2³²).
+    let mut q = low >> 32;
+    if a_hi != 0 {
+        q = q.checked_add(mul_u32_wide(a_hi, b_lo))?;
+    }
+    if b_hi != 0 {
+        q = q.checked_add(mul_u32_wide(a_lo, b_hi))?;
+        if a_hi != 0 {
+            let high = mul_u32_wide(a_hi, b_hi);
+            if high >> 32 != 0 {
+                return None;
+            }
+            q = q.checked_add(high << 32)?;
+        }
+    }
+    if negative {
+        // ⌊−x⌋ = −⌈x⌉.
+        let q = q.checked_add((low as u32 != 0) as u64)?;
+        (q <= 1 << 63).then(|| (q as i64).wrapping_neg())
+    } else {
+        i64::try_from(q).ok()
+    }
+}
+
+/// `a·b` for `|a| ≤ 2¹¹⁰` and `|b| ≤ 2¹⁴`, from three
+/// [`mul_u32_wide`] products and one `MULS` of the magnitudes; any other `a`, `b` take
+/// Rust's general product.
+#[inline]
+pub(crate) fn mul_small(a: i128, b: i32) -> i128 {
+    let high = (a >> 64) as i64;
+    if !(-(1 << 46)..1 << 46).contains(&high) || !(-(1 << 14)..1 << 14).contains(&b) {
+        return a.wrapping_mul(b as i128);
+    }
+    let negative = (a < 0) != (b < 0);
+    let (a, b) = (a.unsigned_abs(), b.unsigned_abs());
+    // |a| ≤ 2¹¹⁰ in 32-bit limbs (the top one under 2¹⁵), times |b| ≤ 2¹⁴:
+    // each partial product is under 2⁴⁶, the sum under 2¹²⁵.
+    let p0 = mul_u32_wide(a as u32, b) as u128;
+    let p1 = mul_u32_wide((a >> 32) as u32, b) as u128;
+    let p2 = mul_u32_wide((a >> 64) as u32, b) as u128;
+    let p3 = ((a >> 96) as u32 * b) as u128;
+    let magnitude = ((p3 << 96) + (p2 << 64) + (p1 << 32) + p0) as i128;
+    if negative {
+        -magnitude
+    } else {
+        magnitude
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{mul_q32, mul_small, mul_u32_wide};
+
+    fn xorshift(seed: &mut u64) -> u64 {
+        *seed ^= *seed << 13;
+        *seed ^= *seed >> 7;
+        *seed ^= *seed << 17;
+        *seed
+    }
+
+    #[test]
+    fn mul_u32_wide_is_the_product() {
+        let edges = [0, 1, 0xFFFF, 0x1_0000, 0x8000_0000, u32::MAX - 1, u32::MAX];
+        for a in edges {
+            for b in edges {
+                assert_eq!(mul_u32_wide(a, b), a as u64 * b as u64, "{a} · {b}");
+            }
+        }
+        let mut seed = 0x9E37_79B9_7F4A_7C15;
+        for _ in 0..100_000 {
+            let (a, b) = (xorshift(&mut seed) as u32, xorshift(&mut seed) as u32);
+            assert_eq!(mul_u32_wide(a, b), a as u64 * b as u64, "{a} · {b}");
+        }
+    }
+
+    #[test]
+    fn mul_q32_is_the_shifted_product_or_none() {
+        let exact = |a: i64, b: i64| i64::try_from((a as i128 * b as i128) >> 32).ok();
+        let edges = [
+            0,
+            1,
+            -1,
+            (1 << 32) - 1,
+            1 << 32,
+            -(1 << 32),
+            (1 << 32) + 1,
+            1 << 47,
+            -(1 << 47),
+            i64::MAX,
+            i64::MIN,
+            i64::MIN + 1,
+        ];
+        for a in edges {
+            for b in edges {
+                assert_eq!(mul_q32(a, b), exact(a, b), "{a} · {b}");
+            }
+        }
+        let mut seed = 0x2545_F491_4F6C_DD1D;
+        for _ in 0..100_000 {
+            // Magnitudes of every size, so all four piece patterns and the
+            // overflow edge are taken.
+            let a = (xorshift(&mut seed) as i64) >> (xorshift(&mut seed) % 64);
+            let b = (xorshift(&mut seed) as i64) >> (xorshift(&mut seed) % 64);
+            assert_eq!(mul_q32(a, b), exact(a, b), "{a} · {b}");
+        }
+    }
+
+    #[test]
+    fn mul_small_is_the_product() {
+        let mut seed: u64 = 0x9E37_79B9_7F4A_7C15;
+        for _ in 0..100_000 {
+            let bits = xorshift(&mut seed);
+            let a = ((bits as i128) << 40) ^ (bits as i128 >> 3);
+            let a = a >> (bits % 60);
+            let b = (bits >> 40) as i32 % 20_000;
+            assert_eq!(mul_small(a, b), a.wrapping_mul(b as i128), "{a} · {b}");
+        }
+        for a in [(1 << 110) - 1, -(1 << 110), -1, 0] {
+            for b in [(1 << 14) - 1, -(1 << 14), -1, 0] {
+                assert_eq!(mul_small(a, b), a.wrapping_mul(b as i128), "{a} · {b}");
+            }
+        }
+    }
+}
