@@ -137,22 +137,41 @@ impl Axis {
         width: u32,
         first_col: u32,
     ) -> Option<Self> {
-        let u = 2 * first_col as i64 + 1 - width as i64;
         let mut axis = Self {
             map,
             half,
-            increasing: map.increasing(),
+            increasing: None,
             offset_positive,
             width,
-            probe: map.value(u)?,
+            probe: 0,
             floor: 0,
             inside: false,
             next_col: u32::MAX,
             next_value: 0,
             last_line: None,
         };
-        axis.settle()?;
+        axis.reset(map, offset_positive, half, width, first_col)?;
         Some(axis)
+    }
+
+    /// [`Axis::new`] in place (for the next row).
+    pub fn reset(
+        &mut self,
+        map: AxisMap,
+        offset_positive: bool,
+        half: i64,
+        width: u32,
+        first_col: u32,
+    ) -> Option<()> {
+        let u = 2 * first_col as i64 + 1 - width as i64;
+        self.map = map;
+        self.half = half;
+        self.increasing = map.increasing();
+        self.offset_positive = offset_positive;
+        self.width = width;
+        self.probe = map.value(u)?;
+        self.last_line = None;
+        self.settle()
     }
 
     /// Steps over the next breakpoint (call when `next_col` is reached).

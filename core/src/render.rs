@@ -173,21 +173,23 @@ impl<const N: usize> Renderer<N> {
             .fast
             .as_ref()
             .and_then(|fast| fast.steppers(&self.exact, rows.start));
+        // One walk for all rows, refilled in place: it is a few hundred
+        // bytes, and a copy per row cost more than its set-up.
+        let mut walk = RowWalk::empty(size.width);
         for row in rows.start..rows.end.min(size.height) {
-            let mut walk = match (self.fast.as_ref(), steppers.as_mut()) {
-                (Some(fast), Some(steppers)) => fast.row(&self.exact, row, steppers),
-                _ => None,
+            let fast_row = match (self.fast.as_ref(), steppers.as_mut()) {
+                (Some(fast), Some(steppers)) => {
+                    fast.row(&self.exact, row, steppers, &mut walk).is_some()
+                }
+                _ => false,
             };
-            send_row(
-                display,
-                &mut line,
-                row,
-                size.width,
-                |cols, buffer| match walk.as_mut() {
-                    Some(walk) => walk.fill(self, cols, row, buffer, uniform, &colour),
-                    None => self.exact.fill_cols(cols, row, buffer, &colour),
-                },
-            )?;
+            send_row(display, &mut line, row, size.width, |cols, buffer| {
+                if fast_row {
+                    walk.fill(self, cols, row, buffer, uniform, &colour)
+                } else {
+                    self.exact.fill_cols(cols, row, buffer, &colour)
+                }
+            })?;
         }
         Ok(())
     }
@@ -398,17 +400,18 @@ impl<const N: usize> Fast<N> {
         Some(steppers)
     }
 
-    /// Row `row`'s spans and table walk, or `None` to trace it per pixel;
-    /// steps `steppers` to the next row.
+    /// Row `row`'s spans and table walk into `walk`, or `None` to trace
+    /// it per pixel; steps `steppers` to the next row.
     fn row(
         &self,
         exact: &ExactRenderer<N>,
         row: u32,
         steppers: &mut Steppers<N>,
-    ) -> Option<RowWalk<N>> {
+        walk: &mut RowWalk<N>,
+    ) -> Option<()> {
         let size = exact.size;
         let v = size.height as i32 - 2 * row as i32 - 1;
-        let sky = steppers.sky.next();
+        walk.sky = steppers.sky.next();
         // Step every conic to the next row, whatever happens to this one.
         let mut silhouette_spans = [Ok(None); N];
         for (span, stepper) in silhouette_spans.iter_mut().zip(&mut steppers.silhouettes) {
@@ -418,9 +421,9 @@ impl<const N: usize> Fast<N> {
         for (span, stepper) in shadow_spans.iter_mut().zip(&mut steppers.shadows) {
             *span = stepper.as_mut().map_err(|e| *e).and_then(SpanRows::next);
         }
-        let mut spheres = [None; N];
         let mut failed = false;
-        for (slot, &index) in spheres.iter_mut().zip(&self.order) {
+        for (slot, &index) in walk.spheres.iter_mut().zip(&self.order) {
+            *slot = None;
             let Some(silhouette) = &self.silhouettes[index] else {
                 continue;
             };
@@ -452,25 +455,29 @@ impl<const N: usize> Fast<N> {
         if failed {
             return None;
         }
-        let mut shadows = [(0, 0); N];
-        for ((slot, shadow), span) in shadows.iter_mut().zip(&self.shadows).zip(shadow_spans) {
+        for ((slot, shadow), span) in walk.shadows.iter_mut().zip(&self.shadows).zip(shadow_spans) {
+            *slot = (0, 0);
             if shadow.is_some() {
                 if let Some(span) = span.ok()? {
                     *slot = span.cols(size.width, 0);
                 }
             }
         }
-        let table = match &self.table {
-            Some(table) => Some(TableRow::new(table, v, size.width)?),
-            None => None,
-        };
-        Some(RowWalk {
-            sky,
-            spheres,
-            shadows,
-            table,
-            width: size.width,
-        })
+        match (&self.table, &mut walk.table) {
+            (Some(forms), Some(table)) => table.update(forms, v, size.width)?,
+            (Some(forms), table) => {
+                let mut fresh = TableRow {
+                    first: 0,
+                    end: 0,
+                    axes: None,
+                    colours: forms.colours,
+                };
+                fresh.update(forms, v, size.width)?;
+                *table = Some(fresh);
+            }
+            _ => {}
+        }
+        Some(())
     }
 }
 
@@ -578,7 +585,8 @@ struct TableRow {
 }
 
 impl TableRow {
-    fn new(table: &TableForms, v: i32, width: u32) -> Option<Self> {
+    /// This row `v`'s region and axes, in place.
+    fn update(&mut self, table: &TableForms, v: i32, width: u32) -> Option<()> {
         let w = table.w.row(v)?;
         // The plane is hit with 0 < t = offset/w ≤ T_MAX where
         // sign(offset)·w ≥ |offset|/T_MAX (rounded up).
@@ -603,7 +611,8 @@ impl TableRow {
                 (0, clip(last_col_at(bound, width) + 1))
             }
         };
-        let axes = if first < end {
+        (self.first, self.end) = (first, end);
+        if first < end {
             // Without roll (w constant along the row) the row has one depth
             // t = offset/w and x(u) is linear.
             let depth = if w.1 == 0 {
@@ -611,9 +620,9 @@ impl TableRow {
             } else {
                 None
             };
-            let axis = |dir: &Lin, eye: i64, per_w: Option<Scaled>| {
+            let map = |dir: &Lin, eye: i64, per_w: Option<Scaled>| {
                 let (d_row, d_u) = dir.row(v)?;
-                let map = match depth {
+                Some(match depth {
                     Some(t) => AxisMap::Linear {
                         c: eye.checked_add(mul_q32(t, d_row)?)?,
                         slope: mul_q32(t, d_u)?,
@@ -638,22 +647,29 @@ impl TableRow {
                         w,
                         eye,
                     },
-                };
-                Axis::new(map, table.offset > 0, table.half, width, first)
+                })
             };
-            Some((
-                axis(&table.dir.0, table.eye.0, table.u_step_per_w.0)?,
-                axis(&table.dir.1, table.eye.1, table.u_step_per_w.1)?,
-            ))
+            let maps = (
+                map(&table.dir.0, table.eye.0, table.u_step_per_w.0)?,
+                map(&table.dir.1, table.eye.1, table.u_step_per_w.1)?,
+            );
+            let positive = table.offset > 0;
+            match &mut self.axes {
+                Some((x, z)) => {
+                    x.reset(maps.0, positive, table.half, width, first)?;
+                    z.reset(maps.1, positive, table.half, width, first)?;
+                }
+                axes => {
+                    *axes = Some((
+                        Axis::new(maps.0, positive, table.half, width, first)?,
+                        Axis::new(maps.1, positive, table.half, width, first)?,
+                    ))
+                }
+            }
         } else {
-            None
-        };
-        Some(Self {
-            first,
-            end,
-            axes,
-            colours: table.colours,
-        })
+            self.axes = None;
+        }
+        Some(())
     }
 }
 
@@ -687,6 +703,17 @@ struct RowWalk<const N: usize> {
 }
 
 impl<const N: usize> RowWalk<N> {
+    /// A walk with nothing on it, for [`Fast::row`] to fill.
+    fn empty(width: u32) -> Self {
+        Self {
+            sky: Rgb888::BLACK,
+            spheres: [None; N],
+            shadows: [(0, 0); N],
+            table: None,
+            width,
+        }
+    }
+
     /// Fills `buffer` with columns `cols` (which follow the last call's).
     fn fill<C, F>(
         &mut self,

@@ -115,9 +115,24 @@ fn rgb888(c: V) -> Rgb888 {
 fn albedo(c: Rgb) -> V {
     [c.r.to_num(), c.g.to_num(), c.b.to_num()]
 }
+/// `min(x, 1)` by a comparison.
+trait MinOne {
+    fn min_one(self) -> f32;
+}
+impl MinOne for f32 {
+    #[inline(always)]
+    fn min_one(self) -> f32 {
+        if self < 1.0 {
+            self
+        } else {
+            1.0
+        }
+    }
+}
 /// `⌊x⌋`, saturating well inside `i32`.
 fn floor_i32(x: f32) -> i32 {
-    let x = x.clamp(-1.0e9, 1.0e9);
+    let x = if x > -1.0e9 { x } else { -1.0e9 }; // NaN too
+    let x = if x < 1.0e9 { x } else { 1.0e9 };
     let t = x as i32;
     t - ((t as f32) > x) as i32
 }
@@ -179,7 +194,13 @@ struct Shade {
 impl Shade {
     #[inline(always)]
     fn rgb(&self, n_dot_l: f32) -> Rgb888 {
-        let n = n_dot_l.max(0.0).min(1.0); // NaN-proof: max drops it
+        // clamp(0, 1), NaN to 0; comparisons, not `max`/`min` (which the
+        // M4F, without `vmaxnm`, would call `fmaxf`/`fminf` for).
+        let n = if n_dot_l > 0.0 {
+            n_dot_l.min_one()
+        } else {
+            0.0
+        };
         let c = |i: usize| (self.base[i] + self.slope[i] * n) as u8;
         Rgb888::new(c(0), c(1), c(2))
     }
@@ -341,7 +362,12 @@ impl<const N: usize> Frame<N> {
                         *slot = Some((v3(sphere.oc), sphere.radius_sq.0 * exact.light_sq.0));
                     }
                 }
-                let k_lit = ambient + (1.0 - ambient) * light[1].max(0.0).min(1.0);
+                let n_dot_l = if light[1] > 0.0 {
+                    light[1].min_one()
+                } else {
+                    0.0
+                };
+                let k_lit = ambient + (1.0 - ambient) * n_dot_l;
                 let colour = |c: Rgb, lit: bool| {
                     let k = if lit { k_lit } else { ambient };
                     rgb888(scale(albedo(c), k))

@@ -198,7 +198,7 @@ END {
     if (node_at(entry)) root[node_at(entry)] = 1
 
     # The variants, in the firmware output order.
-    order = " i32f32 i32f32-root16 i16f16-sat f32-libm f32-micromath i32f32-dithered "
+    order = " fast fast-f32 i32f32 i32f32-root16 i16f16-sat f32-libm f32-micromath i32f32-dithered "
     nv = 0
     for (i = 1; i <= nn; i++) {
         if (kind[i] == "code" && nname[i] ~ /^fixray_qemu::render_[a-z0-9_]+(::h[0-9a-f]+)?$/) {

@@ -25,6 +25,7 @@
 #![cfg_attr(
     not(any(
         feature = "fast",
+        feature = "fast-f32",
         feature = "i32f32",
         feature = "i32f32-root16",
         feature = "i16f16-sat",
@@ -36,6 +37,8 @@
 
 mod counter;
 mod display;
+#[cfg(feature = "fast-f32")]
+mod sqrt;
 mod stack;
 #[cfg(feature = "i32f32-dithered")]
 mod twin;
@@ -356,13 +359,56 @@ fn draw_fast(renderer: &fixray::Renderer<3>, display: &mut CrcDisplay) {
     }
 }
 
-#[cfg(feature = "fast")]
-const FAST: &[Variant] = &[Variant {
-    name: "fast",
-    render: render_fast,
-}];
-#[cfg(not(feature = "fast"))]
-const FAST: &[Variant] = &[];
+/// The same scanline algorithm in `f32` (`fixray::scan_f32`, issue E),
+/// with the target's square root ([`sqrt::TargetSqrt`]: `vsqrt.f32` on
+/// M4F, libm's software root on M0), set up and drawn out of line like
+/// the others: its line is `variant=fast-f32`.
+#[cfg(feature = "fast-f32")]
+#[inline(never)]
+fn render_fast_f32(
+    scene: &fixray::Scene<3>,
+    size: Size,
+    display: &mut CrcDisplay,
+) -> Result<(), fixray::SceneError> {
+    let renderer = prepare_fast_f32(scene, size)?;
+    draw_fast_f32(&renderer, display);
+    Ok(())
+}
+
+/// The `f32` scanline renderer of this target.
+#[cfg(feature = "fast-f32")]
+type ScanF32 = fixray::scan_f32::ScanF32Renderer<3, sqrt::TargetSqrt>;
+
+/// `ScanF32Renderer::with_sqrt`, out of line: see [`draw`].
+#[cfg(feature = "fast-f32")]
+#[inline(never)]
+fn prepare_fast_f32(scene: &fixray::Scene<3>, size: Size) -> Result<ScanF32, fixray::SceneError> {
+    ScanF32::with_sqrt(scene, size)
+}
+
+/// `ScanF32Renderer::draw`, out of line: see [`draw`].
+#[cfg(feature = "fast-f32")]
+#[inline(never)]
+fn draw_fast_f32(renderer: &ScanF32, display: &mut CrcDisplay) {
+    match renderer.draw(display) {
+        Ok(()) => {}
+        Err(never) => match never {},
+    }
+}
+
+/// The scanline renderers (fixed point, then `f32`), measured first.
+const FAST: &[Variant] = &[
+    #[cfg(feature = "fast")]
+    Variant {
+        name: "fast",
+        render: render_fast,
+    },
+    #[cfg(feature = "fast-f32")]
+    Variant {
+        name: "fast-f32",
+        render: render_fast_f32,
+    },
+];
 
 variants! {
     "i32f32" => "i32f32", render_i32f32, fixray::I32F32;
