@@ -19,7 +19,7 @@ use crate::conic::{
 };
 use crate::exact::ExactRenderer;
 use crate::isqrt::isqrt_u128_top;
-use crate::scanline::send_row;
+use crate::scanline::{fill_run, send_row};
 use crate::sphere_row::{PolyRows, SphereForms, SphereStep};
 use crate::vec3::V3;
 use crate::wide::mul_q32;
@@ -736,8 +736,7 @@ impl<const N: usize> RowWalk<N> {
             let pixels = &mut buffer[(col - base) as usize..(end - base) as usize];
             if !covered {
                 if uniform {
-                    let converted = colour(background, col, row);
-                    pixels.fill(converted);
+                    fill_run(pixels, colour(background, col, row));
                 } else {
                     for (pixel, c) in pixels.iter_mut().zip(col..end) {
                         *pixel = colour(background, c, row);

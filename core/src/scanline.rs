@@ -38,3 +38,19 @@ where
     }
     Ok(())
 }
+
+/// `pixels.fill(colour)`, four pixels per loop step: on a Cortex-M0 the
+/// plain loop spends as many instructions on its counter as on its stores
+/// (about 5 per pixel for `Rgb565`), this about 2.
+#[inline(always)]
+pub(crate) fn fill_run<C: Copy>(pixels: &mut [C], colour: C) {
+    let mut chunks = pixels.chunks_exact_mut(4);
+    for chunk in &mut chunks {
+        for pixel in chunk {
+            *pixel = colour;
+        }
+    }
+    for pixel in chunks.into_remainder() {
+        *pixel = colour;
+    }
+}
