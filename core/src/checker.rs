@@ -22,7 +22,7 @@
 //! only if its centre is that close to the exact crossing.
 
 use crate::conic::{first_col_at, last_col_at, ratio_q32};
-use crate::wide::mul_q32;
+use crate::wide::{mul_i64_i32, mul_q32};
 
 /// How `x(u)` depends on `u` along the row.
 #[derive(Clone, Copy, Debug)]
@@ -43,13 +43,7 @@ impl AxisMap {
     fn value(&self, u: i64) -> Option<i64> {
         match *self {
             AxisMap::Linear { c, slope, .. } => {
-                // |u| < 2¹⁴: under 2⁴⁹, slope·u fits without a check.
-                let product = if slope.unsigned_abs() < 1 << 49 && u.unsigned_abs() < 1 << 14 {
-                    slope.wrapping_mul(u)
-                } else {
-                    slope.checked_mul(u)?
-                };
-                c.checked_add(product)
+                c.checked_add(mul_i64_i32(slope, i32::try_from(u).ok()?)?)
             }
             AxisMap::Mobius { off_d, w, eye } => {
                 let num = off_d.0.checked_add(off_d.1.checked_mul(u as i128)?)?;

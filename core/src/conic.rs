@@ -14,7 +14,7 @@
 //! fit returns `None`, and the renderer then traces that frame per pixel.
 
 use crate::lut::{mul_hi, recip, rim};
-use crate::wide::mul_q32;
+use crate::wide::{mul_i64_i32, mul_u32_wide};
 
 /// A linear form `c + u·du + v·dv` over the pixel grid, Q32.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -27,8 +27,7 @@ pub(crate) struct Lin {
 impl Lin {
     /// On row `v`: `(value at u = 0, change per unit of u)`, Q32.
     pub fn row(&self, v: i32) -> Option<(i64, i64)> {
-        // (v·2³² through `mul_q32` is the exact product, checked.)
-        let base = mul_q32(self.v, (v as i64) << 32)?.checked_add(self.c)?;
+        let base = mul_i64_i32(self.v, v)?.checked_add(self.c)?;
         Some((base, self.u))
     }
 
@@ -261,7 +260,7 @@ fn root_q64(x: u128) -> Option<i64> {
     let r0 = rim((m >> 32) as u32); // √(m/2⁶²) in Q30, in [2²⁹, 2³⁰]
                                     // r1 = r0 + (m/2⁶² − r0²)/(2·r0): the difference is Q60 and under
                                     // 2⁴⁵ in size, so it fits an i32 as Q44.
-    let diff = (m >> 2) as i64 - (r0 as u64 * r0 as u64) as i64;
+    let diff = (m >> 2) as i64 - mul_u32_wide(r0, r0) as i64;
     let inv = recip(r0 << 1); // 1/(2·r0), Q31
     let correction = mul_hi((diff >> 16) as i32, inv) >> 13; // Q43 → Q30
     let r1 = (r0 as i64 + correction as i64) as u64;

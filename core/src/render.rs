@@ -590,9 +590,12 @@ impl TableRow {
         let w = table.w.row(v)?;
         // The plane is hit with 0 < t = offset/w ≤ T_MAX where
         // sign(offset)·w ≥ |offset|/T_MAX (rounded up).
-        let sign = table.offset.signum();
         let floor = (table.offset.unsigned_abs() as i64 + 8191) >> 13;
-        let (a, b) = (sign * w.0, sign * w.1);
+        let (a, b) = if table.offset < 0 {
+            (w.0.checked_neg()?, w.1.checked_neg()?)
+        } else {
+            w
+        };
         let u_bound = |threshold: i64| ratio_q32((threshold - a) as i128, b as i128);
         let (first, end) = if table.offset == 0 {
             (0, 0)

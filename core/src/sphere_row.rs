@@ -21,7 +21,7 @@
 
 use crate::conic::{Conic, Lin, Overflow, RowSpan};
 use crate::lut::{circle, mul_hi, mul_q16, recip, recip_u64, rim, CIRCLE_LIMIT_Q30};
-use crate::wide::{mul_q32, mul_small};
+use crate::wide::{mul_i64_i32, mul_q32, mul_small};
 
 /// The per-frame forms of one sphere that the row set-up needs.
 #[derive(Clone, Copy, Debug)]
@@ -200,8 +200,7 @@ impl SphereStep {
         // k = ρ·(σ/r)·(D·L): Q32 · Q32 → Q32, times D·L (Q32) → Q64, to Q29.
         let factor = mul_q32(span.rho, forms.sigma_over_r)?;
         let (d_l, d_l_u) = forms.d_l.row(v)?;
-        // x·2³² through `mul_q32` is the exact product x·u0, checked.
-        let d_l_at = d_l.checked_add(mul_q32(d_l_u, (u0 as i64) << 32)?)?;
+        let d_l_at = d_l.checked_add(mul_i64_i32(d_l_u, u0)?)?;
         let k = i32::try_from(mul_q32(factor, d_l_at)? >> 3).ok()?;
         let d_k = i32::try_from(mul_q32(factor, d_l_u)? >> 2).ok()?;
         // g and A from Q64 to Q61.

@@ -56,6 +56,28 @@ pub(crate) fn mul_q32(a: i64, b: i64) -> Option<i64> {
     }
 }
 
+/// `x·k`, or `None` if it does not fit an `i64`: a Q32 value times a
+/// pixel coordinate. One or two [`mul_u32_wide`] products.
+#[inline]
+pub(crate) fn mul_i64_i32(x: i64, k: i32) -> Option<i64> {
+    let negative = (x < 0) != (k < 0);
+    let (x, k) = (x.unsigned_abs(), k.unsigned_abs());
+    let mut magnitude = mul_u32_wide(x as u32, k);
+    let x_hi = (x >> 32) as u32;
+    if x_hi != 0 {
+        let high = mul_u32_wide(x_hi, k);
+        if high >> 32 != 0 {
+            return None;
+        }
+        magnitude = magnitude.checked_add(high << 32)?;
+    }
+    if negative {
+        (magnitude <= 1 << 63).then(|| (magnitude as i64).wrapping_neg())
+    } else {
+        i64::try_from(magnitude).ok()
+    }
+}
+
 /// `a·b` for `|a| ≤ 2¹¹⁰` and `|b| ≤ 2¹⁴`, from three
 /// [`mul_u32_wide`] products and one `MULS` of the magnitudes; any other `a`, `b` take
 /// Rust's general product.
@@ -83,7 +105,7 @@ pub(crate) fn mul_small(a: i128, b: i32) -> i128 {
 
 #[cfg(test)]
 mod tests {
-    use super::{mul_q32, mul_small, mul_u32_wide};
+    use super::{mul_i64_i32, mul_q32, mul_small, mul_u32_wide};
 
     fn xorshift(seed: &mut u64) -> u64 {
         *seed ^= *seed << 13;
@@ -153,6 +175,32 @@ mod tests {
             for b in [(1 << 14) - 1, -(1 << 14), -1, 0] {
                 assert_eq!(mul_small(a, b), a.wrapping_mul(b as i128), "{a} · {b}");
             }
+        }
+    }
+
+    #[test]
+    fn mul_i64_i32_is_the_product_or_none() {
+        let exact = |x: i64, k: i32| x.checked_mul(k as i64);
+        let edges = [
+            0,
+            1,
+            -1,
+            i64::MAX,
+            i64::MIN,
+            1 << 32,
+            -(1 << 32),
+            (1 << 62) / 3,
+        ];
+        for x in edges {
+            for k in [0, 1, -1, 2, -2, 3, i32::MAX, i32::MIN] {
+                assert_eq!(mul_i64_i32(x, k), exact(x, k), "{x} · {k}");
+            }
+        }
+        let mut seed = 0x1234_5678_9ABC_DEF1;
+        for _ in 0..100_000 {
+            let x = (xorshift(&mut seed) as i64) >> (xorshift(&mut seed) % 64);
+            let k = (xorshift(&mut seed) as i32) >> (xorshift(&mut seed) % 32);
+            assert_eq!(mul_i64_i32(x, k), exact(x, k), "{x} · {k}");
         }
     }
 }
