@@ -732,9 +732,16 @@ impl<const N: usize> RowWalk<N> {
     {
         let base = cols.start;
         let mut col = cols.start;
+        // Each of the two is looked up again only where it may change.
+        let (mut background, mut background_end) = (Rgb888::BLACK, col);
+        let (mut covered, mut cover_end) = (false, col);
         while col < cols.end {
-            let (background, background_end) = self.background(col);
-            let (covered, cover_end) = self.coverage(col);
+            if col >= background_end {
+                (background, background_end) = self.background(col);
+            }
+            if col >= cover_end {
+                (covered, cover_end) = self.coverage(col);
+            }
             let end = background_end.min(cover_end).min(cols.end).max(col + 1);
             let pixels = &mut buffer[(col - base) as usize..(end - base) as usize];
             if !covered {

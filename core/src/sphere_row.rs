@@ -21,7 +21,7 @@
 
 use crate::conic::{Conic, Lin, Overflow, RowSpan};
 use crate::lut::{circle, mul_hi, mul_q16, recip, recip_u64, rim, CIRCLE_LIMIT_Q30};
-use crate::wide::{mul_i64_i32, mul_q32, mul_small};
+use crate::wide::{mul_i64_i32, mul_q32, mul_wrapping};
 
 /// The per-frame forms of one sphere that the row set-up needs.
 #[derive(Clone, Copy, Debug)]
@@ -70,20 +70,16 @@ pub(crate) struct Quad {
 }
 
 impl Quad {
-    /// From the value and differences in Q61, for `pixels` steps.
+    /// From the value and differences in Q57, for `pixels` steps.
     fn new(value: i64, first: i64, second: i64, pixels: u32) -> Option<Self> {
-        let value = i32::try_from(value >> 31).ok()?;
-        // The largest first difference over the row, Q61.
-        let last = (first as i128 + mul_small(second as i128, pixels as i32)).unsigned_abs();
-        let largest = last.max(first.unsigned_abs() as u128);
-        let mut shift = 8;
-        while shift > 0 && largest >> (31 - shift) >= 1 << 30 {
-            shift -= 1;
-        }
-        let narrow = |x: i64| i32::try_from(x >> (31 - shift)).ok();
-        if largest >> (31 - shift) >= 1 << 30 {
-            return None;
-        }
+        let value = i32::try_from(value >> 27).ok()?;
+        // The largest first difference over the row, Q57.
+        let last = first.checked_add(mul_i64_i32(second, pixels as i32)?)?;
+        let largest = last.unsigned_abs().max(first.unsigned_abs());
+        // Under 2³⁰ in Q(30 + shift) means under 2^(57 − shift) in Q57.
+        let bits = 64 - largest.leading_zeros();
+        let shift = 57u32.checked_sub(bits)?.min(8);
+        let narrow = |x: i64| i32::try_from(x >> (27 - shift)).ok();
         Some(Self {
             value,
             first: narrow(first)?,
@@ -103,62 +99,82 @@ impl Quad {
 }
 
 /// One form's polynomial `c2·u² + c1(v)·u + c0(v)` along the rows, stepped
-/// from row to row (`v` to `v − 2`) by exact differences.
+/// from row to row (`v` to `v − 2`), in Q57 modulo 2⁶⁴.
 ///
-/// The caller keeps every coefficient of the form under 2⁹⁶ in size
-/// ([`PolyRows::fits`]), so that for `|u|, |v| < 2¹³` no sum or product
-/// here reaches 2¹²⁶: plain integer arithmetic, which cannot wrap.
+/// The coefficients themselves can be far larger than 2⁶³ in Q57 (`c0` is
+/// the form at `u = 0`, perhaps far from the sphere), but every operation
+/// here is an integer addition or product, exact modulo 2⁶⁴; so a value
+/// whose true size is under 2⁶³ (64 in Q57) comes out exactly. [`next`]
+/// is only asked for values where that holds: at a span's first pixel
+/// (padded, `ρ ≥ 1/2`) and the one after it, `|g| < 37` and `A < 2` (see
+/// `SphereStep::try_new`).
+///
+/// The start values and differences are the exact Q64 ones rounded down
+/// to Q57, so after `n` rows `c1` is within `n + 1` units and `c0` within
+/// `n²/2 + n + 1`; at `|u| < 2⁹` the value is so within 2¹⁹ units of Q57
+/// (2⁻³⁸), far below the Q30 the pixel loop keeps.
+///
+/// [`next`]: PolyRows::next
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct PolyRows {
-    c2: i128,
-    c1: i128,
-    d_c1: i128,
-    c0: i128,
-    d_c0: i128,
-    dd_c0: i128,
+    c2: i64,
+    c1: i64,
+    d_c1: i64,
+    c0: i64,
+    d_c0: i64,
+    dd_c0: i64,
 }
 
 impl PolyRows {
-    /// Whether every coefficient of `form` is under 2⁹⁶ in size.
+    /// Whether every coefficient of `form` is under 2⁹⁶ in size (so that
+    /// [`PolyRows::new`]'s exact Q64 start values cannot overflow for
+    /// `|v| < 2¹³`), and `8·uu` under 2⁶² in Q57 (the loop's second
+    /// difference).
     pub fn fits(form: &Conic) -> bool {
         [form.uu, form.uv, form.vv, form.u, form.v, form.c]
             .iter()
             .all(|c| c.unsigned_abs() < 1 << 96)
+            && form.uu.unsigned_abs() >> 7 < 1 << 59
     }
 
     /// At row coordinate `v0`, for a form that [`fits`](Self::fits).
     pub fn new(form: &Conic, v0: i32) -> Self {
         let v = v0 as i128;
+        // Q64 → Q57, modulo 2⁶⁴.
+        let q57 = |x: i128| (x >> 7) as i64;
         Self {
-            c2: form.uu,
-            c1: form.uv * v + form.u,
-            d_c1: -2 * form.uv,
-            c0: form.vv * v * v + form.v * v + form.c,
+            c2: q57(form.uu),
+            c1: q57(form.uv * v + form.u),
+            d_c1: q57(-2 * form.uv),
+            c0: q57(form.vv * v * v + form.v * v + form.c),
             // c0(v − 2) − c0(v) = vv·(4 − 4v) − 2·v_, and its own
             // difference is 8·vv.
-            d_c0: form.vv * (4 - 4 * v) - 2 * form.v,
-            dd_c0: 8 * form.vv,
+            d_c0: q57(form.vv * (4 - 4 * v) - 2 * form.v),
+            dd_c0: q57(8 * form.vv),
         }
     }
 
     /// This row's value, first and second difference (steps of 2 in `u`)
-    /// at `u0` (Q64), then a step to the next row.
-    fn next(&mut self, u0: i32) -> (i128, i128, i128) {
+    /// at `u0` (Q57, modulo 2⁶⁴), then a step to the next row.
+    fn next(&mut self, u0: i32) -> (i64, i64, i64) {
         let (c2, c1, c0) = (self.c2, self.c1, self.c0);
         self.skip();
-        // Horner: two multiplies for the value and the difference.
-        let c2_u0 = mul_small(c2, u0);
-        let value = mul_small(c2_u0 + c1, u0) + c0;
+        // Horner: two products for the value and the difference.
+        let c2_u0 = mul_wrapping(c2, u0);
+        let value = mul_wrapping(c2_u0.wrapping_add(c1), u0).wrapping_add(c0);
         // q(u + 2) − q(u) = c2·(4u + 4) + 2·c1; its own difference is 8·c2.
-        let first = 4 * c2_u0 + 4 * c2 + 2 * c1;
-        (value, first, 8 * c2)
+        let first = c2_u0
+            .wrapping_add(c2)
+            .wrapping_mul(4)
+            .wrapping_add(c1.wrapping_mul(2));
+        (value, first, c2.wrapping_mul(8))
     }
 
     /// A step to the next row without evaluating.
     pub fn skip(&mut self) {
-        self.c1 += self.d_c1;
-        self.c0 += self.d_c0;
-        self.d_c0 += self.dd_c0;
+        self.c1 = self.c1.wrapping_add(self.d_c1);
+        self.c0 = self.c0.wrapping_add(self.d_c0);
+        self.d_c0 = self.d_c0.wrapping_add(self.dd_c0);
     }
 }
 
@@ -178,18 +194,24 @@ impl SphereStep {
 
     fn try_new(
         forms: &SphereForms,
-        (g, d_g, dd_g): (i128, i128, i128),
-        (a, d_a, dd_a): (i128, i128, i128),
+        (g, d_g, dd_g): (i64, i64, i64),
+        (a, d_a, dd_a): (i64, i64, i64),
         span: &RowSpan,
         (v, u0, pixels): (i32, i32, u32),
     ) -> Option<Self> {
+        // Why `g` and `A` at u0 and u0 + 2 are small enough for PolyRows'
+        // modular arithmetic: g/A = L·p/r, with p the perpendicular from the
+        // centre to the ray, and |p|² = r² − disc/A, disc = σ²(ρ² − (u − m)²)
+        // with σ²ρ² ≤ A_m·r² (A_m: A at u = m). A is in [1, 2) on the frame,
+        // so with |u − m| ≤ ρ + δ, |p|²/r² ≤ 1 + 2·(2δ/ρ + δ²/ρ²); the padded
+        // span's first pixel and the next have δ ≤ 6, so for ρ ≥ 1/2,
+        // |p|/r < 18.4 and |g| < 37.
         if span.rho < 1 << 31 {
             // ρ under half a `u` unit (a quarter pixel): ξ would leave Q28's
             // range within the padded span. The exact path takes it.
             return None;
         }
         let to_i32 = |x: i128| i32::try_from(x).ok();
-        let to_i64 = |x: i128| i64::try_from(x).ok();
         // 2³⁰/ρ (ρ ≥ 2⁻¹ so it is at most 2³¹), within 2⁻³¹ relative:
         // then dξ = 2/ρ is 2²⁹/ρ in Q28, and ξ = (u − m)/ρ.
         let inv = recip_u64(span.rho as u64);
@@ -203,15 +225,13 @@ impl SphereStep {
         let d_l_at = d_l.checked_add(mul_i64_i32(d_l_u, u0)?)?;
         let k = i32::try_from(mul_q32(factor, d_l_at)? >> 3).ok()?;
         let d_k = i32::try_from(mul_q32(factor, d_l_u)? >> 2).ok()?;
-        // g and A from Q64 to Q61.
-        let q61 = |x: i128| to_i64(x >> 3);
         Some(Self {
             xi,
             d_xi,
             k,
             d_k,
-            g: Quad::new(q61(g)?, q61(d_g)?, q61(dd_g)?, pixels)?,
-            a: Quad::new(q61(a)?, q61(d_a)?, q61(dd_a)?, pixels)?,
+            g: Quad::new(g, d_g, dd_g, pixels)?,
+            a: Quad::new(a, d_a, dd_a, pixels)?,
         })
     }
 

@@ -78,26 +78,17 @@ pub(crate) fn mul_i64_i32(x: i64, k: i32) -> Option<i64> {
     }
 }
 
-/// `a·b` for `|a| ≤ 2¹¹⁰` and `|b| ≤ 2¹⁴`, from three
-/// [`mul_u32_wide`] products and one `MULS` of the magnitudes; any other `a`, `b` take
-/// Rust's general product.
+/// `x·k` modulo 2⁶⁴ (Rust's `wrapping_mul`), from one [`mul_u32_wide`]
+/// product and one `MULS`.
 #[inline]
-pub(crate) fn mul_small(a: i128, b: i32) -> i128 {
-    let high = (a >> 64) as i64;
-    if !(-(1 << 46)..1 << 46).contains(&high) || !(-(1 << 14)..1 << 14).contains(&b) {
-        return a.wrapping_mul(b as i128);
-    }
-    let negative = (a < 0) != (b < 0);
-    let (a, b) = (a.unsigned_abs(), b.unsigned_abs());
-    // |a| ≤ 2¹¹⁰ in 32-bit limbs (the top one under 2¹⁵), times |b| ≤ 2¹⁴:
-    // each partial product is under 2⁴⁶, the sum under 2¹²⁵.
-    let p0 = mul_u32_wide(a as u32, b) as u128;
-    let p1 = mul_u32_wide((a >> 32) as u32, b) as u128;
-    let p2 = mul_u32_wide((a >> 64) as u32, b) as u128;
-    let p3 = ((a >> 96) as u32 * b) as u128;
-    let magnitude = ((p3 << 96) + (p2 << 64) + (p1 << 32) + p0) as i128;
-    if negative {
-        -magnitude
+pub(crate) fn mul_wrapping(x: i64, k: i32) -> i64 {
+    let (x, k_abs) = (x as u64, k.unsigned_abs());
+    // x·|k| mod 2⁶⁴ = x_lo·|k| + (x_hi·|k| mod 2³²)·2³².
+    let low = mul_u32_wide(x as u32, k_abs);
+    let high = ((x >> 32) as u32).wrapping_mul(k_abs);
+    let magnitude = low.wrapping_add((high as u64) << 32) as i64;
+    if k < 0 {
+        magnitude.wrapping_neg()
     } else {
         magnitude
     }
@@ -105,7 +96,7 @@ pub(crate) fn mul_small(a: i128, b: i32) -> i128 {
 
 #[cfg(test)]
 mod tests {
-    use super::{mul_i64_i32, mul_q32, mul_small, mul_u32_wide};
+    use super::{mul_i64_i32, mul_q32, mul_u32_wide, mul_wrapping};
 
     fn xorshift(seed: &mut u64) -> u64 {
         *seed ^= *seed << 13;
@@ -162,23 +153,6 @@ mod tests {
     }
 
     #[test]
-    fn mul_small_is_the_product() {
-        let mut seed: u64 = 0x9E37_79B9_7F4A_7C15;
-        for _ in 0..100_000 {
-            let bits = xorshift(&mut seed);
-            let a = ((bits as i128) << 40) ^ (bits as i128 >> 3);
-            let a = a >> (bits % 60);
-            let b = (bits >> 40) as i32 % 20_000;
-            assert_eq!(mul_small(a, b), a.wrapping_mul(b as i128), "{a} · {b}");
-        }
-        for a in [(1 << 110) - 1, -(1 << 110), -1, 0] {
-            for b in [(1 << 14) - 1, -(1 << 14), -1, 0] {
-                assert_eq!(mul_small(a, b), a.wrapping_mul(b as i128), "{a} · {b}");
-            }
-        }
-    }
-
-    #[test]
     fn mul_i64_i32_is_the_product_or_none() {
         let exact = |x: i64, k: i32| x.checked_mul(k as i64);
         let edges = [
@@ -201,6 +175,21 @@ mod tests {
             let x = (xorshift(&mut seed) as i64) >> (xorshift(&mut seed) % 64);
             let k = (xorshift(&mut seed) as i32) >> (xorshift(&mut seed) % 32);
             assert_eq!(mul_i64_i32(x, k), exact(x, k), "{x} · {k}");
+        }
+    }
+
+    #[test]
+    fn mul_wrapping_is_the_wrapping_product() {
+        let mut seed = 0x0DDB_1A5E_5BAD_5EED;
+        for _ in 0..100_000 {
+            let x = xorshift(&mut seed) as i64;
+            let k = (xorshift(&mut seed) as i32) >> (xorshift(&mut seed) % 32);
+            assert_eq!(mul_wrapping(x, k), x.wrapping_mul(k as i64), "{x} · {k}");
+        }
+        for x in [0, 1, -1, i64::MAX, i64::MIN] {
+            for k in [0, 1, -1, i32::MAX, i32::MIN] {
+                assert_eq!(mul_wrapping(x, k), x.wrapping_mul(k as i64), "{x} · {k}");
+            }
         }
     }
 }
