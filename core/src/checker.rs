@@ -170,7 +170,34 @@ impl Axis {
 
     /// Steps over the next breakpoint (call when `next_col` is reached).
     pub fn advance(&mut self) -> Option<()> {
-        self.probe = if self.increasing? {
+        let increasing = self.increasing?;
+        if let (AxisMap::Linear { u_step, .. }, Some((line, u_line))) = (self.map, self.last_line) {
+            // From a checker line to the next, both strictly inside the
+            // table: what `settle` would find, by one addition each.
+            let (next, u_next) = if increasing {
+                (line.checked_add(1 << 32), u_line.checked_add(u_step))
+            } else {
+                (line.checked_sub(1 << 32), u_line.checked_sub(u_step))
+            };
+            let interior = |x: i64| -self.half < x && x < self.half;
+            if let (true, Some(next), Some(u_next)) = (self.next_value == line, next, u_next) {
+                if interior(line) && interior(next) {
+                    self.probe = if increasing { line + 1 } else { line - 1 };
+                    self.floor = (self.probe >> 32) as i32;
+                    self.inside = true;
+                    self.next_value = next;
+                    self.last_line = Some((next, u_next));
+                    let col = if increasing {
+                        first_col_at(u_next, self.width)
+                    } else {
+                        last_col_at(u_next, self.width) + 1
+                    };
+                    self.next_col = col.clamp(0, u32::MAX as i64) as u32;
+                    return Some(());
+                }
+            }
+        }
+        self.probe = if increasing {
             self.next_value.checked_add(1)?
         } else {
             self.next_value.checked_sub(1)?

@@ -129,6 +129,22 @@ pub(crate) fn recip(a_q30: u32) -> u32 {
     left - (((left - right) * frac) >> 10)
 }
 
+/// [`recip`] without its clamp, for the pixel loop: exact as `recip` for
+/// `a ∈ [1, 2)`, and `1` (2³¹) for an `a` a little under 1, which wraps to
+/// an index past the table. (The renderer keeps `A = D·D` under
+/// `2 − 2⁻¹⁶` on the frame and its stepping within 2⁻²¹ of it, so nothing
+/// at or over 2 comes here.)
+#[inline(always)]
+pub(crate) fn recip_near(a_q30: u32) -> u32 {
+    let offset = a_q30.wrapping_sub(1 << 30);
+    let index = (offset >> 20) as usize;
+    let frac = (offset >> 10) & 0x3ff;
+    let (Some(&left), Some(&right)) = (RECIP.get(index), RECIP.get(index + 1)) else {
+        return 1 << 31;
+    };
+    left - (((left - right) * frac) >> 10)
+}
+
 /// `⌊a·b/2³²⌋` from four 16-bit products: what `(a as i64 * b as i64) >> 32`
 /// computes, without the library call a Cortex-M0 needs for it (no 32×32→64
 /// multiply instruction).

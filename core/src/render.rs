@@ -219,8 +219,9 @@ impl<const N: usize> Fast<N> {
         let a = Conic::product(&d[0], &d[0])?
             .add(&Conic::product(&d[1], &d[1])?)?
             .add(&Conic::product(&d[2], &d[2])?)?;
-        // The pixel loop keeps A = D·D in [1, 2) (its 1/A table); A is
-        // convex, so its largest value is at a corner.
+        // The pixel loop keeps A = D·D in [1, 2) (its 1/A table, with
+        // 2⁻¹⁶ to spare for its stepping); A is convex, so its largest
+        // value is at a corner.
         let (w, h) = (exact.size.width as i128, exact.size.height as i128);
         for (u, v) in [
             (1 - w, 1 - h),
@@ -229,7 +230,7 @@ impl<const N: usize> Fast<N> {
             (w - 1, h - 1),
         ] {
             let at = a.uu * u * u + a.uv * u * v + a.vv * v * v + a.u * u + a.v * v + a.c;
-            if at >= 2 << 64 {
+            if at >= (2 << 64) - (1 << 48) {
                 return None;
             }
         }
@@ -858,15 +859,14 @@ impl<const N: usize> RowWalk<N> {
             else {
                 return;
             };
-            let (mut state, shade) = (*step, silhouette.colour);
-            for (pixel, c) in pixels.iter_mut().zip(col..) {
-                let rgb = match state.next() {
-                    Some(n_dot_l) => shade.rgb(n_dot_l),
-                    None => background,
-                };
-                *pixel = colour(rgb, c, row);
-            }
-            *step = state;
+            shade_run(
+                step,
+                &silhouette.colour,
+                pixels,
+                (col, row),
+                background,
+                colour,
+            );
             return;
         }
         for (pixel, c) in pixels.iter_mut().zip(col..) {
@@ -901,4 +901,28 @@ impl<const N: usize> RowWalk<N> {
             }
         }
     }
+}
+
+/// The pixel loop of one sphere over `pixels` (from column `col` of row
+/// `row`), out of line so that its state has the registers to itself.
+#[inline(never)]
+fn shade_run<C, F>(
+    step: &mut SphereStep,
+    shade: &QuickShade,
+    pixels: &mut [C],
+    (col, row): (u32, u32),
+    background: Rgb888,
+    colour: &F,
+) where
+    F: Fn(Rgb888, u32, u32) -> C,
+{
+    let (mut state, shade) = (*step, *shade);
+    for (pixel, c) in pixels.iter_mut().zip(col..) {
+        let rgb = match state.next() {
+            Some(n_dot_l) => shade.rgb(n_dot_l),
+            None => background,
+        };
+        *pixel = colour(rgb, c, row);
+    }
+    *step = state;
 }

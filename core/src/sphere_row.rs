@@ -20,7 +20,7 @@
 //! field); `√(1 − ξ²)` and `1/A` come from [`lut`](crate::lut).
 
 use crate::conic::{Conic, Lin, Overflow, RowSpan};
-use crate::lut::{circle, mul_hi, mul_q16, recip, recip_u64, rim, CIRCLE_LIMIT_Q30};
+use crate::lut::{circle, mul_hi, mul_q16, recip_near, recip_u64, rim, CIRCLE_LIMIT_Q30};
 use crate::wide::{mul_i64_i32, mul_q32, mul_wrapping};
 
 /// The per-frame forms of one sphere that the row set-up needs.
@@ -77,8 +77,14 @@ impl Quad {
         let last = first.checked_add(mul_i64_i32(second, pixels as i32)?)?;
         let largest = last.unsigned_abs().max(first.unsigned_abs());
         // Under 2³⁰ in Q(30 + shift) means under 2^(57 − shift) in Q57.
-        let bits = 64 - largest.leading_zeros();
-        let shift = 57u32.checked_sub(bits)?.min(8);
+        // (A loop of compares: `leading_zeros` is a library call on a M0.)
+        let mut shift = 8;
+        while shift > 0 && largest >= 1 << (57 - shift) {
+            shift -= 1;
+        }
+        if largest >= 1 << 57 {
+            return None;
+        }
         let narrow = |x: i64| i32::try_from(x >> (27 - shift)).ok();
         Some(Self {
             value,
@@ -263,7 +269,7 @@ impl SphereStep {
         let num = g.wrapping_sub(chord);
         // num/A: num (Q30, |num| < 2³¹) times 1/A to 16 bits (Q16), within
         // 2⁻¹⁶ relative: Q30 again.
-        let inv_a = recip(a as u32) >> 15;
+        let inv_a = recip_near(a as u32) >> 15;
         Some(mul_q16(num, inv_a) as i64)
     }
 }
