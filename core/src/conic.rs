@@ -14,7 +14,7 @@
 //! fit returns `None`, and the renderer then traces that frame per pixel.
 
 use crate::lut::{mul_hi, recip, rim};
-use crate::wide::{mul_i64_i32, mul_u32_wide};
+use crate::wide::{bit_length_u128, mul_i64_i32, mul_u32_wide};
 
 /// A linear form `c + u·du + v·dv` over the pixel grid, Q32.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -249,7 +249,7 @@ fn root_q64(x: u128) -> Option<i64> {
     if x == 0 {
         return Some(0);
     }
-    let bits = 128 - x.leading_zeros();
+    let bits = bit_length_u128(x);
     // An even t with 2^(t−2) ≤ x < 2^t: m = x·2^(62−t) is in [2⁶⁰, 2⁶²).
     let t = bits + (bits & 1);
     let m = if t <= 62 {

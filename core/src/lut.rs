@@ -8,7 +8,7 @@
 //! and between.
 
 use crate::isqrt::isqrt_u64;
-use crate::wide::mul_u32_wide;
+use crate::wide::{bit_length_u64, mul_u32_wide};
 
 /// Intervals of the circle table on `ξ ∈ [0, 1]`.
 const CIRCLE_STEPS: usize = 1024;
@@ -183,7 +183,7 @@ pub(crate) fn recip_u64(d: u64) -> u64 {
     if d == 0 {
         return u64::MAX;
     }
-    let zeros = d.leading_zeros();
+    let zeros = 64 - bit_length_u64(d);
     let scaled = d << zeros; // m = scaled/2⁶³ in [1, 2)
     let m31 = (scaled >> 32) as u32; // m in Q31
     let y0 = recip(m31 >> 1); // 1/m in Q31, within 2.4·10⁻⁷

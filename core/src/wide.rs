@@ -25,7 +25,7 @@ pub(crate) fn mul_u32_wide(a: u32, b: u32) -> u64 {
 /// `None` if it does not fit an `i64`: the product of two Q32 numbers in
 /// Q32. One to four [`mul_u32_wide`] products, as the magnitudes' high
 /// words are zero or not.
-#[inline]
+#[inline(always)]
 pub(crate) fn mul_q32(a: i64, b: i64) -> Option<i64> {
     let negative = (a < 0) != (b < 0);
     let (a, b) = (a.unsigned_abs(), b.unsigned_abs());
@@ -94,9 +94,44 @@ pub(crate) fn mul_wrapping(x: i64, k: i32) -> i64 {
     }
 }
 
+/// The number of significant bits of `x` (0 for 0), by five compares:
+/// `leading_zeros` is a library call on a Cortex-M0 (no `CLZ`).
+#[inline(always)]
+pub(crate) fn bit_length_u32(x: u32) -> u32 {
+    let (mut x, mut bits) = (x, 0);
+    for step in [16, 8, 4, 2, 1] {
+        if x >> step != 0 {
+            x >>= step;
+            bits += step;
+        }
+    }
+    bits + x
+}
+
+/// [`bit_length_u32`] for a `u64`.
+#[inline(always)]
+pub(crate) fn bit_length_u64(x: u64) -> u32 {
+    match (x >> 32) as u32 {
+        0 => bit_length_u32(x as u32),
+        high => 32 + bit_length_u32(high),
+    }
+}
+
+/// [`bit_length_u32`] for a `u128`.
+#[inline(always)]
+pub(crate) fn bit_length_u128(x: u128) -> u32 {
+    match (x >> 64) as u64 {
+        0 => bit_length_u64(x as u64),
+        high => 64 + bit_length_u64(high),
+    }
+}
+
 #[cfg(test)]
 mod tests {
-    use super::{mul_i64_i32, mul_q32, mul_u32_wide, mul_wrapping};
+    use super::{
+        bit_length_u128, bit_length_u32, bit_length_u64, mul_i64_i32, mul_q32, mul_u32_wide,
+        mul_wrapping,
+    };
 
     fn xorshift(seed: &mut u64) -> u64 {
         *seed ^= *seed << 13;
@@ -191,5 +226,19 @@ mod tests {
                 assert_eq!(mul_wrapping(x, k), x.wrapping_mul(k as i64), "{x} · {k}");
             }
         }
+    }
+
+    #[test]
+    fn bit_lengths_are_the_leading_zeros_complements() {
+        for shift in 0..128 {
+            for x in [1u128 << shift, (1u128 << shift) - 1, (1u128 << shift) | 1] {
+                assert_eq!(bit_length_u128(x), 128 - x.leading_zeros(), "{x}");
+                let x64 = x as u64;
+                assert_eq!(bit_length_u64(x64), 64 - x64.leading_zeros(), "{x64}");
+                let x32 = x as u32;
+                assert_eq!(bit_length_u32(x32), 32 - x32.leading_zeros(), "{x32}");
+            }
+        }
+        assert_eq!(bit_length_u128(u128::MAX), 128);
     }
 }
