@@ -64,6 +64,9 @@ pub(crate) struct Conic {
 
 impl Conic {
     /// `a·b`, exact (Q32 · Q32 = Q64; every product of two `i64` fits).
+    // Out of line: per frame only, and each inlined copy would keep its
+    // own 96-byte temporaries on the stack.
+    #[inline(never)]
     pub fn product(a: &Lin, b: &Lin) -> Option<Self> {
         let m = |x: i64, y: i64| x as i128 * y as i128;
         Some(Self {
@@ -88,16 +91,25 @@ impl Conic {
     }
 
     /// `self + rhs`.
+    // Out of line: per frame only, and each inlined copy would keep its
+    // own 96-byte temporaries on the stack.
+    #[inline(never)]
     pub fn add(&self, rhs: &Self) -> Option<Self> {
         self.zip(rhs, i128::checked_add)
     }
 
     /// `self − rhs`.
+    // Out of line: per frame only, and each inlined copy would keep its
+    // own 96-byte temporaries on the stack.
+    #[inline(never)]
     pub fn sub(&self, rhs: &Self) -> Option<Self> {
         self.zip(rhs, i128::checked_sub)
     }
 
     /// The form times `k` (Q32), rounded toward −∞.
+    // Out of line: per frame only, and each inlined copy would keep its
+    // own 96-byte temporaries on the stack.
+    #[inline(never)]
     pub fn scale(&self, k: i64) -> Option<Self> {
         let mul = |x: i128| Some(x.checked_mul(k as i128)? >> 32);
         Some(Self {
