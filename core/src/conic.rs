@@ -14,7 +14,9 @@
 //! fit returns `None`, and the renderer then traces that frame per pixel.
 
 use crate::lut::{mul_hi, recip, rim};
-use crate::wide::{bit_length_u128, mul_i64_i32, mul_u32_wide};
+use crate::wide::{
+    bit_length_u128, mul_i128_i64_q32, mul_i64_i32, mul_i64_wide, mul_q32, mul_u32_wide,
+};
 
 /// A linear form `c + u·du + v·dv` over the pixel grid, Q32.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -33,7 +35,7 @@ impl Lin {
 
     /// The form times `k` (Q32), rounded toward −∞.
     pub fn scale(&self, k: i64) -> Option<Self> {
-        let mul = |x: i64| i64::try_from((x as i128 * k as i128) >> 32).ok();
+        let mul = |x: i64| mul_q32(x, k);
         Some(Self {
             c: mul(self.c)?,
             u: mul(self.u)?,
@@ -68,7 +70,7 @@ impl Conic {
     // own 96-byte temporaries on the stack.
     #[inline(never)]
     pub fn product(a: &Lin, b: &Lin) -> Option<Self> {
-        let m = |x: i64, y: i64| x as i128 * y as i128;
+        let m = mul_i64_wide;
         Some(Self {
             uu: m(a.u, b.u),
             uv: m(a.u, b.v).checked_add(m(a.v, b.u))?,
@@ -111,7 +113,7 @@ impl Conic {
     // own 96-byte temporaries on the stack.
     #[inline(never)]
     pub fn scale(&self, k: i64) -> Option<Self> {
-        let mul = |x: i128| Some(x.checked_mul(k as i128)? >> 32);
+        let mul = |x: i128| mul_i128_i64_q32(x, k);
         Some(Self {
             uu: mul(self.uu)?,
             uv: mul(self.uv)?,

@@ -94,6 +94,56 @@ pub(crate) fn mul_wrapping(x: i64, k: i32) -> i64 {
     }
 }
 
+/// `a·b` as an `i128`, exactly (every product of two `i64` fits), from
+/// four [`mul_u32_wide`] products of the magnitudes.
+#[inline]
+pub(crate) fn mul_i64_wide(a: i64, b: i64) -> i128 {
+    let negative = (a < 0) != (b < 0);
+    let (a, b) = (a.unsigned_abs(), b.unsigned_abs());
+    let (a_hi, a_lo) = ((a >> 32) as u32, a as u32);
+    let (b_hi, b_lo) = ((b >> 32) as u32, b as u32);
+    let middle = mul_u32_wide(a_hi, b_lo) as u128 + mul_u32_wide(a_lo, b_hi) as u128;
+    // |a·b| ≤ 2¹²⁶: the sum cannot overflow.
+    let magnitude = mul_u32_wide(a_lo, b_lo) as u128
+        + (middle << 32)
+        + ((mul_u32_wide(a_hi, b_hi) as u128) << 64);
+    if negative {
+        -(magnitude as i128)
+    } else {
+        magnitude as i128
+    }
+}
+
+/// `⌊x·k/2³²⌋`, or `None` if `x·k` itself does not fit an `i128`: what
+/// `x.checked_mul(k as i128)? >> 32` gives. Where the magnitudes' bit
+/// lengths add up to at most 127 the product fits, and it is assembled
+/// from five [`mul_u32_wide`] products and two `MULS` (the pieces at 2⁹⁶
+/// need only their low words, those past 2¹²⁸ none); otherwise Rust's
+/// checked product decides.
+#[inline(never)]
+pub(crate) fn mul_i128_i64_q32(x: i128, k: i64) -> Option<i128> {
+    let (magnitude_x, magnitude_k) = (x.unsigned_abs(), k.unsigned_abs());
+    if bit_length_u128(magnitude_x) + bit_length_u64(magnitude_k) > 127 {
+        return Some(x.checked_mul(k as i128)? >> 32);
+    }
+    let limb = |i: u32| (magnitude_x >> (32 * i)) as u32;
+    let (k_lo, k_hi) = (magnitude_k as u32, (magnitude_k >> 32) as u32);
+    let at = |value: u64, words: u32| (value as u128) << (32 * words);
+    let product = at(mul_u32_wide(limb(0), k_lo), 0)
+        .wrapping_add(at(mul_u32_wide(limb(1), k_lo), 1))
+        .wrapping_add(at(mul_u32_wide(limb(0), k_hi), 1))
+        .wrapping_add(at(mul_u32_wide(limb(2), k_lo), 2))
+        .wrapping_add(at(mul_u32_wide(limb(1), k_hi), 2))
+        .wrapping_add(at(limb(3).wrapping_mul(k_lo) as u64, 3))
+        .wrapping_add(at(limb(2).wrapping_mul(k_hi) as u64, 3));
+    // The product is under 2¹²⁷; ⌊−p/2³²⌋ = −⌈p/2³²⌉.
+    Some(if (x < 0) != (k < 0) {
+        -(((product + 0xFFFF_FFFF) >> 32) as i128)
+    } else {
+        (product >> 32) as i128
+    })
+}
+
 /// The number of significant bits of `x` (0 for 0), by five compares:
 /// `leading_zeros` is a library call on a Cortex-M0 (no `CLZ`).
 #[inline(always)]
@@ -129,8 +179,8 @@ pub(crate) fn bit_length_u128(x: u128) -> u32 {
 #[cfg(test)]
 mod tests {
     use super::{
-        bit_length_u128, bit_length_u32, bit_length_u64, mul_i64_i32, mul_q32, mul_u32_wide,
-        mul_wrapping,
+        bit_length_u128, bit_length_u32, bit_length_u64, mul_i128_i64_q32, mul_i64_i32,
+        mul_i64_wide, mul_q32, mul_u32_wide, mul_wrapping,
     };
 
     fn xorshift(seed: &mut u64) -> u64 {
@@ -240,5 +290,47 @@ mod tests {
             }
         }
         assert_eq!(bit_length_u128(u128::MAX), 128);
+    }
+
+    #[test]
+    fn mul_i64_wide_is_the_product() {
+        let mut seed = 0x5DEE_CE66_D1CE_4E5B;
+        for _ in 0..100_000 {
+            let a = (xorshift(&mut seed) as i64) >> (xorshift(&mut seed) % 64);
+            let b = (xorshift(&mut seed) as i64) >> (xorshift(&mut seed) % 64);
+            assert_eq!(mul_i64_wide(a, b), a as i128 * b as i128, "{a} · {b}");
+        }
+        for a in [0, 1, -1, i64::MAX, i64::MIN] {
+            for b in [0, 1, -1, i64::MAX, i64::MIN] {
+                assert_eq!(mul_i64_wide(a, b), a as i128 * b as i128, "{a} · {b}");
+            }
+        }
+    }
+
+    #[test]
+    fn mul_i128_i64_q32_is_the_checked_shifted_product() {
+        let exact = |x: i128, k: i64| Some(x.checked_mul(k as i128)? >> 32);
+        let mut seed = 0xC0FF_EE00_1234_5678;
+        for _ in 0..100_000 {
+            let x = (((xorshift(&mut seed) as i128) << 64) | xorshift(&mut seed) as i128)
+                >> (xorshift(&mut seed) % 128);
+            let k = (xorshift(&mut seed) as i64) >> (xorshift(&mut seed) % 64);
+            assert_eq!(mul_i128_i64_q32(x, k), exact(x, k), "{x} · {k}");
+        }
+        let edges_x = [
+            0,
+            1,
+            -1,
+            i128::MAX,
+            i128::MIN,
+            1 << 100,
+            -(1 << 100),
+            (1 << 64) - 1,
+        ];
+        for x in edges_x {
+            for k in [0, 1, -1, i64::MAX, i64::MIN, 1 << 26, -(1 << 27) + 1] {
+                assert_eq!(mul_i128_i64_q32(x, k), exact(x, k), "{x} · {k}");
+            }
+        }
     }
 }
