@@ -244,7 +244,7 @@ impl SphereStep {
     /// `n·L` (Q30) at the current pixel if it is inside the silhouette,
     /// then steps to the next pixel.
     #[inline(always)]
-    pub fn next(&mut self) -> Option<i64> {
+    pub fn next(&mut self) -> Option<i32> {
         let xi = self.xi.unsigned_abs();
         let k = self.k;
         let g = self.g.step();
@@ -270,6 +270,6 @@ impl SphereStep {
         // num/A: num (Q30, |num| < 2³¹) times 1/A to 16 bits (Q16), within
         // 2⁻¹⁶ relative: Q30 again.
         let inv_a = recip_near(a as u32) >> 15;
-        Some(mul_q16(num, inv_a) as i64)
+        Some(mul_q16(num, inv_a))
     }
 }
