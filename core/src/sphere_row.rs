@@ -18,6 +18,33 @@
 //! second differences (exact integer additions: the only error is the
 //! rounding of the row's start values and differences, stated at each
 //! field); `√(1 − ξ²)` and `1/A` come from [`lut`](crate::lut).
+//!
+//! # Error budget of a pixel's `n·L`
+//! For a pixel `n` steps into its row (`n ≤ 240` on the benchmark frame),
+//! against `n·L` of the exact forms at that pixel:
+//! - `g` and `A`: each within `(n + 1 + n²/2^(shift+1))·2⁻³⁰` ([`Quad`];
+//!   under 4·10⁻⁷ for the bench rows); in `n·L` at most their sum, as
+//!   `A ≥ 1`.
+//! - `ξ` within `(n + 2)·2⁻²⁸` (9·10⁻⁷ at `n = 240`). Where `|ξ| ≤ 0.92` the
+//!   root's slope is at most 2.4, so `√(1 − ξ²)` is within 2.2·10⁻⁶ of its
+//!   value plus the table's 2.1·10⁻⁶; past 0.92 the rim table is within
+//!   7.7·10⁻⁶ relative, but a root near 0 moves by up to `√(2·e_ξ)` (the
+//!   slope is unbounded at the silhouette): that is the pixels within about
+//!   `e_ξ·ρ` of the edge.
+//! - The chord `k·√(1 − ξ²)`: `|k| ≤ A < 2` (`k/A` is half the central
+//!   chord's component along `L`, over `r`), the root cut to 16 bits, so
+//!   within `2·(e_root + 2⁻¹⁶) + (n + 2)·2⁻²⁹`, about 3.9·10⁻⁵.
+//! - The quotient: `1/A` cut to 16 bits (2⁻¹⁶ plus the table's 2.4·10⁻⁷)
+//!   times `|num| ≤ A < 2`: within 3.1·10⁻⁵.
+//!
+//! Away from the rim that is 7.1·10⁻⁵ in `n·L`. The shading then cuts `n·L`
+//! to Q15 (3.1·10⁻⁵) and scales it by at most 255, and
+//! [`QuickShade`](crate::color) adds its own 0.01: each channel is within
+//! 0.04 of a step of the exact value before rounding, so no sphere pixel
+//! away from the rim can be more than one step off, and one rounds
+//! differently only where the exact channel is within 0.04 of a half. The
+//! accuracy tests measure the outcome (`tests/tests/accuracy.rs`: 99.98 %
+//! of the 240×240 frame exact, none more than one step off).
 
 use crate::conic::{Conic, Lin, Overflow, RowSpan};
 use crate::lut::{circle, mul_hi, mul_q16, recip_near, recip_u64, rim, CIRCLE_LIMIT_Q30};
