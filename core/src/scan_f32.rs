@@ -36,7 +36,9 @@
 //! Frames outside the scanline path (a sphere straddling the plane of the
 //! eye, intersecting spheres, a sphere that can shadow another or crosses
 //! the table plane, a rolled camera over a table) are traced per pixel by
-//! [`ExactRenderer`] in [`F32Libm`]: [`ScanF32Renderer::is_fast`].
+//! [`ExactRenderer`] in [`F32Libm`](crate::variants::F32Libm)'s arithmetic (a twin type of it, so
+//! that the `f32-libm` benchmark's tracer keeps one caller):
+//! [`ScanF32Renderer::is_fast`].
 //!
 //! ```
 //! # use embedded_graphics::{mock_display::MockDisplay, pixelcolor::Rgb565, prelude::*};
@@ -52,13 +54,15 @@
 
 use crate::exact::ExactRenderer;
 use crate::scanline::send_row;
-use crate::variants::F32Libm;
+use crate::variants::F32LibmTwin;
 use crate::vec3::V3;
 use crate::{Rgb, Scene, SceneError, LINE_PIXELS};
 use core::marker::PhantomData;
 use core::ops::Range;
 use embedded_graphics_core::pixelcolor::Rgb888;
 use embedded_graphics_core::prelude::*;
+
+mod row;
 
 /// The square root the pixel loop calls (once per sphere pixel).
 pub trait SqrtF32 {
@@ -81,14 +85,14 @@ impl SqrtF32 for LibmSqrt {
 /// The scanline renderer in `f32`, for comparison with [`Renderer`](crate::Renderer).
 #[derive(Clone, Copy, Debug)]
 pub struct ScanF32Renderer<const N: usize, S = LibmSqrt> {
-    exact: ExactRenderer<N, F32Libm>,
+    exact: ExactRenderer<N, F32LibmTwin>,
     fast: Option<Frame<N>>,
     sqrt: PhantomData<S>,
 }
 
 type V = [f32; 3];
 
-fn v3(v: V3<F32Libm>) -> V {
+fn v3(v: V3<F32LibmTwin>) -> V {
     [v.x.0, v.y.0, v.z.0]
 }
 fn dot(a: V, b: V) -> f32 {
@@ -115,35 +119,38 @@ fn rgb888(c: V) -> Rgb888 {
 fn albedo(c: Rgb) -> V {
     [c.r.to_num(), c.g.to_num(), c.b.to_num()]
 }
-/// `min(x, 1)` by a comparison.
-trait MinOne {
-    fn min_one(self) -> f32;
+/// `min` and `max` by comparisons: `f32::min`/`max` are IEEE `minNum`/
+/// `maxNum`, which the M4F (no `vminnm`) would call `fminf`/`fmaxf` for.
+fn min(a: f32, b: f32) -> f32 {
+    if a < b {
+        a
+    } else {
+        b
+    }
 }
-impl MinOne for f32 {
-    #[inline(always)]
-    fn min_one(self) -> f32 {
-        if self < 1.0 {
-            self
-        } else {
-            1.0
-        }
+fn max(a: f32, b: f32) -> f32 {
+    if a > b {
+        a
+    } else {
+        b
     }
 }
 /// `⌊x⌋`, saturating well inside `i32`.
 fn floor_i32(x: f32) -> i32 {
-    let x = if x > -1.0e9 { x } else { -1.0e9 }; // NaN too
-    let x = if x < 1.0e9 { x } else { 1.0e9 };
+    let x = min(max(x, -1.0e9), 1.0e9); // NaN to −10⁹
     let t = x as i32;
     t - ((t as f32) > x) as i32
 }
 /// The first column whose `u = 2·col + 1 − W` is at least `u`, clipped.
 fn first_col(u: f32, width: u32) -> u32 {
     let half = (u + (width as f32 - 1.0)) * 0.5;
-    (-floor_i32(-half)).clamp(0, width as i32) as u32
+    (-floor_i32(-half)).max(0).min(width as i32) as u32
 }
 /// One past the last column whose `u` is at most `u`, clipped.
 fn end_col(u: f32, width: u32) -> u32 {
-    (floor_i32((u + (width as f32 - 1.0)) * 0.5) + 1).clamp(0, width as i32) as u32
+    (floor_i32((u + (width as f32 - 1.0)) * 0.5) + 1)
+        .max(0)
+        .min(width as i32) as u32
 }
 
 /// What the scanline path computes once per frame.
@@ -194,13 +201,7 @@ struct Shade {
 impl Shade {
     #[inline(always)]
     fn rgb(&self, n_dot_l: f32) -> Rgb888 {
-        // clamp(0, 1), NaN to 0; comparisons, not `max`/`min` (which the
-        // M4F, without `vmaxnm`, would call `fmaxf`/`fminf` for).
-        let n = if n_dot_l > 0.0 {
-            n_dot_l.min_one()
-        } else {
-            0.0
-        };
+        let n = min(max(n_dot_l, 0.0), 1.0); // NaN to 0
         let c = |i: usize| (self.base[i] + self.slope[i] * n) as u8;
         Rgb888::new(c(0), c(1), c(2))
     }
@@ -230,7 +231,7 @@ impl<const N: usize> ScanF32Renderer<N> {
 impl<const N: usize, S: SqrtF32> ScanF32Renderer<N, S> {
     /// [`ScanF32Renderer::new`] with the square root `S`.
     pub fn with_sqrt(scene: &Scene<N>, size: Size) -> Result<Self, SceneError> {
-        let exact = ExactRenderer::<N, F32Libm>::in_format(scene, size)?;
+        let exact = ExactRenderer::<N, F32LibmTwin>::in_format(scene, size)?;
         Ok(Self {
             fast: Frame::new::<S>(&exact, scene),
             exact,
@@ -239,7 +240,7 @@ impl<const N: usize, S: SqrtF32> ScanF32Renderer<N, S> {
     }
 
     /// Whether this frame takes the scanline path (else every pixel is
-    /// traced by [`ExactRenderer`] in [`F32Libm`]).
+    /// traced by [`ExactRenderer`] in [`F32Libm`](crate::variants::F32Libm)).
     pub fn is_fast(&self) -> bool {
         self.fast.is_some()
     }
@@ -265,7 +266,6 @@ impl<const N: usize, S: SqrtF32> ScanF32Renderer<N, S> {
         D: DrawTarget,
         D::Color: From<Rgb888>,
     {
-        let colour = |rgb: Rgb888, _: u32, _: u32| D::Color::from(rgb);
         let mut line = [D::Color::from(Rgb888::BLACK); LINE_PIXELS];
         let size = self.exact.size;
         for row in rows.start..rows.end.min(size.height) {
@@ -273,17 +273,25 @@ impl<const N: usize, S: SqrtF32> ScanF32Renderer<N, S> {
             send_row(display, &mut line, row, size.width, |cols, buffer| {
                 match (walk.as_mut(), self.fast.as_ref()) {
                     (Some(walk), Some(frame)) => walk.fill::<S, _>(frame, cols, buffer),
-                    _ => self.exact.fill_cols(cols, row, buffer, &colour),
+                    _ => self.traced(cols, row, buffer),
                 }
             })?;
         }
         Ok(())
     }
+
+    /// Pixels `cols` of `row` traced one by one (the fallback), out of line
+    /// so that the scanline loop is compiled as if it were not there.
+    #[inline(never)]
+    fn traced<C: From<Rgb888>>(&self, cols: Range<u32>, row: u32, buffer: &mut [C]) {
+        let colour = |rgb: Rgb888, _: u32, _: u32| C::from(rgb);
+        self.exact.fill_cols(cols, row, buffer, &colour);
+    }
 }
 
 impl<const N: usize> Frame<N> {
     /// The per-frame forms, or `None` if the frame is outside the path.
-    fn new<S: SqrtF32>(exact: &ExactRenderer<N, F32Libm>, scene: &Scene<N>) -> Option<Self> {
+    fn new<S: SqrtF32>(exact: &ExactRenderer<N, F32LibmTwin>, scene: &Scene<N>) -> Option<Self> {
         let basis = &exact.basis;
         let (forward, step_col) = (v3(basis.forward), v3(basis.step_col));
         let light = v3(exact.light);
@@ -314,7 +322,7 @@ impl<const N: usize> Frame<N> {
             let r_sq = sphere.radius_sq.0;
             let eu = cross(step_col, oc);
             let p = r_sq * dot(step_col, step_col) - dot(eu, eu);
-            if !(p < 0.0) {
+            if p.is_nan() || p >= 0.0 {
                 return None;
             }
             let a = albedo(spec.albedo);
@@ -362,12 +370,7 @@ impl<const N: usize> Frame<N> {
                         *slot = Some((v3(sphere.oc), sphere.radius_sq.0 * exact.light_sq.0));
                     }
                 }
-                let n_dot_l = if light[1] > 0.0 {
-                    light[1].min_one()
-                } else {
-                    0.0
-                };
-                let k_lit = ambient + (1.0 - ambient) * n_dot_l;
+                let k_lit = ambient + (1.0 - ambient) * min(max(light[1], 0.0), 1.0);
                 let colour = |c: Rgb, lit: bool| {
                     let k = if lit { k_lit } else { ambient };
                     rgb888(scale(albedo(c), k))
@@ -405,408 +408,5 @@ impl<const N: usize> Frame<N> {
             zenith: albedo(exact.zenith),
             horizon: albedo(exact.horizon),
         })
-    }
-
-    /// Row `row`'s spans and table walk (`None`: a value came out
-    /// non-finite; the row is traced per pixel).
-    fn row<S: SqrtF32>(&self, row: u32, size: Size) -> Option<RowWalk<N>> {
-        let width = size.width;
-        let v = (size.height as i32 - 2 * row as i32 - 1) as f32;
-        let span = (size.height.max(2) - 1) as f32;
-        let blend = (row as f32).min(span) / span;
-        let sky =
-            rgb888([0, 1, 2].map(|i| self.zenith[i] + (self.horizon[i] - self.zenith[i]) * blend));
-        let base = add(self.forward, scale(self.step_row, v));
-        let (r_sc, r_r, r_l) = (
-            dot(base, self.step_col),
-            dot(base, base),
-            dot(base, self.light),
-        );
-        let m0 = cross(base, self.light);
-        let mut spheres = [None; N];
-        for (slot, &index) in spheres.iter_mut().zip(&self.order) {
-            let Some(Some(s)) = self.spheres.get(index) else {
-                continue;
-            };
-            let e0 = cross(base, s.oc);
-            let q = s.r_sq * r_sc - dot(e0, s.eu);
-            let c = s.r_sq * r_r - dot(e0, e0);
-            let radicand = q * q - s.p * c;
-            if !(radicand > 0.0) {
-                continue; // not on this row
-            }
-            let rho = -S::sqrt(radicand) * s.inv_p;
-            let m = -q * s.inv_p;
-            // One pixel (two units of u) of margin each side: the pixel
-            // test |ξ| ≤ 1 decides.
-            let (first, end) = (
-                first_col(m - rho - 2.0, width),
-                end_col(m + rho + 2.0, width),
-            );
-            if first >= end {
-                continue;
-            }
-            let u0 = (2 * first as i32 + 1 - width as i32) as f32;
-            let inv_rho = 1.0 / rho;
-            let k = s.sigma_over_r * rho;
-            let g = Quad::at(
-                s.g_uu,
-                (dot(e0, self.sc_l_cross) + dot(s.eu, m0)) * s.inv_r,
-                dot(e0, m0) * s.inv_r,
-                u0,
-            );
-            let step = Step {
-                xi: (u0 - m) * inv_rho,
-                d_xi: 2.0 * inv_rho,
-                k: k * (r_l + u0 * self.sc_l),
-                d_k: 2.0 * k * self.sc_l,
-                g,
-                a: Quad::at(self.sc_sc, 2.0 * r_sc, r_r, u0),
-            };
-            if ![rho, m, step.xi, step.k, g.value, g.first]
-                .iter()
-                .all(|x| x.is_finite())
-            {
-                return None;
-            }
-            *slot = Some(SphereRow {
-                index,
-                first,
-                end,
-                step,
-            });
-        }
-        let mut shadows = [(0, 0); N];
-        let table = match &self.table {
-            Some(table) => self.table_row::<S>(table, base, width, &mut shadows)?,
-            None => None,
-        };
-        Some(RowWalk {
-            sky,
-            spheres,
-            shadows,
-            table,
-            width,
-        })
-    }
-
-    /// The table on a row with row base `base` (`Some(None)`: not on it),
-    /// and each sphere's shadow columns into `shadows`.
-    fn table_row<S: SqrtF32>(
-        &self,
-        table: &TableForms<N>,
-        base: V,
-        width: u32,
-        shadows: &mut [(u32, u32); N],
-    ) -> Option<Option<TableRow>> {
-        let w = -base[1];
-        if table.offset == 0.0 || (table.offset > 0.0) != (w > 0.0) || w == 0.0 {
-            return Some(None);
-        }
-        let t = table.offset / w;
-        if !(t <= table.t_max) {
-            return Some(None);
-        }
-        // The table point of pixel u is eye + t·base + u·(t·S_c).
-        let (p0, pu) = (scale(base, t), scale(self.step_col, t));
-        let ku = scale(self.sc_l_cross, t);
-        let kk = dot(ku, ku);
-        for (slot, shadow) in shadows.iter_mut().zip(&table.shadows) {
-            let Some((oc, reach_sq)) = *shadow else {
-                continue;
-            };
-            let k0 = cross(add(oc, p0), self.light);
-            if kk == 0.0 {
-                if dot(k0, k0) <= reach_sq {
-                    *slot = (0, width);
-                }
-                continue;
-            }
-            let perp = cross(k0, ku);
-            let radicand = kk * reach_sq - dot(perp, perp);
-            if radicand >= 0.0 {
-                let (centre, half) = (-dot(k0, ku) / kk, S::sqrt(radicand) / kk);
-                if !(centre.is_finite() && half.is_finite()) {
-                    return None;
-                }
-                *slot = (
-                    first_col(centre - half, width),
-                    end_col(centre + half, width),
-                );
-            }
-        }
-        let axis = |i: usize| Axis::new(table.eye[i] + p0[i], pu[i], table.half);
-        Some(Some(TableRow {
-            x: axis(0),
-            z: axis(2),
-            colours: table.colours,
-        }))
-    }
-}
-
-/// A quadratic in `u` stepped by two (one pixel): value and differences.
-#[derive(Clone, Copy, Debug)]
-struct Quad {
-    value: f32,
-    first: f32,
-    second: f32,
-}
-
-impl Quad {
-    /// `c2·u² + c1·u + c0` at `u0`.
-    fn at(c2: f32, c1: f32, c0: f32, u0: f32) -> Self {
-        Self {
-            value: (c2 * u0 + c1) * u0 + c0,
-            first: c2 * (4.0 * u0 + 4.0) + 2.0 * c1,
-            second: 8.0 * c2,
-        }
-    }
-
-    #[inline(always)]
-    fn step(&mut self) -> f32 {
-        let value = self.value;
-        self.value += self.first;
-        self.first += self.second;
-        value
-    }
-}
-
-/// One sphere's stepped state along a row.
-#[derive(Clone, Copy, Debug)]
-struct Step {
-    xi: f32,
-    d_xi: f32,
-    k: f32,
-    d_k: f32,
-    g: Quad,
-    a: Quad,
-}
-
-impl Step {
-    /// `n·L` at the current pixel if it is inside the silhouette, then a
-    /// step to the next pixel.
-    #[inline(always)]
-    fn next<S: SqrtF32>(&mut self) -> Option<f32> {
-        let (xi, k) = (self.xi, self.k);
-        let (g, a) = (self.g.step(), self.a.step());
-        self.xi += self.d_xi;
-        self.k += self.d_k;
-        let inside = 1.0 - xi * xi;
-        if inside >= 0.0 {
-            Some((g - S::sqrt(inside) * k) / a)
-        } else {
-            None
-        }
-    }
-}
-
-/// A sphere on one row.
-#[derive(Clone, Copy, Debug)]
-struct SphereRow {
-    index: usize,
-    first: u32,
-    end: u32,
-    step: Step,
-}
-
-/// One table coordinate along a row, `x = c + slope·u`.
-#[derive(Clone, Copy, Debug)]
-struct Axis {
-    c: f32,
-    slope: f32,
-    inv_slope: f32,
-    half: f32,
-    floor: i32,
-    inside: bool,
-    /// The first column where `floor` or `inside` may change.
-    next_col: u32,
-}
-
-impl Axis {
-    fn new(c: f32, slope: f32, half: f32) -> Self {
-        Self {
-            c,
-            slope,
-            inv_slope: 1.0 / slope,
-            half,
-            floor: 0,
-            inside: false,
-            next_col: 0,
-        }
-    }
-
-    /// Takes the state at `col`, and finds the next column where it changes.
-    fn at(&mut self, col: u32, width: u32) {
-        let x = self.c + self.slope * ((2 * col as i32 + 1 - width as i32) as f32);
-        self.floor = floor_i32(x);
-        self.inside = x.abs() <= self.half;
-        let (floor, half) = (self.floor as f32, self.half);
-        let next = if self.slope > 0.0 {
-            let edge = if x < -half {
-                -half
-            } else if x <= half {
-                half
-            } else {
-                f32::INFINITY
-            };
-            (floor + 1.0).min(edge)
-        } else if self.slope < 0.0 {
-            let edge = if x > half {
-                half
-            } else if x >= -half {
-                -half
-            } else {
-                f32::NEG_INFINITY
-            };
-            floor.max(edge)
-        } else {
-            self.next_col = u32::MAX;
-            return;
-        };
-        let u = (next - self.c) * self.inv_slope;
-        self.next_col = if u.is_finite() {
-            first_col(u, width)
-        } else {
-            width
-        };
-        self.next_col = self.next_col.max(col + 1);
-    }
-}
-
-/// The table on one row.
-#[derive(Clone, Copy, Debug)]
-struct TableRow {
-    x: Axis,
-    z: Axis,
-    colours: [[Rgb888; 2]; 2],
-}
-
-/// One row being walked left to right.
-#[derive(Clone, Copy, Debug)]
-struct RowWalk<const N: usize> {
-    sky: Rgb888,
-    /// In power order.
-    spheres: [Option<SphereRow>; N],
-    shadows: [(u32, u32); N],
-    table: Option<TableRow>,
-    width: u32,
-}
-
-impl<const N: usize> RowWalk<N> {
-    /// Fills `buffer` with columns `cols` (which follow the last call's).
-    fn fill<S: SqrtF32, C: From<Rgb888> + Copy>(
-        &mut self,
-        frame: &Frame<N>,
-        cols: Range<u32>,
-        buffer: &mut [C],
-    ) {
-        let base = cols.start;
-        let mut col = cols.start;
-        while col < cols.end {
-            let (background, background_end) = self.background(col);
-            let (covered, cover_end) = self.coverage(col);
-            let end = background_end.min(cover_end).min(cols.end).max(col + 1);
-            let Some(pixels) = buffer.get_mut((col - base) as usize..(end - base) as usize) else {
-                return;
-            };
-            if covered {
-                self.fill_spheres::<S, C>(frame, col, pixels, background);
-            } else {
-                pixels.fill(C::from(background));
-            }
-            col = end;
-        }
-    }
-
-    /// The sky or table colour at `col`, and the first column after it
-    /// where that may change.
-    fn background(&mut self, col: u32) -> (Rgb888, u32) {
-        let width = self.width;
-        let Some(table) = self.table.as_mut() else {
-            return (self.sky, width);
-        };
-        for axis in [&mut table.x, &mut table.z] {
-            if axis.next_col <= col {
-                axis.at(col, width);
-            }
-        }
-        let mut end = width.min(table.x.next_col).min(table.z.next_col);
-        if !(table.x.inside && table.z.inside) {
-            return (self.sky, end);
-        }
-        let mut lit = 1;
-        for &(first, stop) in &self.shadows {
-            if col < first {
-                end = end.min(first);
-            } else if col < stop {
-                lit = 0;
-                end = end.min(stop);
-            }
-        }
-        let parity = (table.x.floor.wrapping_add(table.z.floor) & 1) as usize;
-        (table.colours[parity][lit], end)
-    }
-
-    /// Whether a sphere's columns cover `col`, and the first column after
-    /// it where that may change.
-    fn coverage(&self, col: u32) -> (bool, u32) {
-        let mut covered = false;
-        let mut end = self.width;
-        for sphere in self.spheres.iter().flatten() {
-            if col < sphere.first {
-                end = end.min(sphere.first);
-            } else if col < sphere.end {
-                covered = true;
-                end = end.min(sphere.end);
-            }
-        }
-        (covered, end)
-    }
-
-    /// Pixels from `col` on inside the columns of the same spheres: each
-    /// takes the first sphere (in power order) whose silhouette holds it,
-    /// else `background`; each of those spheres steps once per pixel.
-    fn fill_spheres<S: SqrtF32, C: From<Rgb888>>(
-        &mut self,
-        frame: &Frame<N>,
-        col: u32,
-        pixels: &mut [C],
-        background: Rgb888,
-    ) {
-        let mut active: [Option<(&mut Step, Shade)>; N] = core::array::from_fn(|_| None);
-        let mut count = 0;
-        for (sphere, slot) in self.spheres.iter_mut().flatten().zip(active.iter_mut()) {
-            if sphere.first <= col && col < sphere.end {
-                if let Some(Some(forms)) = frame.spheres.get(sphere.index) {
-                    *slot = Some((&mut sphere.step, forms.shade));
-                    count += 1;
-                }
-            }
-        }
-        if count == 1 {
-            // The common case: one sphere, its state in locals.
-            let Some((step, shade)) = active.iter_mut().flatten().next() else {
-                return;
-            };
-            let mut state = **step;
-            for pixel in pixels.iter_mut() {
-                let rgb = match state.next::<S>() {
-                    Some(n_dot_l) => shade.rgb(n_dot_l),
-                    None => background,
-                };
-                *pixel = C::from(rgb);
-            }
-            **step = state;
-            return;
-        }
-        for pixel in pixels.iter_mut() {
-            let mut rgb = None;
-            for (step, shade) in active.iter_mut().flatten() {
-                if let Some(n_dot_l) = step.next::<S>() {
-                    rgb = rgb.or_else(|| Some(shade.rgb(n_dot_l)));
-                }
-            }
-            *pixel = C::from(rgb.unwrap_or(background));
-        }
     }
 }

@@ -203,6 +203,8 @@ impl Real for Sat16F16 {
 }
 
 #[cfg(feature = "f32")]
+pub(crate) use float::F32LibmTwin;
+#[cfg(feature = "f32")]
 pub use float::{F32Libm, F32Micromath};
 
 #[cfg(feature = "f32")]
@@ -267,6 +269,16 @@ mod float {
     pub struct F32Libm(pub f32);
 
     f32_real!(F32Libm, libm::sqrtf);
+
+    /// [`F32Libm`] under another name, for the per-pixel fallback of
+    /// [`ScanF32Renderer`](crate::scan_f32::ScanF32Renderer): with its own
+    /// copy of the tracer it is not a second caller of `F32Libm`'s (fat LTO
+    /// then inlines those differently, and the `f32-libm` count on M4F
+    /// moved by +39 % when `fast-f32` fell back in `F32Libm` itself).
+    #[derive(Clone, Copy, Debug, Default, PartialEq, PartialOrd)]
+    pub struct F32LibmTwin(pub f32);
+
+    f32_real!(F32LibmTwin, libm::sqrtf);
 
     /// IEEE `f32` with micromath's fast approximate `sqrt`.
     #[derive(Clone, Copy, Debug, Default, PartialEq, PartialOrd)]

@@ -20,8 +20,8 @@ cd "$(dirname "$0")/../.."
 
 expected_checksum="${1:-}"
 expected_binary_checksum="${2:-}"
-variants="i32f32 i32f32-root16 i16f16-sat f32-libm f32-micromath"
-fixed_point="i32f32 i32f32-root16 i16f16-sat"
+variants="fast fast-f32 i32f32 i32f32-root16 i16f16-sat f32-libm f32-micromath"
+fixed_point="fast i32f32 i32f32-root16 i16f16-sat"
 for tool in qemu-system-arm arm-none-eabi-readelf; do
     command -v "$tool" >/dev/null || {
         echo "check.sh: $tool not found (apt-get install -y qemu-system-arm binutils-arm-none-eabi)" >&2

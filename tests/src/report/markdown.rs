@@ -225,7 +225,8 @@ pub fn document(rows: &[Row], context: &Context) -> String {
          - **M0 / M4F instr/px** come from `cargo qemu-m0` and `cargo qemu-m4f` \
          (the firmware in `firmware/qemu`, release build, run under {qemu} with \
          `-icount shift=0`): the instructions of the set-up (`Renderer::new` for \
-         `fast`, `ExactRenderer::in_format` for the number formats) plus \
+         `fast`, `ScanF32Renderer::with_sqrt` for `fast-f32`, \
+         `ExactRenderer::in_format` for the number formats) plus \
          `draw` for the frame, with the display's own work (the CRC of \
          each row) left out, divided by {pixels}. **These are instructions, not \
          cycles**: on a real Cortex-M0 or M4F a multiply, a load, a taken branch \
@@ -234,7 +235,9 @@ pub fn document(rows: &[Row], context: &Context) -> String {
          thumbv6m (M0) binary runs on QEMU's mps2-an385, whose CPU is a \
          Cortex-M3; it executes the same ARMv6-M instructions one for one, so the \
          count is that of the M0 code. The M4F binary (thumbv7em-none-eabihf) \
-         runs on mps2-an386 and uses its FPU for the `f32` variants. \
+         runs on mps2-an386 and uses its FPU for the `f32` variants \
+         (`fast-f32` also `vsqrt.f32`, which the firmware supplies; the other \
+         `f32` variants use libm's software `sqrtf` there). \
          See `firmware/qemu/README.md`.\n\
          - **flash bytes** {flash}\n\
          - **stack bytes**: the stack high-water mark of the measured block, \
@@ -243,7 +246,8 @@ pub fn document(rows: &[Row], context: &Context) -> String {
          - **exact %, > 1 step, of those away from edges, max channel error** \
          are measured on the host, as `cargo test -p fixray-tests --test \
          accuracy` does for the default: the variant's Rgb565 frame \
-         (`Renderer::new`, or `ExactRenderer::<3, T>::in_format`, drawn into a \
+         (`Renderer::new`, `ScanF32Renderer::new`, or \
+         `ExactRenderer::<3, T>::in_format`, drawn into a \
          `FrameBuffer<Rgb565>`) \
          against the f64 reference tracer of `tests/src/reference.rs` \
          (`render_reference`, `compare_rgb565`), pixel by pixel. \"> 1 step\" \
@@ -253,8 +257,8 @@ pub fn document(rows: &[Row], context: &Context) -> String {
          maximum channel error is in raw Rgb565 steps. The firmware's \
          frames are the same pixels wherever the checksums agree.\n\
          - **max rel. error of t**: `max |t_core − t_ref| / t_ref`, with \
-         `t_core` from `ExactRenderer::hit_t(col, row)` (the default renderer, \
-         `fast`, computes no `t`: not measured) and `t_ref` the reference's \
+         `t_core` from `ExactRenderer::hit_t(col, row)` (the scanline \
+         renderers, `fast` and `fast-f32`, compute no `t`: not measured) and `t_ref` the reference's \
          `t` of the same pixel (the ray is `eye + t·D` with the spec's \
          unnormalised `D` in both). The reference here traces the scene as \
          the core holds it: the spec's decimals rounded to `I16F16` (2.2 is \

@@ -4,18 +4,24 @@
 
 use embedded_graphics::pixelcolor::{Rgb565, RgbColor};
 use embedded_graphics::prelude::Size;
+use fixray::scan_f32::ScanF32Renderer;
 use fixray::variants::{F32Libm, F32Micromath, I32F32Root16, Sat16F16};
 use fixray::{scenes, ExactRenderer, Real, Renderer, I32F32};
 
 use crate::framebuffer::FrameBuffer;
 
 /// The core's default renderer ([`fixray::Renderer`], scanline-coherent),
-/// or the exact renderer in one of the core's number formats
+/// its algorithm in `f32` ([`fixray::scan_f32`], for comparison), or the
+/// exact renderer in one of the core's number formats
 /// ([`fixray::variants`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Variant {
     /// `fixray::Renderer`, the default renderer.
     Fast,
+    /// `fixray::scan_f32::ScanF32Renderer`: the default renderer's
+    /// scanline algorithm in IEEE `f32` (the firmware gives it `vsqrt.f32`
+    /// on M4F; the host and M0 use `libm::sqrtf`: the same frame).
+    FastF32,
     /// `fixray::ExactRenderer` in `fixray::I32F32`, its default format.
     I32F32,
     /// `fixray::variants::I32F32Root16`.
@@ -35,7 +41,7 @@ macro_rules! with_type {
             Variant::I32F32 | Variant::Fast => $f::<I32F32>($($arg),*),
             Variant::I32F32Root16 => $f::<I32F32Root16>($($arg),*),
             Variant::Sat16F16 => $f::<Sat16F16>($($arg),*),
-            Variant::F32Libm => $f::<F32Libm>($($arg),*),
+            Variant::F32Libm | Variant::FastF32 => $f::<F32Libm>($($arg),*),
             Variant::F32Micromath => $f::<F32Micromath>($($arg),*),
         }
     };
@@ -43,8 +49,9 @@ macro_rules! with_type {
 
 impl Variant {
     /// Every variant, in the report's order.
-    pub const ALL: [Variant; 6] = [
+    pub const ALL: [Variant; 7] = [
         Variant::Fast,
+        Variant::FastF32,
         Variant::I32F32,
         Variant::I32F32Root16,
         Variant::Sat16F16,
@@ -56,6 +63,7 @@ impl Variant {
     pub fn name(self) -> &'static str {
         match self {
             Variant::Fast => "fast",
+            Variant::FastF32 => "fast-f32",
             Variant::I32F32 => "i32f32",
             Variant::I32F32Root16 => "i32f32-root16",
             Variant::Sat16F16 => "i16f16-sat",
@@ -68,6 +76,7 @@ impl Variant {
     pub fn type_path(self) -> &'static str {
         match self {
             Variant::Fast => "fixray::Renderer",
+            Variant::FastF32 => "fixray::scan_f32::ScanF32Renderer",
             Variant::I32F32 => "fixray::I32F32",
             Variant::I32F32Root16 => "fixray::variants::I32F32Root16",
             Variant::Sat16F16 => "fixray::variants::Sat16F16",
@@ -82,23 +91,26 @@ impl Variant {
     }
 
     /// True for the integer (fixed-point) formats, whose frames must be
-    /// bit-identical on every target; false for the `f32` pair.
+    /// bit-identical on every target; false for the `f32` ones.
     pub fn is_fixed_point(self) -> bool {
-        !matches!(self, Variant::F32Libm | Variant::F32Micromath)
+        !matches!(
+            self,
+            Variant::F32Libm | Variant::F32Micromath | Variant::FastF32
+        )
     }
 
     /// Prepares `scenes::table()` for `size` in this format and draws it
     /// into `frame`: what the firmware counts (`ExactRenderer::in_format` plus
     /// `ExactRenderer::draw`) and the benchmark times.
     pub fn draw(self, size: Size, frame: &mut FrameBuffer<Rgb565>) {
-        if self == Variant::Fast {
-            Renderer::new(&scenes::table(), size)
-                .unwrap_or_else(|err| panic!("table does not render at {size:?}: {err}"))
-                .draw(frame)
-                .unwrap_or_else(|never| match never {});
-            return;
-        }
-        with_type!(self, draw_in(size, frame))
+        let drawn = match self {
+            Variant::Fast => Renderer::new(&scenes::table(), size).map(|r| r.draw(frame)),
+            Variant::FastF32 => ScanF32Renderer::new(&scenes::table(), size).map(|r| r.draw(frame)),
+            _ => return with_type!(self, draw_in(size, frame)),
+        };
+        drawn
+            .unwrap_or_else(|err| panic!("table does not render at {size:?}: {err}"))
+            .unwrap_or_else(|never| match never {});
     }
 
     /// A fresh `width` × `height` frame of `table` in this format.
@@ -110,11 +122,11 @@ impl Variant {
 
     /// For each pixel of a `width` × `height` frame of `table`, row-major,
     /// the core's `t` of the primary hit ([`ExactRenderer::hit_t`]) as `f64`,
-    /// `None` for sky. The default renderer computes no `t` (it steps the
+    /// `None` for sky. The scanline renderers compute no `t` (they step the
     /// discriminant and the normal, not the hit point): all `None`, and the
     /// report says "not measured".
     pub fn hit_ts(self, width: u32, height: u32) -> Vec<Option<f64>> {
-        if self == Variant::Fast {
+        if matches!(self, Variant::Fast | Variant::FastF32) {
             return vec![None; (width * height) as usize];
         }
         with_type!(self, hit_ts_in(width, height))
