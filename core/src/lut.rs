@@ -145,11 +145,22 @@ pub(crate) fn recip_near(a_q30: u32) -> u32 {
     left - (((left - right) * frac) >> 10)
 }
 
-/// `⌊a·b/2³²⌋` from four 16-bit products: what `(a as i64 * b as i64) >> 32`
-/// computes, without the library call a Cortex-M0 needs for it (no 32×32→64
-/// multiply instruction).
+/// `⌊a·b/2³²⌋`: what `(a as i64 * b as i64) >> 32` computes, from four
+/// 16-bit products where the core has no 32×32→64 multiply (a Cortex-M0
+/// would call a library routine), the hardware's `SMULL` elsewhere.
 #[inline(always)]
 pub(crate) fn mul_hi(a: i32, b: u32) -> i32 {
+    #[cfg(fixray_mul32)]
+    return mul_hi_pieces(a, b);
+    #[cfg(not(fixray_mul32))]
+    return ((a as i64 * b as i64) >> 32) as i32;
+}
+
+/// [`mul_hi`] from 16-bit pieces (the Cortex-M0's way, `fixray_mul32`).
+// (Compiled where used, and for its test on the host.)
+#[cfg(any(fixray_mul32, test))]
+#[inline(always)]
+pub(crate) fn mul_hi_pieces(a: i32, b: u32) -> i32 {
     let (a_hi, a_lo) = (a >> 16, (a as u32) & 0xFFFF);
     let (b_hi, b_lo) = (b >> 16, b & 0xFFFF);
     // a·b = a_hi·b_hi·2³² + (a_hi·b_lo + a_lo·b_hi)·2¹⁶ + a_lo·b_lo.
@@ -167,9 +178,21 @@ pub(crate) fn mul_hi(a: i32, b: u32) -> i32 {
 /// `⌊a·b/2¹⁶⌋` for `|a| < 2³¹` with `|a >> 16| < 2¹⁵`, and `b ≤ 2¹⁶`, exactly,
 /// from two 16-bit products: `a = a_hi·2¹⁶ + a_lo` gives
 /// `a·b/2¹⁶ = a_hi·b + a_lo·b/2¹⁶`, where `a_hi·b < 2³¹` and
-/// `a_lo·b < 2³²`. Half the work of [`mul_hi`], for a `b` of 16 bits.
+/// `a_lo·b < 2³²`. Half the work of [`mul_hi`], for a `b` of 16 bits
+/// (the hardware's long multiply where there is one).
 #[inline(always)]
 pub(crate) fn mul_q16(a: i32, b: u32) -> i32 {
+    #[cfg(fixray_mul32)]
+    return mul_q16_pieces(a, b);
+    #[cfg(not(fixray_mul32))]
+    return ((a as i64 * b as i64) >> 16) as i32;
+}
+
+/// [`mul_q16`] from two 16-bit products (`fixray_mul32`).
+// (Compiled where used, and for its test on the host.)
+#[cfg(any(fixray_mul32, test))]
+#[inline(always)]
+pub(crate) fn mul_q16_pieces(a: i32, b: u32) -> i32 {
     let high = (a >> 16).wrapping_mul(b as i32);
     let low = ((a as u32 & 0xFFFF) * b) >> 16;
     high.wrapping_add(low as i32)
@@ -201,7 +224,7 @@ pub(crate) fn recip_u64(d: u64) -> u64 {
 
 #[cfg(test)]
 mod tests {
-    use super::recip_u64;
+    use super::{mul_hi_pieces, mul_q16_pieces, recip_u64};
 
     #[test]
     fn recip_u64_is_within_its_bound() {
@@ -217,6 +240,25 @@ mod tests {
                 let error = exact.abs_diff(got) as f64;
                 assert!(error <= exact as f64 * 1e-9 + 2.0, "{d}: {got} vs {exact}");
             }
+        }
+    }
+
+    #[test]
+    fn product_pieces_are_the_products() {
+        let mut seed: u64 = 0x0123_4567_89AB_CDEF;
+        for _ in 0..100_000 {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            let a = (seed as i32) >> (seed >> 59);
+            let b = (seed >> 32) as u32;
+            assert_eq!(mul_hi_pieces(a, b), ((a as i64 * b as i64) >> 32) as i32);
+            // mul_q16's domain: |a >> 16| < 2¹⁵, b ≤ 2¹⁶.
+            let b16 = b >> 16;
+            assert_eq!(
+                mul_q16_pieces(a, b16),
+                ((a as i64 * b16 as i64) >> 16) as i32
+            );
         }
     }
 }

@@ -1,16 +1,30 @@
 //! Wide products from 16-bit pieces, for a core without a 64-bit multiply.
 //!
 //! A Cortex-M0's `MULS` gives the low 32 bits of a 32×32 product and
-//! nothing more, so Rust's `u64` product is a library call
+//! nothing more (cores with a long multiply use it instead: see
+//! [`mul_u32_wide`]), so Rust's `u64` product is a library call
 //! (`__aeabi_lmul`, 37 instructions) and an `i128` product of two `i64`
 //! about seven of them. The row set-up's products are built here instead
 //! from [`mul_u32_wide`] (four `MULS`, about 16 instructions), skipping the
 //! pieces whose high words are zero. Every function is exact, and tested
 //! against Rust's own product below.
 
-/// `a·b`, exactly, from four 16×16-bit products.
+/// `a·b`, exactly: [`mul_u32_pieces`] where the core has no long multiply
+/// (`fixray_mul32`, from `build.rs`), the hardware's `UMULL` (or `MULHU`)
+/// everywhere else.
 #[inline(always)]
 pub(crate) fn mul_u32_wide(a: u32, b: u32) -> u64 {
+    #[cfg(fixray_mul32)]
+    return mul_u32_pieces(a, b);
+    #[cfg(not(fixray_mul32))]
+    return a as u64 * b as u64;
+}
+
+/// `a·b`, exactly, from four 16×16-bit products.
+// (Compiled where used, and for its test on the host.)
+#[cfg(any(fixray_mul32, test))]
+#[inline(always)]
+pub(crate) fn mul_u32_pieces(a: u32, b: u32) -> u64 {
     let (a_hi, a_lo) = (a >> 16, a & 0xFFFF);
     let (b_hi, b_lo) = (b >> 16, b & 0xFFFF);
     let low = a_lo * b_lo;
@@ -180,7 +194,7 @@ pub(crate) fn bit_length_u128(x: u128) -> u32 {
 mod tests {
     use super::{
         bit_length_u128, bit_length_u32, bit_length_u64, mul_i128_i64_q32, mul_i64_i32,
-        mul_i64_wide, mul_q32, mul_u32_wide, mul_wrapping,
+        mul_i64_wide, mul_q32, mul_u32_pieces, mul_u32_wide, mul_wrapping,
     };
 
     fn xorshift(seed: &mut u64) -> u64 {
@@ -191,17 +205,20 @@ mod tests {
     }
 
     #[test]
-    fn mul_u32_wide_is_the_product() {
+    fn mul_u32_pieces_is_the_product() {
+        // (The M0's path, tested here on the host, where `mul_u32_wide`
+        // is the hardware product.)
         let edges = [0, 1, 0xFFFF, 0x1_0000, 0x8000_0000, u32::MAX - 1, u32::MAX];
         for a in edges {
             for b in edges {
+                assert_eq!(mul_u32_pieces(a, b), a as u64 * b as u64, "{a} · {b}");
                 assert_eq!(mul_u32_wide(a, b), a as u64 * b as u64, "{a} · {b}");
             }
         }
         let mut seed = 0x9E37_79B9_7F4A_7C15;
         for _ in 0..100_000 {
             let (a, b) = (xorshift(&mut seed) as u32, xorshift(&mut seed) as u32);
-            assert_eq!(mul_u32_wide(a, b), a as u64 * b as u64, "{a} · {b}");
+            assert_eq!(mul_u32_pieces(a, b), a as u64 * b as u64, "{a} · {b}");
         }
     }
 
