@@ -111,7 +111,8 @@ fn label_width(name: &str, figure: &str) -> i32 {
 
 /// Places each two-line label (`lines`: its name, then its figure) next to
 /// its point (pixel coordinates `at`) where its box overlaps no other
-/// label, point or obstacle and stays inside `area`, trying right, left,
+/// label, point or obstacle, is nearer its own point than any other, and
+/// stays inside `area`, trying right, left,
 /// above and below in turn; returns each label's top-left offset from its
 /// point.
 fn place_labels(
@@ -152,10 +153,22 @@ fn place_labels(
         let w = width_of(label);
         let box_at = |(dx, dy): (i32, i32)| (x + dx, y + dy, x + dx + w, y + dy + height);
         let inside = |b: Box2| b.0 >= area.0 && b.1 >= area.1 && b.2 <= area.2 && b.3 <= area.3;
-        // The first free place, else the one with the fewest overlaps.
+        // The first free place, else the one with the fewest overlaps; a
+        // place nearer another point than its own counts as a clash (the
+        // label would read as that point's).
+        let gap = |b: Box2, (px, py): (i32, i32)| {
+            let dx = (b.0 - px).max(px - b.2).max(0);
+            let dy = (b.1 - py).max(py - b.3).max(0);
+            dx * dx + dy * dy
+        };
         let clashes = |b: Box2| {
             let outside = usize::from(!inside(b)) * 1000;
-            outside + placed.iter().filter(|&&p| overlaps(p, b)).count()
+            let own = gap(b, (x, y));
+            let misleading = at
+                .iter()
+                .filter(|&&p| p != (x, y) && gap(b, p) <= own)
+                .count();
+            outside + misleading * 10 + placed.iter().filter(|&&p| overlaps(p, b)).count()
         };
         let options = candidates(w);
         let offset = options
@@ -300,7 +313,10 @@ fn draw_on<DB: DrawingBackend>(
         .collect();
     let pixels: Vec<(i32, i32)> = coords.iter().map(|c| chart.backend_coord(c)).collect();
     let (x_px, y_px) = chart.plotting_area().get_pixel_range();
-    let area = (x_px.start, y_px.start, x_px.end, y_px.end);
+    // Labels may reach into the right margin, so that a point at the
+    // right edge can have its label above it instead of beside another.
+    let right = (root.dim_in_pixel().0 as i32 - 4).max(x_px.end);
+    let area = (x_px.start, y_px.start, right, y_px.end);
     let front_px: Vec<(i32, i32)> = front.iter().map(|c| chart.backend_coord(c)).collect();
     let offsets = place_labels(&pixels, &labels, &along(&front_px), area);
     let name_style = (FONT, LABEL_SIZE).into_font().color(&BLACK);
