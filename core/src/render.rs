@@ -19,7 +19,7 @@ use crate::conic::{
 };
 use crate::exact::ExactRenderer;
 use crate::isqrt::isqrt_u128_top;
-use crate::scanline::{fill_run, send_row};
+use crate::scanline::{coverage, fill_run, send_row};
 use crate::sphere_row::{PolyRows, SphereForms, SphereStep};
 use crate::vec3::V3;
 use crate::wide::mul_q32;
@@ -782,19 +782,12 @@ impl<const N: usize> RowWalk<N> {
                 }
             }
         }
-        let mut end = table.end.min(x.next_col).min(z.next_col);
+        let end = table.end.min(x.next_col).min(z.next_col);
         if !(x.inside && z.inside) {
             return (self.sky, end);
         }
-        let mut lit = 1;
-        for &(first, stop) in &self.shadows {
-            if col < first {
-                end = end.min(first);
-            } else if col < stop {
-                lit = 0;
-                end = end.min(stop);
-            }
-        }
+        let (shadowed, end) = coverage(self.shadows.iter().copied(), col, end);
+        let lit = usize::from(!shadowed);
         let parity = ((x.floor as i64 + z.floor as i64) & 1) as usize;
         (table.colours[parity][lit], end)
     }
@@ -802,17 +795,12 @@ impl<const N: usize> RowWalk<N> {
     /// Whether a silhouette's columns cover `col`, and the first column
     /// after it where that may change.
     fn coverage(&self, col: u32) -> (bool, u32) {
-        let mut covered = false;
-        let mut end = self.width;
-        for sphere in self.spheres.iter().flatten() {
-            if col < sphere.first {
-                end = end.min(sphere.first);
-            } else if col < sphere.end {
-                covered = true;
-                end = end.min(sphere.end);
-            }
-        }
-        (covered, end)
+        let spheres = self.spheres.iter().flatten();
+        coverage(
+            spheres.map(|sphere| (sphere.first, sphere.end)),
+            col,
+            self.width,
+        )
     }
 
     /// Pixels from `col` on, inside the columns of one or more spheres

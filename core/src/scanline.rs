@@ -54,3 +54,25 @@ pub(crate) fn fill_run<C: Copy>(pixels: &mut [C], colour: C) {
         *pixel = colour;
     }
 }
+
+/// Whether one of the column ranges `[first, end)` holds `col`, and the
+/// first column after it where that may change (at most `end`): the test
+/// both renderers' row walks make for the spheres' columns and for the
+/// shadows' spans.
+#[inline(always)]
+pub(crate) fn coverage(
+    ranges: impl Iterator<Item = (u32, u32)>,
+    col: u32,
+    end: u32,
+) -> (bool, u32) {
+    let (mut covered, mut end) = (false, end);
+    for (first, stop) in ranges {
+        if col < first {
+            end = end.min(first);
+        } else if col < stop {
+            covered = true;
+            end = end.min(stop);
+        }
+    }
+    (covered, end)
+}

@@ -4,6 +4,7 @@
 
 use super::{add, cross, dot, end_col, first_col, floor_i32, max, min, rgb888, scale};
 use super::{Frame, Shade, SqrtF32, TableForms, V};
+use crate::scanline::coverage;
 use core::ops::Range;
 use embedded_graphics_core::pixelcolor::Rgb888;
 use embedded_graphics_core::prelude::*;
@@ -332,19 +333,12 @@ impl<const N: usize> RowWalk<N> {
                 axis.at(col, width);
             }
         }
-        let mut end = width.min(table.x.next_col).min(table.z.next_col);
+        let end = width.min(table.x.next_col).min(table.z.next_col);
         if !(table.x.inside && table.z.inside) {
             return (self.sky, end);
         }
-        let mut lit = 1;
-        for &(first, stop) in &self.shadows {
-            if col < first {
-                end = end.min(first);
-            } else if col < stop {
-                lit = 0;
-                end = end.min(stop);
-            }
-        }
+        let (shadowed, end) = coverage(self.shadows.iter().copied(), col, end);
+        let lit = usize::from(!shadowed);
         let parity = (table.x.floor.wrapping_add(table.z.floor) & 1) as usize;
         (table.colours[parity][lit], end)
     }
@@ -352,17 +346,12 @@ impl<const N: usize> RowWalk<N> {
     /// Whether a sphere's columns cover `col`, and the first column after
     /// it where that may change.
     fn coverage(&self, col: u32) -> (bool, u32) {
-        let mut covered = false;
-        let mut end = self.width;
-        for sphere in self.spheres.iter().flatten() {
-            if col < sphere.first {
-                end = end.min(sphere.first);
-            } else if col < sphere.end {
-                covered = true;
-                end = end.min(sphere.end);
-            }
-        }
-        (covered, end)
+        let spheres = self.spheres.iter().flatten();
+        coverage(
+            spheres.map(|sphere| (sphere.first, sphere.end)),
+            col,
+            self.width,
+        )
     }
 
     /// Pixels from `col` on inside the columns of the same spheres: each
