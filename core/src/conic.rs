@@ -254,7 +254,7 @@ impl SpanRows {
 }
 
 /// `√x` for a Q64 `x`, in Q32: `x` scaled by 4ᵉ into `[1/4, 1)`, its root
-/// from [`rim`]'s table (relative error under 7.7·10⁻⁶), then one Newton
+/// from [`rim`]'s table (relative error under 1.6·10⁻⁵), then one Newton
 /// step with `1/(2r)` from [`recip`]'s table instead of a division, which
 /// squares the error: within about 10⁻⁹ relative (tested against the exact
 /// root in this file). A 64-bit digit-by-digit root costs some 900

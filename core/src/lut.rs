@@ -4,8 +4,8 @@
 //! with linear interpolation, which replaces a square root and a division
 //! per pixel by one multiply each (on a Cortex-M0 both are library calls of
 //! hundreds of instructions). Each function states its error bound, tested
-//! against the exact value in `fixray-tests` (`lut.rs`) at every table knot
-//! and between.
+//! against `f64` in this file's unit tests at every table knot, every
+//! midpoint and random points between.
 
 use crate::isqrt::isqrt_u64;
 use crate::wide::{bit_length_u64, mul_u32_wide};
@@ -73,8 +73,10 @@ pub(crate) const CIRCLE_LIMIT_Q30: u32 = 943 << 20; // ξ ≤ 0.9209
 ///
 /// Linear interpolation between knots `h = 1/1024` apart is within
 /// `h²/8 · max|f''| = h²/8 · (1 − 0.9219²)^(−3/2) < 2.1·10⁻⁶` of the
-/// curve (the last interval used ends at 944/1024 = 0.9219), plus two Q30
-/// units of rounding.
+/// curve (the last interval used ends at 944/1024 = 0.9219); the position
+/// within the interval is cut to 10 bits (`ξ` to 2⁻²⁰), which adds at most
+/// the slope, `0.9219/√(1 − 0.9219²) < 2.4`, times 2⁻²⁰: under 2.3·10⁻⁶.
+/// So within 4.4·10⁻⁶, plus two Q30 units of rounding.
 pub(crate) fn circle(xi_q30: u32) -> u32 {
     let index = (xi_q30 >> 20) as usize;
     let frac = (xi_q30 >> 10) & 0x3ff;
@@ -91,8 +93,10 @@ pub(crate) fn circle(xi_q30: u32) -> u32 {
 ///
 /// `p` is first scaled by 4ᵉ into `[1/4, 1]` (the root then by 2ᵉ), where
 /// linear interpolation between knots `1/256` apart is within
-/// `h²/8 · max|f''| = h²/8 · 2 < 3.9·10⁻⁶` of `√p`, relative error under
-/// 7.7·10⁻⁶ (the root is at least 1/2 there), plus rounding.
+/// `h²/8 · max|f''| = h²/8 · 2 < 3.9·10⁻⁶` of `√p`, and cutting the
+/// position within the interval to 10 bits (`p` to 2⁻¹⁸, the slope at most
+/// 1 there) adds under 3.9·10⁻⁶: relative error under 1.6·10⁻⁵ (the root
+/// is at least 1/2 there), plus rounding.
 pub(crate) fn rim(p_q30: u32) -> u32 {
     if p_q30 == 0 {
         return 0;
@@ -116,8 +120,10 @@ pub(crate) fn rim(p_q30: u32) -> u32 {
 /// `1/a` for `a ∈ [1, 2)` in Q30 (`2³⁰ ≤ a < 2³¹`), in Q31.
 ///
 /// Linear interpolation between knots `h = 1/1024` apart is within
-/// `h²/8 · max|f''| = h²/8 · 2 < 2.4·10⁻⁷` of `1/a`, plus two Q31 units of
-/// rounding. Values outside `[1, 2)` are clamped to it.
+/// `h²/8 · max|f''| = h²/8 · 2 < 2.4·10⁻⁷` of `1/a`, and cutting the
+/// position within the interval to 10 bits (`a` to 2⁻²⁰, where the slope
+/// is at most one) adds under 9.6·10⁻⁷: within 1.2·10⁻⁶, plus two Q31
+/// units of rounding. Values outside `[1, 2)` are clamped to it.
 pub(crate) fn recip(a_q30: u32) -> u32 {
     let offset = a_q30.clamp(1 << 30, (1 << 31) - 1) - (1 << 30);
     let index = (offset >> 20) as usize;
@@ -198,7 +204,7 @@ pub(crate) fn mul_q16_pieces(a: i32, b: u32) -> i32 {
     high.wrapping_add(low as i32)
 }
 
-/// `2⁶²/d` for `d ≥ 1`, within about 2⁻³¹ relative: [`recip`]'s table for
+/// `2⁶²/d` for `d ≥ 1`, within 2⁻³⁰ relative (plus two units): [`recip`]'s table for
 /// the top bits of `d`, then one Newton step. A 64-bit division is a
 /// library loop of some 500 instructions on a Cortex-M0; this is about 60.
 /// (Tested against the exact quotient in `fixray`'s unit tests.)
@@ -209,10 +215,10 @@ pub(crate) fn recip_u64(d: u64) -> u64 {
     let zeros = 64 - bit_length_u64(d);
     let scaled = d << zeros; // m = scaled/2⁶³ in [1, 2)
     let m31 = (scaled >> 32) as u32; // m in Q31
-    let y0 = recip(m31 >> 1); // 1/m in Q31, within 2.4·10⁻⁷
-                              // y1 = y0·(2 − m·y0): m·y0 is Q62, within 2⁴¹ of 2⁶².
+    let y0 = recip(m31 >> 1); // 1/m in Q31, within 1.2·10⁻⁶
+                              // y1 = y0·(2 − m·y0): m·y0 is Q62, within 2⁴³ of 2⁶².
     let error = (1u64 << 62).wrapping_sub(mul_u32_wide(m31, y0)) as i64;
-    // |error| < 2⁴¹, so error >> 20 is under 2²¹: a 32×32 product.
+    // |error| < 2⁴³, so error >> 20 is under 2²³: a 32×32 product.
     let small = error >> 20;
     let magnitude = mul_u32_wide(small.unsigned_abs() as u32, y0) as i64;
     let correction = if small < 0 { -magnitude } else { magnitude };
@@ -224,7 +230,73 @@ pub(crate) fn recip_u64(d: u64) -> u64 {
 
 #[cfg(test)]
 mod tests {
-    use super::{mul_hi_pieces, mul_q16_pieces, recip_u64};
+    use super::{
+        circle, mul_hi_pieces, mul_q16_pieces, recip, recip_near, recip_u64, rim, CIRCLE_LIMIT_Q30,
+    };
+
+    const Q30: f64 = (1u64 << 30) as f64;
+    const Q31: f64 = (1u64 << 31) as f64;
+
+    /// Every knot (`step` apart from `start`), every midpoint, and random
+    /// points, up to `end` inclusive.
+    fn points(start: u32, end: u32, step: u32) -> impl Iterator<Item = u32> {
+        let mut seed: u32 = 0x9E37_79B9;
+        let knots = (start..=end).step_by((step / 2) as usize);
+        let random = (0..100_000).map(move |_| {
+            seed ^= seed << 13;
+            seed ^= seed >> 17;
+            seed ^= seed << 5;
+            start + seed % (end - start + 1)
+        });
+        knots.chain(random).chain([end])
+    }
+
+    #[test]
+    fn circle_is_within_its_bound() {
+        for xi in points(0, CIRCLE_LIMIT_Q30, 1 << 20) {
+            let x = xi as f64 / Q30;
+            let exact = (1.0 - x * x).sqrt();
+            let got = circle(xi) as f64 / Q30;
+            assert!(
+                (got - exact).abs() <= 4.4e-6 + 2.0 / Q30,
+                "ξ = {x}: {got} vs {exact}"
+            );
+        }
+    }
+
+    #[test]
+    fn rim_is_within_its_bound() {
+        // 1.6·10⁻⁵ relative, plus rounding (a few Q30 units after the
+        // scaling shift).
+        for p in points(0, 1 << 30, 1 << 22).chain((0..64).map(|e| 1 << (e % 31))) {
+            let x = p as f64 / Q30;
+            let exact = x.sqrt();
+            let got = rim(p) as f64 / Q30;
+            assert!(
+                (got - exact).abs() <= 1.6e-5 * exact + 4.0 / Q30,
+                "p = {x}: {got} vs {exact}"
+            );
+        }
+    }
+
+    #[test]
+    fn recip_and_recip_near_are_within_their_bound() {
+        for a in points(1 << 30, (1 << 31) - 1, 1 << 20) {
+            let exact = Q30 / a as f64;
+            for got in [recip(a), recip_near(a)] {
+                let got = got as f64 / Q31;
+                assert!(
+                    (got - exact).abs() <= 1.2e-6 + 2.0 / Q31,
+                    "a = {a}: {got} vs {exact}"
+                );
+            }
+        }
+        // A little under 1: `recip` clamps to 1, `recip_near` says 1.
+        for a in [(1 << 30) - 1, (1 << 30) - 400] {
+            assert_eq!(recip_near(a), 1 << 31);
+            assert!(recip(a).abs_diff(1 << 31) <= 1);
+        }
+    }
 
     #[test]
     fn recip_u64_is_within_its_bound() {
@@ -238,7 +310,10 @@ mod tests {
                 let exact = (1u128 << 62) / d as u128;
                 let got = recip_u64(d) as u128;
                 let error = exact.abs_diff(got) as f64;
-                assert!(error <= exact as f64 * 1e-9 + 2.0, "{d}: {got} vs {exact}");
+                assert!(
+                    error <= exact as f64 * 2f64.powi(-30) + 2.0,
+                    "{d}: {got} vs {exact}"
+                );
             }
         }
     }

@@ -678,8 +678,8 @@ impl TableRow {
 }
 
 /// `t = offset/w` (both Q32, of one sign: a row of the table region), Q32,
-/// with `2⁶²/|w|` from [`lut::recip_u64`](crate::lut) (within 2⁻³¹
-/// relative): `t` within `t·2⁻³⁰` (the row's depth, for its table
+/// with `2⁶²/|w|` from [`lut::recip_u64`](crate::lut) (within 2⁻³⁰
+/// relative): `t` within `t·2⁻³⁰` and a unit (the row's depth, for its table
 /// coordinates).
 fn depth(offset: i64, w: i64) -> Option<i64> {
     let magnitude = w.unsigned_abs();

@@ -27,17 +27,17 @@
 //!   `A ≥ 1`.
 //! - `ξ` within `(n + 2)·2⁻²⁸` (9·10⁻⁷ at `n = 240`). Where `|ξ| ≤ 0.92` the
 //!   root's slope is at most 2.4, so `√(1 − ξ²)` is within 2.2·10⁻⁶ of its
-//!   value plus the table's 2.1·10⁻⁶; past 0.92 the rim table is within
-//!   7.7·10⁻⁶ relative, but a root near 0 moves by up to `√(2·e_ξ)` (the
+//!   value plus the table's 4.4·10⁻⁶; past 0.92 the rim table is within
+//!   1.6·10⁻⁵ relative, but a root near 0 moves by up to `√(2·e_ξ)` (the
 //!   slope is unbounded at the silhouette): that is the pixels within about
 //!   `e_ξ·ρ` of the edge.
 //! - The chord `k·√(1 − ξ²)`: `|k| ≤ A < 2` (`k/A` is half the central
 //!   chord's component along `L`, over `r`), the root cut to 16 bits, so
-//!   within `2·(e_root + 2⁻¹⁶) + (n + 2)·2⁻²⁹`, about 3.9·10⁻⁵.
-//! - The quotient: `1/A` cut to 16 bits (2⁻¹⁶ plus the table's 2.4·10⁻⁷)
-//!   times `|num| ≤ A < 2`: within 3.1·10⁻⁵.
+//!   within `2·(e_root + 2⁻¹⁶) + (n + 2)·2⁻²⁹`, about 4.4·10⁻⁵.
+//! - The quotient: `1/A` cut to 16 bits (2⁻¹⁶ plus the table's 1.2·10⁻⁶)
+//!   times `|num| ≤ A < 2`: within 3.3·10⁻⁵.
 //!
-//! Away from the rim that is 7.1·10⁻⁵ in `n·L`. The shading then cuts `n·L`
+//! Away from the rim that is 7.8·10⁻⁵ in `n·L`. The shading then cuts `n·L`
 //! to Q15 (3.1·10⁻⁵) and scales it by at most 255, and
 //! [`QuickShade`](crate::color) adds its own 0.01: each channel is within
 //! 0.04 of a step of the exact value before rounding, so no sphere pixel
@@ -245,7 +245,7 @@ impl SphereStep {
             return None;
         }
         let to_i32 = |x: i128| i32::try_from(x).ok();
-        // 2³⁰/ρ (ρ ≥ 2⁻¹ so it is at most 2³¹), within 2⁻³¹ relative:
+        // 2³⁰/ρ (ρ ≥ 2⁻¹ so it is at most 2³¹), within 2⁻³⁰ relative:
         // then dξ = 2/ρ is 2²⁹/ρ in Q28, and ξ = (u − m)/ρ.
         let inv = recip_u64(span.rho as u64);
         let d_xi = to_i32((inv >> 1) as i128)?;
