@@ -70,10 +70,36 @@ pub struct Comparison {
     pub worst: Option<Offender>,
 }
 
+/// Issue A's accuracy bar: the least share of pixels, in percent, whose
+/// Rgb565 colour is exactly the reference's.
+pub const EXACT_PERCENT_MIN: f64 = 99.5;
+
 impl Comparison {
     /// Exactly equal pixels as a percentage of all pixels.
     pub fn exact_percent(&self) -> f64 {
         percent(self.exact, self.total)
+    }
+
+    /// Whether the frame holds issue A's bar: at least
+    /// [`EXACT_PERCENT_MIN`] % of its pixels exact, and none more than one
+    /// step off away from a boundary.
+    pub fn holds_bar(&self) -> bool {
+        self.exact_percent() >= EXACT_PERCENT_MIN && self.off_away_from_boundary == 0
+    }
+
+    /// Panics, naming `what` and showing the figures, unless the frame
+    /// holds issue A's bar ([`Comparison::holds_bar`]).
+    #[track_caller]
+    pub fn assert_holds_bar(&self, what: &str) {
+        assert!(
+            self.exact_percent() >= EXACT_PERCENT_MIN,
+            "{what}: only {:.3} % exact (need {EXACT_PERCENT_MIN} %)\n{self}",
+            self.exact_percent()
+        );
+        assert_eq!(
+            self.off_away_from_boundary, 0,
+            "{what}: pixels off by more than one step away from any boundary\n{self}"
+        );
     }
 }
 

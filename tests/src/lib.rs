@@ -23,7 +23,7 @@ pub mod reference;
 pub mod report;
 pub mod vec3;
 
-pub use compare::{compare_rgb565, compare_rgb888, Comparison, ErrorUnit};
+pub use compare::{compare_rgb565, compare_rgb888, Comparison, ErrorUnit, EXACT_PERCENT_MIN};
 pub use convert::ref_scene;
 pub use framebuffer::{DrawCalls, FrameBuffer};
 pub use reference::{render_reference, PixelId, RefFrame, RefPixel, RefScene, Surface};

@@ -27,9 +27,6 @@ use fixray_tests::{
     FrameBuffer, RefFrame, RefScene,
 };
 
-/// Minimum share of exactly equal Rgb565 pixels, in percent.
-const EXACT_PERCENT_MIN: f64 = 99.5;
-
 /// Which of the core's renderers draws.
 #[derive(Clone, Copy, Debug)]
 enum Path {
@@ -144,15 +141,7 @@ fn check_accuracy(path: Path, width: u32, height: u32) {
     let png_dir = write_pngs(path, &reference, &core_888);
     println!("PNGs in {}", png_dir.display());
 
-    assert!(
-        by_565.exact_percent() >= EXACT_PERCENT_MIN,
-        "only {:.3} % exact (need {EXACT_PERCENT_MIN} %)\n{by_565}",
-        by_565.exact_percent()
-    );
-    assert_eq!(
-        by_565.off_away_from_boundary, 0,
-        "pixels off by > 1 Rgb565 step away from any boundary\n{by_565}"
-    );
+    by_565.assert_holds_bar(&format!("core ({path:?}) {width}x{height}"));
 }
 
 #[test]
@@ -345,10 +334,6 @@ fn rolled_camera_meets_the_bar_on_the_fast_path() {
             &format!("rolled camera at y = {}, default renderer, 160x120:", eye.1),
             &comparison,
         );
-        assert!(
-            comparison.exact_percent() >= EXACT_PERCENT_MIN,
-            "{comparison}"
-        );
-        assert_eq!(comparison.off_away_from_boundary, 0, "{comparison}");
+        comparison.assert_holds_bar("rolled camera");
     }
 }

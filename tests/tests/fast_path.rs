@@ -11,10 +11,8 @@
 use embedded_graphics::pixelcolor::Rgb565;
 use embedded_graphics::prelude::*;
 use fixray::{scenes, Camera, ExactRenderer, Light, Renderer, Scene, Sphere, Vec3, I16F16};
-use fixray_tests::{compare_rgb565, ref_scene, render_reference, Comparison, FrameBuffer};
+use fixray_tests::{compare_rgb565, ref_scene, render_reference, FrameBuffer};
 use proptest::prelude::*;
-
-const EXACT_PERCENT_MIN: f64 = 99.5;
 
 fn q16(x: f64) -> I16F16 {
     I16F16::from_num(x)
@@ -22,10 +20,6 @@ fn q16(x: f64) -> I16F16 {
 
 fn v3(x: f64, y: f64, z: f64) -> Vec3 {
     Vec3::new(q16(x), q16(y), q16(z))
-}
-
-fn holds(comparison: &Comparison) -> bool {
-    comparison.exact_percent() >= EXACT_PERCENT_MIN && comparison.off_away_from_boundary == 0
 }
 
 fn frame_of<const N: usize>(
@@ -80,10 +74,10 @@ proptest! {
         }
         let reference = render_reference(&ref_scene(&scene), width, height);
         let exact = compare_rgb565(&frame_of(&scene, false, width, height), &reference);
-        if !holds(&exact) {
+        if !exact.holds_bar() {
             return Ok(()); // a scene the bar does not fit (ties on checker lines)
         }
         let fast = compare_rgb565(&frame_of(&scene, true, width, height), &reference);
-        prop_assert!(holds(&fast), "exact:\n{exact}\ndefault renderer:\n{fast}");
+        prop_assert!(fast.holds_bar(), "exact:\n{exact}\ndefault renderer:\n{fast}");
     }
 }

@@ -86,8 +86,7 @@ fn golden_frame_meets_the_accuracy_bar() {
     let reference = render_reference(&RefScene::table(), 32, 24);
     let comparison = compare_rgb565(&frame, &reference);
     println!("{comparison}");
-    assert_eq!(comparison.off_away_from_boundary, 0);
-    assert!(comparison.exact_percent() >= 99.5, "{comparison}");
+    comparison.assert_holds_bar("32x24 frame");
 }
 
 /// A tiny frame through embedded-graphics' own `MockDisplay`, which panics

@@ -16,8 +16,6 @@ use fixray::{
 };
 use fixray_tests::{compare_rgb565, ref_scene, render_reference, Comparison, FrameBuffer};
 
-const EXACT_PERCENT_MIN: f64 = 99.5;
-
 /// The exact renderer's frame against the reference.
 fn compare<const N: usize>(scene: &Scene<N>, width: u32, height: u32) -> Comparison {
     let renderer = ExactRenderer::new(scene, Size::new(width, height)).expect("valid frame");
@@ -45,21 +43,10 @@ fn compare_fast<const N: usize>(scene: &Scene<N>, width: u32, height: u32) -> (C
 fn holds_bar<const N: usize>(name: &str, scene: &Scene<N>, width: u32, height: u32) -> Comparison {
     let comparison = compare(scene, width, height);
     println!("{name} {width}x{height}:\n{comparison}");
-    assert_eq!(comparison.off_away_from_boundary, 0, "{name}: {comparison}");
-    assert!(
-        comparison.exact_percent() >= EXACT_PERCENT_MIN,
-        "{name}: {comparison}"
-    );
+    comparison.assert_holds_bar(name);
     let (fast, took_fast_path) = compare_fast(scene, width, height);
     println!("{name} {width}x{height}, default renderer (fast path: {took_fast_path}):\n{fast}");
-    assert_eq!(
-        fast.off_away_from_boundary, 0,
-        "{name} (default renderer): {fast}"
-    );
-    assert!(
-        fast.exact_percent() >= EXACT_PERCENT_MIN,
-        "{name} (default renderer): {fast}"
-    );
+    fast.assert_holds_bar(&format!("{name} (default renderer)"));
     comparison
 }
 

@@ -16,9 +16,6 @@ use fixray::scan_f32::ScanF32Renderer;
 use fixray::scenes;
 use fixray_tests::{compare_rgb565, compare_rgb888, render_reference, FrameBuffer, RefScene};
 
-/// Minimum share of exactly equal Rgb565 pixels, in percent.
-const EXACT_PERCENT_MIN: f64 = 99.5;
-
 fn render<C: PixelColor + From<Rgb888>>(
     scene: &fixray::Scene<3>,
     width: u32,
@@ -48,15 +45,7 @@ fn check_table(width: u32, height: u32) {
         println!("{text}");
         eprintln!("{text}");
     }
-    assert!(
-        by_565.exact_percent() >= EXACT_PERCENT_MIN,
-        "only {:.3} % exact (need {EXACT_PERCENT_MIN} %)\n{by_565}",
-        by_565.exact_percent()
-    );
-    assert_eq!(
-        by_565.off_away_from_boundary, 0,
-        "pixels off by > 1 Rgb565 step away from any boundary\n{by_565}"
-    );
+    by_565.assert_holds_bar(&format!("ScanF32Renderer {width}x{height}"));
 }
 
 #[test]
@@ -124,9 +113,5 @@ fn rolled_camera_falls_back_and_meets_the_bar() {
     let reference = render_reference(&fixray_tests::ref_scene(&scene), width, height);
     let comparison = compare_rgb565(&render(&scene, width, height, Rgb565::BLACK), &reference);
     println!("ScanF32Renderer, rolled camera (fallback), 160x120:\n{comparison}");
-    assert!(
-        comparison.exact_percent() >= EXACT_PERCENT_MIN,
-        "{comparison}"
-    );
-    assert_eq!(comparison.off_away_from_boundary, 0, "{comparison}");
+    comparison.assert_holds_bar("ScanF32Renderer, rolled camera (fallback)");
 }

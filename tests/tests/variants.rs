@@ -7,7 +7,9 @@ use embedded_graphics::pixelcolor::Rgb565;
 use embedded_graphics::prelude::*;
 use fixray::variants::{F32Libm, F32Micromath, I32F32Root16, Sat16F16};
 use fixray::{scenes, ExactRenderer, Real, I32F32};
-use fixray_tests::{compare_rgb565, render_reference, Comparison, FrameBuffer, RefScene};
+use fixray_tests::{
+    compare_rgb565, render_reference, Comparison, FrameBuffer, RefScene, EXACT_PERCENT_MIN,
+};
 
 fn compare<T: Real + Default>(width: u32, height: u32) -> Comparison {
     let scene = scenes::table();
@@ -33,5 +35,5 @@ fn every_variant_draws_the_scene() {
         eprintln!("{name}:\n{comparison}");
         assert!(comparison.exact_percent() > 90.0, "{name}: {comparison}");
     }
-    assert!(results[0].1.exact_percent() >= 99.5);
+    assert!(results[0].1.exact_percent() >= EXACT_PERCENT_MIN);
 }
