@@ -187,12 +187,7 @@ impl Axis {
                     self.inside = true;
                     self.next_value = next;
                     self.last_line = Some((next, u_next));
-                    let col = if increasing {
-                        first_col_at(u_next, self.width)
-                    } else {
-                        last_col_at(u_next, self.width) + 1
-                    };
-                    self.next_col = col.clamp(0, u32::MAX as i64) as u32;
+                    self.next_col = self.col_past(u_next, increasing);
                     return Some(());
                 }
             }
@@ -244,14 +239,19 @@ impl Axis {
         if value & 0xFFFF_FFFF == 0 {
             self.last_line = Some((value, u_star));
         }
-        // The first column with u ≥ u* (x rising) or u > u* (x falling).
+        self.next_col = self.col_past(u_star, increasing);
+        Some(())
+    }
+
+    /// The first column past a breakpoint at `u_star`: the first with
+    /// `u ≥ u*` (x rising) or `u > u*` (x falling).
+    fn col_past(&self, u_star: i64, increasing: bool) -> u32 {
         let col = if increasing {
             first_col_at(u_star, self.width)
         } else {
             last_col_at(u_star, self.width) + 1
         };
-        self.next_col = col.clamp(0, u32::MAX as i64) as u32;
-        Some(())
+        col.clamp(0, u32::MAX as i64) as u32
     }
 
     /// `u*` of breakpoint `value`: one addition from the last integer

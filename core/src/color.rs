@@ -112,7 +112,8 @@ impl QuickShade {
     /// The lit colour for `n·L` in Q30.
     pub fn rgb(&self, n_dot_l_q30: i32) -> Rgb888 {
         let n_dot_l = n_dot_l_q30.clamp(0, 1 << 30) as u32 >> 15; // Q15
-                                                                  // Q8 · Q15 = Q23 < 2³¹; the sum stays under 255.5·2²³ < 2³¹.
+
+        // Q8 · Q15 = Q23 < 2³¹; the sum stays under 255.5·2²³ < 2³¹.
         let channel = |c: usize| ((self.base[c] + self.slope[c] * n_dot_l) >> 23) as u8;
         Rgb888::new(channel(0), channel(1), channel(2))
     }

@@ -93,24 +93,21 @@ impl Conic {
     }
 
     /// `self + rhs`.
-    // Out of line: per frame only, and each inlined copy would keep its
-    // own 96-byte temporaries on the stack.
+    // (Out of line, as `product`.)
     #[inline(never)]
     pub fn add(&self, rhs: &Self) -> Option<Self> {
         self.zip(rhs, i128::checked_add)
     }
 
     /// `self − rhs`.
-    // Out of line: per frame only, and each inlined copy would keep its
-    // own 96-byte temporaries on the stack.
+    // (Out of line, as `product`.)
     #[inline(never)]
     pub fn sub(&self, rhs: &Self) -> Option<Self> {
         self.zip(rhs, i128::checked_sub)
     }
 
     /// The form times `k` (Q32), rounded toward −∞.
-    // Out of line: per frame only, and each inlined copy would keep its
-    // own 96-byte temporaries on the stack.
+    // (Out of line, as `product`.)
     #[inline(never)]
     pub fn scale(&self, k: i64) -> Option<Self> {
         let mul = |x: i128| mul_i128_i64_q32(x, k);
@@ -272,8 +269,9 @@ fn root_q64(x: u128) -> Option<i64> {
         (x >> (t - 62)) as u64
     };
     let r0 = rim((m >> 32) as u32); // √(m/2⁶²) in Q30, in [2²⁹, 2³⁰]
-                                    // r1 = r0 + (m/2⁶² − r0²)/(2·r0): the difference is Q60 and under
-                                    // 2⁴⁵ in size, so it fits an i32 as Q44.
+
+    // r1 = r0 + (m/2⁶² − r0²)/(2·r0): the difference is Q60 and under
+    // 2⁴⁵ in size, so it fits an i32 as Q44.
     let diff = (m >> 2) as i64 - mul_u32_wide(r0, r0) as i64;
     let inv = recip(r0 << 1); // 1/(2·r0), Q31
     let correction = mul_hi((diff >> 16) as i32, inv) >> 13; // Q43 → Q30

@@ -174,7 +174,8 @@ pub(crate) fn mul_hi_pieces(a: i32, b: u32) -> i32 {
     let cross_signed = a_hi.wrapping_mul(b_lo as i32); // |·| < 2³¹
     let cross_unsigned = a_lo * b_hi; // < 2³²
     let low = a_lo * b_lo; // < 2³²
-                           // The bits below 2¹⁶ of the cross terms and the top of `low` carry.
+
+    // The bits below 2¹⁶ of the cross terms and the top of `low` carry.
     let carry = ((cross_signed as u32 & 0xFFFF) + (cross_unsigned & 0xFFFF) + (low >> 16)) >> 16;
     high.wrapping_add(cross_signed >> 16)
         .wrapping_add((cross_unsigned >> 16) as i32)
@@ -216,7 +217,8 @@ pub(crate) fn recip_u64(d: u64) -> u64 {
     let scaled = d << zeros; // m = scaled/2⁶³ in [1, 2)
     let m31 = (scaled >> 32) as u32; // m in Q31
     let y0 = recip(m31 >> 1); // 1/m in Q31, within 1.2·10⁻⁶
-                              // y1 = y0·(2 − m·y0): m·y0 is Q62, within 2⁴³ of 2⁶².
+
+    // y1 = y0·(2 − m·y0): m·y0 is Q62, within 2⁴³ of 2⁶².
     let error = (1u64 << 62).wrapping_sub(mul_u32_wide(m31, y0)) as i64;
     // |error| < 2⁴³, so error >> 20 is under 2²³: a 32×32 product.
     let small = error >> 20;

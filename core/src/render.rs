@@ -687,7 +687,8 @@ fn depth(offset: i64, w: i64) -> Option<i64> {
         return None;
     }
     let inv = crate::lut::recip_u64(magnitude); // 2³⁰/w, Q32
-                                                // ⌊4·|offset|·inv/2³²⌋ = ⌊|offset|·inv/2³⁰⌋, while both fit an i64.
+
+    // ⌊4·|offset|·inv/2³²⌋ = ⌊|offset|·inv/2³⁰⌋, while both fit an i64.
     match (offset.unsigned_abs().checked_mul(4), i64::try_from(inv)) {
         (Some(scaled), Ok(inv)) if scaled <= i64::MAX as u64 => mul_q32(scaled as i64, inv),
         _ => i64::try_from((offset.unsigned_abs() as u128 * inv as u128) >> 30).ok(),
