@@ -906,12 +906,13 @@ fn shade_run<C, F>(
     F: Fn(Rgb888, u32, u32) -> C,
 {
     let (mut state, shade) = (*step, *shade);
+    // Each branch converts its own colour: through one join the packed
+    // `Rgb888` would be built and taken apart again for every pixel.
     for (pixel, c) in pixels.iter_mut().zip(col..) {
-        let rgb = match state.next() {
-            Some(n_dot_l) => shade.rgb(n_dot_l),
-            None => background,
+        *pixel = match state.next() {
+            Some(n_dot_l) => colour(shade.rgb(n_dot_l), c, row),
+            None => colour(background, c, row),
         };
-        *pixel = colour(rgb, c, row);
     }
     *step = state;
 }
