@@ -118,8 +118,17 @@ pub(crate) struct Axis {
     pub next_col: u32,
     next_value: i64,
     /// The last integer breakpoint and its `u*`, for stepping to the next
-    /// one by `u_step` (linear map only).
+    /// one by `u_step` (linear map only). While `stale`, the line is not
+    /// stored: see [`Axis::sync`].
     last_line: Option<(i64, i64)>,
+    /// How many more breakpoints are interior checker lines whose next one
+    /// is interior too (linear map only): [`Axis::advance`] steps over each
+    /// by one addition, updating only `floor`, the `u*` in `last_line` and
+    /// `next_col`.
+    run: u32,
+    /// `probe`, `next_value` and the line in `last_line` lag behind `floor`
+    /// after such steps; [`Axis::sync`] rebuilds them from it.
+    stale: bool,
 }
 
 impl Axis {
@@ -143,6 +152,8 @@ impl Axis {
             next_col: u32::MAX,
             next_value: 0,
             last_line: None,
+            run: 0,
+            stale: false,
         };
         axis.reset(map, offset_positive, half, width, first_col)?;
         Some(axis)
@@ -165,33 +176,33 @@ impl Axis {
         self.width = width;
         self.probe = map.value(u)?;
         self.last_line = None;
+        self.stale = false;
         self.settle()
     }
 
     /// Steps over the next breakpoint (call when `next_col` is reached).
     pub fn advance(&mut self) -> Option<()> {
         let increasing = self.increasing?;
-        if let (AxisMap::Linear { u_step, .. }, Some((line, u_line))) = (self.map, self.last_line) {
+        if let (true, AxisMap::Linear { u_step, .. }, Some((_, u_line))) =
+            (self.run > 0, self.map, self.last_line)
+        {
             // From a checker line to the next, both strictly inside the
-            // table: what `settle` would find, by one addition each.
-            let (next, u_next) = if increasing {
-                (line.checked_add(1 << 32), u_line.checked_add(u_step))
+            // table: what `settle` would find, by one addition.
+            let u_next = if increasing {
+                u_line.checked_add(u_step)
             } else {
-                (line.checked_sub(1 << 32), u_line.checked_sub(u_step))
+                u_line.checked_sub(u_step)
             };
-            let interior = |x: i64| -self.half < x && x < self.half;
-            if let (true, Some(next), Some(u_next)) = (self.next_value == line, next, u_next) {
-                if interior(line) && interior(next) {
-                    self.probe = if increasing { line + 1 } else { line - 1 };
-                    self.floor = (self.probe >> 32) as i32;
-                    self.inside = true;
-                    self.next_value = next;
-                    self.last_line = Some((next, u_next));
-                    self.next_col = self.col_past(u_next, increasing);
-                    return Some(());
-                }
+            if let Some(u_next) = u_next {
+                self.run -= 1;
+                self.floor += if increasing { 1 } else { -1 };
+                self.last_line = Some((0, u_next));
+                self.stale = true;
+                self.next_col = self.col_past(u_next, increasing);
+                return Some(());
             }
         }
+        self.sync(increasing);
         self.probe = if increasing {
             self.next_value.checked_add(1)?
         } else {
@@ -200,12 +211,35 @@ impl Axis {
         self.settle()
     }
 
+    /// After interior steps, the state they skipped: the probe just past the
+    /// line crossed last (in the cell `floor`), the next line as the next
+    /// breakpoint, and its `u*`, as the step-by-step walk had them.
+    fn sync(&mut self, increasing: bool) {
+        if !self.stale {
+            return;
+        }
+        self.stale = false;
+        let floor = (self.floor as i64) << 32;
+        let (probe, next) = if increasing {
+            (floor + 1, floor + (1 << 32))
+        } else {
+            (floor + (1 << 32) - 1, floor)
+        };
+        self.probe = probe;
+        self.inside = true;
+        self.next_value = next;
+        if let Some((_, u_line)) = self.last_line {
+            self.last_line = Some((next, u_line));
+        }
+    }
+
     /// Sets `floor`, `inside` and the next breakpoint from `probe`.
     fn settle(&mut self) -> Option<()> {
         let probe = self.probe;
         self.floor = (probe >> 32) as i32;
         self.inside = -self.half <= probe && probe <= self.half;
         self.next_col = u32::MAX;
+        self.run = 0;
         let Some(increasing) = self.increasing else {
             return Some(());
         };
@@ -238,9 +272,29 @@ impl Axis {
         };
         if value & 0xFFFF_FFFF == 0 {
             self.last_line = Some((value, u_star));
+            if let AxisMap::Linear { .. } = self.map {
+                self.run = self.interior_run(value >> 32, increasing);
+            }
         }
         self.next_col = self.col_past(u_star, increasing);
         Some(())
+    }
+
+    /// How many steps from checker line `line` on stay on interior lines
+    /// (strictly inside `±half`, as both ends of each step must be):
+    /// `n_max − line` rising, `line + n_max` falling, with `n_max` the
+    /// largest integer under `half`; 0 if `line` itself is not interior.
+    fn interior_run(&self, line: i64, increasing: bool) -> u32 {
+        let n_max = (self.half - 1) >> 32;
+        if line < -n_max || line > n_max {
+            return 0;
+        }
+        let run = if increasing {
+            n_max - line
+        } else {
+            line + n_max
+        };
+        u32::try_from(run).unwrap_or(u32::MAX)
     }
 
     /// The first column past a breakpoint at `u_star`: the first with
