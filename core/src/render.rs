@@ -25,6 +25,7 @@ use crate::vec3::V3;
 use crate::wide::mul_q32;
 use crate::{Scene, SceneError, LINE_PIXELS};
 use core::ops::Range;
+use core::slice;
 use embedded_graphics_core::pixelcolor::{BinaryColor, Rgb888};
 use embedded_graphics_core::prelude::*;
 use fixed::types::I32F32;
@@ -440,12 +441,29 @@ impl<const N: usize> Fast<N> {
                 Some((span, (first, end))) if first < end => {
                     let u0 = 2 * first as i32 + 1 - size.width as i32;
                     let at = (v, u0, end - first);
-                    *slot = Some(SphereRow {
-                        index,
-                        first,
-                        end,
-                        step: SphereStep::new(&silhouette.forms, polys, &span, at),
-                    });
+                    let step = SphereStep::new(&silhouette.forms, polys, &span, at);
+                    // The sphere's columns are those inside the silhouette,
+                    // so that the walk never needs the background under it;
+                    // a state outside the fast formats keeps the padded
+                    // span, which the exact path traces.
+                    let inside = step.as_ref().ok().map(|step| step.inside(end - first));
+                    *slot = match (step, inside) {
+                        (Ok(mut step), Some(Some((lo, hi)))) => (lo < hi).then(|| {
+                            step.skip(lo);
+                            SphereRow {
+                                index,
+                                first: first + lo,
+                                end: first + hi,
+                                step: Ok(step),
+                            }
+                        }),
+                        _ => Some(SphereRow {
+                            index,
+                            first,
+                            end,
+                            step: Err(Overflow),
+                        }),
+                    };
                 }
                 _ => {
                     polys.0.skip();
@@ -565,10 +583,12 @@ struct Steppers<const N: usize> {
     shadows: [Result<SpanRows, Overflow>; N],
 }
 
-/// A sphere on one row: its (padded) columns and its stepped state.
+/// A sphere on one row: its columns and its stepped state.
 #[derive(Clone, Copy, Debug)]
 struct SphereRow {
     index: usize,
+    /// The columns inside the silhouette; with `step` an `Err`, the padded
+    /// span's.
     first: u32,
     end: u32,
     /// `Err`: a value outside the fast formats; the exact path traces
@@ -738,24 +758,29 @@ impl<const N: usize> RowWalk<N> {
         let (mut background, mut background_end) = (Rgb888::BLACK, col);
         let (mut covered, mut cover_end) = (false, col);
         while col < cols.end {
-            if col >= background_end {
-                (background, background_end) = self.background(col);
-            }
             if col >= cover_end {
                 (covered, cover_end) = self.coverage(col);
             }
+            if covered {
+                // Every pixel here is inside a silhouette: the background
+                // does not show, and is looked up again only past them.
+                let end = cover_end.min(cols.end).max(col + 1);
+                let pixels = &mut buffer[(col - base) as usize..(end - base) as usize];
+                self.fill_spheres(renderer, col, row, pixels, colour);
+                col = end;
+                continue;
+            }
+            if col >= background_end {
+                (background, background_end) = self.background(col);
+            }
             let end = background_end.min(cover_end).min(cols.end).max(col + 1);
             let pixels = &mut buffer[(col - base) as usize..(end - base) as usize];
-            if !covered {
-                if uniform {
-                    fill_run(pixels, colour(background, col, row));
-                } else {
-                    for (pixel, c) in pixels.iter_mut().zip(col..end) {
-                        *pixel = colour(background, c, row);
-                    }
-                }
+            if uniform {
+                fill_run(pixels, colour(background, col, row));
             } else {
-                self.fill_spheres(renderer, col, row, pixels, background, colour);
+                for (pixel, c) in pixels.iter_mut().zip(col..end) {
+                    *pixel = colour(background, c, row);
+                }
             }
             col = end;
         }
@@ -806,15 +831,14 @@ impl<const N: usize> RowWalk<N> {
 
     /// Pixels from `col` on, inside the columns of one or more spheres
     /// (the same ones for all of them): each pixel takes the first sphere,
-    /// in power order, whose silhouette holds it, else `background`. Every
-    /// sphere whose columns these are steps once per pixel.
+    /// in power order, whose silhouette holds it. Every sphere whose
+    /// columns these are steps once per pixel.
     fn fill_spheres<C, F>(
         &mut self,
         renderer: &Renderer<N>,
         col: u32,
         row: u32,
         pixels: &mut [C],
-        background: Rgb888,
         colour: &F,
     ) where
         F: Fn(Rgb888, u32, u32) -> C,
@@ -848,14 +872,7 @@ impl<const N: usize> RowWalk<N> {
             else {
                 return;
             };
-            shade_run(
-                step,
-                &silhouette.colour,
-                pixels,
-                (col, row),
-                background,
-                colour,
-            );
+            shade_run(step, &silhouette.colour, pixels, (col, row), colour);
             return;
         }
         for (pixel, c) in pixels.iter_mut().zip(col..) {
@@ -873,7 +890,14 @@ impl<const N: usize> RowWalk<N> {
                     rgb = rgb.or_else(|| Some(silhouette.colour.rgb(n_dot_l)));
                 }
             }
-            *pixel = colour(rgb.unwrap_or(background), c, row);
+            match rgb {
+                Some(rgb) => *pixel = colour(rgb, c, row),
+                // Not reached: the columns are inside every active
+                // sphere's silhouette. Were they not, the pixel is traced.
+                None => renderer
+                    .exact
+                    .fill_cols(c..c + 1, row, slice::from_mut(pixel), colour),
+            }
         }
     }
 
@@ -893,26 +917,21 @@ impl<const N: usize> RowWalk<N> {
 }
 
 /// The pixel loop of one sphere over `pixels` (from column `col` of row
-/// `row`), out of line so that its state has the registers to itself.
+/// `row`), all inside its silhouette; out of line so that its state has
+/// the registers to itself.
 #[inline(never)]
 fn shade_run<C, F>(
     step: &mut SphereStep,
     shade: &QuickShade,
     pixels: &mut [C],
     (col, row): (u32, u32),
-    background: Rgb888,
     colour: &F,
 ) where
     F: Fn(Rgb888, u32, u32) -> C,
 {
     let (mut state, shade) = (*step, *shade);
-    // Each branch converts its own colour: through one join the packed
-    // `Rgb888` would be built and taken apart again for every pixel.
     for (pixel, c) in pixels.iter_mut().zip(col..) {
-        *pixel = match state.next() {
-            Some(n_dot_l) => colour(shade.rgb(n_dot_l), c, row),
-            None => colour(background, c, row),
-        };
+        *pixel = colour(shade.rgb(state.next_inside()), c, row);
     }
     *step = state;
 }

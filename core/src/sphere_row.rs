@@ -268,19 +268,67 @@ impl SphereStep {
         })
     }
 
+    /// The pixels of the next `pixels` that are inside the silhouette (those
+    /// [`next`](Self::next) gives a value for), `[lo, hi)` as offsets from
+    /// the current pixel; `None` if ξ would leave `i32` on the way.
+    ///
+    /// `ξ` is stepped by `d_ξ ≥ 0`, so it never falls and, without a wrap,
+    /// the pixels with `|ξ| ≤ 1` are one range: its ends are found by
+    /// stepping in from both ends of the span (the padding, a pixel or
+    /// two). The values are those `next` would test, so the range is exact.
+    pub fn inside(&self, pixels: u32) -> Option<(u32, u32)> {
+        if self.d_xi < 0 || pixels == 0 {
+            return (pixels == 0).then_some((0, 0));
+        }
+        let last =
+            (self.xi as i64).checked_add(mul_i64_i32(self.d_xi as i64, pixels as i32 - 1)?)?;
+        let last = i32::try_from(last).ok()?;
+        let limit = 1 << 28;
+        let (mut lo, mut xi) = (0, self.xi);
+        while lo < pixels && xi < -limit {
+            xi = xi.wrapping_add(self.d_xi);
+            lo += 1;
+        }
+        let (mut hi, mut xi) = (pixels, last);
+        while hi > lo && xi > limit {
+            xi = xi.wrapping_sub(self.d_xi);
+            hi -= 1;
+        }
+        Some((lo, hi))
+    }
+
+    /// Steps over `count` pixels.
+    pub fn skip(&mut self, count: u32) {
+        for _ in 0..count {
+            self.g.step();
+            self.a.step();
+            self.xi = self.xi.wrapping_add(self.d_xi);
+            self.k = self.k.wrapping_add(self.d_k);
+        }
+    }
+
     /// `n·L` (Q30) at the current pixel if it is inside the silhouette,
     /// then steps to the next pixel.
     #[inline(always)]
     pub fn next(&mut self) -> Option<i32> {
+        if self.xi.unsigned_abs() > 1 << 28 {
+            self.skip(1);
+            return None;
+        }
+        Some(self.next_inside())
+    }
+
+    /// [`next`](Self::next) for a pixel known to be inside (one of
+    /// [`inside`](Self::inside)'s range).
+    #[inline(always)]
+    pub fn next_inside(&mut self) -> i32 {
         let xi = self.xi.unsigned_abs();
         let k = self.k;
         let g = self.g.step();
         let a = self.a.step();
         self.xi = self.xi.wrapping_add(self.d_xi);
         self.k = self.k.wrapping_add(self.d_k);
-        if xi > 1 << 28 {
-            return None;
-        }
+        debug_assert!(xi <= 1 << 28, "next_inside outside the silhouette");
         let xi = xi << 2; // Q30
         let root = if xi <= CIRCLE_LIMIT_Q30 {
             circle(xi)
@@ -297,6 +345,6 @@ impl SphereStep {
         // num/A: num (Q30, |num| < 2³¹) times 1/A to 16 bits (Q16), within
         // 2⁻¹⁶ relative: Q30 again.
         let inv_a = recip_near(a as u32) >> 15;
-        Some(mul_q16(num, inv_a))
+        mul_q16(num, inv_a)
     }
 }
