@@ -322,3 +322,73 @@ impl Axis {
         self.map.crossing(value, self.offset_positive)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{Axis, AxisMap};
+
+    /// The walk with interior steps (`run`) against the same walk made by
+    /// `settle` alone at every breakpoint: the same cells, sides and
+    /// columns, breakpoint after breakpoint.
+    #[test]
+    fn interior_steps_walk_as_settle_does() {
+        let mut seed: u64 = 0x9E37_79B9_7F4A_7C15;
+        let mut random = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        let (mut steps, mut interior_steps) = (0, 0);
+        for case in 0..5_000 {
+            let width = 240;
+            // x from −16 to 16 across the row, either way; cells of 2 to
+            // 100 pixels; a table of half-size 0.5 to 12.
+            let slope = (random() % (1 << 32)) as i64 * if case % 2 == 0 { 1 } else { -1 } / 8;
+            if slope == 0 {
+                continue;
+            }
+            let u_step = ((1i128 << 64) / slope as i128) as i64;
+            let c = (random() % (32 << 32)) as i64 - (16 << 32);
+            let half = (random() % (12 << 32)) as i64 + (1 << 31);
+            let half = if case % 5 == 0 {
+                half & !0xFFFF_FFFF
+            } else {
+                half
+            }
+            .max(1 << 31);
+            let map = AxisMap::Linear { c, slope, u_step };
+            let (Some(mut fast), Some(mut slow)) = (
+                Axis::new(map, true, half, width, 0),
+                Axis::new(map, true, half, width, 0),
+            ) else {
+                continue;
+            };
+            slow.run = 0;
+            while fast.next_col < width {
+                assert_eq!(
+                    (fast.floor, fast.inside, fast.next_col),
+                    (slow.floor, slow.inside, slow.next_col),
+                    "case {case}"
+                );
+                let (a, b) = (fast.advance(), slow.advance());
+                slow.run = 0;
+                assert_eq!(a.is_some(), b.is_some());
+                if a.is_none() {
+                    break;
+                }
+                steps += 1;
+                interior_steps += u32::from(fast.stale);
+            }
+            assert_eq!(
+                (fast.floor, fast.inside, fast.next_col),
+                (slow.floor, slow.inside, slow.next_col)
+            );
+        }
+        assert!(steps > 10_000, "only {steps} breakpoints walked");
+        assert!(
+            interior_steps > 5_000,
+            "only {interior_steps} interior steps"
+        );
+    }
+}

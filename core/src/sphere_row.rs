@@ -348,3 +348,58 @@ impl SphereStep {
         mul_q16(num, inv_a)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::SphereStep;
+
+    /// Whether `next` would give a value at the current pixel: its test.
+    fn is_inside(step: &SphereStep) -> bool {
+        step.xi.unsigned_abs() <= 1 << 28
+    }
+
+    #[test]
+    fn inside_is_the_range_next_gives_values_for() {
+        let mut seed: u32 = 0x9E37_79B9;
+        let mut random = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 17;
+            seed ^= seed << 5;
+            seed
+        };
+        let mut cases = 0;
+        while cases < 20_000 {
+            // ξ from −8 to 8 (Q28), steps from tiny to 2 (the ρ ≥ 1/2 limit
+            // is a step of 4), rows of up to 300 pixels; and the ends.
+            let xi = (random() as i32) >> 1;
+            let d_xi = (random() >> (2 + random() % 20)) as i32;
+            let pixels = random() % 300;
+            let step = SphereStep {
+                xi: if cases % 7 == 0 { -(1 << 28) } else { xi },
+                d_xi,
+                ..SphereStep::default()
+            };
+            let Some((lo, hi)) = step.inside(pixels) else {
+                // Only where ξ would leave i32 on the way.
+                let last = step.xi as i64 + step.d_xi as i64 * (pixels as i64 - 1);
+                assert!(last > i32::MAX as i64, "{step:?} {pixels}");
+                continue;
+            };
+            assert!(lo <= hi && hi <= pixels);
+            let mut walked = step;
+            for n in 0..pixels {
+                assert_eq!(
+                    is_inside(&walked),
+                    (lo..hi).contains(&n),
+                    "{step:?}, {pixels} pixels: pixel {n} against [{lo}, {hi})"
+                );
+                walked.skip(1);
+            }
+            // `skip(n)` is n single steps.
+            let mut skipped = step;
+            skipped.skip(pixels);
+            assert_eq!(skipped.xi, walked.xi);
+            cases += 1;
+        }
+    }
+}
