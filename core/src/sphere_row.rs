@@ -156,6 +156,9 @@ pub(crate) struct PolyRows {
     c0: i64,
     d_c0: i64,
     dd_c0: i64,
+    /// Rows skipped but not yet stepped over: most rows miss the sphere,
+    /// and [`PolyRows::catch_up`] steps over them in one go when it is met.
+    pending: u32,
 }
 
 impl PolyRows {
@@ -184,14 +187,16 @@ impl PolyRows {
             // difference is 8·vv.
             d_c0: q57(form.vv * (4 - 4 * v) - 2 * form.v),
             dd_c0: q57(8 * form.vv),
+            pending: 0,
         }
     }
 
     /// This row's value, first and second difference (steps of 2 in `u`)
     /// at `u0` (Q57, modulo 2⁶⁴), then a step to the next row.
     fn next(&mut self, u0: i32) -> (i64, i64, i64) {
+        self.catch_up();
         let (c2, c1, c0) = (self.c2, self.c1, self.c0);
-        self.skip();
+        self.step();
         // Horner: two products for the value and the difference.
         let c2_u0 = mul_wrapping(c2, u0);
         let value = mul_wrapping(c2_u0.wrapping_add(c1), u0).wrapping_add(c0);
@@ -203,11 +208,37 @@ impl PolyRows {
         (value, first, c2.wrapping_mul(8))
     }
 
-    /// A step to the next row without evaluating.
+    /// A step to the next row without evaluating (made when next needed).
     pub fn skip(&mut self) {
+        self.pending = self.pending.saturating_add(1);
+    }
+
+    /// One step to the next row.
+    fn step(&mut self) {
         self.c1 = self.c1.wrapping_add(self.d_c1);
         self.c0 = self.c0.wrapping_add(self.d_c0);
         self.d_c0 = self.d_c0.wrapping_add(self.dd_c0);
+    }
+
+    /// The `pending` steps at once, modulo 2⁶⁴ as they are one by one:
+    /// after `k` steps `c1 + k·d_c1`, `c0 + k·d_c0 + k(k − 1)/2·dd_c0` and
+    /// `d_c0 + k·dd_c0`. A few steps are cheaper made one by one.
+    fn catch_up(&mut self) {
+        let k = core::mem::take(&mut self.pending);
+        if !(4..=1 << 15).contains(&k) {
+            for _ in 0..k {
+                self.step();
+            }
+            return;
+        }
+        // k ≤ 2¹⁵, so k(k − 1)/2 < 2³¹: both fit an i32.
+        let (k, pairs) = (k as i32, (k * (k - 1) / 2) as i32);
+        self.c1 = self.c1.wrapping_add(mul_wrapping(self.d_c1, k));
+        self.c0 = self
+            .c0
+            .wrapping_add(mul_wrapping(self.d_c0, k))
+            .wrapping_add(mul_wrapping(self.dd_c0, pairs));
+        self.d_c0 = self.d_c0.wrapping_add(mul_wrapping(self.dd_c0, k));
     }
 }
 
@@ -351,11 +382,44 @@ impl SphereStep {
 
 #[cfg(test)]
 mod tests {
-    use super::SphereStep;
+    use super::{PolyRows, SphereStep};
 
     /// Whether `next` would give a value at the current pixel: its test.
     fn is_inside(step: &SphereStep) -> bool {
         step.xi.unsigned_abs() <= 1 << 28
+    }
+
+    #[test]
+    fn catch_up_is_the_steps_one_by_one() {
+        let mut seed: u64 = 0x9E37_79B9_7F4A_7C15;
+        let mut random = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed as i64
+        };
+        for k in (0..40).chain([1000, 1 << 15, (1 << 15) + 1, 70_000]) {
+            let start = PolyRows {
+                c2: random(),
+                c1: random(),
+                d_c1: random(),
+                c0: random(),
+                d_c0: random(),
+                dd_c0: random(),
+                pending: 0,
+            };
+            let (mut lazy, mut eager) = (start, start);
+            for _ in 0..k {
+                lazy.skip();
+                eager.step();
+            }
+            lazy.catch_up();
+            assert_eq!(
+                (lazy.c1, lazy.c0, lazy.d_c0, lazy.pending),
+                (eager.c1, eager.c0, eager.d_c0, 0),
+                "{k} rows"
+            );
+        }
     }
 
     #[test]
