@@ -15,7 +15,8 @@
 
 use crate::lut::{mul_hi, recip, rim};
 use crate::wide::{
-    bit_length_u128, mul_i128_i64_q32, mul_i64_i32, mul_i64_wide, mul_q32, mul_u32_wide,
+    bit_length_u128, div_u128_to_u64, mul_i128_i64_q32, mul_i64_i32, mul_i64_wide, mul_q32,
+    mul_u32_wide,
 };
 
 /// A linear form `c + u·du + v·dv` over the pixel grid, Q32.
@@ -358,11 +359,12 @@ pub(crate) fn ratio_q32(num: i128, den: i128) -> Option<i64> {
         (num, den)
     };
     if let Some(scaled) = num.checked_mul(1 << 32) {
-        // One division: ⌊num·2³²/den⌋ (den > 0).
+        // One division: ⌊num·2³²/den⌋ (den > 0), ⌊x⌋ = −⌈−x⌉ below 0.
         let quotient = if scaled >= 0 {
-            scaled / den
+            div_u128_to_u64(scaled as u128, den as u128)? as i128
         } else {
-            -((-scaled + den - 1) / den)
+            let magnitude = scaled.checked_neg()?.checked_add(den - 1)?;
+            -(div_u128_to_u64(magnitude as u128, den as u128)? as i128)
         };
         return i64::try_from(quotient).ok();
     }
