@@ -192,7 +192,7 @@ pub(crate) fn div_u128_to_u64(x: u128, d: u128) -> Option<u64> {
     // `d << shift` has the bit length of x: no overflow.
     let mut divisor = d << shift;
     let (mut rest, mut quotient) = (x, 0u64);
-    for _ in 0..=shift {
+    for _ in 0..shift + 1 {
         quotient <<= 1;
         if let Some(less) = rest.checked_sub(divisor) {
             rest = less;
