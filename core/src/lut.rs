@@ -214,8 +214,14 @@ pub(crate) fn recip_u64(d: u64) -> u64 {
         return u64::MAX;
     }
     let zeros = 64 - bit_length_u64(d);
-    let scaled = d << zeros; // m = scaled/2⁶³ in [1, 2)
-    let m31 = (scaled >> 32) as u32; // m in Q31
+    // m = (d << zeros)/2⁶³ in [1, 2), its top word m31 in Q31 (by 32-bit
+    // shifts: a 64-bit shift by a variable is a library call on a M0).
+    let (high, low) = ((d >> 32) as u32, d as u32);
+    let m31 = match zeros {
+        0 => high,
+        1..=31 => high << zeros | low >> (32 - zeros),
+        _ => low << (zeros - 32),
+    };
     let y0 = recip(m31 >> 1); // 1/m in Q31, within 1.2·10⁻⁶
 
     // y1 = y0·(2 − m·y0): m·y0 is Q62, within 2⁴³ of 2⁶².
@@ -224,10 +230,14 @@ pub(crate) fn recip_u64(d: u64) -> u64 {
     let small = error >> 20;
     let magnitude = mul_u32_wide(small.unsigned_abs() as u32, y0) as i64;
     let correction = if small < 0 { -magnitude } else { magnitude };
-    let y1 = (y0 as i64 + (correction >> 42)) as u64;
-    // 2⁶²/d = (1/m)·2^(zeros − 1) = y1·2^(zeros − 32).
-    let quotient = ((y1 as u128) << zeros) >> 32;
-    quotient.min(u64::MAX as u128) as u64
+    // y0 ≤ 2³¹ and the correction is far smaller: y1 < 2³².
+    let y1 = (y0 as i64 + (correction >> 42)) as u32;
+    // 2⁶²/d = (1/m)·2^(zeros − 1) = ⌊y1·2^(zeros − 32)⌋, under 2⁶³.
+    match zeros {
+        0 => 0,
+        1..=31 => (y1 >> (32 - zeros)) as u64,
+        _ => (y1 as u64) << (zeros - 32),
+    }
 }
 
 #[cfg(test)]
