@@ -123,11 +123,18 @@ pub(crate) struct Axis {
     last_line: Option<(i64, i64)>,
     /// How many more breakpoints are interior checker lines whose next one
     /// is interior too (linear map only): [`Axis::advance`] steps over each
-    /// by one addition, updating only `floor`, the `u*` in `last_line` and
-    /// `next_col`.
+    /// by one addition, updating only `floor`, `pos` and `next_col`.
     run: u32,
-    /// `probe`, `next_value` and the line in `last_line` lag behind `floor`
-    /// after such steps; [`Axis::sync`] rebuilds them from it.
+    /// While `run` lasts: the next line's `u*` plus `bias`, so that
+    /// `next_col` is `pos >> 33` (below 0, column 0), and its step per line
+    /// (`±u_step`, as `u` runs on).
+    pos: i64,
+    pos_step: i64,
+    /// `(W − 1)·2³² + 2³³`, less one where x rises (so odd): [`Axis::col_past`]
+    /// as one shift (`⌈(u + W − 1)/2⌉`, or `⌊(u + W − 1)/2⌋ + 1`).
+    bias: i64,
+    /// `probe`, `next_value` and `last_line` lag behind `floor` and `pos`
+    /// after such steps; [`Axis::sync`] rebuilds them.
     stale: bool,
 }
 
@@ -153,6 +160,9 @@ impl Axis {
             next_value: 0,
             last_line: None,
             run: 0,
+            pos: 0,
+            pos_step: 0,
+            bias: 0,
             stale: false,
         };
         axis.reset(map, offset_positive, half, width, first_col)?;
@@ -181,27 +191,28 @@ impl Axis {
     }
 
     /// Steps over the next breakpoint (call when `next_col` is reached).
+    // (Out of line: inlined into the row walk, it costs the walk more in
+    // registers than the call.)
+    #[inline(never)]
     pub fn advance(&mut self) -> Option<()> {
-        let increasing = self.increasing?;
-        if let (true, AxisMap::Linear { u_step, .. }, Some((_, u_line))) =
-            (self.run > 0, self.map, self.last_line)
-        {
+        if let (true, Some(pos)) = (self.run > 0, self.pos.checked_add(self.pos_step)) {
             // From a checker line to the next, both strictly inside the
             // table: what `settle` would find, by one addition.
-            let u_next = if increasing {
-                u_line.checked_add(u_step)
-            } else {
-                u_line.checked_sub(u_step)
-            };
-            if let Some(u_next) = u_next {
-                self.run -= 1;
-                self.floor += if increasing { 1 } else { -1 };
-                self.last_line = Some((0, u_next));
-                self.stale = true;
-                self.next_col = self.col_past(u_next, increasing);
-                return Some(());
-            }
+            self.run -= 1;
+            self.floor += if self.bias & 1 == 0 { -1 } else { 1 };
+            self.pos = pos;
+            self.next_col = if pos < 0 { 0 } else { (pos >> 33) as u32 };
+            self.stale = true;
+            return Some(());
         }
+        self.advance_by_settle()
+    }
+
+    /// [`Axis::advance`] past the interior steps: the probe just past the
+    /// breakpoint, settled.
+    #[inline(never)]
+    fn advance_by_settle(&mut self) -> Option<()> {
+        let increasing = self.increasing?;
         self.sync(increasing);
         self.probe = if increasing {
             self.next_value.checked_add(1)?
@@ -228,9 +239,7 @@ impl Axis {
         self.probe = probe;
         self.inside = true;
         self.next_value = next;
-        if let Some((_, u_line)) = self.last_line {
-            self.last_line = Some((next, u_line));
-        }
+        self.last_line = Some((next, self.pos - self.bias));
     }
 
     /// Sets `floor`, `inside` and the next breakpoint from `probe`.
@@ -272,8 +281,17 @@ impl Axis {
         };
         if value & 0xFFFF_FFFF == 0 {
             self.last_line = Some((value, u_star));
-            if let AxisMap::Linear { .. } = self.map {
-                self.run = self.interior_run(value >> 32, increasing);
+            if let AxisMap::Linear { u_step, .. } = self.map {
+                self.bias = (((self.width as i64) - 1) << 32) + (1 << 33) - i64::from(increasing);
+                let step = if increasing {
+                    Some(u_step)
+                } else {
+                    u_step.checked_neg()
+                };
+                if let (Some(step), Some(pos)) = (step, u_star.checked_add(self.bias)) {
+                    self.run = self.interior_run(value >> 32, increasing);
+                    (self.pos, self.pos_step) = (pos, step);
+                }
             }
         }
         self.next_col = self.col_past(u_star, increasing);

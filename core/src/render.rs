@@ -15,7 +15,8 @@
 use crate::checker::{Axis, AxisMap};
 use crate::color::{QuickShade, Scaled255};
 use crate::conic::{
-    first_col_at, last_col_at, ratio_q32, recip_scaled, Conic, Lin, Overflow, SpanRows, Spans,
+    first_col_at, last_col_at, ratio_q32, recip_scaled, Conic, Lin, Overflow, RowSpan, SpanRows,
+    Spans,
 };
 use crate::exact::ExactRenderer;
 use crate::isqrt::isqrt_u128_top;
@@ -436,40 +437,7 @@ impl<const N: usize> Fast<N> {
                 failed = true;
                 None
             });
-            let cols = span.map(|span| (span, span.cols(size.width, 1)));
-            match cols {
-                Some((span, (first, end))) if first < end => {
-                    let u0 = 2 * first as i32 + 1 - size.width as i32;
-                    let at = (v, u0, end - first);
-                    let step = SphereStep::new(&silhouette.forms, polys, &span, at);
-                    // The sphere's columns are those inside the silhouette,
-                    // so that the walk never needs the background under it;
-                    // a state outside the fast formats keeps the padded
-                    // span, which the exact path traces.
-                    let inside = step.as_ref().ok().map(|step| step.inside(end - first));
-                    *slot = match (step, inside) {
-                        (Ok(mut step), Some(Some((lo, hi)))) => (lo < hi).then(|| {
-                            step.skip(lo);
-                            SphereRow {
-                                index,
-                                first: first + lo,
-                                end: first + hi,
-                                step: Ok(step),
-                            }
-                        }),
-                        _ => Some(SphereRow {
-                            index,
-                            first,
-                            end,
-                            step: Err(Overflow),
-                        }),
-                    };
-                }
-                _ => {
-                    polys.0.skip();
-                    polys.1.skip();
-                }
-            }
+            *slot = sphere_row(index, &silhouette.forms, polys, span, (v, size.width));
         }
         if failed {
             return None;
@@ -497,6 +465,55 @@ impl<const N: usize> Fast<N> {
             _ => {}
         }
         Some(())
+    }
+}
+
+/// A sphere's state on row `v` from its span there (`None`: the sphere
+/// is not on the row, and its forms step over it); steps `polys` to the
+/// next row. Out of line: inlined, its state crowded the registers of the
+/// row's other set-up.
+#[inline(never)]
+fn sphere_row(
+    index: usize,
+    forms: &SphereForms,
+    polys: &mut (PolyRows, PolyRows),
+    span: Option<RowSpan>,
+    (v, width): (i32, u32),
+) -> Option<SphereRow> {
+    let cols = span.map(|span| (span, span.cols(width, 1)));
+    match cols {
+        Some((span, (first, end))) if first < end => {
+            let u0 = 2 * first as i32 + 1 - width as i32;
+            let at = (v, u0, end - first);
+            let step = SphereStep::new(forms, polys, &span, at);
+            // The sphere's columns are those inside the silhouette, so that
+            // the walk never needs the background under it; a state outside
+            // the fast formats keeps the padded span, which the exact path
+            // traces.
+            let inside = step.as_ref().ok().map(|step| step.inside(end - first));
+            match (step, inside) {
+                (Ok(mut step), Some(Some((lo, hi)))) => (lo < hi).then(|| {
+                    step.skip(lo);
+                    SphereRow {
+                        index,
+                        first: first + lo,
+                        end: first + hi,
+                        step: Ok(step),
+                    }
+                }),
+                _ => Some(SphereRow {
+                    index,
+                    first,
+                    end,
+                    step: Err(Overflow),
+                }),
+            }
+        }
+        _ => {
+            polys.0.skip();
+            polys.1.skip();
+            None
+        }
     }
 }
 
