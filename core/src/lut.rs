@@ -138,7 +138,7 @@ pub(crate) fn recip(a_q30: u32) -> u32 {
 /// [`recip`] without its clamp, for the pixel loop: exact as `recip` for
 /// `a ∈ [1, 2)`, and `1` (2³¹) for an `a` a little under 1, which wraps to
 /// an index past the table. (The renderer keeps `A = D·D` under
-/// `2 − 2⁻¹⁶` on the frame and its stepping within 2⁻²¹ of it, so nothing
+/// `2 − 2⁻¹²` on the frame and its stepping within 2⁻²¹ of it, so nothing
 /// at or over 2 comes here.)
 #[inline(always)]
 pub(crate) fn recip_near(a_q30: u32) -> u32 {
@@ -182,29 +182,6 @@ pub(crate) fn mul_hi_pieces(a: i32, b: u32) -> i32 {
         .wrapping_add(carry as i32)
 }
 
-/// `⌊a·b/2¹⁶⌋` for `|a| < 2³¹` with `|a >> 16| < 2¹⁵`, and `b ≤ 2¹⁶`, exactly,
-/// from two 16-bit products: `a = a_hi·2¹⁶ + a_lo` gives
-/// `a·b/2¹⁶ = a_hi·b + a_lo·b/2¹⁶`, where `a_hi·b < 2³¹` and
-/// `a_lo·b < 2³²`. Half the work of [`mul_hi`], for a `b` of 16 bits
-/// (the hardware's long multiply where there is one).
-#[inline(always)]
-pub(crate) fn mul_q16(a: i32, b: u32) -> i32 {
-    #[cfg(fixray_mul32)]
-    return mul_q16_pieces(a, b);
-    #[cfg(not(fixray_mul32))]
-    return ((a as i64 * b as i64) >> 16) as i32;
-}
-
-/// [`mul_q16`] from two 16-bit products (`fixray_mul32`).
-// (Compiled where used, and for its test on the host.)
-#[cfg(any(fixray_mul32, test))]
-#[inline(always)]
-pub(crate) fn mul_q16_pieces(a: i32, b: u32) -> i32 {
-    let high = (a >> 16).wrapping_mul(b as i32);
-    let low = ((a as u32 & 0xFFFF) * b) >> 16;
-    high.wrapping_add(low as i32)
-}
-
 /// `2⁶²/d` for `d ≥ 1`, within 2⁻³⁰ relative (plus two units): [`recip`]'s table for
 /// the top bits of `d`, then one Newton step. A 64-bit division is a
 /// library loop of some 500 instructions on a Cortex-M0; this is about 60.
@@ -242,9 +219,7 @@ pub(crate) fn recip_u64(d: u64) -> u64 {
 
 #[cfg(test)]
 mod tests {
-    use super::{
-        circle, mul_hi_pieces, mul_q16_pieces, recip, recip_near, recip_u64, rim, CIRCLE_LIMIT_Q30,
-    };
+    use super::{circle, mul_hi_pieces, recip, recip_near, recip_u64, rim, CIRCLE_LIMIT_Q30};
 
     const Q30: f64 = (1u64 << 30) as f64;
     const Q31: f64 = (1u64 << 31) as f64;
@@ -340,12 +315,6 @@ mod tests {
             let a = (seed as i32) >> (seed >> 59);
             let b = (seed >> 32) as u32;
             assert_eq!(mul_hi_pieces(a, b), ((a as i64 * b as i64) >> 32) as i32);
-            // mul_q16's domain: |a >> 16| < 2¹⁵, b ≤ 2¹⁶.
-            let b16 = b >> 16;
-            assert_eq!(
-                mul_q16_pieces(a, b16),
-                ((a as i64 * b16 as i64) >> 16) as i32
-            );
         }
     }
 }

@@ -221,8 +221,9 @@ impl<const N: usize> Fast<N> {
         let a = Conic::product(&d[0], &d[0])?
             .add(&Conic::product(&d[1], &d[1])?)?
             .add(&Conic::product(&d[2], &d[2])?)?;
-        // The pixel loop keeps A = D·D in [1, 2) (its 1/A table, with
-        // 2⁻¹⁶ to spare for its stepping); A is convex, so its largest
+        // The pixel loop keeps A = D·D in [1, 2) (its 1/A table), with 2⁻¹²
+        // to spare: A·n·L and the chord stay under 2 in size though each is
+        // within 1.1·10⁻⁴ (sphere_row.rs). A is convex, so its largest
         // value is at a corner.
         let (w, h) = (exact.size.width as i128, exact.size.height as i128);
         for (u, v) in [
@@ -232,7 +233,7 @@ impl<const N: usize> Fast<N> {
             (w - 1, h - 1),
         ] {
             let at = a.uu * u * u + a.uv * u * v + a.vv * v * v + a.u * u + a.v * v + a.c;
-            if at >= (2 << 64) - (1 << 48) {
+            if at >= (2 << 64) - (1 << 52) {
                 return None;
             }
         }

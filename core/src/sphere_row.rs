@@ -31,23 +31,29 @@
 //!   1.6·10⁻⁵ relative, but a root near 0 moves by up to `√(2·e_ξ)` (the
 //!   slope is unbounded at the silhouette): that is the pixels within about
 //!   `e_ξ·ρ` of the edge.
-//! - The chord `k·√(1 − ξ²)`: `|k| ≤ A < 2` (`k/A` is half the central
-//!   chord's component along `L`, over `r`), the root cut to 16 bits, so
-//!   within `2·(e_root + 2⁻¹⁶) + (n + 2)·2⁻²⁹`, about 4.4·10⁻⁵.
-//! - The quotient: `1/A` cut to 16 bits (2⁻¹⁶ plus the table's 1.2·10⁻⁶)
-//!   times `|num| ≤ A < 2`: within 3.3·10⁻⁵.
+//! - The chord `k·√(1 − ξ²)`, one 32-bit product of both cut to Q15:
+//!   `|k| ≤ √(A_m·A) < 2` (`A_m`: `A` at `u = m`; at `u = m`, `k/A` is half
+//!   the central chord's component along `L`, over `r`), so within
+//!   `2·e_root + 2⁻¹⁵ + 2·2⁻¹⁵ + (n + 2)·2⁻²⁹`, about 1.1·10⁻⁴.
+//! - The quotient, one product of `num` and `1/A` both cut to Q15:
+//!   `|num| ≤ A < 2` and `1/A ≤ 1` (the table within 1.2·10⁻⁶), so within
+//!   `2⁻¹⁵ + 2·(2⁻¹⁵ + 1.2·10⁻⁶)`, about 9.4·10⁻⁵.
 //!
-//! Away from the rim that is 7.8·10⁻⁵ in `n·L`. The shading then cuts `n·L`
+//! Away from the rim that is 2.0·10⁻⁴ in `n·L`. The shading then cuts `n·L`
 //! to Q15 (3.1·10⁻⁵) and scales it by at most 255, and
 //! [`QuickShade`](crate::color) adds its own 0.01: each channel is within
-//! 0.04 of a step of the exact value before rounding, so no sphere pixel
+//! 0.07 of a step of the exact value before rounding, so no sphere pixel
 //! away from the rim can be more than one step off, and one rounds
-//! differently only where the exact channel is within 0.04 of a half. The
-//! accuracy tests measure the outcome (`tests/tests/accuracy.rs`: 99.98 %
-//! of the 240×240 frame exact, none more than one step off).
+//! differently only where the exact channel is within 0.07 of a half (and
+//! then, in Rgb565, only where that moves it across a 5- or 6-bit step).
+//! The accuracy tests measure the outcome (`tests/tests/accuracy.rs`:
+//! 99.98 % of the 240×240 frame exact in Rgb565, none more than one step
+//! off). Products of 16-bit pieces kept `n·L` within 7.8·10⁻⁵ at two more
+//! products a pixel (about 1.8 instructions per frame pixel on a M0); in
+//! the frame that changed one pixel.
 
 use crate::conic::{Conic, Lin, Overflow, RowSpan};
-use crate::lut::{circle, mul_hi, mul_q16, recip_near, recip_u64, rim, CIRCLE_LIMIT_Q30};
+use crate::lut::{circle, mul_hi, recip_near, recip_u64, rim, CIRCLE_LIMIT_Q30};
 use crate::wide::{mul_i64_i32, mul_q32, mul_wrapping};
 
 /// The per-frame forms of one sphere that the row set-up needs.
@@ -369,14 +375,16 @@ impl SphereStep {
             let xi_sq = (mul_hi(xi as i32, xi << 1) as u32) << 1; // Q29 · Q31 → Q30
             rim((1 << 30) - xi_sq)
         };
-        // k·root in Q30: k (Q29, |k| < 4) times root to 16 bits (Q16,
-        // ≤ 2¹⁶), two 16-bit products (`mul_q16`), within |k|·2⁻¹⁶.
-        let chord = mul_q16(k, root >> 14) << 1;
+        // k·root in Q30 by one 32-bit product: k to Q15 (|k| < 2, so under
+        // 2¹⁶ in size) times root to Q15 (≤ 2¹⁵), under 2³¹: within 2⁻¹⁵
+        // for k's cut and |k|·2⁻¹⁵ for the root's.
+        let chord = (k >> 14).wrapping_mul((root >> 15) as i32);
         let num = g.wrapping_sub(chord);
-        // num/A: num (Q30, |num| < 2³¹) times 1/A to 16 bits (Q16), within
-        // 2⁻¹⁶ relative: Q30 again.
-        let inv_a = recip_near(a as u32) >> 15;
-        mul_q16(num, inv_a)
+        // num/A in Q30 by one product: num to Q15 (|num| ≤ A·|n·L| < 2,
+        // under 2¹⁶) times 1/A to Q15 (≤ 2¹⁵): within 2⁻¹⁵ for num's cut and
+        // |num|·2⁻¹⁵ for 1/A's.
+        let inv_a = recip_near(a as u32) >> 16;
+        (num >> 15).wrapping_mul(inv_a as i32)
     }
 }
 
