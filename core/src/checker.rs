@@ -344,19 +344,14 @@ impl Axis {
 #[cfg(test)]
 mod tests {
     use super::{Axis, AxisMap};
+    use crate::xorshift::xorshift64;
 
     /// The walk with interior steps (`run`) against the same walk made by
     /// `settle` alone at every breakpoint: the same cells, sides and
     /// columns, breakpoint after breakpoint.
     #[test]
     fn interior_steps_walk_as_settle_does() {
-        let mut seed: u64 = 0x9E37_79B9_7F4A_7C15;
-        let mut random = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            seed
-        };
+        let mut random = xorshift64(0x9E37_79B9_7F4A_7C15);
         let (mut steps, mut interior_steps) = (0, 0);
         for case in 0..5_000 {
             let width = 240;

@@ -57,6 +57,8 @@ pub mod trig;
 pub mod variants;
 mod vec3;
 mod wide;
+#[cfg(test)]
+mod xorshift;
 
 pub use camera::Camera;
 pub use color::Rgb;

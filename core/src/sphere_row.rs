@@ -391,6 +391,7 @@ impl SphereStep {
 #[cfg(test)]
 mod tests {
     use super::{PolyRows, SphereStep};
+    use crate::xorshift::{xorshift32, xorshift64};
 
     /// Whether `next` would give a value at the current pixel: its test.
     fn is_inside(step: &SphereStep) -> bool {
@@ -399,12 +400,9 @@ mod tests {
 
     #[test]
     fn catch_up_is_the_steps_one_by_one() {
-        let mut seed: u64 = 0x9E37_79B9_7F4A_7C15;
-        let mut random = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            seed as i64
+        let mut random = {
+            let mut next = xorshift64(0x9E37_79B9_7F4A_7C15);
+            move || next() as i64
         };
         for k in (0..40).chain([1000, 1 << 15, (1 << 15) + 1, 70_000]) {
             let start = PolyRows {
@@ -432,13 +430,7 @@ mod tests {
 
     #[test]
     fn inside_is_the_range_next_gives_values_for() {
-        let mut seed: u32 = 0x9E37_79B9;
-        let mut random = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 17;
-            seed ^= seed << 5;
-            seed
-        };
+        let mut random = xorshift32(0x9E37_79B9);
         let mut cases = 0;
         while cases < 20_000 {
             // ξ from −8 to 8 (Q28), steps from tiny to 2 (the ρ ≥ 1/2 limit

@@ -227,6 +227,7 @@ mod tests {
         bit_length_u128, bit_length_u32, bit_length_u64, div_u128_to_u64, mul_i128_i64_q32,
         mul_i64_i32, mul_i64_wide, mul_q32, mul_u32_pieces, mul_u32_wide, mul_wrapping,
     };
+    use crate::xorshift::xorshift64;
 
     fn xorshift(seed: &mut u64) -> u64 {
         *seed ^= *seed << 13;
@@ -287,13 +288,7 @@ mod tests {
 
     #[test]
     fn div_u128_to_u64_is_the_quotient_or_none() {
-        let mut seed: u64 = 0x9E37_79B9_7F4A_7C15;
-        let mut random = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            seed
-        };
+        let mut random = xorshift64(0x9E37_79B9_7F4A_7C15);
         let wide = |random: &mut dyn FnMut() -> u64| {
             let value = (random() as u128) << 64 | random() as u128;
             value >> (random() % 128)
