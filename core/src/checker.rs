@@ -125,14 +125,11 @@ pub(crate) struct Axis {
     /// is interior too (linear map only): [`Axis::advance`] steps over each
     /// by one addition, updating only `floor`, `pos` and `next_col`.
     run: u32,
-    /// While `run` lasts: the next line's `u*` plus `bias`, so that
+    /// While `run` lasts: the next line's `u*` plus [`Axis::bias`], so that
     /// `next_col` is `pos >> 33` (below 0, column 0), and its step per line
     /// (`±u_step`, as `u` runs on).
     pos: i64,
     pos_step: i64,
-    /// `(W − 1)·2³² + 2³³`, less one where x rises (so odd): [`Axis::col_past`]
-    /// as one shift (`⌈(u + W − 1)/2⌉`, or `⌊(u + W − 1)/2⌋ + 1`).
-    bias: i64,
     /// `probe`, `next_value` and `last_line` lag behind `floor` and `pos`
     /// after such steps; [`Axis::sync`] rebuilds them.
     stale: bool,
@@ -162,7 +159,6 @@ impl Axis {
             run: 0,
             pos: 0,
             pos_step: 0,
-            bias: 0,
             stale: false,
         };
         axis.reset(map, offset_positive, half, width, first_col)?;
@@ -199,7 +195,7 @@ impl Axis {
             // From a checker line to the next, both strictly inside the
             // table: what `settle` would find, by one addition.
             self.run -= 1;
-            self.floor += if self.bias & 1 == 0 { -1 } else { 1 };
+            self.floor += if self.increasing == Some(true) { 1 } else { -1 };
             self.pos = pos;
             self.next_col = if pos < 0 { 0 } else { (pos >> 33) as u32 };
             self.stale = true;
@@ -239,7 +235,7 @@ impl Axis {
         self.probe = probe;
         self.inside = true;
         self.next_value = next;
-        self.last_line = Some((next, self.pos - self.bias));
+        self.last_line = Some((next, self.pos - self.bias(increasing)));
     }
 
     /// Sets `floor`, `inside` and the next breakpoint from `probe`.
@@ -282,13 +278,13 @@ impl Axis {
         if value & 0xFFFF_FFFF == 0 {
             self.last_line = Some((value, u_star));
             if let AxisMap::Linear { u_step, .. } = self.map {
-                self.bias = (((self.width as i64) - 1) << 32) + (1 << 33) - i64::from(increasing);
                 let step = if increasing {
                     Some(u_step)
                 } else {
                     u_step.checked_neg()
                 };
-                if let (Some(step), Some(pos)) = (step, u_star.checked_add(self.bias)) {
+                let pos = u_star.checked_add(self.bias(increasing));
+                if let (Some(step), Some(pos)) = (step, pos) {
                     self.run = self.interior_run(value >> 32, increasing);
                     (self.pos, self.pos_step) = (pos, step);
                 }
@@ -313,6 +309,13 @@ impl Axis {
             line + n_max
         };
         u32::try_from(run).unwrap_or(u32::MAX)
+    }
+
+    /// `(W − 1)·2³² + 2³³`, less one where x rises: [`Axis::col_past`] of
+    /// `u*` is `(u* + bias) >> 33` (`⌈(u* + W − 1)/2⌉`, or
+    /// `⌊(u* + W − 1)/2⌋ + 1`) while that is not below 0.
+    fn bias(&self, increasing: bool) -> i64 {
+        (((self.width as i64) - 1) << 32) + (1 << 33) - i64::from(increasing)
     }
 
     /// The first column past a breakpoint at `u_star`: the first with

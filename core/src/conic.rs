@@ -358,30 +358,27 @@ pub(crate) fn ratio_q32(num: i128, den: i128) -> Option<i64> {
     } else {
         (num, den)
     };
-    if let Some(scaled) = num.checked_mul(1 << 32) {
-        // One division: ⌊num·2³²/den⌋ (den > 0), ⌊x⌋ = −⌈−x⌉ below 0.
-        let quotient = if scaled >= 0 {
-            div_u128_to_u64(scaled as u128, den as u128)? as i128
-        } else {
-            let magnitude = scaled.checked_neg()?.checked_add(den - 1)?;
-            -(div_u128_to_u64(magnitude as u128, den as u128)? as i128)
-        };
-        return i64::try_from(quotient).ok();
-    }
-    // num·2³² overflows: drop the same low bits from both (den keeps at
-    // least 60 bits where the quotient fits an i64, so this costs under
-    // 2⁻⁵⁹ relative), then divide once.
-    let shift = 128 - num.unsigned_abs().leading_zeros() - 94;
-    num >>= shift;
-    den >>= shift;
-    if den == 0 {
-        return None;
-    }
-    let scaled = num * (1 << 32);
+    let scaled = match num.checked_mul(1 << 32) {
+        Some(scaled) => scaled,
+        None => {
+            // num·2³² overflows: drop the same low bits from both (den keeps
+            // at least 60 bits where the quotient fits an i64, so this costs
+            // under 2⁻⁵⁹ relative), then divide once.
+            let shift = 128 - num.unsigned_abs().leading_zeros() - 94;
+            num >>= shift;
+            den >>= shift;
+            if den == 0 {
+                return None;
+            }
+            num * (1 << 32)
+        }
+    };
+    // One division: ⌊scaled/den⌋ (den > 0), ⌊x⌋ = −⌈−x⌉ below 0.
     let quotient = if scaled >= 0 {
-        scaled / den
+        div_u128_to_u64(scaled as u128, den as u128)? as i128
     } else {
-        -((-scaled + den - 1) / den)
+        let magnitude = scaled.checked_neg()?.checked_add(den - 1)?;
+        -(div_u128_to_u64(magnitude as u128, den as u128)? as i128)
     };
     i64::try_from(quotient).ok()
 }

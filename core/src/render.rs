@@ -486,29 +486,31 @@ fn sphere_row(
         Some((span, (first, end))) if first < end => {
             let u0 = 2 * first as i32 + 1 - width as i32;
             let at = (v, u0, end - first);
-            let step = SphereStep::new(forms, polys, &span, at);
             // The sphere's columns are those inside the silhouette, so that
             // the walk never needs the background under it; a state outside
             // the fast formats keeps the padded span, which the exact path
             // traces.
-            let inside = step.as_ref().ok().map(|step| step.inside(end - first));
-            match (step, inside) {
-                (Ok(mut step), Some(Some((lo, hi)))) => (lo < hi).then(|| {
-                    step.skip(lo);
-                    SphereRow {
-                        index,
-                        first: first + lo,
-                        end: first + hi,
-                        step: Ok(step),
-                    }
-                }),
-                _ => Some(SphereRow {
+            let padded = SphereRow {
+                index,
+                first,
+                end,
+                step: Err(Overflow),
+            };
+            let Ok(mut step) = SphereStep::new(forms, polys, &span, at) else {
+                return Some(padded);
+            };
+            let Some((lo, hi)) = step.inside(end - first) else {
+                return Some(padded);
+            };
+            (lo < hi).then(|| {
+                step.skip(lo);
+                SphereRow {
                     index,
-                    first,
-                    end,
-                    step: Err(Overflow),
-                }),
-            }
+                    first: first + lo,
+                    end: first + hi,
+                    step: Ok(step),
+                }
+            })
         }
         _ => {
             polys.0.skip();
