@@ -13,10 +13,10 @@
 //! `i64`) and `I64F64` bits (Q64, in `i128`), checked: a form that does not
 //! fit returns `None`, and the renderer then traces that frame per pixel.
 
+use crate::div::div_u128_to_u64;
 use crate::lut::{mul_hi, recip, rim};
 use crate::wide::{
-    bit_length_u128, div_u128_to_u64, mul_i128_i64_q32, mul_i64_i32, mul_i64_wide, mul_q32,
-    mul_u32_wide,
+    bit_length_u128, mul_i128_i64_q32, mul_i64_i32, mul_i64_wide, mul_q32, mul_u32_wide,
 };
 
 /// A linear form `c + u·du + v·dv` over the pixel grid, Q32.

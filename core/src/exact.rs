@@ -3,6 +3,7 @@
 use crate::camera::Basis;
 use crate::color::Scaled255;
 use crate::dither::dither;
+use crate::div::div_q32;
 use crate::error::{Field, SceneError};
 use crate::scanline::send_row;
 use crate::vec3::{widen, Wide3, V3};
@@ -144,7 +145,8 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
                 c: T::from_i32f32(oc.dot(oc) - radius_sq),
                 radius: T::from_i32f32(radius),
                 radius_sq: T::from_i32f32(radius_sq),
-                inv_radius: T::from_i32f32(I32F32::ONE / radius),
+                // (`I32F32::ONE / radius`, by a cheaper route on a M0.)
+                inv_radius: T::from_i32f32(I32F32::from_bits(div_q32(1 << 32, radius.to_bits()))),
                 colour: Scaled255::new(sphere.albedo),
             };
         }

@@ -34,6 +34,7 @@ mod checker;
 mod color;
 mod conic;
 pub mod dither;
+mod div;
 mod error;
 mod exact;
 pub mod interval;

@@ -2,10 +2,13 @@
 //!
 //! Taylor series of sin and cos in Q62, with `i128` products. The camera
 //! needs `tan(fov/2)` once per frame, so this favours a short, checkable
-//! derivation over speed. fov is validated to [1°, 150°], so the half-angle
+//! derivation over speed (its divisions are [`div`](crate::div)'s, the
+//! same quotients as Rust's at a fraction of a Cortex-M0's cost). fov is validated to [1°, 150°], so the half-angle
 //! `x` is at most 75° = 1.309 rad; the first omitted term of either series,
 //! `x²⁰/20!`, is below 10⁻¹³, far under the Q32 result's `DELTA` (2.3·10⁻¹⁰).
 
+use crate::div::{div_i128, div_i128_small};
+use core::num::NonZeroU32;
 use fixed::types::{I16F16, I32F32};
 
 /// One in Q62.
@@ -14,6 +17,25 @@ const ONE_Q62: i128 = 1 << 62;
 /// π/360 in Q62: it turns the full fov in degrees into the half-angle in
 /// radians. `round(π/360 · 2⁶²)`.
 const HALF_DEG_TO_RAD_Q62: i128 = 40_244_552_544_872_905;
+
+/// The series' divisors for `k = 1..=10`: `2k·(2k + 1)` for sin,
+/// `(2k − 1)·2k` for cos.
+const DIVISORS: [(NonZeroU32, NonZeroU32); 10] = {
+    let mut divisors = [(NonZeroU32::MIN, NonZeroU32::MIN); 10];
+    let mut k = 1;
+    while k <= 10 {
+        divisors[k as usize - 1] = (non_zero(2 * k * (2 * k + 1)), non_zero((2 * k - 1) * 2 * k));
+        k += 1;
+    }
+    divisors
+};
+
+const fn non_zero(x: u32) -> NonZeroU32 {
+    match NonZeroU32::new(x) {
+        Some(x) => x,
+        None => NonZeroU32::MIN,
+    }
+}
 
 fn mul_q62(a: i128, b: i128) -> i128 {
     (a * b) >> 62
@@ -36,16 +58,14 @@ pub fn tan_half_fov(fov_deg: I16F16) -> I32F32 {
     // sin: x − x³/3! + …;  cos: 1 − x²/2! + …
     let (mut sin, mut sin_term) = (x, x);
     let (mut cos, mut cos_term) = (ONE_Q62, ONE_Q62);
-    let mut k: i128 = 1;
-    while k <= 10 {
-        sin_term = -mul_q62(sin_term, x_sq) / ((2 * k) * (2 * k + 1));
-        cos_term = -mul_q62(cos_term, x_sq) / ((2 * k - 1) * (2 * k));
+    for (sin_divisor, cos_divisor) in DIVISORS {
+        sin_term = -div_i128_small(mul_q62(sin_term, x_sq), sin_divisor);
+        cos_term = -div_i128_small(mul_q62(cos_term, x_sq), cos_divisor);
         sin += sin_term;
         cos += cos_term;
-        k += 1;
     }
     // cos ≥ cos 75° > 0.25, so the quotient fits comfortably.
-    I32F32::from_bits(((sin << 32) / cos) as i64)
+    I32F32::from_bits(div_i128(sin << 32, cos) as i64)
 }
 
 #[cfg(test)]

@@ -2,6 +2,7 @@
 //! crate-internal `V3<T>` in the tracer's format (`Wide3` in `I32F32` for
 //! the per-frame camera basis).
 
+use crate::div::div_q32;
 use crate::Real;
 use fixed::types::{I16F16, I32F32, I64F64};
 
@@ -153,6 +154,8 @@ impl Wide3 {
         if len == 0 {
             return None;
         }
-        Some(Self::new(self.x / len, self.y / len, self.z / len))
+        // (`fixed`'s division, by a cheaper route on a M0: the same bits.)
+        let unit = |c: I32F32| I32F32::from_bits(div_q32(c.to_bits(), len.to_bits()));
+        Some(Self::new(unit(self.x), unit(self.y), unit(self.z)))
     }
 }

@@ -172,37 +172,6 @@ pub(crate) fn bit_length_u32(x: u32) -> u32 {
     bits + x
 }
 
-/// `⌊x/d⌋` if it is under 2⁶⁴ (`None` if not, or if `d = 0`), by shift
-/// and subtract, one quotient bit per step. The per-frame ratios of
-/// [`conic`](crate::conic) have quotients of some 40 bits, where this is
-/// about three times cheaper on a Cortex-M0 than the library's `u128`
-/// division (one 96-instruction step per bit, inlined).
-pub(crate) fn div_u128_to_u64(x: u128, d: u128) -> Option<u64> {
-    if d == 0 {
-        return None;
-    }
-    if x < d {
-        return Some(0);
-    }
-    // x/d lies in [2^(shift − 1), 2^(shift + 1)).
-    let shift = bit_length_u128(x) - bit_length_u128(d);
-    if shift >= 64 {
-        return u64::try_from(x / d).ok();
-    }
-    // `d << shift` has the bit length of x: no overflow.
-    let mut divisor = d << shift;
-    let (mut rest, mut quotient) = (x, 0u64);
-    for _ in 0..shift + 1 {
-        quotient <<= 1;
-        if let Some(less) = rest.checked_sub(divisor) {
-            rest = less;
-            quotient |= 1;
-        }
-        divisor >>= 1;
-    }
-    Some(quotient)
-}
-
 /// [`bit_length_u32`] for a `u64`.
 #[inline(always)]
 pub(crate) fn bit_length_u64(x: u64) -> u32 {
@@ -224,10 +193,9 @@ pub(crate) fn bit_length_u128(x: u128) -> u32 {
 #[cfg(test)]
 mod tests {
     use super::{
-        bit_length_u128, bit_length_u32, bit_length_u64, div_u128_to_u64, mul_i128_i64_q32,
-        mul_i64_i32, mul_i64_wide, mul_q32, mul_u32_pieces, mul_u32_wide, mul_wrapping,
+        bit_length_u128, bit_length_u32, bit_length_u64, mul_i128_i64_q32, mul_i64_i32,
+        mul_i64_wide, mul_q32, mul_u32_pieces, mul_u32_wide, mul_wrapping,
     };
-    use crate::xorshift::xorshift64;
 
     fn xorshift(seed: &mut u64) -> u64 {
         *seed ^= *seed << 13;
@@ -283,37 +251,6 @@ mod tests {
             let a = (xorshift(&mut seed) as i64) >> (xorshift(&mut seed) % 64);
             let b = (xorshift(&mut seed) as i64) >> (xorshift(&mut seed) % 64);
             assert_eq!(mul_q32(a, b), exact(a, b), "{a} · {b}");
-        }
-    }
-
-    #[test]
-    fn div_u128_to_u64_is_the_quotient_or_none() {
-        let mut random = xorshift64(0x9E37_79B9_7F4A_7C15);
-        let wide = |random: &mut dyn FnMut() -> u64| {
-            let value = (random() as u128) << 64 | random() as u128;
-            value >> (random() % 128)
-        };
-        let edges = [
-            0,
-            1,
-            2,
-            u64::MAX as u128,
-            1 << 64,
-            u128::MAX >> 1,
-            u128::MAX,
-        ];
-        for x in edges {
-            for d in edges {
-                assert_eq!(
-                    div_u128_to_u64(x, d),
-                    x.checked_div(d).and_then(|q| u64::try_from(q).ok())
-                );
-            }
-        }
-        for _ in 0..200_000 {
-            let (x, d) = (wide(&mut random), wide(&mut random));
-            let expected = x.checked_div(d).and_then(|q| u64::try_from(q).ok());
-            assert_eq!(div_u128_to_u64(x, d), expected, "{x} / {d}");
         }
     }
 
