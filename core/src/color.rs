@@ -117,4 +117,82 @@ impl QuickShade {
         let channel = |c: usize| ((self.base[c] + self.slope[c] * n_dot_l) >> 23) as u8;
         Rgb888::new(channel(0), channel(1), channel(2))
     }
+
+    /// The bits of `Rgb565::from(self.rgb(n_dot_l_q30))`, each channel
+    /// looked up in [`TO_RGB565`] instead of scaled by a multiply.
+    #[inline(always)]
+    pub fn rgb565(&self, n_dot_l_q30: i32) -> u16 {
+        let n_dot_l = n_dot_l_q30.clamp(0, 1 << 30) as u32 >> 15; // Q15
+                                                                  // (As in `rgb`: each channel is under 256; the mask only tells
+                                                                  // the compiler so.)
+        let channel = |c: usize| ((self.base[c] + self.slope[c] * n_dot_l) >> 23) as usize & 0xFF;
+        TO_RGB565[0][channel(0)] | TO_RGB565[1][channel(1)] | TO_RGB565[2][channel(2)]
+    }
+}
+
+/// embedded-graphics' `Rgb888` → `Rgb565` conversion of each channel
+/// value, in place in the 16-bit word: `[red << 11, green << 5, blue]`.
+/// Its `convert_channel` is `(v·⌊max·2²⁴/255⌋ + 2²³) >> 24` (checked
+/// against `Rgb565::from` for every value in this file's tests).
+static TO_RGB565: [[u16; 256]; 3] = {
+    let mut table = [[0; 256]; 3];
+    let mut value = 0;
+    while value < 256 {
+        table[0][value as usize] = (scale_channel(value, 31) << 11) as u16;
+        table[1][value as usize] = (scale_channel(value, 63) << 5) as u16;
+        table[2][value as usize] = scale_channel(value, 31) as u16;
+        value += 1;
+    }
+    table
+};
+
+/// `convert_channel` of embedded-graphics for an 8-bit `value` to `max`.
+const fn scale_channel(value: u32, max: u32) -> u32 {
+    (value * ((max << 24) / 255) + (1 << 23)) >> 24
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{QuickShade, Rgb, TO_RGB565};
+    use embedded_graphics_core::pixelcolor::{Rgb565, Rgb888};
+    use embedded_graphics_core::prelude::*;
+    use fixed::types::U1F31;
+
+    #[test]
+    fn the_rgb565_table_is_embedded_graphics_conversion() {
+        for value in 0..=255u8 {
+            let each = [
+                Rgb888::new(value, 0, 0),
+                Rgb888::new(0, value, 0),
+                Rgb888::new(0, 0, value),
+            ];
+            for (channel, rgb) in each.into_iter().enumerate() {
+                let bits = Rgb565::from(rgb).into_storage();
+                assert_eq!(TO_RGB565[channel][value as usize], bits, "{rgb:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn rgb565_is_the_conversion_of_rgb() {
+        let albedos = [
+            Rgb::lit("0.85", "0.20", "0.15"),
+            Rgb::lit("1", "1", "1"),
+            Rgb::lit("0", "0.5", "0.999"),
+        ];
+        for albedo in albedos {
+            for ambient in ["0", "0.1", "0.35", "1"] {
+                let shade = QuickShade::new(albedo, U1F31::lit(ambient));
+                // Every Q15 step of n·L, and values outside [0, 1].
+                let values = (-(1 << 15)..(1 << 15) + 2).map(|n: i32| n << 15);
+                for n_dot_l in values.chain([i32::MIN, i32::MAX, -1, 1 << 30]) {
+                    assert_eq!(
+                        shade.rgb565(n_dot_l),
+                        Rgb565::from(shade.rgb(n_dot_l)).into_storage(),
+                        "{albedo:?} {ambient} {n_dot_l}"
+                    );
+                }
+            }
+        }
+    }
 }

@@ -25,9 +25,11 @@ use crate::sphere_row::{PolyRows, SphereForms, SphereStep};
 use crate::vec3::V3;
 use crate::wide::mul_q32;
 use crate::{Scene, SceneError, LINE_PIXELS};
+use core::any::{Any, TypeId};
 use core::ops::Range;
 use core::slice;
-use embedded_graphics_core::pixelcolor::{BinaryColor, Rgb888};
+use embedded_graphics_core::pixelcolor::raw::RawU16;
+use embedded_graphics_core::pixelcolor::{BinaryColor, Rgb565, Rgb888};
 use embedded_graphics_core::prelude::*;
 use fixed::types::I32F32;
 
@@ -121,10 +123,15 @@ impl<const N: usize> Renderer<N> {
     }
 
     /// Draws the whole frame at the display's origin.
+    ///
+    /// Colours go through `D::Color::from(Rgb888)`, except that for an
+    /// `Rgb565` display the sphere pixels are shaded straight to its bits:
+    /// the same colours, tested against the conversion (the `'static`
+    /// bound lets the renderer tell `Rgb565` apart, at compile time).
     pub fn draw<D>(&self, display: &mut D) -> Result<(), D::Error>
     where
         D: DrawTarget,
-        D::Color: From<Rgb888>,
+        D::Color: From<Rgb888> + 'static,
     {
         self.draw_rows(display, 0..self.exact.size.height)
     }
@@ -134,7 +141,7 @@ impl<const N: usize> Renderer<N> {
     pub fn draw_rows<D>(&self, display: &mut D, rows: Range<u32>) -> Result<(), D::Error>
     where
         D: DrawTarget,
-        D::Color: From<Rgb888>,
+        D::Color: From<Rgb888> + 'static,
     {
         self.draw_rows_mapped(display, rows, true, |rgb, _, _| D::Color::from(rgb))
     }
@@ -156,17 +163,19 @@ impl<const N: usize> Renderer<N> {
         self.draw_rows_mapped(display, rows, false, crate::dither::dither)
     }
 
-    /// The scanline loop. `uniform`: `colour` ignores the position, so a
-    /// run of one colour is converted once.
+    /// The scanline loop. `plain`: `colour` is `D::Color::from`, so it
+    /// ignores the position (a run of one colour is converted once), and
+    /// an `Rgb565` sphere pixel may be shaded straight to its bits.
     fn draw_rows_mapped<D, F>(
         &self,
         display: &mut D,
         rows: Range<u32>,
-        uniform: bool,
+        plain: bool,
         colour: F,
     ) -> Result<(), D::Error>
     where
         D: DrawTarget,
+        D::Color: 'static,
         F: Fn(Rgb888, u32, u32) -> D::Color,
     {
         let mut line = [colour(Rgb888::BLACK, 0, 0); LINE_PIXELS];
@@ -187,7 +196,7 @@ impl<const N: usize> Renderer<N> {
             };
             send_row(display, &mut line, row, size.width, |cols, buffer| {
                 if fast_row {
-                    walk.fill(self, cols, row, buffer, uniform, &colour)
+                    walk.fill(self, cols, row, buffer, plain, &colour)
                 } else {
                     self.exact.fill_cols(cols, row, buffer, &colour)
                 }
@@ -766,10 +775,10 @@ impl<const N: usize> RowWalk<N> {
         cols: Range<u32>,
         row: u32,
         buffer: &mut [C],
-        uniform: bool,
+        plain: bool,
         colour: &F,
     ) where
-        C: Copy,
+        C: Copy + 'static,
         F: Fn(Rgb888, u32, u32) -> C,
     {
         let base = cols.start;
@@ -786,7 +795,7 @@ impl<const N: usize> RowWalk<N> {
                 // does not show, and is looked up again only past them.
                 let end = cover_end.min(cols.end).max(col + 1);
                 let pixels = &mut buffer[(col - base) as usize..(end - base) as usize];
-                self.fill_spheres(renderer, col, row, pixels, colour);
+                self.fill_spheres(renderer, (col, row), pixels, plain, colour);
                 col = end;
                 continue;
             }
@@ -795,7 +804,7 @@ impl<const N: usize> RowWalk<N> {
             }
             let end = background_end.min(cover_end).min(cols.end).max(col + 1);
             let pixels = &mut buffer[(col - base) as usize..(end - base) as usize];
-            if uniform {
+            if plain {
                 fill_run(pixels, colour(background, col, row));
             } else {
                 for (pixel, c) in pixels.iter_mut().zip(col..end) {
@@ -856,11 +865,12 @@ impl<const N: usize> RowWalk<N> {
     fn fill_spheres<C, F>(
         &mut self,
         renderer: &Renderer<N>,
-        col: u32,
-        row: u32,
+        (col, row): (u32, u32),
         pixels: &mut [C],
+        plain: bool,
         colour: &F,
     ) where
+        C: 'static,
         F: Fn(Rgb888, u32, u32) -> C,
     {
         let Some(fast) = renderer.fast.as_ref() else {
@@ -892,7 +902,12 @@ impl<const N: usize> RowWalk<N> {
             else {
                 return;
             };
-            shade_run(step, &silhouette.colour, pixels, (col, row), colour);
+            let shade = &silhouette.colour;
+            if plain && TypeId::of::<C>() == TypeId::of::<Rgb565>() {
+                shade_run_rgb565(step, shade, pixels);
+            } else {
+                shade_run(step, shade, pixels, (col, row), colour);
+            }
             return;
         }
         for (pixel, c) in pixels.iter_mut().zip(col..) {
@@ -934,6 +949,22 @@ impl<const N: usize> RowWalk<N> {
             }
         }
     }
+}
+
+/// [`shade_run`] for `Rgb565` pixels and `D::Color::from`: the same
+/// colours ([`QuickShade::rgb565`]) without the trip through `Rgb888`.
+/// (`C` is `Rgb565` here: the cast below only names the type, for the
+/// compiler, which removes it.)
+#[inline(never)]
+fn shade_run_rgb565<C: 'static>(step: &mut SphereStep, shade: &QuickShade, pixels: &mut [C]) {
+    let (mut state, shade) = (*step, *shade);
+    for pixel in pixels.iter_mut() {
+        let bits = shade.rgb565(state.next_inside());
+        if let Some(pixel) = (pixel as &mut dyn Any).downcast_mut::<Rgb565>() {
+            *pixel = Rgb565::from(RawU16::new(bits));
+        }
+    }
+    *step = state;
 }
 
 /// The pixel loop of one sphere over `pixels` (from column `col` of row

@@ -39,14 +39,14 @@ enum Path {
 /// Renders the core's `table` scene into a fresh `FrameBuffer` of `C`.
 fn render_core<C>(width: u32, height: u32, background: C) -> FrameBuffer<C>
 where
-    C: PixelColor + From<Rgb888>,
+    C: PixelColor + From<Rgb888> + 'static,
 {
     render_core_by(Path::Fast, width, height, background)
 }
 
 fn render_core_by<C>(path: Path, width: u32, height: u32, background: C) -> FrameBuffer<C>
 where
-    C: PixelColor + From<Rgb888>,
+    C: PixelColor + From<Rgb888> + 'static,
 {
     let scene = scenes::table();
     let size = Size::new(width, height);
