@@ -10,10 +10,14 @@
 //! meets them.
 //!
 //! - Without roll (`w` constant along every row, as for any camera whose
-//!   `up` is vertical) the row has one depth `t = offset/w`, `x(u)` is linear
-//!   (`x_c + slope·u`), and the breakpoint `X` is crossed at
-//!   `u* = (X − x_c)·u_step` with `u_step = 1/slope = w/(offset·D_u)`: one
-//!   multiply per breakpoint, and one addition from an integer to the next.
+//!   `up` is vertical) `x(u)` is linear, and the breakpoint `X` is crossed
+//!   at `u* = X·u_step − origin` ([`AxisMap::Lines`]), where
+//!   `u_step = 1/slope = w/(offset·D_u)` and `origin` are linear in the row
+//!   (the renderer steps them by one addition a row): one multiply per
+//!   breakpoint, one addition from a checker line to the next, and the first
+//!   pixel's cell is found from the same crossings, so no row needs its
+//!   depth. A coordinate that does not change along the row
+//!   ([`AxisMap::Constant`]) takes its value from the depth `t = offset/w`.
 //! - With roll, `x(u)` is a Möbius function and `u*` solves
 //!   `offset·D(u) + (e − X)·w(u) = 0` exactly in Q64: one division per
 //!   breakpoint.
@@ -27,8 +31,19 @@ use crate::wide::{mul_i64_i32, mul_q32};
 /// How `x(u)` depends on `u` along the row.
 #[derive(Clone, Copy, Debug)]
 pub(crate) enum AxisMap {
-    /// `x = c + slope·u` (Q32), crossed at `u* = (X − c)·u_step` (Q32).
-    Linear { c: i64, slope: i64, u_step: i64 },
+    /// `x = c` along the whole row (Q32).
+    Constant { c: i64 },
+    /// `x` linear in `u`, given by where it crosses each value `X`:
+    /// `u* = X·u_step − origin` (Q32 of `u`; `u_step` is `1/slope`), and
+    /// `±half_u − origin` at the edges `X = ±half` (`half_u = half·u_step`,
+    /// rounded once), so that every test of a pixel against a line or an
+    /// edge uses the same `u*`.
+    Lines {
+        u_step: i64,
+        origin: i64,
+        half: i64,
+        half_u: i64,
+    },
     /// `x = e + offset·D(u)/w(u)`: `offset·D` (Q64) and `w` (Q32) at `u = 0`
     /// and per unit of `u`.
     Mobius {
@@ -40,11 +55,12 @@ pub(crate) enum AxisMap {
 
 impl AxisMap {
     /// `x` at pixel coordinate `u`, Q32.
+    /// (`None` for [`AxisMap::Lines`]: its rows are set up from the
+    /// crossings, by [`Axis::probe_by_crossings`].)
     fn value(&self, u: i64) -> Option<i64> {
         match *self {
-            AxisMap::Linear { c, slope, .. } => {
-                c.checked_add(mul_i64_i32(slope, i32::try_from(u).ok()?)?)
-            }
+            AxisMap::Constant { c } => Some(c),
+            AxisMap::Lines { .. } => None,
             AxisMap::Mobius { off_d, w, eye } => {
                 let num = off_d.0.checked_add(off_d.1.checked_mul(u as i128)?)?;
                 let den = (w.0 as i128 + w.1 as i128 * u as i128).checked_mul(1 << 32)?;
@@ -56,7 +72,8 @@ impl AxisMap {
     /// Whether `x` grows with `u`, or `None` if it is constant on the row.
     fn increasing(&self) -> Option<bool> {
         let slope = match *self {
-            AxisMap::Linear { slope, .. } => slope as i128,
+            AxisMap::Constant { .. } => 0,
+            AxisMap::Lines { u_step, .. } => u_step as i128,
             // dx/du has the sign of offset·(D_u·w_0 − D_0·w_u), for every u;
             // `off_d` already holds the offset (and its sign).
             AxisMap::Mobius { off_d, w, .. } => {
@@ -69,13 +86,28 @@ impl AxisMap {
     /// The `u` (Q32) where `x(u) = value`, if the row reaches it.
     fn crossing(&self, value: i64, offset_positive: bool) -> Option<Option<i64>> {
         match *self {
-            AxisMap::Linear { c, u_step, .. } => match value.checked_sub(c) {
-                Some(gap) => Some(mul_q32(gap, u_step)),
-                None => {
-                    let gap = value as i128 - c as i128;
-                    Some(i64::try_from((gap * u_step as i128) >> 32).ok())
-                }
-            },
+            AxisMap::Constant { .. } => Some(None),
+            AxisMap::Lines {
+                u_step,
+                origin,
+                half,
+                half_u,
+            } => {
+                let at = if value == half {
+                    Some(half_u)
+                } else if value == -half {
+                    half_u.checked_neg()
+                } else if value & 0xFFFF_FFFF == 0 {
+                    // A checker line: X·u_step exactly, as the walk's steps
+                    // of u_step from line to line reach it.
+                    i32::try_from(value >> 32)
+                        .ok()
+                        .and_then(|line| mul_i64_i32(u_step, line))
+                } else {
+                    mul_q32(value, u_step)
+                };
+                Some(at.and_then(|at| at.checked_sub(origin)))
+            }
             AxisMap::Mobius { off_d, w, eye } => {
                 // offset·D(u) + (e − X)·w(u) = α + β·u, Q64.
                 let gap = eye.checked_sub(value)? as i128;
@@ -180,10 +212,84 @@ impl Axis {
         self.increasing = map.increasing();
         self.offset_positive = offset_positive;
         self.width = width;
-        self.probe = map.value(u)?;
+        self.probe = match map {
+            AxisMap::Lines { .. } => self.probe_by_crossings(u)?,
+            _ => map.value(u)?,
+        };
         self.last_line = None;
         self.stale = false;
         self.settle()
+    }
+
+    /// For a [`AxisMap::Lines`] row, a value with the floor and side that
+    /// `x` has at pixel coordinate `u`, found from the crossings alone
+    /// (those the walk then steps by, so the two agree): no depth and no
+    /// division. The floor is tried where the last row had it, then
+    /// searched by halving.
+    fn probe_by_crossings(&self, u: i64) -> Option<i64> {
+        let (
+            increasing,
+            AxisMap::Lines {
+                u_step,
+                origin,
+                half,
+                half_u,
+            },
+        ) = (self.increasing?, self.map)
+        else {
+            return None;
+        };
+        // Where x(u) = X, less `origin`: compared with `at` as the crossing
+        // is, `at + origin` against `X·u_step` (the same test, no
+        // subtraction per line).
+        let at = u.checked_mul(1 << 32)?.checked_add(origin)?;
+        // Whether x(u) ≥ X, for X at `scaled` (x rises with u or falls).
+        let at_least = |scaled: i64| {
+            if increasing {
+                at >= scaled
+            } else {
+                at <= scaled
+            }
+        };
+        let beyond = |scaled: i64| if increasing { at > scaled } else { at < scaled };
+        if !at_least(half_u.checked_neg()?) {
+            return half.checked_neg()?.checked_sub(1); // below the table
+        }
+        if beyond(half_u) {
+            return half.checked_add(1); // above it
+        }
+        // On the table: ⌊x⌋ is the largest line X with x ≥ X, in
+        // [⌊−half⌋, ⌊half⌋].
+        let line = |x: i32| Some(at_least(mul_i64_i32(u_step, x)?));
+        let (mut lo, mut hi) = (
+            i32::try_from((-half) >> 32).ok()?,
+            i32::try_from(half >> 32).ok()?,
+        );
+        let guess = self.floor.clamp(lo, hi);
+        if line(guess)? {
+            if guess == hi || !line(guess + 1)? {
+                (lo, hi) = (guess, guess);
+            } else {
+                lo = guess + 1;
+            }
+        } else {
+            hi = guess - 1;
+        }
+        while lo < hi {
+            let mid = lo + (hi - lo + 1) / 2;
+            if line(mid)? {
+                lo = mid;
+            } else {
+                hi = mid - 1;
+            }
+        }
+        let floor = (lo as i64) << 32;
+        // In the cell and on the table, on the side the walk goes from.
+        Some(if increasing {
+            floor.max(-half)
+        } else {
+            (floor + (1 << 32) - 1).min(half)
+        })
     }
 
     /// Steps over the next breakpoint (call when `next_col` is reached).
@@ -277,7 +383,7 @@ impl Axis {
         };
         if value & 0xFFFF_FFFF == 0 {
             self.last_line = Some((value, u_star));
-            if let AxisMap::Linear { u_step, .. } = self.map {
+            if let AxisMap::Lines { u_step, .. } = self.map {
                 let step = if increasing {
                     Some(u_step)
                 } else {
@@ -332,7 +438,7 @@ impl Axis {
     /// `u*` of breakpoint `value`: one addition from the last integer
     /// breakpoint when the map is linear, else [`AxisMap::crossing`].
     fn crossing_u(&self, value: i64) -> Option<Option<i64>> {
-        if let (AxisMap::Linear { u_step, .. }, Some((line, u_line))) = (self.map, self.last_line) {
+        if let (AxisMap::Lines { u_step, .. }, Some((line, u_line))) = (self.map, self.last_line) {
             if value == line + (1 << 32) {
                 return Some(u_line.checked_add(u_step));
             }
@@ -373,7 +479,16 @@ mod tests {
                 half
             }
             .max(1 << 31);
-            let map = AxisMap::Linear { c, slope, u_step };
+            let q32 = |a: i64, b: i64| i64::try_from((a as i128 * b as i128) >> 32).ok();
+            let (Some(origin), Some(half_u)) = (q32(c, u_step), q32(half, u_step)) else {
+                continue;
+            };
+            let map = AxisMap::Lines {
+                u_step,
+                origin,
+                half,
+                half_u,
+            };
             let (Some(mut fast), Some(mut slow)) = (
                 Axis::new(map, true, half, width, 0),
                 Axis::new(map, true, half, width, 0),
@@ -406,5 +521,72 @@ mod tests {
             interior_steps > 5_000,
             "only {interior_steps} interior steps"
         );
+    }
+
+    /// `probe_by_crossings` against the exact `x = (u + origin)/u_step`
+    /// of the same map: the same floor and side of the table, wherever `x`
+    /// is not within a few units of a breakpoint; from any previous floor.
+    #[test]
+    fn crossings_give_the_floor_and_side_of_x() {
+        let mut random = xorshift64(0x2545_F491_4F6C_DD1D);
+        let mut checked = 0;
+        for case in 0..20_000 {
+            let slope =
+                ((random() % (1 << 34)) as i64 + 1) * if case % 2 == 0 { 1 } else { -1 } / 8;
+            if slope == 0 {
+                continue;
+            }
+            let u_step = ((1i128 << 64) / slope as i128) as i64;
+            let origin = (random() % (1 << 44)) as i64 - (1 << 43);
+            let half = (random() % (12 << 32)) as i64 + (1 << 31);
+            let half = if case % 5 == 0 {
+                half & !0xFFFF_FFFF
+            } else {
+                half
+            }
+            .max(1 << 31);
+            let half_u = ((half as i128 * u_step as i128) >> 32) as i64;
+            let map = AxisMap::Lines {
+                u_step,
+                origin,
+                half,
+                half_u,
+            };
+            let Some(mut axis) = Axis::new(map, true, half, 240, 0) else {
+                continue;
+            };
+            axis.floor = (random() % 41) as i32 - 20;
+            let u = (random() % 480) as i64 - 240;
+            let Some(probe) = axis.probe_by_crossings(u) else {
+                continue;
+            };
+            // x in Q32 from u* = x·u_step − origin.
+            let x = ((((u as i128) << 32) + origin as i128) << 32) / u_step as i128;
+            let near = |value: i128| (x - value).abs() < 1 << 8;
+            let lines = [
+                half as i128,
+                -half as i128,
+                x >> 32 << 32,
+                (x >> 32 << 32) + (1 << 32),
+            ];
+            if lines.into_iter().any(near) {
+                continue;
+            }
+            let inside = -half as i128 <= x && x <= half as i128;
+            assert_eq!(
+                -half <= probe && probe <= half,
+                inside,
+                "case {case}: x {x}, probe {probe}"
+            );
+            if inside {
+                assert_eq!(
+                    (probe >> 32) as i128,
+                    x >> 32,
+                    "case {case}: x {x}, probe {probe}"
+                );
+            }
+            checked += 1;
+        }
+        assert!(checked > 10_000, "only {checked} cases");
     }
 }

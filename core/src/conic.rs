@@ -382,21 +382,3 @@ pub(crate) fn ratio_q32(num: i128, den: i128) -> Option<i64> {
     };
     i64::try_from(quotient).ok()
 }
-
-/// `2⁶⁴/d` as `(mantissa, shift)`, the value `mantissa·2^−shift` with
-/// `|mantissa|` in `(2⁶⁰, 2⁶²]` (relative error under 2⁻⁶⁰): a per-frame
-/// divisor turned into a multiplier for the rows.
-pub(crate) fn recip_scaled(d: i128) -> Option<(i64, u32)> {
-    let bits = 128 - d.unsigned_abs().leading_zeros();
-    if bits < 2 {
-        return None;
-    }
-    let shift = bits - 2;
-    let mantissa = if 64 + shift <= 126 {
-        (1i128 << (64 + shift)) / d
-    } else {
-        let k = 64 + shift - 126;
-        (1i128 << 126) / (d >> k)
-    };
-    Some((i64::try_from(mantissa).ok()?, shift))
-}

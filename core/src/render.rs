@@ -15,15 +15,14 @@
 use crate::checker::{Axis, AxisMap};
 use crate::color::{QuickShade, Scaled255};
 use crate::conic::{
-    first_col_at, last_col_at, ratio_q32, recip_scaled, Conic, Lin, Overflow, RowSpan, SpanRows,
-    Spans,
+    first_col_at, last_col_at, ratio_q32, Conic, Lin, Overflow, RowSpan, SpanRows, Spans,
 };
 use crate::exact::ExactRenderer;
 use crate::isqrt::isqrt_u128_top;
 use crate::scanline::{coverage, fill_run, send_row};
 use crate::sphere_row::{PolyRows, SphereForms, SphereStep};
 use crate::vec3::V3;
-use crate::wide::mul_q32;
+use crate::wide::{mul_i64_i32, mul_q32};
 use crate::{Scene, SceneError, LINE_PIXELS};
 use core::any::{Any, TypeId};
 use core::ops::Range;
@@ -78,8 +77,83 @@ struct Silhouette {
     colour: QuickShade,
 }
 
-/// A value `mantissa·2^−shift`, from [`recip_scaled`].
-type Scaled = (i64, u32);
+/// One table axis without roll, where its coordinate varies along the
+/// rows: on row `v` it crosses `x = X` at `u* = X·S(v) − O(v)` (Q32 of
+/// `u`, [`AxisMap::Lines`]), with `S = 2⁶⁴·w/(offset·D_u)` and
+/// `O = e·S + 2³²·D_row/D_u` in Q32 bits, both linear in `v` as `w` and
+/// `D_row` are; and at the edges `±half` at `±H(v) − O(v)`, `H = half·S`.
+/// (Since `t·w = offset`, `(X − x(0))·S` is `X·S − O`: no depth needed.)
+///
+/// Each pair is `(value at v = 0, change per unit of v)`, rounded down
+/// once per frame: a row's values are within `1 + |v|` Q32 units of the
+/// exact ones (under 2⁻²⁰ of a pixel at `|v| < 2¹²`).
+#[derive(Clone, Copy, Debug)]
+struct LinesForm {
+    step: (i64, i64),
+    origin: (i64, i64),
+    half: (i64, i64),
+}
+
+impl LinesForm {
+    /// For the table's `w` (no roll: `w.u = 0`), an axis direction with
+    /// `dir.u ≠ 0`, the eye's coordinate and the table's half extent.
+    fn new(w: &Lin, dir: &Lin, offset: i64, eye: i64, half: i64) -> Option<Self> {
+        let den = offset as i128 * dir.u as i128;
+        // 2⁶⁴·w/(offset·D_u) = ratio_q32(w·2³², offset·D_u).
+        let step_of = |w_part: i64| ratio_q32((w_part as i128) << 32, den);
+        let step = (step_of(w.c)?, step_of(w.v)?);
+        let origin_of =
+            |s: i64, d: i64| mul_q32(eye, s)?.checked_add(ratio_q32(d as i128, dir.u as i128)?);
+        Some(Self {
+            step,
+            origin: (origin_of(step.0, dir.c)?, origin_of(step.1, dir.v)?),
+            half: (mul_q32(half, step.0)?, mul_q32(half, step.1)?),
+        })
+    }
+
+    /// Row `v`'s values: from `last`, the row above (`v + 2`), by one
+    /// subtraction each, else by products. (The same integers either way:
+    /// the form is exact in `v` once its coefficients are rounded.)
+    fn at(&self, v: i32, last: Option<LinesRow>) -> Option<LinesRow> {
+        if let Some(last) = last.filter(|last| last.v.checked_sub(2) == Some(v)) {
+            let down =
+                |value: i64, (_, per_v): (i64, i64)| value.checked_sub(per_v.checked_mul(2)?);
+            return Some(LinesRow {
+                v,
+                u_step: down(last.u_step, self.step)?,
+                origin: down(last.origin, self.origin)?,
+                half_u: down(last.half_u, self.half)?,
+            });
+        }
+        let at = |(c, per_v): (i64, i64)| c.checked_add(mul_i64_i32(per_v, v)?);
+        Some(LinesRow {
+            v,
+            u_step: at(self.step)?,
+            origin: at(self.origin)?,
+            half_u: at(self.half)?,
+        })
+    }
+}
+
+/// A [`LinesForm`] on row `v`.
+#[derive(Clone, Copy, Debug)]
+struct LinesRow {
+    v: i32,
+    u_step: i64,
+    origin: i64,
+    half_u: i64,
+}
+
+impl LinesRow {
+    fn map(&self, half: i64) -> AxisMap {
+        AxisMap::Lines {
+            u_step: self.u_step,
+            origin: self.origin,
+            half,
+            half_u: self.half_u,
+        }
+    }
+}
 
 /// The table as forms over the pixel grid.
 #[derive(Clone, Copy, Debug)]
@@ -90,9 +164,9 @@ struct TableForms {
     dir: (Lin, Lin),
     /// `w = −D_y`: the plane hit is `t = offset/w`.
     w: Lin,
-    /// Per axis, `2⁶⁴/(offset·D_u)` as from [`recip_scaled`] (`None` if
-    /// `D_u = 0`): without roll, a row's `u_step` is `w` times it.
-    u_step_per_w: (Option<Scaled>, Option<Scaled>),
+    /// Per axis, without roll and where the coordinate varies along the
+    /// rows, its crossings ([`LinesForm`]).
+    lines: (Option<LinesForm>, Option<LinesForm>),
     /// `[even, odd][shadowed, lit]`.
     colours: [[Rgb888; 2]; 2],
 }
@@ -357,14 +431,23 @@ impl<const N: usize> Fast<N> {
                     }
                 }
                 let shade = |colour: &Scaled255, lit| colour.shade(exact.shade(light.y, lit));
-                let per_w = |dir: &Lin| recip_scaled(offset as i128 * dir.u as i128);
+                let (eye, half) = (
+                    (bits(basis.eye.x), bits(basis.eye.z)),
+                    bits(table.half_extent),
+                );
+                // Lines forms where they apply; one that does not fit the
+                // formats sends the frame to the exact path.
+                let lines = |dir: &Lin, eye: i64| match w.u == 0 && dir.u != 0 {
+                    true => LinesForm::new(&w, dir, offset, eye, half).map(Some),
+                    false => Some(None),
+                };
                 Some(TableForms {
                     offset,
-                    eye: (bits(basis.eye.x), bits(basis.eye.z)),
-                    half: bits(table.half_extent),
+                    eye,
+                    half,
                     dir: (d[0], d[2]),
                     w,
-                    u_step_per_w: (per_w(&d[0]), per_w(&d[2])),
+                    lines: (lines(&d[0], eye.0)?, lines(&d[2], eye.1)?),
                     colours: [
                         [shade(&table.even, false), shade(&table.even, true)],
                         [shade(&table.odd, false), shade(&table.odd, true)],
@@ -468,6 +551,7 @@ impl<const N: usize> Fast<N> {
                     end: 0,
                     axes: None,
                     colours: forms.colours,
+                    lines: [None; 2],
                 };
                 fresh.update(forms, v, size.width)?;
                 *table = Some(fresh);
@@ -632,6 +716,9 @@ struct TableRow {
     end: u32,
     axes: Option<(Axis, Axis)>,
     colours: [[Rgb888; 2]; 2],
+    /// Each axis's lines form at the last row it was taken for, to step
+    /// to the next row by subtractions ([`LinesForm::at`]).
+    lines: [Option<LinesRow>; 2],
 }
 
 impl TableRow {
@@ -666,45 +753,37 @@ impl TableRow {
         };
         (self.first, self.end) = (first, end);
         if first < end {
-            // Without roll (w constant along the row) the row has one depth
-            // t = offset/w and x(u) is linear.
-            let depth = if w.1 == 0 {
-                Some(depth(table.offset, w.0)?)
-            } else {
-                None
-            };
-            let map = |dir: &Lin, eye: i64, per_w: Option<Scaled>| {
-                let (d_row, d_u) = dir.row(v)?;
-                Some(match depth {
-                    Some(t) => AxisMap::Linear {
-                        c: eye.checked_add(mul_q32(t, d_row)?)?,
-                        slope: mul_q32(t, d_u)?,
-                        u_step: match per_w {
-                            // (Unused where the coordinate is constant.)
-                            Some(_) if d_u == 0 => 0,
-                            // ⌊⌊x/2³²⌋/2ᵏ⌋ = ⌊x/2³²⁺ᵏ⌋.
-                            Some((mantissa, shift)) if shift >= 32 => {
-                                mul_q32(w.0, mantissa)? >> (shift - 32)
-                            }
-                            Some((mantissa, shift)) => {
-                                i64::try_from((w.0 as i128 * mantissa as i128) >> shift).ok()?
-                            }
-                            None => 0,
-                        },
-                    },
-                    None => AxisMap::Mobius {
+            // Without roll (w constant along the row) x(u) is linear: its
+            // crossings come from the per-frame lines form, or, where it does
+            // not vary along the row, its one value from the row's depth
+            // t = offset/w. With roll, a Möbius function of u.
+            let map =
+                |dir: &Lin, eye: i64, lines: &Option<LinesForm>, last: &mut Option<LinesRow>| {
+                    if w.1 == 0 {
+                        if let Some(lines) = lines {
+                            *last = Some(lines.at(v, *last)?);
+                            return last.map(|row| row.map(table.half));
+                        }
+                        let (d_row, _) = dir.row(v)?;
+                        let t = depth(table.offset, w.0)?;
+                        return Some(AxisMap::Constant {
+                            c: eye.checked_add(mul_q32(t, d_row)?)?,
+                        });
+                    }
+                    let (d_row, d_u) = dir.row(v)?;
+                    Some(AxisMap::Mobius {
                         off_d: (
                             table.offset as i128 * d_row as i128,
                             table.offset as i128 * d_u as i128,
                         ),
                         w,
                         eye,
-                    },
-                })
-            };
+                    })
+                };
+            let [last_x, last_z] = &mut self.lines;
             let maps = (
-                map(&table.dir.0, table.eye.0, table.u_step_per_w.0)?,
-                map(&table.dir.1, table.eye.1, table.u_step_per_w.1)?,
+                map(&table.dir.0, table.eye.0, &table.lines.0, last_x)?,
+                map(&table.dir.1, table.eye.1, &table.lines.1, last_z)?,
             );
             let positive = table.offset > 0;
             match &mut self.axes {

@@ -2,8 +2,9 @@
 //!
 //! Taylor series of sin and cos in Q62, with `i128` products. The camera
 //! needs `tan(fov/2)` once per frame, so this favours a short, checkable
-//! derivation over speed (its divisions are [`div`](crate::div)'s, the
-//! same quotients as Rust's at a fraction of a Cortex-M0's cost). fov is validated to [1°, 150°], so the half-angle
+//! derivation over speed; its divisions go through the crate's `div`
+//! module, the same quotients as Rust's for a fraction of a Cortex-M0's
+//! cost. fov is validated to [1°, 150°], so the half-angle
 //! `x` is at most 75° = 1.309 rad; the first omitted term of either series,
 //! `x²⁰/20!`, is below 10⁻¹³, far under the Q32 result's `DELTA` (2.3·10⁻¹⁰).
 
