@@ -16,7 +16,8 @@
 use crate::div::div_u128_to_u64;
 use crate::lut::{mul_hi, recip, rim};
 use crate::wide::{
-    bit_length_u128, mul_i128_i64_q32, mul_i64_i32, mul_i64_wide, mul_q32, mul_u32_wide,
+    bit_length_u128, mul_i128_i64_q32, mul_i128_u32, mul_i64_i32, mul_i64_wide, mul_q32,
+    mul_u32_wide,
 };
 
 /// A linear form `c + u·du + v·dv` over the pixel grid, Q32.
@@ -205,6 +206,8 @@ impl Spans {
             first,
             second: p2.checked_mul(8)?,
             done: false,
+            quiet: 0,
+            pending: 0,
         })
     }
 }
@@ -222,6 +225,13 @@ pub(crate) struct SpanRows {
     second: i128,
     /// No span on this row or any below.
     done: bool,
+    /// Rows from this one on that are sure to have no span
+    /// ([`SpanRows::quiet_rows`]): [`SpanRows::next`] passes over them
+    /// without stepping.
+    quiet: u32,
+    /// Rows passed over and not yet stepped ([`SpanRows::catch_up`] makes
+    /// them up when a row is next evaluated).
+    pending: u32,
 }
 
 impl SpanRows {
@@ -231,6 +241,12 @@ impl SpanRows {
         if self.done {
             return Ok(None);
         }
+        if self.quiet > 0 {
+            self.quiet -= 1;
+            self.pending += 1;
+            return Ok(None);
+        }
+        self.catch_up().ok_or(Overflow)?;
         let (m, rho_sq) = (self.m, self.rho_sq);
         if rho_sq < 0 && self.first < 0 && self.second <= 0 {
             // Negative, falling, and its fall not slowing: ρ² stays negative
@@ -242,12 +258,62 @@ impl SpanRows {
         self.rho_sq = self.rho_sq.checked_add(self.first).ok_or(Overflow)?;
         self.first = self.first.checked_add(self.second).ok_or(Overflow)?;
         if rho_sq < 0 {
+            self.quiet = self.quiet_rows();
             return Ok(None);
         }
         Ok(Some(RowSpan {
             m,
             rho: root_q64(rho_sq as u128).ok_or(Overflow)?,
         }))
+    }
+}
+
+impl SpanRows {
+    /// How many rows from the current one on are sure to have `ρ² < 0`
+    /// (at most 2¹⁶; 0 where none is sure).
+    ///
+    /// After `k` rows `ρ²(k) = ρ² + k·f + k(k − 1)/2·s`, with `f` the first
+    /// difference and `s` the constant second one. Where `s ≤ 0` that is at
+    /// most `ρ² + k·f`, so from a negative `ρ²` with `f > 0` every row with
+    /// `k ≤ ⌊(−ρ² − 1)/f⌋` is negative: integers, no rounding. (Above a
+    /// silhouette `ρ²` rises towards its top row: a few such bounds, each
+    /// from where the last one ended, pass over the rows between, instead
+    /// of three checked `i128` additions a row.)
+    fn quiet_rows(&self) -> u32 {
+        const MOST: u32 = 1 << 16;
+        if self.rho_sq >= 0 || self.first <= 0 || self.second > 0 {
+            return 0;
+        }
+        let (gap, slope) = ((-(self.rho_sq + 1)) as u128, self.first as u128);
+        // A quotient of 2¹⁶ or more needs no division.
+        if bit_length_u128(gap) > bit_length_u128(slope) + 16 {
+            return MOST;
+        }
+        match div_u128_to_u64(gap, slope) {
+            Some(rows) => u32::try_from(rows.saturating_add(1)).map_or(MOST, |rows| rows.min(MOST)),
+            None => 0,
+        }
+    }
+
+    /// Steps over the `pending` rows at once: after `k` rows `m + k·d_m`,
+    /// `ρ² + k·f + k(k − 1)/2·s` and `f + k·s`, the integers that the
+    /// row-by-row additions reach (`None` where one leaves its type).
+    fn catch_up(&mut self) -> Option<()> {
+        let k = core::mem::take(&mut self.pending);
+        if k == 0 {
+            return Some(());
+        }
+        // k ≤ 2¹⁶ + 1, so k(k − 1)/2 fits a u32.
+        let pairs = ((k as u64 * (k as u64 - 1)) / 2) as u32;
+        self.m = self
+            .m
+            .checked_add(mul_i64_i32(self.d_m, i32::try_from(k).ok()?)?)?;
+        self.rho_sq = self
+            .rho_sq
+            .checked_add(mul_i128_u32(self.first, k)?)?
+            .checked_add(mul_i128_u32(self.second, pairs)?)?;
+        self.first = self.first.checked_add(mul_i128_u32(self.second, k)?)?;
+        Some(())
     }
 }
 
@@ -289,7 +355,48 @@ fn root_q64(x: u128) -> Option<i64> {
 
 #[cfg(test)]
 mod tests {
-    use super::root_q64;
+    use super::{root_q64, SpanRows};
+    use crate::xorshift::xorshift64;
+
+    /// Rows passed over as quiet and caught up give what stepping every
+    /// row gives, row after row: ρ² from parabolas whose top is above,
+    /// on or below the rows, far away or near.
+    #[test]
+    fn quiet_rows_are_the_rows_stepped_one_by_one() {
+        let mut random = xorshift64(0x9E37_79B9_7F4A_7C15);
+        let (mut quiet, mut spans) = (0, 0);
+        for case in 0..3_000 {
+            // ρ²(n) = top − a·(n − n0)² in Q64, for n the row index.
+            let a = ((random() >> (random() % 40)) as i128 + 1) << (random() % 40);
+            let n0 = (random() % 600) as i128 - 100;
+            let top = ((random() % (1 << 40)) as i128 - (1 << 38)) << 24;
+            let rho_sq = top - a * n0 * n0;
+            let first = -a * (1 - 2 * n0); // ρ²(1) − ρ²(0)
+            let second = -2 * a;
+            let start = SpanRows {
+                m: (random() >> 20) as i64,
+                d_m: (random() >> 40) as i64 - (1 << 23),
+                rho_sq,
+                first,
+                second,
+                done: false,
+                quiet: 0,
+                pending: 0,
+            };
+            let (mut lazy, mut eager) = (start, start);
+            for row in 0..500 {
+                eager.quiet = 0;
+                let (got, expected) = (lazy.next(), eager.next());
+                assert_eq!(got, expected, "case {case}, row {row}");
+                quiet += u32::from(lazy.pending > 0);
+                spans += u32::from(matches!(expected, Ok(Some(_))));
+            }
+        }
+        assert!(
+            quiet > 100_000 && spans > 50_000,
+            "{quiet} quiet rows, {spans} spans"
+        );
+    }
 
     #[test]
     fn root_q64_is_within_its_bound() {

@@ -158,6 +158,31 @@ pub(crate) fn mul_i128_i64_q32(x: i128, k: i64) -> Option<i128> {
     })
 }
 
+/// `x·k`, or `None` if it does not fit an `i128` (what `x.checked_mul(k
+/// as i128)` gives): four [`mul_u32_wide`] products of the magnitude's
+/// words, where Rust's checked `i128` product is a chain of library calls
+/// on a Cortex-M0.
+pub(crate) fn mul_i128_u32(x: i128, k: u32) -> Option<i128> {
+    let magnitude = x.unsigned_abs();
+    let limb = |i: u32| (magnitude >> (32 * i)) as u32;
+    // Word by word with the carry: each step's sum is under 2⁶⁴.
+    let (mut product, mut carry) = (0u128, 0u64);
+    for i in 0..4 {
+        let step = mul_u32_wide(limb(i), k) + carry;
+        product |= ((step as u32) as u128) << (32 * i);
+        carry = step >> 32;
+    }
+    if carry != 0 {
+        return None;
+    }
+    if x < 0 {
+        // −2¹²⁷ is the one negative value past i128::MAX.
+        0i128.checked_sub_unsigned(product)
+    } else {
+        i128::try_from(product).ok()
+    }
+}
+
 /// The number of significant bits of `x` (0 for 0), by five compares:
 /// `leading_zeros` is a library call on a Cortex-M0 (no `CLZ`).
 #[inline(always)]
@@ -193,8 +218,8 @@ pub(crate) fn bit_length_u128(x: u128) -> u32 {
 #[cfg(test)]
 mod tests {
     use super::{
-        bit_length_u128, bit_length_u32, bit_length_u64, mul_i128_i64_q32, mul_i64_i32,
-        mul_i64_wide, mul_q32, mul_u32_pieces, mul_u32_wide, mul_wrapping,
+        bit_length_u128, bit_length_u32, bit_length_u64, mul_i128_i64_q32, mul_i128_u32,
+        mul_i64_i32, mul_i64_wide, mul_q32, mul_u32_pieces, mul_u32_wide, mul_wrapping,
     };
 
     fn xorshift(seed: &mut u64) -> u64 {
@@ -347,6 +372,30 @@ mod tests {
         for x in edges_x {
             for k in [0, 1, -1, i64::MAX, i64::MIN, 1 << 26, -(1 << 27) + 1] {
                 assert_eq!(mul_i128_i64_q32(x, k), exact(x, k), "{x} · {k}");
+            }
+        }
+    }
+
+    #[test]
+    fn mul_i128_u32_is_the_checked_product() {
+        let mut seed = 0x1357_9BDF_2468_ACE0;
+        for _ in 0..200_000 {
+            let x = (((xorshift(&mut seed) as i128) << 64) | xorshift(&mut seed) as i128)
+                >> (xorshift(&mut seed) % 128);
+            let k = (xorshift(&mut seed) as u32) >> (xorshift(&mut seed) % 32);
+            assert_eq!(mul_i128_u32(x, k), x.checked_mul(k as i128), "{x} · {k}");
+        }
+        for x in [
+            0,
+            1,
+            -1,
+            i128::MAX,
+            i128::MIN,
+            i128::MIN / 2,
+            -(1 << 126) - 1,
+        ] {
+            for k in [0, 1, 2, 3, u32::MAX] {
+                assert_eq!(mul_i128_u32(x, k), x.checked_mul(k as i128), "{x} · {k}");
             }
         }
     }
