@@ -860,8 +860,9 @@ impl<const N: usize> RowWalk<N> {
         C: Copy + 'static,
         F: Fn(Rgb888, u32, u32) -> C,
     {
-        let base = cols.start;
         let mut col = cols.start;
+        // The pixels from `col` on.
+        let mut rest = buffer;
         // Each of the two is looked up again only where it may change.
         let (mut background, mut background_end) = (Rgb888::BLACK, col);
         let (mut covered, mut cover_end) = (false, col);
@@ -873,7 +874,10 @@ impl<const N: usize> RowWalk<N> {
                 // Every pixel here is inside a silhouette: the background
                 // does not show, and is looked up again only past them.
                 let end = cover_end.min(cols.end).max(col + 1);
-                let pixels = &mut buffer[(col - base) as usize..(end - base) as usize];
+                let Some((pixels, tail)) = rest.split_at_mut_checked((end - col) as usize) else {
+                    return;
+                };
+                rest = tail;
                 self.fill_spheres(renderer, (col, row), pixels, plain, colour);
                 col = end;
                 continue;
@@ -882,7 +886,10 @@ impl<const N: usize> RowWalk<N> {
                 (background, background_end) = self.background(col);
             }
             let end = background_end.min(cover_end).min(cols.end).max(col + 1);
-            let pixels = &mut buffer[(col - base) as usize..(end - base) as usize];
+            let Some((pixels, tail)) = rest.split_at_mut_checked((end - col) as usize) else {
+                return;
+            };
+            rest = tail;
             if plain {
                 fill_run(pixels, colour(background, col, row));
             } else {
