@@ -552,6 +552,7 @@ impl<const N: usize> Fast<N> {
                     axes: None,
                     colours: forms.colours,
                     lines: [None; 2],
+                    rows: [None; 3],
                 };
                 fresh.update(forms, v, size.width)?;
                 *table = Some(fresh);
@@ -719,12 +720,30 @@ struct TableRow {
     /// Each axis's lines form at the last row it was taken for, to step
     /// to the next row by subtractions ([`LinesForm::at`]).
     lines: [Option<LinesRow>; 2],
+    /// `w` and each axis's `D_row` at the last row they were taken for
+    /// ([`lin_at`]).
+    rows: [Option<(i32, i64)>; 3],
+}
+
+/// `lin`'s value at `u = 0` on row `v` (that of [`Lin::row`]): from
+/// `last`, if it is the row above (`v + 2`), by one subtraction, the same
+/// integer; then `last` holds row `v`.
+fn lin_at(lin: &Lin, v: i32, last: &mut Option<(i32, i64)>) -> Option<i64> {
+    let value = match *last {
+        Some((above, value)) if above.checked_sub(2) == Some(v) => {
+            value.checked_sub(lin.v.checked_mul(2)?)?
+        }
+        _ => lin.row(v)?.0,
+    };
+    *last = Some((v, value));
+    Some(value)
 }
 
 impl TableRow {
     /// This row `v`'s region and axes, in place.
     fn update(&mut self, table: &TableForms, v: i32, width: u32) -> Option<()> {
-        let w = table.w.row(v)?;
+        let [row_w, row_x, row_z] = &mut self.rows;
+        let w = (lin_at(&table.w, v, row_w)?, table.w.u);
         // The plane is hit with 0 < t = offset/w ≤ T_MAX where
         // sign(offset)·w ≥ |offset|/T_MAX (rounded up).
         let floor = (table.offset.unsigned_abs() as i64 + 8191) >> 13;
@@ -757,33 +776,36 @@ impl TableRow {
             // crossings come from the per-frame lines form, or, where it does
             // not vary along the row, its one value from the row's depth
             // t = offset/w. With roll, a Möbius function of u.
-            let map =
-                |dir: &Lin, eye: i64, lines: &Option<LinesForm>, last: &mut Option<LinesRow>| {
-                    if w.1 == 0 {
-                        if let Some(lines) = lines {
-                            *last = Some(lines.at(v, *last)?);
-                            return last.map(|row| row.map(table.half));
-                        }
-                        let (d_row, _) = dir.row(v)?;
-                        let t = depth(table.offset, w.0)?;
-                        return Some(AxisMap::Constant {
-                            c: eye.checked_add(mul_q32(t, d_row)?)?,
-                        });
+            let map = |dir: &Lin,
+                       eye: i64,
+                       lines: &Option<LinesForm>,
+                       last: &mut Option<LinesRow>,
+                       last_row: &mut Option<(i32, i64)>| {
+                if w.1 == 0 {
+                    if let Some(lines) = lines {
+                        *last = Some(lines.at(v, *last)?);
+                        return last.map(|row| row.map(table.half));
                     }
-                    let (d_row, d_u) = dir.row(v)?;
-                    Some(AxisMap::Mobius {
-                        off_d: (
-                            table.offset as i128 * d_row as i128,
-                            table.offset as i128 * d_u as i128,
-                        ),
-                        w,
-                        eye,
-                    })
-                };
+                    let d_row = lin_at(dir, v, last_row)?;
+                    let t = depth(table.offset, w.0)?;
+                    return Some(AxisMap::Constant {
+                        c: eye.checked_add(mul_q32(t, d_row)?)?,
+                    });
+                }
+                let (d_row, d_u) = dir.row(v)?;
+                Some(AxisMap::Mobius {
+                    off_d: (
+                        table.offset as i128 * d_row as i128,
+                        table.offset as i128 * d_u as i128,
+                    ),
+                    w,
+                    eye,
+                })
+            };
             let [last_x, last_z] = &mut self.lines;
             let maps = (
-                map(&table.dir.0, table.eye.0, &table.lines.0, last_x)?,
-                map(&table.dir.1, table.eye.1, &table.lines.1, last_z)?,
+                map(&table.dir.0, table.eye.0, &table.lines.0, last_x, row_x)?,
+                map(&table.dir.1, table.eye.1, &table.lines.1, last_z, row_z)?,
             );
             let positive = table.offset > 0;
             match &mut self.axes {
