@@ -370,10 +370,7 @@ impl SphereStep {
         let root = if xi <= CIRCLE_LIMIT_Q30 {
             circle(xi)
         } else {
-            // Near the rim the curve is too steep for the circle table:
-            // root 1 − ξ² instead.
-            let xi_sq = (mul_hi(xi as i32, xi << 1) as u32) << 1; // Q29 · Q31 → Q30
-            rim((1 << 30) - xi_sq)
+            rim_root(xi)
         };
         // k·root in Q30 by one 32-bit product: k to Q15 (|k| < 2, so under
         // 2¹⁶ in size) times root to Q15 (≤ 2¹⁵), under 2³¹: within 2⁻¹⁵
@@ -386,6 +383,17 @@ impl SphereStep {
         let inv_a = recip_near(a as u32) >> 16;
         (num >> 15).wrapping_mul(inv_a as i32)
     }
+}
+
+/// `√(1 − ξ²)` (Q30) for `ξ` (Q30) past [`CIRCLE_LIMIT_Q30`], where the
+/// curve is too steep for the circle table: the root of `1 − ξ²` instead.
+/// Out of line and cold: a few pixels a row at most, and inlined it took
+/// registers from the pixel loop.
+#[cold]
+#[inline(never)]
+fn rim_root(xi: u32) -> u32 {
+    let xi_sq = (mul_hi(xi as i32, xi << 1) as u32) << 1; // Q29 · Q31 → Q30
+    rim((1 << 30) - xi_sq)
 }
 
 #[cfg(test)]
