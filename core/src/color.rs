@@ -119,32 +119,35 @@ impl QuickShade {
     }
 
     /// The bits of `Rgb565::from(self.rgb(n_dot_l_q30))`, each channel
-    /// looked up in [`TO_RGB565`] instead of scaled by a multiply.
+    /// looked up in [`RED_565`] and its two siblings instead of scaled by a multiply.
     #[inline(always)]
     pub fn rgb565(&self, n_dot_l_q30: i32) -> u16 {
         let n_dot_l = n_dot_l_q30.clamp(0, 1 << 30) as u32 >> 15; // Q15
                                                                   // (As in `rgb`: each channel is under 256; the mask only tells
                                                                   // the compiler so.)
         let channel = |c: usize| ((self.base[c] + self.slope[c] * n_dot_l) >> 23) as usize & 0xFF;
-        TO_RGB565[0][channel(0)] | TO_RGB565[1][channel(1)] | TO_RGB565[2][channel(2)]
+        RED_565[channel(0)] | GREEN_565[channel(1)] | BLUE_565[channel(2)]
     }
 }
 
 /// embedded-graphics' `Rgb888` → `Rgb565` conversion of each channel
-/// value, in place in the 16-bit word: `[red << 11, green << 5, blue]`.
-/// Its `convert_channel` is `(v·⌊max·2²⁴/255⌋ + 2²³) >> 24` (checked
-/// against `Rgb565::from` for every value in this file's tests).
-static TO_RGB565: [[u16; 256]; 3] = {
-    let mut table = [[0; 256]; 3];
+/// value, in place in the 16-bit word (red `<< 11`, green `<< 5`, blue):
+/// its `convert_channel` is `(v·⌊max·2²⁴/255⌋ + 2²³) >> 24` (checked
+/// against `Rgb565::from` for every value in this file's tests). Three
+/// tables, not one of three rows: each is then one address to load.
+static RED_565: [u16; 256] = channel_table(31, 11);
+static GREEN_565: [u16; 256] = channel_table(63, 5);
+static BLUE_565: [u16; 256] = channel_table(31, 0);
+
+const fn channel_table(max: u32, shift: u32) -> [u16; 256] {
+    let mut table = [0; 256];
     let mut value = 0;
     while value < 256 {
-        table[0][value as usize] = (scale_channel(value, 31) << 11) as u16;
-        table[1][value as usize] = (scale_channel(value, 63) << 5) as u16;
-        table[2][value as usize] = scale_channel(value, 31) as u16;
+        table[value as usize] = (scale_channel(value, max) << shift) as u16;
         value += 1;
     }
     table
-};
+}
 
 /// `convert_channel` of embedded-graphics for an 8-bit `value` to `max`.
 const fn scale_channel(value: u32, max: u32) -> u32 {
@@ -153,7 +156,7 @@ const fn scale_channel(value: u32, max: u32) -> u32 {
 
 #[cfg(test)]
 mod tests {
-    use super::{QuickShade, Rgb, TO_RGB565};
+    use super::{QuickShade, Rgb, BLUE_565, GREEN_565, RED_565};
     use embedded_graphics_core::pixelcolor::{Rgb565, Rgb888};
     use embedded_graphics_core::prelude::*;
     use fixed::types::U1F31;
@@ -168,7 +171,8 @@ mod tests {
             ];
             for (channel, rgb) in each.into_iter().enumerate() {
                 let bits = Rgb565::from(rgb).into_storage();
-                assert_eq!(TO_RGB565[channel][value as usize], bits, "{rgb:?}");
+                let table = [&RED_565, &GREEN_565, &BLUE_565][channel];
+                assert_eq!(table[value as usize], bits, "{rgb:?}");
             }
         }
     }
