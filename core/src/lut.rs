@@ -135,14 +135,15 @@ pub(crate) fn recip(a_q30: u32) -> u32 {
     left - (((left - right) * frac) >> 10)
 }
 
-/// [`recip`] without its clamp, for the pixel loop: exact as `recip` for
-/// `a ∈ [1, 2)`, and `1` (2³¹) for an `a` a little under 1, which wraps to
-/// an index past the table. (The renderer keeps `A = D·D` under
-/// `2 − 2⁻¹²` on the frame and its stepping within 2⁻²¹ of it, so nothing
-/// at or over 2 comes here.)
+/// [`recip`] for the pixel loop, of an `a` (Q30) that the renderer keeps
+/// under 2 (`A = D·D` stays under `2 − 2⁻¹²` on the frame, its stepping
+/// within 2⁻²¹ of it): exact as `recip` for `a ∈ [1, 2)`, and `1` (2³¹) for
+/// an `a` under 1 (at least 1 in exact arithmetic; a little under it after
+/// stepping). As an `i32` no `a` can reach 2, so the index needs no test.
 #[inline(always)]
-pub(crate) fn recip_near(a_q30: u32) -> u32 {
-    let offset = a_q30.wrapping_sub(1 << 30);
+pub(crate) fn recip_near(a_q30: i32) -> u32 {
+    // In [0, 2³⁰): the index is at most 1023, and its right knot 1024.
+    let offset = (a_q30.max(1 << 30) - (1 << 30)) as u32;
     let index = (offset >> 20) as usize;
     let frac = (offset >> 10) & 0x3ff;
     let (Some(&left), Some(&right)) = (RECIP.get(index), RECIP.get(index + 1)) else {
@@ -270,7 +271,7 @@ mod tests {
     fn recip_and_recip_near_are_within_their_bound() {
         for a in points(1 << 30, (1 << 31) - 1, 1 << 20) {
             let exact = Q30 / a as f64;
-            for got in [recip(a), recip_near(a)] {
+            for got in [recip(a), recip_near(a as i32)] {
                 let got = got as f64 / Q31;
                 assert!(
                     (got - exact).abs() <= 1.2e-6 + 2.0 / Q31,
@@ -278,9 +279,10 @@ mod tests {
                 );
             }
         }
-        // A little under 1: `recip` clamps to 1, `recip_near` says 1.
-        for a in [(1 << 30) - 1, (1 << 30) - 400] {
+        // Under 1: `recip` clamps to 1, `recip_near` says 1.
+        for a in [(1 << 30) - 1, (1 << 30) - 400, 0, -1, i32::MIN] {
             assert_eq!(recip_near(a), 1 << 31);
+            let a = a.max(0) as u32;
             assert!(recip(a).abs_diff(1 << 31) <= 1);
         }
     }

@@ -380,7 +380,7 @@ impl SphereStep {
         // num/A in Q30 by one product: num to Q15 (|num| ≤ A·|n·L| < 2,
         // under 2¹⁶) times 1/A to Q15 (≤ 2¹⁵): within 2⁻¹⁵ for num's cut and
         // |num|·2⁻¹⁵ for 1/A's.
-        let inv_a = recip_near(a as u32) >> 16;
+        let inv_a = recip_near(a) >> 16;
         (num >> 15).wrapping_mul(inv_a as i32)
     }
 }
