@@ -20,7 +20,7 @@ use crate::conic::{
 use crate::exact::ExactRenderer;
 use crate::isqrt::isqrt_u128_top;
 use crate::scanline::{coverage, fill_run, send_row};
-use crate::sphere_row::{PolyRows, SphereForms, SphereStep};
+use crate::sphere_row::{skip_row, PolyRows, SphereForms, SphereStep};
 use crate::vec3::V3;
 use crate::wide::{mul_i64_i32, mul_q32};
 use crate::{Scene, SceneError, LINE_PIXELS};
@@ -526,11 +526,16 @@ impl<const N: usize> Fast<N> {
             let polys = &mut steppers.polys[index];
             // A span that could not be stepped: this row is traced per
             // pixel, but the forms still step (rows below need them).
-            let span = silhouette_spans[index].unwrap_or_else(|_| {
-                failed = true;
-                None
-            });
-            *slot = sphere_row(index, &silhouette.forms, polys, span, (v, size.width));
+            match silhouette_spans[index] {
+                Ok(Some(span)) => {
+                    *slot = sphere_row(index, &silhouette.forms, polys, span, (v, size.width));
+                }
+                Ok(None) => skip_row(polys),
+                Err(_) => {
+                    failed = true;
+                    skip_row(polys);
+                }
+            }
         }
         if failed {
             return None;
@@ -563,8 +568,7 @@ impl<const N: usize> Fast<N> {
     }
 }
 
-/// A sphere's state on row `v` from its span there (`None`: the sphere
-/// is not on the row, and its forms step over it); steps `polys` to the
+/// A sphere's state on row `v` from its span there; steps `polys` to the
 /// next row. Out of line: inlined, its state crowded the registers of the
 /// row's other set-up.
 #[inline(never)]
@@ -572,46 +576,40 @@ fn sphere_row(
     index: usize,
     forms: &SphereForms,
     polys: &mut (PolyRows, PolyRows),
-    span: Option<RowSpan>,
+    span: RowSpan,
     (v, width): (i32, u32),
 ) -> Option<SphereRow> {
-    let cols = span.map(|span| (span, span.cols(width, 1)));
-    match cols {
-        Some((span, (first, end))) if first < end => {
-            let u0 = 2 * first as i32 + 1 - width as i32;
-            let at = (v, u0, end - first);
-            // The sphere's columns are those inside the silhouette, so that
-            // the walk never needs the background under it; a state outside
-            // the fast formats keeps the padded span, which the exact path
-            // traces.
-            let padded = SphereRow {
-                index,
-                first,
-                end,
-                step: Err(Overflow),
-            };
-            let Ok(mut step) = SphereStep::new(forms, polys, &span, at) else {
-                return Some(padded);
-            };
-            let Some((lo, hi)) = step.inside(end - first) else {
-                return Some(padded);
-            };
-            (lo < hi).then(|| {
-                step.skip(lo);
-                SphereRow {
-                    index,
-                    first: first + lo,
-                    end: first + hi,
-                    step: Ok(step),
-                }
-            })
-        }
-        _ => {
-            polys.0.skip();
-            polys.1.skip();
-            None
-        }
+    let (first, end) = span.cols(width, 1);
+    if first >= end {
+        skip_row(polys);
+        return None;
     }
+    let u0 = 2 * first as i32 + 1 - width as i32;
+    let at = (v, u0, end - first);
+    // The sphere's columns are those inside the silhouette, so that the
+    // walk never needs the background under it; a state outside the fast
+    // formats keeps the padded span, which the exact path traces.
+    let padded = SphereRow {
+        index,
+        first,
+        end,
+        step: Err(Overflow),
+    };
+    let Ok(mut step) = SphereStep::new(forms, polys, &span, at) else {
+        return Some(padded);
+    };
+    let Some((lo, hi)) = step.inside(end - first) else {
+        return Some(padded);
+    };
+    (lo < hi).then(|| {
+        step.skip(lo);
+        SphereRow {
+            index,
+            first: first + lo,
+            end: first + hi,
+            step: Ok(step),
+        }
+    })
 }
 
 /// The sky colour row after row: [`ExactRenderer::sky_row`]'s exact

@@ -137,6 +137,13 @@ impl Quad {
     }
 }
 
+/// A sphere's two [`PolyRows`], `g` and `A`, step over a row that misses
+/// the sphere (made when next needed).
+pub(crate) fn skip_row(polys: &mut (PolyRows, PolyRows)) {
+    polys.0.skip();
+    polys.1.skip();
+}
+
 /// One form's polynomial `c2·u² + c1(v)·u + c0(v)` along the rows, stepped
 /// from row to row (`v` to `v − 2`), in Q57 modulo 2⁶⁴.
 ///
