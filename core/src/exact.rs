@@ -259,11 +259,8 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
 
     /// Pixels `cols` of `row`, each traced from scratch, through
     /// `colour(rgb, col, row)` into `buffer` (also the default renderer's
-    /// path for what its fast path does not cover).
-    // (Out of line: where it was inlined into the default renderer's row
-    // walk, as LTO chose when the exact variant shared the binary, the
-    // walk's own code got worse by about 3 instructions a pixel.)
-    #[inline(never)]
+    /// path for what its fast path does not cover, through
+    /// `render::trace_cols`).
     pub(crate) fn fill_cols<C, F>(&self, cols: Range<u32>, row: u32, buffer: &mut [C], colour: &F)
     where
         F: Fn(Rgb888, u32, u32) -> C,

@@ -272,7 +272,7 @@ impl<const N: usize> Renderer<N> {
                 if fast_row {
                     walk.fill(self, cols, row, buffer, plain, &colour)
                 } else {
-                    self.exact.fill_cols(cols, row, buffer, &colour)
+                    trace_cols(&self.exact, cols, row, buffer, &colour)
                 }
             })?;
         }
@@ -991,7 +991,7 @@ impl<const N: usize> RowWalk<N> {
                 if sphere.step.is_err() || fast.silhouettes[sphere.index].is_none() {
                     // A value outside the fast formats: trace these exactly.
                     let cols = col..col + pixels.len() as u32;
-                    renderer.exact.fill_cols(cols, row, pixels, colour);
+                    trace_cols(&renderer.exact, cols, row, pixels, colour);
                     self.skip_spheres(col, pixels.len() as u32);
                     return;
                 }
@@ -1035,9 +1035,13 @@ impl<const N: usize> RowWalk<N> {
                 Some(rgb) => *pixel = colour(rgb, c, row),
                 // Not reached: the columns are inside every active
                 // sphere's silhouette. Were they not, the pixel is traced.
-                None => renderer
-                    .exact
-                    .fill_cols(c..c + 1, row, slice::from_mut(pixel), colour),
+                None => trace_cols(
+                    &renderer.exact,
+                    c..c + 1,
+                    row,
+                    slice::from_mut(pixel),
+                    colour,
+                ),
             }
         }
     }
@@ -1055,6 +1059,24 @@ impl<const N: usize> RowWalk<N> {
             }
         }
     }
+}
+
+/// [`ExactRenderer::fill_cols`] for what the fast path does not cover, out
+/// of line: where LTO inlined it into the row walk (as it did when the exact
+/// variant shared the binary) the walk's own code got worse by about 3
+/// instructions a pixel, while the exact renderer's own loop keeps it
+/// inlined (out of line there, its `f32` variants cost 20 % more on a M4F).
+#[inline(never)]
+fn trace_cols<const N: usize, C, F>(
+    exact: &ExactRenderer<N>,
+    cols: Range<u32>,
+    row: u32,
+    buffer: &mut [C],
+    colour: &F,
+) where
+    F: Fn(Rgb888, u32, u32) -> C,
+{
+    exact.fill_cols(cols, row, buffer, colour);
 }
 
 /// [`shade_run`] for `Rgb565` pixels and `D::Color::from`: the same
