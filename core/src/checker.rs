@@ -455,6 +455,24 @@ mod tests {
     use super::{Axis, AxisMap};
     use crate::xorshift::xorshift64;
 
+    /// A random `u_step` (Q32: `2⁶⁴/slope`, the slope under 2^(bits − 3)
+    /// in size, rising or falling as `case` is even or odd) and a table's
+    /// half extent (Q32, 0.5 to 12, an integer one case in five).
+    fn random_axis(random: &mut impl FnMut() -> u64, case: u32, bits: u32) -> Option<(i64, i64)> {
+        let slope = (random() % (1 << bits)) as i64 * if case % 2 == 0 { 1 } else { -1 } / 8;
+        if slope == 0 {
+            return None;
+        }
+        let u_step = ((1i128 << 64) / slope as i128) as i64;
+        let half = (random() % (12 << 32)) as i64 + (1 << 31);
+        let half = if case % 5 == 0 {
+            half & !0xFFFF_FFFF
+        } else {
+            half
+        };
+        Some((u_step, half.max(1 << 31)))
+    }
+
     /// The walk with interior steps (`run`) against the same walk made by
     /// `settle` alone at every breakpoint: the same cells, sides and
     /// columns, breakpoint after breakpoint.
@@ -466,19 +484,10 @@ mod tests {
             let width = 240;
             // x from −16 to 16 across the row, either way; cells of 2 to
             // 100 pixels; a table of half-size 0.5 to 12.
-            let slope = (random() % (1 << 32)) as i64 * if case % 2 == 0 { 1 } else { -1 } / 8;
-            if slope == 0 {
+            let Some((u_step, half)) = random_axis(&mut random, case, 32) else {
                 continue;
-            }
-            let u_step = ((1i128 << 64) / slope as i128) as i64;
+            };
             let c = (random() % (32 << 32)) as i64 - (16 << 32);
-            let half = (random() % (12 << 32)) as i64 + (1 << 31);
-            let half = if case % 5 == 0 {
-                half & !0xFFFF_FFFF
-            } else {
-                half
-            }
-            .max(1 << 31);
             let q32 = |a: i64, b: i64| i64::try_from((a as i128 * b as i128) >> 32).ok();
             let (Some(origin), Some(half_u)) = (q32(c, u_step), q32(half, u_step)) else {
                 continue;
@@ -531,20 +540,10 @@ mod tests {
         let mut random = xorshift64(0x2545_F491_4F6C_DD1D);
         let mut checked = 0;
         for case in 0..20_000 {
-            let slope =
-                ((random() % (1 << 34)) as i64 + 1) * if case % 2 == 0 { 1 } else { -1 } / 8;
-            if slope == 0 {
+            let Some((u_step, half)) = random_axis(&mut random, case, 34) else {
                 continue;
-            }
-            let u_step = ((1i128 << 64) / slope as i128) as i64;
+            };
             let origin = (random() % (1 << 44)) as i64 - (1 << 43);
-            let half = (random() % (12 << 32)) as i64 + (1 << 31);
-            let half = if case % 5 == 0 {
-                half & !0xFFFF_FFFF
-            } else {
-                half
-            }
-            .max(1 << 31);
             let half_u = ((half as i128 * u_step as i128) >> 32) as i64;
             let map = AxisMap::Lines {
                 u_step,
