@@ -459,13 +459,14 @@ mod tests {
     /// in size, rising or falling as `case` is even or odd) and a table's
     /// half extent (Q32, 0.5 to 12, an integer one case in five).
     fn random_axis(random: &mut impl FnMut() -> u64, case: u32, bits: u32) -> Option<(i64, i64)> {
-        let slope = (random() % (1 << bits)) as i64 * if case % 2 == 0 { 1 } else { -1 } / 8;
+        let slope =
+            (random() % (1 << bits)) as i64 * if case.is_multiple_of(2) { 1 } else { -1 } / 8;
         if slope == 0 {
             return None;
         }
         let u_step = ((1i128 << 64) / slope as i128) as i64;
         let half = (random() % (12 << 32)) as i64 + (1 << 31);
-        let half = if case % 5 == 0 {
+        let half = if case.is_multiple_of(5) {
             half & !0xFFFF_FFFF
         } else {
             half
