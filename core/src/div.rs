@@ -28,6 +28,11 @@ pub(crate) fn div_u128_to_u64(x: u128, d: u128) -> Option<u64> {
     if shift >= 64 {
         return u64::try_from(x / d).ok();
     }
+    if let Ok(d) = u64::try_from(d) {
+        if d < 1 << 63 {
+            return Some(div_by_u63(x, d, shift));
+        }
+    }
     // `d << shift` has the bit length of x: no overflow.
     let mut divisor = d << shift;
     let (mut rest, mut quotient) = (x, 0u64);
@@ -40,6 +45,30 @@ pub(crate) fn div_u128_to_u64(x: u128, d: u128) -> Option<u64> {
         divisor >>= 1;
     }
     Some(quotient)
+}
+
+/// [`div_u128_to_u64`] for a divisor under 2⁶³, `shift` as computed
+/// there (`x ≥ d`, `shift < 64`): the same steps on a 64-bit remainder.
+/// The remainder starts as the top bits of `x` above the quotient's, which
+/// are under `d` (their bit length is that of `d` less one), and takes
+/// one more bit of `x` per step, so it stays under `2d < 2⁶⁴`; each step is
+/// a few 32-bit instructions where the `u128` one is some thirty.
+fn div_by_u63(x: u128, d: u64, shift: u32) -> u64 {
+    let steps = shift + 1; // 1 to 64
+    let mut rest = (x >> steps) as u64;
+    // The low `steps` bits of x, left-aligned: the next bit is the top one.
+    let mut low = (x as u64) << ((64 - steps) % 64);
+    let mut quotient = 0u64;
+    for _ in 0..steps {
+        rest = rest << 1 | low >> 63;
+        low <<= 1;
+        quotient <<= 1;
+        if rest >= d {
+            rest -= d;
+            quotient |= 1;
+        }
+    }
+    quotient
 }
 
 /// `num/den` rounded toward zero: what Rust's `i128` division gives,
@@ -113,6 +142,12 @@ mod tests {
             0,
             1,
             2,
+            3,
+            // The 64-bit remainder's edges: d just under 2⁶³, the largest
+            // quotient under 2⁶⁴.
+            (1 << 63) - 1,
+            1 << 63,
+            ((1 << 63) - 1) * (u64::MAX as u128) + (1 << 63) - 2,
             u64::MAX as u128,
             1 << 64,
             u128::MAX >> 1,
