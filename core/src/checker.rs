@@ -22,8 +22,11 @@
 //!   `offset·D(u) + (e − X)·w(u) = 0` exactly in Q64: one division per
 //!   breakpoint.
 //!
-//! Either way `u*` is Q32 of `u` (2⁻³³ of a pixel): a pixel changes side
-//! only if its centre is that close to the exact crossing.
+//! Either way `u*` is Q32 of `u` (a unit is 2⁻³³ of a pixel), from
+//! coefficients rounded once per frame (for lines, within the bound
+//! `LinesForm` in `render.rs` states, under 2⁻¹⁷ of a pixel on a 240-row
+//! frame of the standard table): a pixel changes side only if its centre
+//! is that close to the exact crossing.
 
 use crate::conic::{first_col_at, last_col_at, ratio_q32};
 use crate::wide::{mul_i64_i32, mul_q32};

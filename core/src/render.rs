@@ -85,8 +85,13 @@ struct Silhouette {
 /// (Since `t·w = offset`, `(X − x(0))·S` is `X·S − O`: no depth needed.)
 ///
 /// Each pair is `(value at v = 0, change per unit of v)`, rounded down
-/// once per frame: a row's values are within `1 + |v|` Q32 units of the
-/// exact ones (under 2⁻²⁰ of a pixel at `|v| < 2¹²`).
+/// once per frame, so on row `v` (exact integer arithmetic from there)
+/// `S` is within `1 + |v|` Q32 units of its exact form, `O` within
+/// `(2 + |e|)·(1 + |v|)` and `H` within `(1 + half)·(1 + |v|)` (`e` and
+/// `half` in table units), and a line's crossing `X·S − O` within
+/// `(|X| + |e| + 2)·(1 + |v|)` units: for the standard table's `x`
+/// (`|X| ≤ 11`, `e = 0`) at 240 rows (`|v| < 240`) under 2⁻¹⁸ of a `u`
+/// unit, 2⁻¹⁷ of a pixel.
 #[derive(Clone, Copy, Debug)]
 struct LinesForm {
     step: (i64, i64),
