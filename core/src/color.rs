@@ -111,22 +111,28 @@ impl QuickShade {
 
     /// The lit colour for `n·L` in Q30.
     pub fn rgb(&self, n_dot_l_q30: i32) -> Rgb888 {
-        let n_dot_l = n_dot_l_q30.clamp(0, 1 << 30) as u32 >> 15; // Q15
-
-        // Q8 · Q15 = Q23 < 2³¹; the sum stays under 255.5·2²³ < 2³¹.
-        let channel = |c: usize| ((self.base[c] + self.slope[c] * n_dot_l) >> 23) as u8;
-        Rgb888::new(channel(0), channel(1), channel(2))
+        let [r, g, b] = self.channels(n_dot_l_q30);
+        Rgb888::new(r as u8, g as u8, b as u8)
     }
 
     /// The bits of `Rgb565::from(self.rgb(n_dot_l_q30))`, each channel
-    /// looked up in [`RED_565`] and its two siblings instead of scaled by a multiply.
+    /// looked up in [`RED_565`] and its two siblings instead of scaled by
+    /// a multiply.
     #[inline(always)]
     pub fn rgb565(&self, n_dot_l_q30: i32) -> u16 {
+        // (Each channel is under 256; the mask only tells the compiler so.)
+        let [r, g, b] = self.channels(n_dot_l_q30).map(|c| c as usize & 0xFF);
+        RED_565[r] | GREEN_565[g] | BLUE_565[b]
+    }
+
+    /// The three channels of the lit colour, each in 0..=255.
+    #[inline(always)]
+    fn channels(&self, n_dot_l_q30: i32) -> [u32; 3] {
         let n_dot_l = n_dot_l_q30.clamp(0, 1 << 30) as u32 >> 15; // Q15
-                                                                  // (As in `rgb`: each channel is under 256; the mask only tells
-                                                                  // the compiler so.)
-        let channel = |c: usize| ((self.base[c] + self.slope[c] * n_dot_l) >> 23) as usize & 0xFF;
-        RED_565[channel(0)] | GREEN_565[channel(1)] | BLUE_565[channel(2)]
+
+        // Q8 · Q15 = Q23 < 2³¹; the sum stays under 255.5·2²³ < 2³¹.
+        let channel = |c: usize| (self.base[c] + self.slope[c] * n_dot_l) >> 23;
+        [channel(0), channel(1), channel(2)]
     }
 }
 

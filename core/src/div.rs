@@ -6,7 +6,7 @@
 //! times (normalising the camera and the light, `1/r` per sphere, the
 //! tangent's series); these give the same quotients for less: one step per
 //! quotient bit ([`div_u128_to_u64`]), or per 16-bit digit
-//! ([`div_u128_small`]). Each is tested against Rust's own division below.
+//! ([`div_i128_small`]). Each is tested against Rust's own division below.
 
 use crate::wide::bit_length_u128;
 use core::num::NonZeroU32;
