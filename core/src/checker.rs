@@ -38,13 +38,12 @@ pub(crate) enum AxisMap {
     Constant { c: i64 },
     /// `x` linear in `u`, given by where it crosses each value `X`:
     /// `u* = X·u_step − origin` (Q32 of `u`; `u_step` is `1/slope`), and
-    /// `±half_u − origin` at the edges `X = ±half` (`half_u = half·u_step`,
-    /// rounded once), so that every test of a pixel against a line or an
-    /// edge uses the same `u*`.
+    /// `±half_u − origin` at the table's edges `X = ±half`
+    /// (`half_u = half·u_step`, rounded once), so that every test of a
+    /// pixel against a line or an edge uses the same `u*`.
     Lines {
         u_step: i64,
         origin: i64,
-        half: i64,
         half_u: i64,
     },
     /// `x = e + offset·D(u)/w(u)`: `offset·D` (Q64) and `w` (Q32) at `u = 0`
@@ -86,14 +85,14 @@ impl AxisMap {
         (slope != 0).then_some(slope > 0)
     }
 
-    /// The `u` (Q32) where `x(u) = value`, if the row reaches it.
-    fn crossing(&self, value: i64, offset_positive: bool) -> Option<Option<i64>> {
+    /// The `u` (Q32) where `x(u) = value`, if the row reaches it, on the
+    /// row of an axis with `offset_positive` and the table's `half`.
+    fn crossing(&self, value: i64, offset_positive: bool, half: i64) -> Option<Option<i64>> {
         match *self {
             AxisMap::Constant { .. } => Some(None),
             AxisMap::Lines {
                 u_step,
                 origin,
-                half,
                 half_u,
             } => {
                 let at = if value == half {
@@ -235,13 +234,13 @@ impl Axis {
             AxisMap::Lines {
                 u_step,
                 origin,
-                half,
                 half_u,
             },
         ) = (self.increasing?, self.map)
         else {
             return None;
         };
+        let half = self.half;
         // Where x(u) = X, less `origin`: compared with `at` as the crossing
         // is, `at + origin` against `X·u_step` (the same test, no
         // subtraction per line).
@@ -449,7 +448,7 @@ impl Axis {
                 return Some(u_line.checked_sub(u_step));
             }
         }
-        self.map.crossing(value, self.offset_positive)
+        self.map.crossing(value, self.offset_positive, self.half)
     }
 }
 
@@ -499,7 +498,6 @@ mod tests {
             let map = AxisMap::Lines {
                 u_step,
                 origin,
-                half,
                 half_u,
             };
             let (Some(mut fast), Some(mut slow)) = (
@@ -552,7 +550,6 @@ mod tests {
             let map = AxisMap::Lines {
                 u_step,
                 origin,
-                half,
                 half_u,
             };
             let Some(mut axis) = Axis::new(map, true, half, 240, 0) else {

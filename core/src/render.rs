@@ -150,11 +150,10 @@ struct LinesRow {
 }
 
 impl LinesRow {
-    fn map(&self, half: i64) -> AxisMap {
+    fn map(&self) -> AxisMap {
         AxisMap::Lines {
             u_step: self.u_step,
             origin: self.origin,
-            half,
             half_u: self.half_u,
         }
     }
@@ -787,7 +786,7 @@ impl TableRow {
                 if w.1 == 0 {
                     if let Some(lines) = lines {
                         *last = Some(lines.at(v, *last)?);
-                        return last.map(|row| row.map(table.half));
+                        return last.map(|row| row.map());
                     }
                     let d_row = lin_at(dir, v, last_row)?;
                     let t = depth(table.offset, w.0)?;
@@ -1087,7 +1086,9 @@ fn trace_cols<const N: usize, C, F>(
 /// [`shade_run`] for `Rgb565` pixels and `D::Color::from`: the same
 /// colours ([`QuickShade::rgb565`]) without the trip through `Rgb888`.
 /// (`C` is `Rgb565` here: the cast below only names the type, for the
-/// compiler, which removes it.)
+/// compiler, which removes it.) A loop of its own: one `shade_run` taking
+/// the pixel's colouring as a closure measured 0.6 instructions per frame
+/// pixel dearer on a M0 (57.4 against 56.8).
 #[inline(never)]
 fn shade_run_rgb565<C: 'static>(step: &mut SphereStep, shade: &QuickShade, pixels: &mut [C]) {
     let (mut state, shade) = (*step, *shade);
