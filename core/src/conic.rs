@@ -401,13 +401,10 @@ mod tests {
     #[test]
     fn root_q64_is_within_its_bound() {
         let mut x: u128 = 1;
-        let mut seed: u64 = 0x9E37_79B9_7F4A_7C15;
+        let mut random = xorshift64(0x9E37_79B9_7F4A_7C15);
         while x < 1 << 126 {
             for _ in 0..64 {
-                seed ^= seed << 13;
-                seed ^= seed >> 7;
-                seed ^= seed << 17;
-                let value = x + (seed as u128 % x.max(1));
+                let value = x + (random() as u128 % x.max(1));
                 let exact = (value as f64).sqrt();
                 let root = root_q64(value).unwrap() as f64;
                 // About 10⁻⁹ relative, plus one unit for the rounding.

@@ -221,6 +221,7 @@ pub(crate) fn recip_u64(d: u64) -> u64 {
 #[cfg(test)]
 mod tests {
     use super::{circle, mul_hi_pieces, recip, recip_near, recip_u64, rim, CIRCLE_LIMIT_Q30};
+    use crate::xorshift::{xorshift32, xorshift64};
 
     const Q30: f64 = (1u64 << 30) as f64;
     const Q31: f64 = (1u64 << 31) as f64;
@@ -228,14 +229,9 @@ mod tests {
     /// Every knot (`step` apart from `start`), every midpoint, and random
     /// points, up to `end` inclusive.
     fn points(start: u32, end: u32, step: u32) -> impl Iterator<Item = u32> {
-        let mut seed: u32 = 0x9E37_79B9;
+        let mut next = xorshift32(0x9E37_79B9);
         let knots = (start..=end).step_by((step / 2) as usize);
-        let random = (0..100_000).map(move |_| {
-            seed ^= seed << 13;
-            seed ^= seed >> 17;
-            seed ^= seed << 5;
-            start + seed % (end - start + 1)
-        });
+        let random = (0..100_000).map(move |_| start + next() % (end - start + 1));
         knots.chain(random).chain([end])
     }
 
@@ -289,12 +285,10 @@ mod tests {
 
     #[test]
     fn recip_u64_is_within_its_bound() {
-        let mut seed: u64 = 0x2545_F491_4F6C_DD1D;
+        let mut random = xorshift64(0x2545_F491_4F6C_DD1D);
         for bits in 0..64 {
             for _ in 0..64 {
-                seed ^= seed << 13;
-                seed ^= seed >> 7;
-                seed ^= seed << 17;
+                let seed = random();
                 let d = (1u64 << bits) | (seed >> (63 - bits));
                 let exact = (1u128 << 62) / d as u128;
                 let got = recip_u64(d) as u128;
@@ -309,11 +303,9 @@ mod tests {
 
     #[test]
     fn product_pieces_are_the_products() {
-        let mut seed: u64 = 0x0123_4567_89AB_CDEF;
+        let mut random = xorshift64(0x0123_4567_89AB_CDEF);
         for _ in 0..100_000 {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
+            let seed = random();
             let a = (seed as i32) >> (seed >> 59);
             let b = (seed >> 32) as u32;
             assert_eq!(mul_hi_pieces(a, b), ((a as i64 * b as i64) >> 32) as i32);

@@ -221,13 +221,7 @@ mod tests {
         bit_length_u128, bit_length_u32, bit_length_u64, mul_i128_i64_q32, mul_i128_u32,
         mul_i64_i32, mul_i64_wide, mul_q32, mul_u32_pieces, mul_u32_wide, mul_wrapping,
     };
-
-    fn xorshift(seed: &mut u64) -> u64 {
-        *seed ^= *seed << 13;
-        *seed ^= *seed >> 7;
-        *seed ^= *seed << 17;
-        *seed
-    }
+    use crate::xorshift::xorshift64;
 
     #[test]
     fn mul_u32_pieces_is_the_product() {
@@ -240,9 +234,9 @@ mod tests {
                 assert_eq!(mul_u32_wide(a, b), a as u64 * b as u64, "{a} · {b}");
             }
         }
-        let mut seed = 0x9E37_79B9_7F4A_7C15;
+        let mut random = xorshift64(0x9E37_79B9_7F4A_7C15);
         for _ in 0..100_000 {
-            let (a, b) = (xorshift(&mut seed) as u32, xorshift(&mut seed) as u32);
+            let (a, b) = (random() as u32, random() as u32);
             assert_eq!(mul_u32_pieces(a, b), a as u64 * b as u64, "{a} · {b}");
         }
     }
@@ -269,12 +263,12 @@ mod tests {
                 assert_eq!(mul_q32(a, b), exact(a, b), "{a} · {b}");
             }
         }
-        let mut seed = 0x2545_F491_4F6C_DD1D;
+        let mut random = xorshift64(0x2545_F491_4F6C_DD1D);
         for _ in 0..100_000 {
             // Magnitudes of every size, so all four piece patterns and the
             // overflow edge are taken.
-            let a = (xorshift(&mut seed) as i64) >> (xorshift(&mut seed) % 64);
-            let b = (xorshift(&mut seed) as i64) >> (xorshift(&mut seed) % 64);
+            let a = (random() as i64) >> (random() % 64);
+            let b = (random() as i64) >> (random() % 64);
             assert_eq!(mul_q32(a, b), exact(a, b), "{a} · {b}");
         }
     }
@@ -297,20 +291,20 @@ mod tests {
                 assert_eq!(mul_i64_i32(x, k), exact(x, k), "{x} · {k}");
             }
         }
-        let mut seed = 0x1234_5678_9ABC_DEF1;
+        let mut random = xorshift64(0x1234_5678_9ABC_DEF1);
         for _ in 0..100_000 {
-            let x = (xorshift(&mut seed) as i64) >> (xorshift(&mut seed) % 64);
-            let k = (xorshift(&mut seed) as i32) >> (xorshift(&mut seed) % 32);
+            let x = (random() as i64) >> (random() % 64);
+            let k = (random() as i32) >> (random() % 32);
             assert_eq!(mul_i64_i32(x, k), exact(x, k), "{x} · {k}");
         }
     }
 
     #[test]
     fn mul_wrapping_is_the_wrapping_product() {
-        let mut seed = 0x0DDB_1A5E_5BAD_5EED;
+        let mut random = xorshift64(0x0DDB_1A5E_5BAD_5EED);
         for _ in 0..100_000 {
-            let x = xorshift(&mut seed) as i64;
-            let k = (xorshift(&mut seed) as i32) >> (xorshift(&mut seed) % 32);
+            let x = random() as i64;
+            let k = (random() as i32) >> (random() % 32);
             assert_eq!(mul_wrapping(x, k), x.wrapping_mul(k as i64), "{x} · {k}");
         }
         for x in [0, 1, -1, i64::MAX, i64::MIN] {
@@ -336,10 +330,10 @@ mod tests {
 
     #[test]
     fn mul_i64_wide_is_the_product() {
-        let mut seed = 0x5DEE_CE66_D1CE_4E5B;
+        let mut random = xorshift64(0x5DEE_CE66_D1CE_4E5B);
         for _ in 0..100_000 {
-            let a = (xorshift(&mut seed) as i64) >> (xorshift(&mut seed) % 64);
-            let b = (xorshift(&mut seed) as i64) >> (xorshift(&mut seed) % 64);
+            let a = (random() as i64) >> (random() % 64);
+            let b = (random() as i64) >> (random() % 64);
             assert_eq!(mul_i64_wide(a, b), a as i128 * b as i128, "{a} · {b}");
         }
         for a in [0, 1, -1, i64::MAX, i64::MIN] {
@@ -352,11 +346,10 @@ mod tests {
     #[test]
     fn mul_i128_i64_q32_is_the_checked_shifted_product() {
         let exact = |x: i128, k: i64| Some(x.checked_mul(k as i128)? >> 32);
-        let mut seed = 0xC0FF_EE00_1234_5678;
+        let mut random = xorshift64(0xC0FF_EE00_1234_5678);
         for _ in 0..100_000 {
-            let x = (((xorshift(&mut seed) as i128) << 64) | xorshift(&mut seed) as i128)
-                >> (xorshift(&mut seed) % 128);
-            let k = (xorshift(&mut seed) as i64) >> (xorshift(&mut seed) % 64);
+            let x = (((random() as i128) << 64) | random() as i128) >> (random() % 128);
+            let k = (random() as i64) >> (random() % 64);
             assert_eq!(mul_i128_i64_q32(x, k), exact(x, k), "{x} · {k}");
         }
         let edges_x = [
@@ -378,11 +371,10 @@ mod tests {
 
     #[test]
     fn mul_i128_u32_is_the_checked_product() {
-        let mut seed = 0x1357_9BDF_2468_ACE0;
+        let mut random = xorshift64(0x1357_9BDF_2468_ACE0);
         for _ in 0..200_000 {
-            let x = (((xorshift(&mut seed) as i128) << 64) | xorshift(&mut seed) as i128)
-                >> (xorshift(&mut seed) % 128);
-            let k = (xorshift(&mut seed) as u32) >> (xorshift(&mut seed) % 32);
+            let x = (((random() as i128) << 64) | random() as i128) >> (random() % 128);
+            let k = (random() as u32) >> (random() % 32);
             assert_eq!(mul_i128_u32(x, k), x.checked_mul(k as i128), "{x} · {k}");
         }
         for x in [
