@@ -115,14 +115,22 @@ impl QuickShade {
         Rgb888::new(r as u8, g as u8, b as u8)
     }
 
-    /// The bits of `Rgb565::from(self.rgb(n_dot_l_q30))`, each channel
-    /// looked up in [`RED_565`] and its two siblings instead of scaled by
-    /// a multiply.
-    #[inline(always)]
+    /// The bits of `Rgb565::from(self.rgb(n_dot_l_q30))`: what a sphere's
+    /// [`Ramp565`](crate::ramp::Ramp565) is tested against.
+    #[cfg(test)]
     pub fn rgb565(&self, n_dot_l_q30: i32) -> u16 {
-        // (Each channel is under 256; the mask only tells the compiler so.)
-        let [r, g, b] = self.channels(n_dot_l_q30).map(|c| c as usize & 0xFF);
-        RED_565[r] | GREEN_565[g] | BLUE_565[b]
+        let channels = self.channels(n_dot_l_q30).into_iter().zip(LAYOUT_565);
+        let level = |(value, (max, shift))| (scale_channel(value, max) << shift) as u16;
+        channels.map(level).fold(0, |bits, channel| bits | channel)
+    }
+
+    /// Channel `channel`'s `(base, slope)`: its 8-bit value at `n·L` (Q15)
+    /// is `(base + slope·n·L) >> 23`.
+    pub fn terms(&self, channel: usize) -> (u32, u32) {
+        match (self.base.get(channel), self.slope.get(channel)) {
+            (Some(&base), Some(&slope)) => (base, slope),
+            _ => (0, 0),
+        }
     }
 
     /// The three channels of the lit colour, each in 0..=255.
@@ -136,49 +144,76 @@ impl QuickShade {
     }
 }
 
-/// embedded-graphics' `Rgb888` → `Rgb565` conversion of each channel
-/// value, in place in the 16-bit word (red `<< 11`, green `<< 5`, blue):
-/// its `convert_channel` is `(v·⌊max·2²⁴/255⌋ + 2²³) >> 24` (checked
-/// against `Rgb565::from` for every value in this file's tests). Three
-/// tables, not one of three rows: each is then one address to load.
-static RED_565: [u16; 256] = channel_table(31, 11);
-static GREEN_565: [u16; 256] = channel_table(63, 5);
-static BLUE_565: [u16; 256] = channel_table(31, 0);
+/// Each channel's largest `Rgb565` level and its place in the 16-bit word
+/// (red `<< 11`, green `<< 5`, blue): the level of an 8-bit value `v` is
+/// [`scale_channel`]`(v, max)`.
+pub(crate) const LAYOUT_565: [(u32, u32); 3] = [(31, 11), (63, 5), (31, 0)];
 
-const fn channel_table(max: u32, shift: u32) -> [u16; 256] {
-    let mut table = [0; 256];
+/// For each channel, the first 8-bit value of each `Rgb565` level (256
+/// past the largest).
+pub(crate) static LEVEL_STARTS_565: [[u16; 64]; 3] = [
+    level_starts(LAYOUT_565[0].0),
+    level_starts(LAYOUT_565[1].0),
+    level_starts(LAYOUT_565[2].0),
+];
+
+const fn level_starts(max: u32) -> [u16; 64] {
+    let mut starts = [256; 64];
     let mut value = 0;
     while value < 256 {
-        table[value as usize] = (scale_channel(value, max) << shift) as u16;
+        let level = scale_channel(value, max);
+        if value == 0 || level != scale_channel(value - 1, max) {
+            starts[level as usize] = value as u16;
+        }
         value += 1;
     }
-    table
+    starts
 }
 
-/// `convert_channel` of embedded-graphics for an 8-bit `value` to `max`.
-const fn scale_channel(value: u32, max: u32) -> u32 {
+/// `convert_channel` of embedded-graphics for an 8-bit `value` to `max`
+/// (31 or 63): `(v·⌊max·2²⁴/255⌋ + 2²³) >> 24`, checked against
+/// `Rgb565::from` for every value in this file's tests.
+pub(crate) const fn scale_channel(value: u32, max: u32) -> u32 {
     (value * ((max << 24) / 255) + (1 << 23)) >> 24
 }
 
 #[cfg(test)]
 mod tests {
-    use super::{QuickShade, Rgb, BLUE_565, GREEN_565, RED_565};
+    use super::{scale_channel, QuickShade, Rgb, LAYOUT_565, LEVEL_STARTS_565};
     use embedded_graphics_core::pixelcolor::{Rgb565, Rgb888};
     use embedded_graphics_core::prelude::*;
     use fixed::types::U1F31;
 
     #[test]
-    fn the_rgb565_table_is_embedded_graphics_conversion() {
+    fn scale_channel_is_embedded_graphics_conversion() {
         for value in 0..=255u8 {
             let each = [
                 Rgb888::new(value, 0, 0),
                 Rgb888::new(0, value, 0),
                 Rgb888::new(0, 0, value),
             ];
-            for (channel, rgb) in each.into_iter().enumerate() {
+            for (rgb, (max, shift)) in each.into_iter().zip(LAYOUT_565) {
                 let bits = Rgb565::from(rgb).into_storage();
-                let table = [&RED_565, &GREEN_565, &BLUE_565][channel];
-                assert_eq!(table[value as usize], bits, "{rgb:?}");
+                assert_eq!(
+                    scale_channel(value.into(), max) << shift,
+                    u32::from(bits),
+                    "{rgb:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn level_starts_are_where_levels_begin() {
+        for (starts, (max, _)) in LEVEL_STARTS_565.iter().zip(LAYOUT_565) {
+            for (level, &start) in starts.iter().enumerate() {
+                let level = level as u32;
+                let first = (0..256).find(|&value| scale_channel(value, max) == level);
+                assert_eq!(
+                    u32::from(start),
+                    first.unwrap_or(256),
+                    "level {level} of {max}"
+                );
             }
         }
     }

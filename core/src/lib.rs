@@ -44,6 +44,7 @@ mod lut;
 #[cfg(feature = "orbit")]
 pub mod orbit;
 pub mod plane;
+mod ramp;
 mod real;
 mod render;
 #[cfg(feature = "f32")]

@@ -19,6 +19,7 @@ use crate::conic::{
 };
 use crate::exact::ExactRenderer;
 use crate::isqrt::isqrt_u128_top;
+use crate::ramp::Ramp565;
 use crate::scanline::{coverage, fill_run, send_row};
 use crate::sphere_row::{skip_row, PolyRows, SphereForms, SphereStep};
 use crate::vec3::V3;
@@ -265,6 +266,13 @@ impl<const N: usize> Renderer<N> {
         // One walk for all rows, refilled in place: it is a few hundred
         // bytes, and a copy per row cost more than its set-up.
         let mut walk = RowWalk::empty(size.width);
+        if let Some(fast) = self
+            .fast
+            .as_ref()
+            .filter(|_| shades_rgb565::<D::Color>(plain))
+        {
+            walk.fill_ramps(fast);
+        }
         for row in rows.start..rows.end.min(size.height) {
             let fast_row = match (self.fast.as_ref(), steppers.as_mut()) {
                 (Some(fast), Some(steppers)) => {
@@ -857,6 +865,13 @@ struct RowWalk<const N: usize> {
     shadows: [(u32, u32); N],
     table: Option<TableRow>,
     width: u32,
+    /// Each sphere's (by index) colours as `Rgb565` steps, made for a draw
+    /// that shades straight to `Rgb565` ([`shades_rgb565`]); 772 bytes
+    /// each, so they live here, for the draw, not in the [`Renderer`].
+    ramps: [Ramp565; N],
+    /// Each sphere's step of its ramp at the last pixel shaded through it,
+    /// where the next search starts.
+    ramp_at: [usize; N],
 }
 
 impl<const N: usize> RowWalk<N> {
@@ -868,6 +883,17 @@ impl<const N: usize> RowWalk<N> {
             shadows: [(0, 0); N],
             table: None,
             width,
+            ramps: [Ramp565::default(); N],
+            ramp_at: [0; N],
+        }
+    }
+
+    /// Makes each visible sphere's ramp.
+    fn fill_ramps(&mut self, fast: &Fast<N>) {
+        for (ramp, silhouette) in self.ramps.iter_mut().zip(&fast.silhouettes) {
+            if let Some(silhouette) = silhouette {
+                ramp.fill(&silhouette.colour);
+            }
         }
     }
 
@@ -1013,8 +1039,10 @@ impl<const N: usize> RowWalk<N> {
                 return;
             };
             let shade = &silhouette.colour;
-            if plain && TypeId::of::<C>() == TypeId::of::<Rgb565>() {
-                shade_run_rgb565(step, shade, pixels);
+            let ramp = self.ramps.get(sphere.index);
+            let at = self.ramp_at.get_mut(sphere.index);
+            if let (true, Some(ramp), Some(at)) = (shades_rgb565::<C>(plain), ramp, at) {
+                shade_run_rgb565(step, ramp, at, pixels);
             } else {
                 shade_run(step, shade, pixels, (col, row), colour);
             }
@@ -1083,22 +1111,43 @@ fn trace_cols<const N: usize, C, F>(
     exact.fill_cols(cols, row, buffer, colour);
 }
 
+/// Whether a draw into `C` pixels, `plain` (colours by `C::from`), shades
+/// spheres straight to `Rgb565` bits: whether `C` is `Rgb565`.
+fn shades_rgb565<C: 'static>(plain: bool) -> bool {
+    plain && TypeId::of::<C>() == TypeId::of::<Rgb565>()
+}
+
 /// [`shade_run`] for `Rgb565` pixels and `D::Color::from`: the same
-/// colours ([`QuickShade::rgb565`]) without the trip through `Rgb888`.
-/// (`C` is `Rgb565` here: the cast below only names the type, for the
-/// compiler, which removes it.) A loop of its own: one `shade_run` taking
-/// the pixel's colouring as a closure measured 0.6 instructions per frame
-/// pixel dearer on a M0 (57.4 against 56.8).
+/// colours, from the sphere's [`Ramp565`] (`*at` is its step at the last
+/// pixel), without the trip through `Rgb888`. (`C` is `Rgb565` here: the
+/// cast below only names the type, for the compiler, which removes it.)
+///
+/// A loop of its own: one `shade_run` taking the pixel's colouring as a
+/// closure measured 0.6 instructions per frame pixel dearer on a M0 (57.4
+/// against 56.8). Four pixels a loop step: each loop-carried value that
+/// does not fit the registers is then loaded and stored once for four
+/// pixels, not for each (2 a frame pixel fewer than one pixel a step; 8
+/// pixels a step was dearer again).
 #[inline(never)]
-fn shade_run_rgb565<C: 'static>(step: &mut SphereStep, shade: &QuickShade, pixels: &mut [C]) {
-    let (mut state, shade) = (*step, *shade);
-    for pixel in pixels.iter_mut() {
-        let bits = shade.rgb565(state.next_inside());
+fn shade_run_rgb565<C: 'static>(
+    step: &mut SphereStep,
+    ramp: &Ramp565,
+    at: &mut usize,
+    pixels: &mut [C],
+) {
+    let (mut state, mut step_at) = (*step, *at);
+    let mut shade = |pixel: &mut C| {
+        let bits = ramp.bits(state.next_inside(), &mut step_at);
         if let Some(pixel) = (pixel as &mut dyn Any).downcast_mut::<Rgb565>() {
             *pixel = Rgb565::from(RawU16::new(bits));
         }
+    };
+    let mut fours = pixels.chunks_exact_mut(4);
+    for four in &mut fours {
+        four.iter_mut().for_each(&mut shade);
     }
-    *step = state;
+    fours.into_remainder().iter_mut().for_each(shade);
+    (*step, *at) = (state, step_at);
 }
 
 /// The pixel loop of one sphere over `pixels` (from column `col` of row

@@ -334,9 +334,15 @@ fn render_fast(
     size: Size,
     display: &mut CrcDisplay,
 ) -> Result<(), fixray::SceneError> {
-    let renderer = prepare_fast(scene, size)?;
-    draw_fast(&renderer, display);
-    Ok(())
+    // Drawn where `prepare_fast` put it: moved out of the `Result` first,
+    // the renderer took its size in stack twice.
+    match &prepare_fast(scene, size) {
+        Ok(renderer) => {
+            draw_fast(renderer, display);
+            Ok(())
+        }
+        Err(error) => Err(*error),
+    }
 }
 
 /// `Renderer::new`, out of line: see [`draw`].
