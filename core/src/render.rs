@@ -273,6 +273,14 @@ impl<const N: usize> Renderer<N> {
         {
             walk.fill_ramps(fast);
         }
+        // The table's four colours converted once for the draw (and the
+        // sky once a row), where the colour ignores the position.
+        let table_colours = self.fast.as_ref().and_then(|fast| fast.table.as_ref());
+        let table_colours = table_colours.map_or([[Rgb888::BLACK; 2]; 2], |forms| forms.colours);
+        let paint = Paint {
+            plain,
+            table: table_colours.map(|pair| pair.map(|rgb| colour(rgb, 0, 0))),
+        };
         for row in rows.start..rows.end.min(size.height) {
             let fast_row = match (self.fast.as_ref(), steppers.as_mut()) {
                 (Some(fast), Some(steppers)) => {
@@ -282,7 +290,7 @@ impl<const N: usize> Renderer<N> {
             };
             send_row(display, &mut line, row, size.width, |cols, buffer| {
                 if fast_row {
-                    walk.fill(self, cols, row, buffer, plain, &colour)
+                    walk.fill(self, cols, row, buffer, &paint, &colour)
                 } else {
                     trace_cols(&self.exact, cols, row, buffer, &colour)
                 }
@@ -855,6 +863,14 @@ fn depth(offset: i64, w: i64) -> Option<i64> {
     }
 }
 
+/// How a draw colours its background runs: `plain` (the colour ignores the
+/// position, so a run is one colour) and then the table's four colours
+/// converted (`[parity][lit]`).
+struct Paint<C> {
+    plain: bool,
+    table: [[C; 2]; 2],
+}
+
 /// One row being walked left to right.
 #[derive(Clone, Copy, Debug)]
 struct RowWalk<const N: usize> {
@@ -904,17 +920,19 @@ impl<const N: usize> RowWalk<N> {
         cols: Range<u32>,
         row: u32,
         buffer: &mut [C],
-        plain: bool,
+        paint: &Paint<C>,
         colour: &F,
     ) where
         C: Copy + 'static,
         F: Fn(Rgb888, u32, u32) -> C,
     {
+        let plain = paint.plain;
+        let sky = colour(self.sky, cols.start, row);
         let mut col = cols.start;
         // The pixels from `col` on.
         let mut rest = buffer;
         // Each of the two is looked up again only where it may change.
-        let (mut background, mut background_end) = (Rgb888::BLACK, col);
+        let (mut background, mut background_end) = (None, col);
         let (mut covered, mut cover_end) = (false, col);
         while col < cols.end {
             if col >= cover_end {
@@ -941,30 +959,44 @@ impl<const N: usize> RowWalk<N> {
             };
             rest = tail;
             if plain {
-                fill_run(pixels, colour(background, col, row));
+                let table = background.and_then(|(parity, lit): (usize, usize)| {
+                    paint.table.get(parity).and_then(|pair| pair.get(lit))
+                });
+                fill_run(pixels, table.copied().unwrap_or(sky));
             } else {
+                let rgb = self.background_rgb(background);
                 for (pixel, c) in pixels.iter_mut().zip(col..end) {
-                    *pixel = colour(background, c, row);
+                    *pixel = colour(rgb, c, row);
                 }
             }
             col = end;
         }
     }
 
-    /// The sky or table colour at `col`, and the first column after it
-    /// where that may change.
-    fn background(&mut self, col: u32) -> (Rgb888, u32) {
+    /// The colour of a [`background`](Self::background).
+    fn background_rgb(&self, background: Option<(usize, usize)>) -> Rgb888 {
+        let table = self.table.as_ref().map(|table| table.colours);
+        let colour = background.zip(table).and_then(|((parity, lit), colours)| {
+            colours.get(parity).and_then(|pair| pair.get(lit)).copied()
+        });
+        colour.unwrap_or(self.sky)
+    }
+
+    /// What shows at `col` outside the spheres, the sky (`None`) or the
+    /// table's colour `[parity][lit]` (see [`TableRow::colours`]), and the
+    /// first column after it where that may change.
+    fn background(&mut self, col: u32) -> (Option<(usize, usize)>, u32) {
         let Some(table) = self.table.as_mut() else {
-            return (self.sky, self.width);
+            return (None, self.width);
         };
         if col < table.first {
-            return (self.sky, table.first);
+            return (None, table.first);
         }
         if col >= table.end {
-            return (self.sky, self.width);
+            return (None, self.width);
         }
         let Some((x, z)) = table.axes.as_mut() else {
-            return (self.sky, self.width);
+            return (None, self.width);
         };
         for axis in [&mut *x, &mut *z] {
             while axis.next_col <= col {
@@ -975,12 +1007,12 @@ impl<const N: usize> RowWalk<N> {
         }
         let end = table.end.min(x.next_col).min(z.next_col);
         if !(x.inside && z.inside) {
-            return (self.sky, end);
+            return (None, end);
         }
         let (shadowed, end) = coverage(self.shadows.iter().copied(), col, end);
         let lit = usize::from(!shadowed);
         let parity = ((x.floor as i64 + z.floor as i64) & 1) as usize;
-        (table.colours[parity][lit], end)
+        (Some((parity, lit)), end)
     }
 
     /// Whether a silhouette's columns cover `col`, and the first column
