@@ -5,42 +5,39 @@
 //! the draw's set-up of its three ramps (25 k instructions) included.
 
 use crate::color::{scale_channel, QuickShade, LAYOUT_565, LEVEL_STARTS_565};
+use crate::lut::recip_near;
 
 /// Room for every step: each of red, blue (5 bits) and green (6 bits)
 /// changes level at most 31, 31 and 63 times as `n·L` goes from 0 to 1, so
 /// there are at most 126 steps, and one more entry holds the end marker.
 const RAMP_LEN: usize = 128;
 
-/// The end marker, above every key: a key is `n·L` in Q15,
-/// `n_dot_l_q30 >> 15`, and under 2¹⁶ in size (`|n·L| < 2`, see
-/// `SphereStep::next_inside`).
-const END: i32 = i32::MAX;
+/// The end marker: times any `A` in Q15 (at least 2¹⁵), at least 2³¹,
+/// above every numerator (see [`Ramp565::bits`]).
+const END: u32 = 1 << 16;
 
 /// A [`QuickShade`]'s `Rgb565` colours as a table of steps (the same bits
 /// as `Rgb565::from(shade.rgb(n_dot_l_q30))`): step `i` holds every `n·L`
-/// whose key, `n·L` in Q15 (`n_dot_l_q30 >> 15`), is in
+/// whose key, `n·L` in Q15 (see [`bits`](Self::bits)), is in
 /// `[from[i], from[i + 1])`, and one colour.
 ///
 /// `QuickShade`'s channels depend on `n·L` only through `clamp(n·L, 0, 1)`
 /// in Q15, and each channel's `Rgb565` level only rises with it: so the
 /// colour is a step function, and a step starts at each Q15 value where a
-/// level changes. Below 0 everything is step 0 (`from[0] = i32::MIN`);
+/// level changes. At 0 and below everything is step 0 (`from[0] = 0`);
 /// above 1, the last step (its colour is that at 1); [`END`] follows it.
 ///
 /// ```text
-/// from:  i32::MIN   T₁    T₂   …   T_last   END …   (T in 1..=2¹⁵)
-/// bits:  c(0)       c(T₁) c(T₂) …  c(T_last)
+/// from:  0     T₁    T₂   …   T_last   END …   (T in 1..=2¹⁵)
+/// bits:  c(0)  c(T₁) c(T₂) …  c(T_last)
 /// ```
 ///
-/// 772 bytes. Starts of 16 bits would take 258 fewer but need the key
-/// clamped to `[0, 2¹⁵]` first: that measured 3 instructions a frame pixel
-/// dearer on a M0 (58.9 against 55.9).
+/// 772 bytes (starts of 32 bits: they are multiplied by `A` in place).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Ramp565 {
-    /// Strictly rising from `i32::MIN` up to the end marker [`END`], which
-    /// fills the rest: a walk up stops before it, as every key is under
-    /// it, and a walk down stops at step 0, as no key is under that.
-    from: [i32; RAMP_LEN + 1],
+    /// Strictly rising from 0 up to the end marker [`END`], which fills the
+    /// rest: a walk up stops before it, and a walk down at step 0.
+    from: [u32; RAMP_LEN + 1],
     bits: [u16; RAMP_LEN],
 }
 
@@ -54,7 +51,7 @@ impl Ramp565 {
     /// One colour for every `n·L`.
     const fn flat(bits: u16) -> Self {
         let mut from = [END; RAMP_LEN + 1];
-        from[0] = i32::MIN;
+        from[0] = 0;
         Self {
             from,
             bits: [bits; RAMP_LEN],
@@ -94,30 +91,38 @@ impl Ramp565 {
                 }
             }
             if let (Some(from), Some(bits)) = (self.from.get_mut(len), self.bits.get_mut(len)) {
-                *from = i32::from(at);
+                *from = u32::from(at);
                 *bits = current[0] | current[1] | current[2];
             }
         }
     }
 
-    /// The colour of `n_dot_l_q30` (Q30), starting the search at step
-    /// `*at` and leaving there the step found: neighbouring pixels are
-    /// usually on the same step or the next.
+    /// The colour of `n·L = num/A` (both Q30, from
+    /// [`SphereStep::next_ratio`](crate::sphere_row::SphereStep::next_ratio)),
+    /// starting the search at step `*at` and leaving there the step found:
+    /// neighbouring pixels are usually on the same step or the next.
     ///
-    /// The same bits as `QuickShade::rgb565` for every `n·L` (this file's
-    /// tests check every Q15 step, from every starting step). Indices are
-    /// masked, so that the compiler knows them to be in bounds; with the
-    /// two end markers no search ever needs the mask, and none can go on
-    /// for ever, for any `i32`.
+    /// No division: with `A` cut to Q15 (`a15 = ⌊A·2¹⁵⌋`, in [2¹⁵, 2¹⁶)
+    /// for `A` in [1, 2)), the key `⌊max(num, 0)/a15⌋` is at least `T`
+    /// exactly when `max(num, 0) ≥ T·a15`, a 32-bit product; so the colour
+    /// is `QuickShade::rgb565` of that key (this file's tests check it).
+    /// The key is `n·L` in Q15 within 2⁻¹⁵ of `n·L` for the cut of `A`, as
+    /// `(num >> 15)·(1/A)` was.
+    ///
+    /// Safe for any input: `a15` is in [2¹⁵, 2¹⁶) ([`a_q15`]), so that
+    /// `END·a15` is at least 2³¹, above every `max(num, 0)`, and under 2³²;
+    /// a search down stops at step 0 (`from[0] = 0`). Indices are masked
+    /// only so that the compiler knows them to be in bounds.
     #[inline(always)]
-    pub fn bits(&self, n_dot_l_q30: i32, at: &mut usize) -> u16 {
+    pub fn bits(&self, (num, a): (i32, i32), at: &mut usize) -> u16 {
         const MASK: usize = RAMP_LEN - 1;
-        let key = n_dot_l_q30 >> 15;
+        let num = num.max(0) as u32;
+        let a15 = a_q15(a);
         let mut i = *at & MASK;
         loop {
-            if key < self.from[i] {
+            if num < self.from[i] * a15 {
                 i = i.wrapping_sub(1) & MASK;
-            } else if key >= self.from[i + 1] {
+            } else if num >= self.from[i + 1] * a15 {
                 i = (i + 1) & MASK;
             } else {
                 break;
@@ -126,6 +131,40 @@ impl Ramp565 {
         *at = i;
         self.bits[i]
     }
+}
+
+/// `A` (Q30) cut to Q15, and clamped up to 1 (2¹⁵) as [`recip_near`]
+/// clamps it: `A` is at least 1 in exact arithmetic, a unit or two under it
+/// after stepping at the middle of a frame. In [2¹⁵, 2¹⁶) for any `i32`:
+/// the divisor of [`key`].
+#[inline(always)]
+fn a_q15(a_q30: i32) -> u32 {
+    (a_q30 >> 15).max(1 << 15) as u32
+}
+
+/// `n·L = num/A` (both Q30) as the fast path keys it, `⌊max(num, 0)/a15⌋`
+/// with `a15 = ⌊A·2¹⁵⌋` ([`a_q15`]): `n·L` in Q15, clamped below at 0,
+/// under 2¹⁶. Every colour of a sphere pixel is that of this key, through a
+/// [`Ramp565`] (which compares products and never divides) or through this
+/// quotient itself (for other colour types), so that both give the same
+/// picture.
+///
+/// The quotient from `1/A` ([`recip_near`]: within a few units of it),
+/// then made exact by a step or two each way (32-bit products: `key·a15`
+/// stays under 2³² for any key under 2¹⁶).
+#[inline(always)]
+pub(crate) fn key(num: i32, a_q30: i32) -> u32 {
+    let (num, a15) = (num.max(0) as u32, a_q15(a_q30));
+    // (num >> 15) < 2¹⁶ times 1/A in Q15 (≤ 2¹⁵): under 2³¹, Q30.
+    let mut key = ((num >> 15) * (recip_near(a_q30) >> 16)) >> 15;
+    while key > 0 && key * a15 > num {
+        key -= 1;
+    }
+    // (num < 2³¹ ≤ 2¹⁶·a15: this stops by key 2¹⁶ − 1.)
+    while (key + 1) * a15 <= num {
+        key += 1;
+    }
+    key
 }
 
 /// Marks the end of a channel's [`Changes`].
@@ -200,7 +239,7 @@ impl Changes {
 
 #[cfg(test)]
 mod tests {
-    use super::{Ramp565, END};
+    use super::{a_q15, key, Ramp565, END};
     use crate::color::{QuickShade, Rgb};
     use crate::xorshift::xorshift32;
     use fixed::types::U1F31;
@@ -223,40 +262,103 @@ mod tests {
         })
     }
 
-    /// Every Q30 value at a Q15 step, one below it, and far outside.
-    fn values() -> impl DoubleEndedIterator<Item = i32> {
-        let steps = (-(1 << 16) + 1..1 << 16).flat_map(|key: i32| [key << 15, (key << 15) - 1]);
-        steps.chain([
-            i32::MIN + 1,
+    /// What [`Ramp565::bits`] promises: `QuickShade::rgb565` of the key
+    /// `⌊max(num, 0)/a15⌋` (in Q30, where `rgb565` clamps it).
+    fn expected(shade: &QuickShade, (num, a): (i32, i32)) -> u16 {
+        let key = num.max(0) as u32 / a_q15(a); // under 2¹⁶
+        shade.rgb565((key << 15) as i32)
+    }
+
+    #[test]
+    fn key_is_n_dot_l_in_q15_within_its_bound() {
+        // Cutting A to Q15 moves num/A by under 2⁻¹⁵ of it (and clamping an
+        // A a little under 1 by as little): with the floor, the key is within
+        // 3 units of n·L·2¹⁵ for keys under 2¹⁶.
+        let mut random = xorshift32(0x85EB_CA6B);
+        for _ in 0..1_000_000 {
+            let num = (random() >> 1) as i32 >> (random() % 4);
+            let a = match random() % 4 {
+                0 => (1 << 30) - (random() % 1024) as i32,
+                _ => ((random() >> 2) | (1 << 30)) as i32,
+            };
+            let exact = num as f64 * (1u64 << 45) as f64 / a as f64 / (1u64 << 30) as f64;
+            let got = key(num, a) as f64;
+            assert!((got - exact).abs() <= 3.0, "{num}/{a}: {got} vs {exact}");
+        }
+    }
+
+    #[test]
+    fn key_is_the_quotient() {
+        let mut random = xorshift32(0x9E37_79B9);
+        let edges = [
+            i32::MIN,
             -1,
             0,
             1,
             (1 << 30) - 1,
             1 << 30,
-            (1 << 30) + 1,
-        ])
+            i32::MAX - 1,
+            i32::MAX,
+        ];
+        for _ in 0..1_000_000 {
+            let num = (random() as i32) >> (random() % 4);
+            let a = match random() % 8 {
+                0 => random() as i32,
+                _ => ((random() >> 2) | (1 << 30)) as i32,
+            };
+            assert_eq!(key(num, a), num.max(0) as u32 / a_q15(a), "{num}/{a}");
+        }
+        for num in edges {
+            for a in edges
+                .into_iter()
+                .chain([(1 << 30) + 1, i32::MAX - (1 << 15)])
+            {
+                assert_eq!(key(num, a), num.max(0) as u32 / a_q15(a), "{num}/{a}");
+            }
+        }
+    }
+
+    /// For `A` (Q30): numerators at every Q15 key's threshold and one
+    /// below it, over [0, 1] and a little past, and far outside.
+    fn numerators(a: i32) -> impl DoubleEndedIterator<Item = i32> {
+        let a15 = a_q15(a);
+        let at = move |key: u32| (key * a15) as i32;
+        let steps = (0..(1 << 15) + 3).flat_map(move |key| [at(key), at(key) - 1]);
+        steps.chain([i32::MIN, -1, 0, 1, i32::MAX - 1, i32::MAX])
     }
 
     #[test]
     fn the_ramp_is_quick_shade_rising_and_falling() {
+        // A just under 1 (as stepping leaves it at a frame's middle), at 1,
+        // in [1, 2) and just under 2 (Q30).
+        let denominators = [(1 << 30) - 1, 1 << 30, (1 << 30) + 0x1234_5678, i32::MAX];
         for shade in shades() {
             let ramp = Ramp565::new(&shade);
             let mut at = 0;
-            for n in values().chain(values().rev()) {
-                assert_eq!(ramp.bits(n, &mut at), shade.rgb565(n), "{shade:?} {n}");
+            for a in denominators {
+                for num in numerators(a).chain(numerators(a).rev()) {
+                    let got = ramp.bits((num, a), &mut at);
+                    assert_eq!(got, expected(&shade, (num, a)), "{shade:?} {num}/{a}");
+                }
             }
         }
     }
 
     #[test]
-    fn the_ramp_is_quick_shade_from_any_step() {
+    fn the_ramp_is_quick_shade_from_any_step_for_any_input() {
         let mut random = xorshift32(0x2545_F491);
         for shade in shades() {
             let ramp = Ramp565::new(&shade);
             for _ in 0..20_000 {
-                let n = (random() as i32) >> (random() % 3);
+                let num = (random() as i32) >> (random() % 3);
+                // Mostly A in [1, 2); any i32 one time in eight.
+                let a = match random() % 8 {
+                    0 => random() as i32,
+                    _ => ((random() >> 2) | (1 << 30)) as i32,
+                };
                 let mut at = random() as usize;
-                assert_eq!(ramp.bits(n, &mut at), shade.rgb565(n), "{shade:?} {n}");
+                let got = ramp.bits((num, a), &mut at);
+                assert_eq!(got, expected(&shade, (num, a)), "{shade:?} {num}/{a}");
             }
         }
     }
@@ -268,9 +370,9 @@ mod tests {
             let len = ramp.from.iter().position(|&from| from == END).unwrap();
             assert!(ramp.from[len..].iter().all(|&from| from == END));
             assert!(ramp.from[..len].windows(2).all(|pair| pair[0] < pair[1]));
-            assert_eq!(ramp.from[0], i32::MIN);
+            assert_eq!(ramp.from[0], 0);
             for i in 1..len {
-                let at = ramp.from[i] << 15;
+                let at = (ramp.from[i] << 15) as i32;
                 assert_ne!(shade.rgb565(at), shade.rgb565(at - 1), "{shade:?} step {i}");
             }
         }

@@ -1169,7 +1169,7 @@ fn shade_run_rgb565<C: 'static>(
 ) {
     let (mut state, mut step_at) = (*step, *at);
     let mut shade = |pixel: &mut C| {
-        let bits = ramp.bits(state.next_inside(), &mut step_at);
+        let bits = ramp.bits(state.next_ratio(), &mut step_at);
         if let Some(pixel) = (pixel as &mut dyn Any).downcast_mut::<Rgb565>() {
             *pixel = Rgb565::from(RawU16::new(bits));
         }

@@ -53,7 +53,8 @@
 //! the frame that changed one pixel.
 
 use crate::conic::{Conic, Lin, Overflow, RowSpan};
-use crate::lut::{circle, mul_hi, recip_near, recip_u64, rim, CIRCLE_LIMIT_Q30};
+use crate::lut::{circle, mul_hi, recip_u64, rim, CIRCLE_LIMIT_Q30};
+use crate::ramp::key;
 use crate::wide::{mul_i64_i32, mul_q32, mul_wrapping};
 
 /// The per-frame forms of one sphere that the row set-up needs.
@@ -366,6 +367,17 @@ impl SphereStep {
     /// [`inside`](Self::inside)'s range).
     #[inline(always)]
     pub fn next_inside(&mut self) -> i32 {
+        let (num, a) = self.next_ratio();
+        // n·L in Q15 (the ramp's key, under 2¹⁶), to Q30 (under 2³¹).
+        (key(num, a) << 15) as i32
+    }
+
+    /// [`next_inside`](Self::next_inside) before its division: `n·L` as
+    /// `num/A`, both Q30 (`A` in [1, 2), `|num| < 2`), for a caller that
+    /// only compares `n·L` with given values
+    /// ([`Ramp565::bits`](crate::ramp::Ramp565::bits)).
+    #[inline(always)]
+    pub fn next_ratio(&mut self) -> (i32, i32) {
         let xi = self.xi.unsigned_abs();
         let k = self.k;
         let g = self.g.step();
@@ -383,12 +395,7 @@ impl SphereStep {
         // 2¹⁶ in size) times root to Q15 (≤ 2¹⁵), under 2³¹: within 2⁻¹⁵
         // for k's cut and |k|·2⁻¹⁵ for the root's.
         let chord = (k >> 14).wrapping_mul((root >> 15) as i32);
-        let num = g.wrapping_sub(chord);
-        // num/A in Q30 by one product: num to Q15 (|num| ≤ A·|n·L| < 2,
-        // under 2¹⁶) times 1/A to Q15 (≤ 2¹⁵): within 2⁻¹⁵ for num's cut and
-        // |num|·2⁻¹⁵ for 1/A's.
-        let inv_a = recip_near(a) >> 16;
-        (num >> 15).wrapping_mul(inv_a as i32)
+        (g.wrapping_sub(chord), a)
     }
 }
 
