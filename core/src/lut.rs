@@ -1,4 +1,5 @@
-//! The two lookup tables of the sphere pixel loop: `√(1 − ξ²)` and `1/a`.
+//! The lookup tables of the sphere pixel loop: `√(1 − ξ²)` (on most of
+//! `ξ` and, finer, on the rim) and `1/a`.
 //!
 //! Both are built at compile time by integer arithmetic (no float), and read
 //! with linear interpolation, which replaces a square root and a division
@@ -12,6 +13,8 @@ use crate::wide::{bit_length_u64, mul_u32_wide};
 
 /// Intervals of the circle table on `ξ ∈ [0, 1]`.
 const CIRCLE_STEPS: usize = 1024;
+/// Intervals of the rim table, `2⁻¹³` apart from [`CIRCLE_LIMIT_Q30`] on.
+const RIM_STEPS: usize = 608;
 /// Intervals of the root table on `p ∈ [1/4, 1]` (of 256 on `[0, 1]`).
 const ROOT_STEPS: usize = 192;
 /// Intervals of the reciprocal table on `a ∈ [1, 2)`.
@@ -19,6 +22,10 @@ const RECIP_STEPS: usize = 1024;
 
 /// `√(1 − (i/1024)²)` in Q30, rounded down.
 static CIRCLE: [u32; CIRCLE_STEPS + 1] = circle_table();
+/// `√(1 − ξ²)` at `ξ = (943·8 + i)/8192` in Q30, rounded down; one knot
+/// past the last interval, so that `ξ` at the limit itself (the left end of
+/// an interval, position 0) finds its right neighbour.
+static RIM_CIRCLE: [u32; RIM_STEPS + 2] = rim_circle_table();
 /// `√((64 + i)/256)` in Q30, rounded down.
 static ROOT: [u32; ROOT_STEPS + 1] = root_table();
 /// `1/(1 + i/1024)` in Q31, rounded down.
@@ -30,6 +37,18 @@ const fn circle_table() -> [u32; CIRCLE_STEPS + 1] {
     while i <= CIRCLE_STEPS {
         // ξ = i/1024 in Q30 is i·2²⁰; 1 − ξ² in Q60.
         let xi = (i as u64) << 20;
+        table[i] = isqrt_u64((1 << 60) - xi * xi);
+        i += 1;
+    }
+    table
+}
+
+const fn rim_circle_table() -> [u32; RIM_STEPS + 2] {
+    let mut table = [0; RIM_STEPS + 2];
+    let mut i = 0;
+    while i <= RIM_STEPS + 1 {
+        // ξ = (943·8 + i)/8192 in Q30 is (7544 + i)·2¹⁷; 1 − ξ² in Q60.
+        let xi = ((943 * 8 + i) as u64) << 17;
         table[i] = isqrt_u64((1 << 60) - xi * xi);
         i += 1;
     }
@@ -85,6 +104,29 @@ pub(crate) fn circle(xi_q30: u32) -> u32 {
     };
     // The curve falls: left ≥ right, and (left − right)·frac < 2³² for
     // every interval up to the limit (left − right < 2²².)
+    left - (((left - right) * frac) >> 10)
+}
+
+/// `|ξ|` up to which [`rim_circle`] is within its bound (ξ ≤ 0.99512).
+pub(crate) const RIM_LIMIT_Q30: u32 = CIRCLE_LIMIT_Q30 + ((RIM_STEPS as u32) << 17);
+
+/// `√(1 − ξ²)` for `ξ` in Q30 from [`CIRCLE_LIMIT_Q30`] to
+/// [`RIM_LIMIT_Q30`], in Q30: [`circle`] on the rim, from knots eight times
+/// closer.
+///
+/// Linear interpolation between knots `h = 2⁻¹³` apart is within
+/// `h²/8 · (1 − 0.99512²)^(−3/2) < 2.0·10⁻⁶` of the curve; the position
+/// within the interval is cut to 10 bits (`ξ` to 2⁻²³), which adds at most
+/// the slope, `0.99512/√(1 − 0.99512²) < 10.1`, times 2⁻²³: under
+/// 1.3·10⁻⁶. So within 3.3·10⁻⁶, plus two Q30 units of rounding.
+pub(crate) fn rim_circle(xi_q30: u32) -> u32 {
+    let offset = xi_q30.saturating_sub(CIRCLE_LIMIT_Q30);
+    let index = (offset >> 17) as usize;
+    let frac = (offset >> 7) & 0x3ff;
+    let (Some(&left), Some(&right)) = (RIM_CIRCLE.get(index), RIM_CIRCLE.get(index + 1)) else {
+        return 0;
+    };
+    // The curve falls, and left − right < 2²¹ (slope · h < 10.1·2⁻¹³).
     left - (((left - right) * frac) >> 10)
 }
 
@@ -220,7 +262,10 @@ pub(crate) fn recip_u64(d: u64) -> u64 {
 
 #[cfg(test)]
 mod tests {
-    use super::{circle, mul_hi_pieces, recip, recip_near, recip_u64, rim, CIRCLE_LIMIT_Q30};
+    use super::{
+        circle, mul_hi_pieces, recip, recip_near, recip_u64, rim, rim_circle, CIRCLE_LIMIT_Q30,
+        RIM_LIMIT_Q30,
+    };
     use crate::xorshift::{xorshift32, xorshift64};
 
     const Q30: f64 = (1u64 << 30) as f64;
@@ -243,6 +288,19 @@ mod tests {
             let got = circle(xi) as f64 / Q30;
             assert!(
                 (got - exact).abs() <= 4.4e-6 + 2.0 / Q30,
+                "ξ = {x}: {got} vs {exact}"
+            );
+        }
+    }
+
+    #[test]
+    fn rim_circle_is_within_its_bound() {
+        for xi in points(CIRCLE_LIMIT_Q30, RIM_LIMIT_Q30, 1 << 17) {
+            let x = xi as f64 / Q30;
+            let exact = (1.0 - x * x).sqrt();
+            let got = rim_circle(xi) as f64 / Q30;
+            assert!(
+                (got - exact).abs() <= 3.3e-6 + 2.0 / Q30,
                 "ξ = {x}: {got} vs {exact}"
             );
         }

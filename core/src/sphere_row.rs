@@ -53,7 +53,7 @@
 //! the frame that changed one pixel.
 
 use crate::conic::{Conic, Lin, Overflow, RowSpan};
-use crate::lut::{circle, mul_hi, recip_u64, rim, CIRCLE_LIMIT_Q30};
+use crate::lut::{circle, mul_hi, recip_u64, rim, rim_circle, CIRCLE_LIMIT_Q30, RIM_LIMIT_Q30};
 use crate::ramp::key;
 use crate::wide::{mul_i64_i32, mul_q32, mul_wrapping};
 
@@ -400,12 +400,16 @@ impl SphereStep {
 }
 
 /// `√(1 − ξ²)` (Q30) for `ξ` (Q30) past [`CIRCLE_LIMIT_Q30`], where the
-/// curve is too steep for the circle table: the root of `1 − ξ²` instead.
-/// Out of line and cold: a few pixels a row at most, and inlined it took
-/// registers from the pixel loop.
+/// curve is too steep for the circle table: the finer rim table up to
+/// [`RIM_LIMIT_Q30`], past that the root of `1 − ξ²`. Out of line and
+/// cold: a few pixels a row at most, and inlined it took registers from
+/// the pixel loop.
 #[cold]
 #[inline(never)]
 fn rim_root(xi: u32) -> u32 {
+    if xi <= RIM_LIMIT_Q30 {
+        return rim_circle(xi);
+    }
     let xi_sq = (mul_hi(xi as i32, xi << 1) as u32) << 1; // Q29 · Q31 → Q30
     rim((1 << 30) - xi_sq)
 }
