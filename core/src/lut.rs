@@ -280,30 +280,29 @@ mod tests {
         knots.chain(random).chain([end])
     }
 
-    #[test]
-    fn circle_is_within_its_bound() {
-        for xi in points(0, CIRCLE_LIMIT_Q30, 1 << 20) {
+    /// Checks a table of `√(1 − ξ²)` against `f64` over `[start, end]`
+    /// (knots `step` apart) to within `bound` plus two Q30 units.
+    fn check_circle(table: fn(u32) -> u32, (start, end, step): (u32, u32, u32), bound: f64) {
+        for xi in points(start, end, step) {
             let x = xi as f64 / Q30;
             let exact = (1.0 - x * x).sqrt();
-            let got = circle(xi) as f64 / Q30;
+            let got = table(xi) as f64 / Q30;
             assert!(
-                (got - exact).abs() <= 4.4e-6 + 2.0 / Q30,
+                (got - exact).abs() <= bound + 2.0 / Q30,
                 "ξ = {x}: {got} vs {exact}"
             );
         }
     }
 
     #[test]
+    fn circle_is_within_its_bound() {
+        check_circle(circle, (0, CIRCLE_LIMIT_Q30, 1 << 20), 4.4e-6);
+    }
+
+    #[test]
     fn rim_circle_is_within_its_bound() {
-        for xi in points(CIRCLE_LIMIT_Q30, RIM_LIMIT_Q30, 1 << 17) {
-            let x = xi as f64 / Q30;
-            let exact = (1.0 - x * x).sqrt();
-            let got = rim_circle(xi) as f64 / Q30;
-            assert!(
-                (got - exact).abs() <= 3.3e-6 + 2.0 / Q30,
-                "ξ = {x}: {got} vs {exact}"
-            );
-        }
+        let range = (CIRCLE_LIMIT_Q30, RIM_LIMIT_Q30, 1 << 17);
+        check_circle(rim_circle, range, 3.3e-6);
     }
 
     #[test]
