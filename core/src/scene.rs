@@ -17,7 +17,7 @@
 //! | `A = D·D` | < 3600 | `I32F32` |
 //! | `B = D·oc` | < 2.2·10⁵ | `I32F32` |
 //! | `B²`, `A·C` | < 4.7·10¹⁰ | `I64F64` |
-//! | `t` of any hit | < 4600 ≤ [`T_MAX`] = 8192 | `|t·D| ≤ |oc| + r` and `|D| ≥ 1` |
+//! | `t` of any hit | < 4600 ≤ [`T_MAX`](crate::T_MAX) = 8192 | `|t·D| ≤ |oc| + r` and `|D| ≥ 1` |
 //! | hit point `eye + t·D` | < 8192·60 < 2³¹ | `I32F32` |
 //!
 //! `|D| ≥ 1` holds because `D = f + x·r + y·u` with an orthonormal basis.

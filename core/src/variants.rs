@@ -6,8 +6,8 @@
 //! | `I32F32` | Q32.32 | exact Q64, 31-bit root | the default path |
 //! | [`I32F32Root16`] | Q32.32 | top 32 bits, 16-bit root | a cheaper root |
 //! | [`Sat16F16`] | Q16.16, saturating | Q32 from `wide_mul`, exact root | a narrow format |
-//! | [`F32Libm`] | IEEE `f32` | `libm::sqrtf` (correctly rounded) | what a user would write |
-//! | [`F32Micromath`] | IEEE `f32` | `micromath`'s approximate `sqrt` | the same, with a fast root |
+//! | `F32Libm` | IEEE `f32` | `libm::sqrtf` (correctly rounded) | what a user would write |
+//! | `F32Micromath` | IEEE `f32` | `micromath`'s approximate `sqrt` | the same, with a fast root |
 //!
 //! The `f32` pair needs the `f32` feature (it brings `libm` and
 //! `micromath`); they exist only to be measured against, and the
