@@ -540,7 +540,7 @@ impl<const N: usize> Fast<N> {
         let mut failed = false;
         for (slot, &index) in walk.spheres.iter_mut().zip(&self.order) {
             *slot = None;
-            let Some(silhouette) = &self.silhouettes[index] else {
+            let Some(Some(silhouette)) = self.silhouettes.get(index) else {
                 continue;
             };
             let polys = &mut steppers.polys[index];
@@ -1050,15 +1050,18 @@ impl<const N: usize> RowWalk<N> {
         for (slot, sphere) in self.spheres.iter().enumerate() {
             let Some(sphere) = sphere else { continue };
             if sphere.first <= col && col < sphere.end {
-                if sphere.step.is_err() || fast.silhouettes[sphere.index].is_none() {
+                let fits = matches!(fast.silhouettes.get(sphere.index), Some(Some(_)));
+                if sphere.step.is_err() || !fits {
                     // A value outside the fast formats: trace these exactly.
                     let cols = col..col + pixels.len() as u32;
                     trace_cols(&renderer.exact, cols, row, pixels, colour);
                     self.skip_spheres(col, pixels.len() as u32);
                     return;
                 }
-                active[count] = slot;
-                count += 1;
+                if let Some(active) = active.get_mut(count) {
+                    *active = slot;
+                    count += 1;
+                }
             }
         }
         if count == 1 {
@@ -1066,8 +1069,8 @@ impl<const N: usize> RowWalk<N> {
             let Some(Some(sphere)) = self.spheres.get_mut(active[0]) else {
                 return;
             };
-            let (Ok(step), Some(silhouette)) = (&mut sphere.step, &fast.silhouettes[sphere.index])
-            else {
+            let silhouette = fast.silhouettes.get(sphere.index);
+            let (Ok(step), Some(Some(silhouette))) = (&mut sphere.step, silhouette) else {
                 return;
             };
             let shade = &silhouette.colour;
@@ -1082,13 +1085,12 @@ impl<const N: usize> RowWalk<N> {
         }
         for (pixel, c) in pixels.iter_mut().zip(col..) {
             let mut rgb = None;
-            for &slot in &active[..count] {
+            for &slot in active.get(..count).unwrap_or(&[]) {
                 let Some(Some(sphere)) = self.spheres.get_mut(slot) else {
                     continue;
                 };
-                let (Ok(step), Some(silhouette)) =
-                    (&mut sphere.step, &fast.silhouettes[sphere.index])
-                else {
+                let silhouette = fast.silhouettes.get(sphere.index);
+                let (Ok(step), Some(Some(silhouette))) = (&mut sphere.step, silhouette) else {
                     continue;
                 };
                 if let Some(n_dot_l) = step.next() {
