@@ -17,7 +17,9 @@
 //! Per pixel, `ξ` and `k` step by constant differences, `g` and `A` by
 //! second differences (exact integer additions: the only error is the
 //! rounding of the row's start values and differences, stated at each
-//! field); `√(1 − ξ²)` and `1/A` come from [`lut`](crate::lut).
+//! field); `√(1 − ξ²)` comes from [`lut`](crate::lut), and `n·L` is taken
+//! as the key `⌊max(num, 0)/⌊A·2¹⁵⌋⌋` ([`ramp::key`](crate::ramp)), which an
+//! `Rgb565` draw finds by comparisons alone.
 //!
 //! # Error budget of a pixel's `n·L`
 //! For a pixel `n` steps into its row (`n ≤ 240` on the benchmark frame),
@@ -27,27 +29,27 @@
 //!   `A ≥ 1`.
 //! - `ξ` within `(n + 2)·2⁻²⁸` (9·10⁻⁷ at `n = 240`). Where `|ξ| ≤ 0.92` the
 //!   root's slope is at most 2.4, so `√(1 − ξ²)` is within 2.2·10⁻⁶ of its
-//!   value plus the table's 4.4·10⁻⁶; past 0.92 the rim table is within
-//!   1.6·10⁻⁵ relative, but a root near 0 moves by up to `√(2·e_ξ)` (the
+//!   value plus the table's 4.4·10⁻⁶; from there to 0.995 the rim table is
+//!   within 3.3·10⁻⁶, past that the rim's root within 1.6·10⁻⁵ relative,
+//!   but a root near 0 moves by up to `√(2·e_ξ)` (the
 //!   slope is unbounded at the silhouette): that is the pixels within about
 //!   `e_ξ·ρ` of the edge.
 //! - The chord `k·√(1 − ξ²)`, one 32-bit product of both cut to Q15:
 //!   `|k| ≤ √(A_m·A) < 2` (`A_m`: `A` at `u = m`; at `u = m`, `k/A` is half
 //!   the central chord's component along `L`, over `r`), so within
 //!   `2·e_root + 2⁻¹⁵ + 2·2⁻¹⁵ + (n + 2)·2⁻²⁹`, about 1.1·10⁻⁴.
-//! - The quotient, one product of `num` and `1/A` both cut to Q15:
-//!   `|num| ≤ A < 2` and `1/A ≤ 1` (the table within 1.2·10⁻⁶), so within
-//!   `2⁻¹⁵ + 2·(2⁻¹⁵ + 1.2·10⁻⁶)`, about 9.4·10⁻⁵.
+//! - The key: `A` cut to Q15 moves `num/A` by at most `|n·L|·2⁻¹⁵`, and
+//!   the floor to Q15 by under 2⁻¹⁵, so within 2·2⁻¹⁵, about 6.1·10⁻⁵
+//!   (a negative `n·L` becomes 0, which the shading's clamp does anyway).
 //!
-//! Away from the rim that is 2.0·10⁻⁴ in `n·L`. The shading then cuts `n·L`
-//! to Q15 (3.1·10⁻⁵) and scales it by at most 255, and
-//! [`QuickShade`](crate::color) adds its own 0.01: each channel is within
-//! 0.07 of a step of the exact value before rounding, so no sphere pixel
-//! away from the rim can be more than one step off, and one rounds
-//! differently only where the exact channel is within 0.07 of a half (and
-//! then, in Rgb565, only where that moves it across a 5- or 6-bit step).
-//! The accuracy tests measure the outcome (`tests/tests/accuracy.rs`:
-//! 99.98 % of the 240×240 frame exact in Rgb565, none more than one step
+//! Away from the rim that is 1.8·10⁻⁴ in `n·L`. The shading scales it by
+//! at most 255, and [`QuickShade`](crate::color) adds its own 0.01: each
+//! channel is within 0.06 of a step of the exact value before rounding, so
+//! no sphere pixel away from the rim can be more than one step off, and one
+//! rounds differently only where the exact channel is within 0.06 of a half
+//! (and then, in Rgb565, only where that moves it across a 5- or 6-bit
+//! step). The accuracy tests measure the outcome (`tests/tests/accuracy.rs`:
+//! 99.99 % of the 240×240 frame exact in Rgb565, none more than one step
 //! off). Products of 16-bit pieces kept `n·L` within 7.8·10⁻⁵ at two more
 //! products a pixel (about 1.8 instructions per frame pixel on a M0); in
 //! the frame that changed one pixel.
