@@ -62,7 +62,10 @@ use core::ops::Range;
 use embedded_graphics_core::pixelcolor::Rgb888;
 use embedded_graphics_core::prelude::*;
 
+mod ramp;
 mod row;
+
+use ramp::Ramp565F32;
 
 /// The square root the pixel loop calls (once per sphere pixel).
 pub trait SqrtF32 {
@@ -254,7 +257,7 @@ impl<const N: usize, S: SqrtF32> ScanF32Renderer<N, S> {
     pub fn draw<D>(&self, display: &mut D) -> Result<(), D::Error>
     where
         D: DrawTarget,
-        D::Color: From<Rgb888>,
+        D::Color: From<Rgb888> + 'static,
     {
         self.draw_rows(display, 0..self.exact.size.height)
     }
@@ -264,15 +267,21 @@ impl<const N: usize, S: SqrtF32> ScanF32Renderer<N, S> {
     pub fn draw_rows<D>(&self, display: &mut D, rows: Range<u32>) -> Result<(), D::Error>
     where
         D: DrawTarget,
-        D::Color: From<Rgb888>,
+        D::Color: From<Rgb888> + 'static,
     {
         let mut line = [D::Color::from(Rgb888::BLACK); LINE_PIXELS];
         let size = self.exact.size;
+        // Each sphere's colour steps, for an Rgb565 display, as `fast` has
+        // them (`ramp.rs`), and where each search starts.
+        let mut ramps = Ramps::empty();
+        if let Some(frame) = self.fast.as_ref().filter(|_| is_rgb565::<D::Color>()) {
+            ramps.fill(frame);
+        }
         for row in rows.start..rows.end.min(size.height) {
             let mut walk = self.fast.as_ref().and_then(|f| f.row::<S>(row, size));
             send_row(display, &mut line, row, size.width, |cols, buffer| {
                 match (walk.as_mut(), self.fast.as_ref()) {
-                    (Some(walk), Some(frame)) => walk.fill::<S, _>(frame, cols, buffer),
+                    (Some(walk), Some(frame)) => walk.fill::<S, _>(frame, cols, buffer, &mut ramps),
                     _ => self.traced(cols, row, buffer),
                 }
             })?;
@@ -286,6 +295,52 @@ impl<const N: usize, S: SqrtF32> ScanF32Renderer<N, S> {
     fn traced<C: From<Rgb888>>(&self, cols: Range<u32>, row: u32, buffer: &mut [C]) {
         let colour = |rgb: Rgb888, _: u32, _: u32| C::from(rgb);
         self.exact.fill_cols(cols, row, buffer, &colour);
+    }
+}
+
+/// Whether `C` is `Rgb565`, the colour type the ramps are for.
+fn is_rgb565<C: 'static>() -> bool {
+    core::any::TypeId::of::<C>()
+        == core::any::TypeId::of::<embedded_graphics_core::pixelcolor::Rgb565>()
+}
+
+/// Each sphere's [`Ramp565F32`] for one draw (made where `made`: an
+/// `Rgb565` display and the sphere in view), and its last step.
+struct Ramps<const N: usize> {
+    steps: [Ramp565F32; N],
+    made: [bool; N],
+    at: [usize; N],
+}
+
+impl<const N: usize> Ramps<N> {
+    /// None made yet.
+    fn empty() -> Self {
+        Self {
+            steps: [Ramp565F32::default(); N],
+            made: [false; N],
+            at: [0; N],
+        }
+    }
+
+    /// Makes each visible sphere's ramp, in place (moved about, 772 bytes
+    /// each cost as much stack again).
+    fn fill(&mut self, frame: &Frame<N>) {
+        let slots = self.steps.iter_mut().zip(&mut self.made);
+        for ((ramp, made), forms) in slots.zip(&frame.spheres) {
+            if let Some(forms) = forms {
+                ramp.fill(&forms.shade);
+                *made = true;
+            }
+        }
+    }
+
+    /// Sphere `index`'s ramp and last step, if it was made.
+    fn get(&mut self, index: usize) -> Option<(&Ramp565F32, &mut usize)> {
+        let ramp = self
+            .steps
+            .get(index)
+            .filter(|_| self.made.get(index) == Some(&true))?;
+        Some((ramp, self.at.get_mut(index)?))
     }
 }
 

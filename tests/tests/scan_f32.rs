@@ -16,7 +16,7 @@ use fixray::scan_f32::ScanF32Renderer;
 use fixray::scenes;
 use fixray_tests::{compare_rgb565, compare_rgb888, render_reference, FrameBuffer, RefScene};
 
-fn render<C: PixelColor + From<Rgb888>>(
+fn render<C: PixelColor + From<Rgb888> + 'static>(
     scene: &fixray::Scene<3>,
     width: u32,
     height: u32,

@@ -3,9 +3,12 @@
 //! spans, and the walk that fills the line buffer with runs.
 
 use super::{add, cross, dot, end_col, first_col, floor_i32, max, min, rgb888, scale};
-use super::{Frame, Shade, SqrtF32, TableForms, V};
+use super::{Frame, Ramp565F32, Ramps, Shade, SqrtF32, TableForms, V};
 use crate::scanline::coverage;
+use core::any::Any;
 use core::ops::Range;
+use embedded_graphics_core::pixelcolor::raw::RawU16;
+use embedded_graphics_core::pixelcolor::Rgb565;
 use embedded_graphics_core::pixelcolor::Rgb888;
 use embedded_graphics_core::prelude::*;
 
@@ -297,11 +300,12 @@ pub(super) struct RowWalk<const N: usize> {
 
 impl<const N: usize> RowWalk<N> {
     /// Fills `buffer` with columns `cols` (which follow the last call's).
-    pub(super) fn fill<S: SqrtF32, C: From<Rgb888> + Copy>(
+    pub(super) fn fill<S: SqrtF32, C: From<Rgb888> + Copy + 'static>(
         &mut self,
         frame: &Frame<N>,
         cols: Range<u32>,
         buffer: &mut [C],
+        ramps: &mut Ramps<N>,
     ) {
         let base = cols.start;
         let mut col = cols.start;
@@ -313,7 +317,7 @@ impl<const N: usize> RowWalk<N> {
                 return;
             };
             if covered {
-                self.fill_spheres::<S, C>(frame, col, pixels, background);
+                self.fill_spheres::<S, C>(frame, col, pixels, background, ramps);
             } else {
                 pixels.fill(C::from(background));
             }
@@ -357,28 +361,33 @@ impl<const N: usize> RowWalk<N> {
     /// Pixels from `col` on inside the columns of the same spheres: each
     /// takes the first sphere (in power order) whose silhouette holds it,
     /// else `background`; each of those spheres steps once per pixel.
-    fn fill_spheres<S: SqrtF32, C: From<Rgb888>>(
+    fn fill_spheres<S: SqrtF32, C: From<Rgb888> + 'static>(
         &mut self,
         frame: &Frame<N>,
         col: u32,
         pixels: &mut [C],
         background: Rgb888,
+        ramps: &mut Ramps<N>,
     ) {
-        let mut active: [Option<(&mut Step, Shade)>; N] = core::array::from_fn(|_| None);
+        let mut active: [Option<(&mut Step, Shade, usize)>; N] = core::array::from_fn(|_| None);
         let mut count = 0;
         for (sphere, slot) in self.spheres.iter_mut().flatten().zip(active.iter_mut()) {
             if sphere.first <= col && col < sphere.end {
                 if let Some(Some(forms)) = frame.spheres.get(sphere.index) {
-                    *slot = Some((&mut sphere.step, forms.shade));
+                    *slot = Some((&mut sphere.step, forms.shade, sphere.index));
                     count += 1;
                 }
             }
         }
         if count == 1 {
             // The common case: one sphere, its state in locals.
-            let Some((step, shade)) = active.iter_mut().flatten().next() else {
+            let Some((step, shade, index)) = active.iter_mut().flatten().next() else {
                 return;
             };
+            if let Some((ramp, at)) = ramps.get(*index) {
+                shade_run_rgb565::<S, C>(step, ramp, at, pixels, background);
+                return;
+            }
             let mut state = **step;
             for pixel in pixels.iter_mut() {
                 let rgb = match state.next::<S>() {
@@ -392,7 +401,7 @@ impl<const N: usize> RowWalk<N> {
         }
         for pixel in pixels.iter_mut() {
             let mut rgb = None;
-            for (step, shade) in active.iter_mut().flatten() {
+            for (step, shade, _) in active.iter_mut().flatten() {
                 if let Some(n_dot_l) = step.next::<S>() {
                     rgb = rgb.or_else(|| Some(shade.rgb(n_dot_l)));
                 }
@@ -400,4 +409,29 @@ impl<const N: usize> RowWalk<N> {
             *pixel = C::from(rgb.unwrap_or(background));
         }
     }
+}
+
+/// The one-sphere pixel loop for `Rgb565` pixels: colours from the sphere's
+/// [`Ramp565F32`] (`*at` its step at the last pixel), `background` outside
+/// the silhouette. (`C` is `Rgb565` here: the cast only names the type.)
+#[inline(never)]
+fn shade_run_rgb565<S: SqrtF32, C: From<Rgb888> + 'static>(
+    step: &mut Step,
+    ramp: &Ramp565F32,
+    at: &mut usize,
+    pixels: &mut [C],
+    background: Rgb888,
+) {
+    let (mut state, mut step_at) = (*step, *at);
+    let outside = Rgb565::from(background);
+    for pixel in pixels.iter_mut() {
+        let bits = match state.next::<S>() {
+            Some(n_dot_l) => Rgb565::from(RawU16::new(ramp.bits(n_dot_l, &mut step_at))),
+            None => outside,
+        };
+        if let Some(pixel) = (pixel as &mut dyn Any).downcast_mut::<Rgb565>() {
+            *pixel = bits;
+        }
+    }
+    (*step, *at) = (state, step_at);
 }
