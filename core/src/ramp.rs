@@ -10,7 +10,74 @@ use crate::lut::recip_near;
 /// Room for every step: each of red, blue (5 bits) and green (6 bits)
 /// changes level at most 31, 31 and 63 times as `n·L` goes from 0 to 1, so
 /// there are at most 126 steps, and one more entry holds the end marker.
-const RAMP_LEN: usize = 128;
+pub(crate) const RAMP_LEN: usize = 128;
+
+/// Colours as steps of a rising key, the search both ramps share (this
+/// one's [`Ramp565`] and `fast-f32`'s `Ramp565F32`): step `i` holds every
+/// key that reaches `from[i]` and not `from[i + 1]`. `from[0]` is reached
+/// by every key and the end marker (which fills the rest) by none, so a
+/// search from any step ends, within bounds.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Steps<T> {
+    /// Strictly rising from `from[0]` up to the end marker.
+    from: [T; RAMP_LEN + 1],
+    bits: [u16; RAMP_LEN],
+}
+
+impl<T: Copy> Steps<T> {
+    /// One colour, `bits`, from `first` on; `end` after it.
+    pub fn flat(first: T, end: T, bits: u16) -> Self {
+        let mut steps = Self {
+            from: [end; RAMP_LEN + 1],
+            bits: [bits; RAMP_LEN],
+        };
+        steps.from[0] = first;
+        steps
+    }
+
+    /// Makes this [`flat`](Self::flat), in place (a ramp is 772 bytes).
+    pub fn reset(&mut self, first: T, end: T, bits: u16) {
+        self.from = [end; RAMP_LEN + 1];
+        self.from[0] = first;
+        self.bits = [bits; RAMP_LEN];
+    }
+
+    /// Sets step `index` (1 and on, in rising order; past the room,
+    /// nothing).
+    pub fn set(&mut self, index: usize, from: T, bits: u16) {
+        if let (Some(slot), Some(bits_at)) = (self.from.get_mut(index), self.bits.get_mut(index)) {
+            (*slot, *bits_at) = (from, bits);
+        }
+    }
+
+    /// The colour of the step holding the key that `reaches` each start it
+    /// is at least, searching from step `*at` and leaving there the step
+    /// found: neighbouring pixels are usually on the same step or the
+    /// next. Indices are masked only so that the compiler knows them to be
+    /// in bounds.
+    #[inline(always)]
+    pub fn find(&self, at: &mut usize, reaches: impl Fn(T) -> bool) -> u16 {
+        const MASK: usize = RAMP_LEN - 1;
+        let mut i = *at & MASK;
+        loop {
+            if !reaches(self.from[i]) {
+                i = i.wrapping_sub(1) & MASK;
+            } else if reaches(self.from[i + 1]) {
+                i = (i + 1) & MASK;
+            } else {
+                break;
+            }
+        }
+        *at = i;
+        self.bits[i]
+    }
+
+    /// The starts, end markers included (for the tests).
+    #[cfg(test)]
+    pub fn starts(&self) -> &[T; RAMP_LEN + 1] {
+        &self.from
+    }
+}
 
 /// The end marker: times any `A` in Q15 (at least 2¹⁵), at least 2³¹,
 /// above every numerator (see [`Ramp565::bits`]).
@@ -35,29 +102,19 @@ const END: u32 = 1 << 16;
 /// 772 bytes (starts of 32 bits: they are multiplied by `A` in place).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Ramp565 {
-    /// Strictly rising from 0 up to the end marker [`END`], which fills the
-    /// rest: a walk up stops before it, and a walk down at step 0.
-    from: [u32; RAMP_LEN + 1],
-    bits: [u16; RAMP_LEN],
+    /// Starts from 0, then [`END`].
+    steps: Steps<u32>,
 }
 
 impl Default for Ramp565 {
     fn default() -> Self {
-        Self::flat(0)
+        Self {
+            steps: Steps::flat(0, END, 0),
+        }
     }
 }
 
 impl Ramp565 {
-    /// One colour for every `n·L`.
-    const fn flat(bits: u16) -> Self {
-        let mut from = [END; RAMP_LEN + 1];
-        from[0] = 0;
-        Self {
-            from,
-            bits: [bits; RAMP_LEN],
-        }
-    }
-
     /// The ramp of `shade` (for the tests; the renderer fills its own in
     /// place).
     #[cfg(test)]
@@ -75,7 +132,8 @@ impl Ramp565 {
         let changes = [0, 1, 2].map(|c| Changes::of(shade, c));
         // Each channel's bits at the step being made.
         let mut current = changes.each_ref().map(|change| change.start);
-        *self = Self::flat(current[0] | current[1] | current[2]);
+        self.steps
+            .reset(0, END, current[0] | current[1] | current[2]);
         let mut heads = [0; 3];
         for len in 1..RAMP_LEN {
             // The smallest change not yet taken, from any channel.
@@ -90,10 +148,8 @@ impl Ramp565 {
                     *head += 1;
                 }
             }
-            if let (Some(from), Some(bits)) = (self.from.get_mut(len), self.bits.get_mut(len)) {
-                *from = u32::from(at);
-                *bits = current[0] | current[1] | current[2];
-            }
+            let bits = current[0] | current[1] | current[2];
+            self.steps.set(len, u32::from(at), bits);
         }
     }
 
@@ -111,25 +167,12 @@ impl Ramp565 {
     ///
     /// Safe for any input: `a15` is in [2¹⁵, 2¹⁶) ([`a_q15`]), so that
     /// `END·a15` is at least 2³¹, above every `max(num, 0)`, and under 2³²;
-    /// a search down stops at step 0 (`from[0] = 0`). Indices are masked
-    /// only so that the compiler knows them to be in bounds.
+    /// every `max(num, 0)` reaches `0·a15`.
     #[inline(always)]
     pub fn bits(&self, (num, a): (i32, i32), at: &mut usize) -> u16 {
-        const MASK: usize = RAMP_LEN - 1;
         let num = num.max(0) as u32;
         let a15 = a_q15(a);
-        let mut i = *at & MASK;
-        loop {
-            if num < self.from[i] * a15 {
-                i = i.wrapping_sub(1) & MASK;
-            } else if num >= self.from[i + 1] * a15 {
-                i = (i + 1) & MASK;
-            } else {
-                break;
-            }
-        }
-        *at = i;
-        self.bits[i]
+        self.steps.find(at, |start| num >= start * a15)
     }
 }
 
@@ -367,12 +410,13 @@ mod tests {
     fn steps_rise_strictly_and_only_where_the_colour_changes() {
         for shade in shades() {
             let ramp = Ramp565::new(&shade);
-            let len = ramp.from.iter().position(|&from| from == END).unwrap();
-            assert!(ramp.from[len..].iter().all(|&from| from == END));
-            assert!(ramp.from[..len].windows(2).all(|pair| pair[0] < pair[1]));
-            assert_eq!(ramp.from[0], 0);
-            for i in 1..len {
-                let at = (ramp.from[i] << 15) as i32;
+            let from = ramp.steps.starts();
+            let len = from.iter().position(|&from| from == END).unwrap();
+            assert!(from[len..].iter().all(|&from| from == END));
+            assert!(from[..len].windows(2).all(|pair| pair[0] < pair[1]));
+            assert_eq!(from[0], 0);
+            for (i, &start) in from.iter().enumerate().take(len).skip(1) {
+                let at = (start << 15) as i32;
                 assert_ne!(shade.rgb565(at), shade.rgb565(at - 1), "{shade:?} step {i}");
             }
         }

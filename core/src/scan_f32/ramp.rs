@@ -4,11 +4,9 @@
 
 use super::{max, min, Shade};
 use crate::color::{LAYOUT_565, LEVEL_STARTS_565};
+use crate::ramp::{Steps, RAMP_LEN};
 use embedded_graphics_core::pixelcolor::Rgb565;
 use embedded_graphics_core::prelude::*;
-
-/// Room for every step (at most 126, as for `Ramp565`) and the end marker.
-const RAMP_LEN: usize = 128;
 
 /// Above every key (a clamped `n·L`, at most 1).
 const END: f32 = 2.0;
@@ -25,19 +23,15 @@ const END: f32 = 2.0;
 /// very expression, so that the steps are exact.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Ramp565F32 {
-    /// From 0, strictly rising, then [`END`].
-    from: [f32; RAMP_LEN + 1],
-    bits: [u16; RAMP_LEN],
+    /// Starts from 0, then [`END`].
+    steps: Steps<f32>,
 }
 
 impl Default for Ramp565F32 {
     /// Black for every `n·L`.
     fn default() -> Self {
-        let mut from = [END; RAMP_LEN + 1];
-        from[0] = 0.0;
         Self {
-            from,
-            bits: [0; RAMP_LEN],
+            steps: Steps::flat(0.0, END, 0),
         }
     }
 }
@@ -53,11 +47,8 @@ impl Ramp565F32 {
 
     /// Makes this the ramp of `shade`, in place.
     pub fn fill(&mut self, shade: &Shade) {
-        self.from = [END; RAMP_LEN + 1];
-        self.from[0] = 0.0;
-        let ramp = self;
         let bits = |n: f32| Rgb565::from(shade.rgb(n)).into_storage();
-        ramp.bits[0] = bits(0.0);
+        self.steps.reset(0.0, END, bits(0.0));
         // Each channel's starts, merged: every start of each channel is
         // taken in rising order by repeated minimum (at most 126 of them).
         let mut heads = [0usize; 3];
@@ -72,32 +63,18 @@ impl Ramp565F32 {
                     *head += 1;
                 }
             }
-            if let (Some(from), Some(bits_at)) = (ramp.from.get_mut(len), ramp.bits.get_mut(len)) {
-                (*from, *bits_at) = (at, bits(at));
-            }
+            self.steps.set(len, at, bits(at));
         }
     }
 
     /// The colour of `n_dot_l`, starting at step `*at` and leaving there
     /// the step found: `Rgb565::from(shade.rgb(n_dot_l))` (this file's
-    /// tests check it). The key is in [0, 1], so no search passes step 0 or
-    /// the end marker; indices are masked only for the compiler.
+    /// tests check it). The key is in [0, 1], so it reaches step 0's start
+    /// and never the end marker.
     #[inline(always)]
     pub fn bits(&self, n_dot_l: f32, at: &mut usize) -> u16 {
-        const MASK: usize = RAMP_LEN - 1;
         let key = min(max(n_dot_l, 0.0), 1.0); // NaN to 0
-        let mut i = *at & MASK;
-        loop {
-            if key < self.from[i] {
-                i = i.wrapping_sub(1) & MASK;
-            } else if key >= self.from[i + 1] {
-                i = (i + 1) & MASK;
-            } else {
-                break;
-            }
-        }
-        *at = i;
-        self.bits[i]
+        self.steps.find(at, |start| key >= start)
     }
 }
 
@@ -209,7 +186,7 @@ mod tests {
             let mut at = 0;
             // Every start, the f32 either side of it, random values, and
             // the edges (NaN, negatives, past 1).
-            let starts = ramp.from.iter().copied().filter(|&n| n <= 1.0);
+            let starts = ramp.steps.starts().iter().copied().filter(|&n| n <= 1.0);
             let near = starts.flat_map(|n| {
                 let bits = n.to_bits();
                 [
