@@ -6,11 +6,18 @@
 
 use crate::color::{scale_channel, QuickShade, LAYOUT_565, LEVEL_STARTS_565};
 use crate::lut::recip_near;
+use embedded_graphics_core::pixelcolor::Rgb565;
 
 /// Room for every step: each of red, blue (5 bits) and green (6 bits)
 /// changes level at most 31, 31 and 63 times as `n·L` goes from 0 to 1, so
 /// there are at most 126 steps, and one more entry holds the end marker.
 pub(crate) const RAMP_LEN: usize = 128;
+
+/// Whether `C` is `Rgb565`, the colour type the ramps are for (both
+/// renderers' draws ask; the answer is known at compile time).
+pub(crate) fn is_rgb565<C: 'static>() -> bool {
+    core::any::TypeId::of::<C>() == core::any::TypeId::of::<Rgb565>()
+}
 
 /// Colours as steps of a rising key, the search both ramps share (this
 /// one's [`Ramp565`] and `fast-f32`'s `Ramp565F32`): step `i` holds every

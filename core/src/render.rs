@@ -19,13 +19,13 @@ use crate::conic::{
 };
 use crate::exact::ExactRenderer;
 use crate::isqrt::isqrt_u128_top;
-use crate::ramp::Ramp565;
+use crate::ramp::{is_rgb565, Ramp565};
 use crate::scanline::{coverage, fill_run, send_row};
 use crate::sphere_row::{skip_row, PolyRows, SphereForms, SphereStep};
 use crate::vec3::V3;
 use crate::wide::{mul_i64_i32, mul_q32};
 use crate::{Scene, SceneError, LINE_PIXELS};
-use core::any::{Any, TypeId};
+use core::any::Any;
 use core::ops::Range;
 use core::slice;
 use embedded_graphics_core::pixelcolor::raw::RawU16;
@@ -1148,7 +1148,7 @@ fn trace_cols<const N: usize, C, F>(
 /// Whether a draw into `C` pixels, `plain` (colours by `C::from`), shades
 /// spheres straight to `Rgb565` bits: whether `C` is `Rgb565`.
 fn shades_rgb565<C: 'static>(plain: bool) -> bool {
-    plain && TypeId::of::<C>() == TypeId::of::<Rgb565>()
+    plain && is_rgb565::<C>()
 }
 
 /// [`shade_run`] for `Rgb565` pixels and `D::Color::from`: the same

@@ -65,6 +65,7 @@ use embedded_graphics_core::prelude::*;
 mod ramp;
 mod row;
 
+use crate::ramp::is_rgb565;
 use ramp::Ramp565F32;
 
 /// The square root the pixel loop calls (once per sphere pixel).
@@ -298,17 +299,10 @@ impl<const N: usize, S: SqrtF32> ScanF32Renderer<N, S> {
     }
 }
 
-/// Whether `C` is `Rgb565`, the colour type the ramps are for.
-fn is_rgb565<C: 'static>() -> bool {
-    core::any::TypeId::of::<C>()
-        == core::any::TypeId::of::<embedded_graphics_core::pixelcolor::Rgb565>()
-}
-
-/// Each sphere's [`Ramp565F32`] for one draw (made where `made`: an
-/// `Rgb565` display and the sphere in view), and its last step.
+/// Each sphere's [`Ramp565F32`] for one draw (made for an `Rgb565` display,
+/// for each sphere in view), and its last step.
 struct Ramps<const N: usize> {
     steps: [Ramp565F32; N],
-    made: [bool; N],
     at: [usize; N],
 }
 
@@ -317,7 +311,6 @@ impl<const N: usize> Ramps<N> {
     fn empty() -> Self {
         Self {
             steps: [Ramp565F32::default(); N],
-            made: [false; N],
             at: [0; N],
         }
     }
@@ -325,21 +318,17 @@ impl<const N: usize> Ramps<N> {
     /// Makes each visible sphere's ramp, in place (moved about, 772 bytes
     /// each cost as much stack again).
     fn fill(&mut self, frame: &Frame<N>) {
-        let slots = self.steps.iter_mut().zip(&mut self.made);
-        for ((ramp, made), forms) in slots.zip(&frame.spheres) {
+        for (ramp, forms) in self.steps.iter_mut().zip(&frame.spheres) {
             if let Some(forms) = forms {
                 ramp.fill(&forms.shade);
-                *made = true;
             }
         }
     }
 
-    /// Sphere `index`'s ramp and last step, if it was made.
-    fn get(&mut self, index: usize) -> Option<(&Ramp565F32, &mut usize)> {
-        let ramp = self
-            .steps
-            .get(index)
-            .filter(|_| self.made.get(index) == Some(&true))?;
+    /// Sphere `index`'s ramp and last step, for `C` pixels: made if `C` is
+    /// `Rgb565` (and the sphere in view, as every sphere drawn is).
+    fn get<C: 'static>(&mut self, index: usize) -> Option<(&Ramp565F32, &mut usize)> {
+        let ramp = self.steps.get(index).filter(|_| is_rgb565::<C>())?;
         Some((ramp, self.at.get_mut(index)?))
     }
 }

@@ -384,7 +384,7 @@ impl<const N: usize> RowWalk<N> {
             let Some((step, shade, index)) = active.iter_mut().flatten().next() else {
                 return;
             };
-            if let Some((ramp, at)) = ramps.get(*index) {
+            if let Some((ramp, at)) = ramps.get::<C>(*index) {
                 shade_run_rgb565::<S, C>(step, ramp, at, pixels, background);
                 return;
             }
