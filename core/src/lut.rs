@@ -88,6 +88,19 @@ const fn recip_table() -> [u32; RECIP_STEPS + 1] {
 /// `(1 − ξ²)^(−3/2)`), and the caller takes the exact root.
 pub(crate) const CIRCLE_LIMIT_Q30: u32 = 943 << 20; // ξ ≤ 0.9209
 
+/// The falling curve `table` holds, at `offset` (knots `2^interval_bits`
+/// units of it apart): linear interpolation between the two knots around
+/// it, with the position in the interval cut to 10 bits; `None` past the
+/// last knot. Every table here falls, and each caller states why
+/// `(left − right)·frac` fits 32 bits.
+#[inline(always)]
+fn falling(table: &[u32], offset: u32, interval_bits: u32) -> Option<u32> {
+    let index = (offset >> interval_bits) as usize;
+    let frac = (offset >> (interval_bits - 10)) & 0x3ff;
+    let (&left, &right) = (table.get(index)?, table.get(index + 1)?);
+    Some(left - (((left - right) * frac) >> 10))
+}
+
 /// `√(1 − ξ²)` for `ξ` in Q30 with `ξ ≤` [`CIRCLE_LIMIT_Q30`], in Q30.
 ///
 /// Linear interpolation between knots `h = 1/1024` apart is within
@@ -97,14 +110,9 @@ pub(crate) const CIRCLE_LIMIT_Q30: u32 = 943 << 20; // ξ ≤ 0.9209
 /// the slope, `0.9219/√(1 − 0.9219²) < 2.4`, times 2⁻²⁰: under 2.3·10⁻⁶.
 /// So within 4.4·10⁻⁶, plus two Q30 units of rounding.
 pub(crate) fn circle(xi_q30: u32) -> u32 {
-    let index = (xi_q30 >> 20) as usize;
-    let frac = (xi_q30 >> 10) & 0x3ff;
-    let (Some(&left), Some(&right)) = (CIRCLE.get(index), CIRCLE.get(index + 1)) else {
-        return 0;
-    };
     // The curve falls: left ≥ right, and (left − right)·frac < 2³² for
     // every interval up to the limit (left − right < 2²².)
-    left - (((left - right) * frac) >> 10)
+    falling(&CIRCLE, xi_q30, 20).unwrap_or(0)
 }
 
 /// `|ξ|` up to which [`rim_circle`] is within its bound (ξ ≤ 0.99512).
@@ -121,13 +129,8 @@ pub(crate) const RIM_LIMIT_Q30: u32 = CIRCLE_LIMIT_Q30 + ((RIM_STEPS as u32) << 
 /// 1.3·10⁻⁶. So within 3.3·10⁻⁶, plus two Q30 units of rounding.
 pub(crate) fn rim_circle(xi_q30: u32) -> u32 {
     let offset = xi_q30.saturating_sub(CIRCLE_LIMIT_Q30);
-    let index = (offset >> 17) as usize;
-    let frac = (offset >> 7) & 0x3ff;
-    let (Some(&left), Some(&right)) = (RIM_CIRCLE.get(index), RIM_CIRCLE.get(index + 1)) else {
-        return 0;
-    };
     // The curve falls, and left − right < 2²¹ (slope · h < 10.1·2⁻¹³).
-    left - (((left - right) * frac) >> 10)
+    falling(&RIM_CIRCLE, offset, 17).unwrap_or(0)
 }
 
 /// `√p` for `p ∈ [0, 1]` in Q30 (`p ≤ 2³⁰`), in Q30: for the rim of a
@@ -168,13 +171,8 @@ pub(crate) fn rim(p_q30: u32) -> u32 {
 /// units of rounding. Values outside `[1, 2)` are clamped to it.
 pub(crate) fn recip(a_q30: u32) -> u32 {
     let offset = a_q30.clamp(1 << 30, (1 << 31) - 1) - (1 << 30);
-    let index = (offset >> 20) as usize;
-    let frac = (offset >> 10) & 0x3ff;
-    let (Some(&left), Some(&right)) = (RECIP.get(index), RECIP.get(index + 1)) else {
-        return 1 << 30;
-    };
     // left − right < 2²¹, so the product stays below 2³¹.
-    left - (((left - right) * frac) >> 10)
+    falling(&RECIP, offset, 20).unwrap_or(1 << 30)
 }
 
 /// [`recip`] for the pixel loop, of an `a` (Q30) that the renderer keeps
@@ -186,12 +184,7 @@ pub(crate) fn recip(a_q30: u32) -> u32 {
 pub(crate) fn recip_near(a_q30: i32) -> u32 {
     // In [0, 2³⁰): the index is at most 1023, and its right knot 1024.
     let offset = (a_q30.max(1 << 30) - (1 << 30)) as u32;
-    let index = (offset >> 20) as usize;
-    let frac = (offset >> 10) & 0x3ff;
-    let (Some(&left), Some(&right)) = (RECIP.get(index), RECIP.get(index + 1)) else {
-        return 1 << 31;
-    };
-    left - (((left - right) * frac) >> 10)
+    falling(&RECIP, offset, 20).unwrap_or(1 << 31)
 }
 
 /// `⌊a·b/2³²⌋`: what `(a as i64 * b as i64) >> 32` computes, from four
