@@ -40,6 +40,7 @@ mod exact;
 pub mod interval;
 pub mod isqrt;
 mod light;
+mod lines;
 mod lut;
 #[cfg(feature = "orbit")]
 pub mod orbit;
@@ -55,6 +56,7 @@ pub mod scenes;
 pub mod sphere;
 mod sphere_row;
 mod table;
+mod table_row;
 pub mod trig;
 pub mod variants;
 mod vec3;

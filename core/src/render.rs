@@ -12,18 +12,15 @@
 //! A frame the fast path does not cover is traced per pixel by the exact
 //! path, so every validated scene renders: see [`Renderer::is_fast`].
 
-use crate::checker::{Axis, AxisMap};
 use crate::color::{QuickShade, Scaled255};
-use crate::conic::{
-    first_col_at, last_col_at, ratio_q32, Conic, Lin, Overflow, RowSpan, SpanRows, Spans,
-};
+use crate::conic::{Conic, Lin, Overflow, RowSpan, SpanRows, Spans};
 use crate::exact::ExactRenderer;
 use crate::isqrt::isqrt_u128_top;
 use crate::ramp::{is_rgb565, Ramp565};
 use crate::scanline::{coverage, fill_run, send_row};
 use crate::sphere_row::{skip_row, PolyRows, SphereForms, SphereStep};
+use crate::table_row::{LinesForm, TableForms, TableRow};
 use crate::vec3::V3;
-use crate::wide::{mul_i64_i32, mul_q32};
 use crate::{Scene, SceneError, LINE_PIXELS};
 use core::any::Any;
 use core::ops::Range;
@@ -76,104 +73,6 @@ struct Silhouette {
     /// What [`SphereStep`] needs.
     forms: SphereForms,
     colour: QuickShade,
-}
-
-/// One table axis without roll, where its coordinate varies along the
-/// rows: on row `v` it crosses `x = X` at `u* = X·S(v) − O(v)` (Q32 of
-/// `u`, [`AxisMap::Lines`]), with `S = 2⁶⁴·w/(offset·D_u)` and
-/// `O = e·S + 2³²·D_row/D_u` in Q32 bits, both linear in `v` as `w` and
-/// `D_row` are; and at the edges `±half` at `±H(v) − O(v)`, `H = half·S`.
-/// (Since `t·w = offset`, `(X − x(0))·S` is `X·S − O`: no depth needed.)
-///
-/// Each pair is `(value at v = 0, change per unit of v)`, rounded down
-/// once per frame, so on row `v` (exact integer arithmetic from there)
-/// `S` is within `1 + |v|` Q32 units of its exact form, `O` within
-/// `(2 + |e|)·(1 + |v|)` and `H` within `(1 + half)·(1 + |v|)` (`e` and
-/// `half` in table units), and a line's crossing `X·S − O` within
-/// `(|X| + |e| + 2)·(1 + |v|)` units: for the standard table's `x`
-/// (`|X| ≤ 11`, `e = 0`) at 240 rows (`|v| < 240`) under 2⁻¹⁸ of a `u`
-/// unit, 2⁻¹⁷ of a pixel.
-#[derive(Clone, Copy, Debug)]
-struct LinesForm {
-    step: (i64, i64),
-    origin: (i64, i64),
-    half: (i64, i64),
-}
-
-impl LinesForm {
-    /// For the table's `w` (no roll: `w.u = 0`), an axis direction with
-    /// `dir.u ≠ 0`, the eye's coordinate and the table's half extent.
-    fn new(w: &Lin, dir: &Lin, offset: i64, eye: i64, half: i64) -> Option<Self> {
-        let den = offset as i128 * dir.u as i128;
-        // 2⁶⁴·w/(offset·D_u) = ratio_q32(w·2³², offset·D_u).
-        let step_of = |w_part: i64| ratio_q32((w_part as i128) << 32, den);
-        let step = (step_of(w.c)?, step_of(w.v)?);
-        let origin_of =
-            |s: i64, d: i64| mul_q32(eye, s)?.checked_add(ratio_q32(d as i128, dir.u as i128)?);
-        Some(Self {
-            step,
-            origin: (origin_of(step.0, dir.c)?, origin_of(step.1, dir.v)?),
-            half: (mul_q32(half, step.0)?, mul_q32(half, step.1)?),
-        })
-    }
-
-    /// Row `v`'s values: from `last`, the row above (`v + 2`), by one
-    /// subtraction each, else by products. (The same integers either way:
-    /// the form is exact in `v` once its coefficients are rounded.)
-    fn at(&self, v: i32, last: Option<LinesRow>) -> Option<LinesRow> {
-        if let Some(last) = last.filter(|last| last.v.checked_sub(2) == Some(v)) {
-            let down =
-                |value: i64, (_, per_v): (i64, i64)| value.checked_sub(per_v.checked_mul(2)?);
-            return Some(LinesRow {
-                v,
-                u_step: down(last.u_step, self.step)?,
-                origin: down(last.origin, self.origin)?,
-                half_u: down(last.half_u, self.half)?,
-            });
-        }
-        let at = |(c, per_v): (i64, i64)| c.checked_add(mul_i64_i32(per_v, v)?);
-        Some(LinesRow {
-            v,
-            u_step: at(self.step)?,
-            origin: at(self.origin)?,
-            half_u: at(self.half)?,
-        })
-    }
-}
-
-/// A [`LinesForm`] on row `v`.
-#[derive(Clone, Copy, Debug)]
-struct LinesRow {
-    v: i32,
-    u_step: i64,
-    origin: i64,
-    half_u: i64,
-}
-
-impl LinesRow {
-    fn map(&self) -> AxisMap {
-        AxisMap::Lines {
-            u_step: self.u_step,
-            origin: self.origin,
-            half_u: self.half_u,
-        }
-    }
-}
-
-/// The table as forms over the pixel grid.
-#[derive(Clone, Copy, Debug)]
-struct TableForms {
-    offset: i64,
-    eye: (i64, i64),
-    half: i64,
-    dir: (Lin, Lin),
-    /// `w = −D_y`: the plane hit is `t = offset/w`.
-    w: Lin,
-    /// Per axis, without roll and where the coordinate varies along the
-    /// rows, its crossings ([`LinesForm`]).
-    lines: (Option<LinesForm>, Option<LinesForm>),
-    /// `[even, odd][shadowed, lit]`.
-    colours: [[Rgb888; 2]; 2],
 }
 
 impl<const N: usize> Renderer<N> {
@@ -569,19 +468,8 @@ impl<const N: usize> Fast<N> {
             }
         }
         match (&self.table, &mut walk.table) {
-            (Some(forms), Some(table)) => table.update(forms, v, size.width)?,
-            (Some(forms), table) => {
-                let mut fresh = TableRow {
-                    first: 0,
-                    end: 0,
-                    axes: None,
-                    colours: forms.colours,
-                    lines: [None; 2],
-                    rows: [None; 3],
-                };
-                fresh.update(forms, v, size.width)?;
-                *table = Some(fresh);
-            }
+            (Some(forms), Some(table)) => table.update(forms, v)?,
+            (Some(forms), table) => *table = Some(TableRow::new(forms, v, size.width)?),
             _ => {}
         }
         Some(())
@@ -728,141 +616,6 @@ struct SphereRow {
     step: Result<SphereStep, Overflow>,
 }
 
-/// The table on one row: its region and the two axes.
-#[derive(Clone, Copy, Debug)]
-struct TableRow {
-    first: u32,
-    end: u32,
-    axes: Option<(Axis, Axis)>,
-    colours: [[Rgb888; 2]; 2],
-    /// Each axis's lines form at the last row it was taken for, to step
-    /// to the next row by subtractions ([`LinesForm::at`]).
-    lines: [Option<LinesRow>; 2],
-    /// `w` and each axis's `D_row` at the last row they were taken for
-    /// ([`lin_at`]).
-    rows: [Option<(i32, i64)>; 3],
-}
-
-/// `lin`'s value at `u = 0` on row `v` (that of [`Lin::row`]): from
-/// `last`, if it is the row above (`v + 2`), by one subtraction, the same
-/// integer; then `last` holds row `v`.
-fn lin_at(lin: &Lin, v: i32, last: &mut Option<(i32, i64)>) -> Option<i64> {
-    let value = match *last {
-        Some((above, value)) if above.checked_sub(2) == Some(v) => {
-            value.checked_sub(lin.v.checked_mul(2)?)?
-        }
-        _ => lin.row(v)?.0,
-    };
-    *last = Some((v, value));
-    Some(value)
-}
-
-impl TableRow {
-    /// This row `v`'s region and axes, in place.
-    fn update(&mut self, table: &TableForms, v: i32, width: u32) -> Option<()> {
-        let [row_w, row_x, row_z] = &mut self.rows;
-        let w = (lin_at(&table.w, v, row_w)?, table.w.u);
-        // The plane is hit with 0 < t = offset/w ≤ T_MAX where
-        // sign(offset)·w ≥ |offset|/T_MAX (rounded up).
-        let floor = (table.offset.unsigned_abs() as i64 + 8191) >> 13;
-        let (a, b) = if table.offset < 0 {
-            (w.0.checked_neg()?, w.1.checked_neg()?)
-        } else {
-            w
-        };
-        let u_bound = |threshold: i64| ratio_q32((threshold - a) as i128, b as i128);
-        let (first, end) = if table.offset == 0 {
-            (0, 0)
-        } else if b == 0 {
-            if a >= floor.max(1) {
-                (0, width)
-            } else {
-                (0, 0)
-            }
-        } else {
-            let bound = u_bound(floor.max(1))?;
-            let clip = |col: i64| col.clamp(0, width as i64) as u32;
-            if b > 0 {
-                (clip(first_col_at(bound, width)), width)
-            } else {
-                (0, clip(last_col_at(bound, width) + 1))
-            }
-        };
-        (self.first, self.end) = (first, end);
-        if first < end {
-            // Without roll (w constant along the row) x(u) is linear: its
-            // crossings come from the per-frame lines form, or, where it does
-            // not vary along the row, its one value from the row's depth
-            // t = offset/w. With roll, a Möbius function of u.
-            let map = |dir: &Lin,
-                       eye: i64,
-                       lines: &Option<LinesForm>,
-                       last: &mut Option<LinesRow>,
-                       last_row: &mut Option<(i32, i64)>| {
-                if w.1 == 0 {
-                    if let Some(lines) = lines {
-                        *last = Some(lines.at(v, *last)?);
-                        return last.map(|row| row.map());
-                    }
-                    let d_row = lin_at(dir, v, last_row)?;
-                    let t = depth(table.offset, w.0)?;
-                    return Some(AxisMap::Constant {
-                        c: eye.checked_add(mul_q32(t, d_row)?)?,
-                    });
-                }
-                let (d_row, d_u) = dir.row(v)?;
-                Some(AxisMap::Mobius {
-                    off_d: (
-                        table.offset as i128 * d_row as i128,
-                        table.offset as i128 * d_u as i128,
-                    ),
-                    w,
-                    eye,
-                })
-            };
-            let [last_x, last_z] = &mut self.lines;
-            let maps = (
-                map(&table.dir.0, table.eye.0, &table.lines.0, last_x, row_x)?,
-                map(&table.dir.1, table.eye.1, &table.lines.1, last_z, row_z)?,
-            );
-            let positive = table.offset > 0;
-            match &mut self.axes {
-                Some((x, z)) => {
-                    x.reset(maps.0, positive, table.half, width, first)?;
-                    z.reset(maps.1, positive, table.half, width, first)?;
-                }
-                axes => {
-                    *axes = Some((
-                        Axis::new(maps.0, positive, table.half, width, first)?,
-                        Axis::new(maps.1, positive, table.half, width, first)?,
-                    ))
-                }
-            }
-        } else {
-            self.axes = None;
-        }
-        Some(())
-    }
-}
-
-/// `t = offset/w` (both Q32, of one sign: a row of the table region), Q32,
-/// with `2⁶²/|w|` from [`lut::recip_u64`](crate::lut) (within 2⁻³⁰
-/// relative): `t` within `t·2⁻³⁰` and a unit (the row's depth, for its table
-/// coordinates).
-fn depth(offset: i64, w: i64) -> Option<i64> {
-    let magnitude = w.unsigned_abs();
-    if magnitude == 0 || (offset < 0) != (w < 0) {
-        return None;
-    }
-    let inv = crate::lut::recip_u64(magnitude); // 2³⁰/w, Q32
-
-    // ⌊4·|offset|·inv/2³²⌋ = ⌊|offset|·inv/2³⁰⌋, while both fit an i64.
-    match (offset.unsigned_abs().checked_mul(4), i64::try_from(inv)) {
-        (Some(scaled), Ok(inv)) if scaled <= i64::MAX as u64 => mul_q32(scaled as i64, inv),
-        _ => i64::try_from((offset.unsigned_abs() as u128 * inv as u128) >> 30).ok(),
-    }
-}
-
 /// How a draw colours its background runs: `plain` (the colour ignores the
 /// position, so a run is one colour) and then the table's four colours
 /// converted (`[parity][lit]`).
@@ -989,30 +742,12 @@ impl<const N: usize> RowWalk<N> {
         let Some(table) = self.table.as_mut() else {
             return (None, self.width);
         };
-        if col < table.first {
-            return (None, table.first);
-        }
-        if col >= table.end {
-            return (None, self.width);
-        }
-        let Some((x, z)) = table.axes.as_mut() else {
-            return (None, self.width);
-        };
-        for axis in [&mut *x, &mut *z] {
-            while axis.next_col <= col {
-                if axis.advance().is_none() {
-                    axis.next_col = u32::MAX;
-                }
-            }
-        }
-        let end = table.end.min(x.next_col).min(z.next_col);
-        if !(x.inside && z.inside) {
+        let (parity, end) = table.at(col);
+        let Some(parity) = parity else {
             return (None, end);
-        }
+        };
         let (shadowed, end) = coverage(self.shadows.iter().copied(), col, end);
-        let lit = usize::from(!shadowed);
-        let parity = ((x.floor as i64 + z.floor as i64) & 1) as usize;
-        (Some((parity, lit)), end)
+        (Some((parity, usize::from(!shadowed))), end)
     }
 
     /// Whether a silhouette's columns cover `col`, and the first column

@@ -1,0 +1,277 @@
+//! A table axis without roll along one row: the columns where its cell
+//! changes.
+//!
+//! Without roll (`w` constant along the row) the table coordinate is
+//! linear in the pixel coordinate `u`, and the row crosses `x = X` at
+//! `u* = X·u_step − origin` ([`AxisMap::Lines`](crate::checker)'s form,
+//! stepped per row by `LinesForm` in `table_row.rs`); the table's edges
+//! `±half` at `±half_u − origin`. So on one row an axis is two edge columns
+//! and an arithmetic progression of line columns, and the walk steps from
+//! one line to the next by one addition: exact, as the sum of integer
+//! steps is the product `X·u_step` itself.
+//!
+//! A pixel is past a breakpoint `u*` from the first column with `u ≥ u*`
+//! (the coordinate rising along the row) or `u > u*` (falling): the rule
+//! that puts a pixel on the side of a line its centre is on, the centre on
+//! a line going to the side the row walks into. A constant coordinate (the
+//! axis along the view, for a level camera) has one cell for the row.
+
+use crate::wide::mul_i64_i32;
+
+/// One axis on one row: the columns inside the table's extent along it,
+/// and the cell's parity walked across its checker lines.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct AxisRun {
+    /// The columns where `|x| ≤ half`: `[enter, exit)` (clipped to the row).
+    pub enter: u32,
+    pub exit: u32,
+    /// `⌊x⌋ & 1` at the current column (from [`enter`](Self::enter) on).
+    pub parity: u32,
+    /// The first column past the next line (`u32::MAX`: none left).
+    pub next_col: u32,
+    /// The next line's `u* + bias` (Q32): its column is `pos >> 33`, or 0
+    /// below 0 (`bias` folds the row's width and the rounding rule in).
+    pos: i64,
+    /// `pos`'s change from one line to the next (`±u_step`, `> 0`).
+    step: i64,
+    /// Lines left, the next one included.
+    left: u32,
+}
+
+impl AxisRun {
+    /// A coordinate `x` (Q32) that does not change along the row, on a
+    /// table of half extent `half` (Q32), for a row `width` pixels wide.
+    pub fn constant(x: i64, half: i64, width: u32) -> Self {
+        let inside = -half <= x && x <= half;
+        Self {
+            enter: 0,
+            exit: if inside { width } else { 0 },
+            parity: ((x >> 32) & 1) as u32,
+            next_col: u32::MAX,
+            ..Self::default()
+        }
+    }
+
+    /// The axis whose row crosses `x = X` at `X·u_step − origin` and the
+    /// edges `±half` at `±half_u − origin` (all Q32 of `u`); `None` if
+    /// `u_step` is 0 or a crossing leaves `i64`.
+    ///
+    /// Its lines are the integers strictly inside `(−half, half)`, from
+    /// `−n` to `n` with `n = ⌈half⌉ − 1`; the cell at the entering edge is
+    /// `⌊−half⌋ = −n − 1` (rising) or `⌊half − ε⌋ = n` (falling).
+    pub fn lines((u_step, origin, half_u): (i64, i64, i64), half: i64, width: u32) -> Option<Self> {
+        let rising = u_step > 0;
+        if u_step == 0 {
+            return None;
+        }
+        let n = i32::try_from((half - 1) >> 32).ok()?.max(0);
+        // (W − 1)·2³² + 2³³, less one unit where x rises: then
+        // `(u* + bias) >> 33` is ⌈(u* + W − 1)/2⌉ (the first column with
+        // u ≥ u*) or ⌊(u* + W − 1)/2⌋ + 1 (the first with u > u*).
+        let bias = (((width as i64) - 1) << 32) + (1 << 33) - i64::from(rising);
+        let col_of = |u_star: i64| Some(col(u_star.checked_add(bias)?));
+        let low_edge = half_u.checked_neg()?.checked_sub(origin)?;
+        let high_edge = half_u.checked_sub(origin)?;
+        // The first line met and the last, X·u_step − origin + bias; the
+        // walk's sums stay between the two, so they cannot overflow.
+        let line_pos = |line: i32| {
+            mul_i64_i32(u_step, line)?
+                .checked_sub(origin)?
+                .checked_add(bias)
+        };
+        let (enter, exit, first, last, parity) = if rising {
+            (low_edge, high_edge, -n, n, (n + 1) & 1)
+        } else {
+            (high_edge, low_edge, n, -n, n & 1)
+        };
+        let pos = line_pos(first)?;
+        line_pos(last)?;
+        Some(Self {
+            enter: col_of(enter)?,
+            exit: col_of(exit)?,
+            parity: parity as u32,
+            next_col: col(pos),
+            pos,
+            step: u_step.checked_abs()?,
+            left: 2 * n as u32 + 1,
+        })
+    }
+
+    /// Walks over every line whose column is at most `at`.
+    #[inline(always)]
+    pub fn advance_to(&mut self, at: u32) {
+        while self.next_col <= at {
+            self.parity ^= 1;
+            self.left -= 1;
+            if self.left == 0 {
+                self.next_col = u32::MAX;
+            } else {
+                // Between the first line's and the last's, which fit.
+                self.pos = self.pos.wrapping_add(self.step);
+                self.next_col = col(self.pos);
+            }
+        }
+    }
+
+    /// [`advance_to`](Self::advance_to) for a start column `at` far along
+    /// the row, by halving over the lines left instead of one line at a time.
+    pub fn skip_to(&mut self, at: u32) {
+        if self.next_col > at {
+            return;
+        }
+        // The lines from the next one on whose columns are at most `at`
+        // are a prefix (the columns grow line by line): find its length.
+        let line_col = |k: u32| {
+            let pos = mul_i64_i32(self.step, k as i32).map(|d| self.pos.wrapping_add(d));
+            pos.map_or(u32::MAX, col)
+        };
+        let (mut lo, mut hi) = (1, self.left); // at(lo - 1) ≤ col
+        while lo < hi {
+            let mid = lo + (hi - lo) / 2;
+            if line_col(mid) <= at {
+                lo = mid + 1;
+            } else {
+                hi = mid;
+            }
+        }
+        // `lo` lines are crossed; the next is line `lo`, if any.
+        self.parity ^= lo & 1;
+        self.left -= lo;
+        if self.left == 0 {
+            self.next_col = u32::MAX;
+        } else {
+            self.pos = self.pos.wrapping_add(self.step.wrapping_mul(lo as i64));
+            self.next_col = col(self.pos);
+        }
+    }
+}
+
+/// `pos >> 33` as a column, 0 below 0 (not clipped to the row).
+#[inline(always)]
+fn col(pos: i64) -> u32 {
+    if pos < 0 {
+        0
+    } else {
+        (pos >> 33) as u32
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::AxisRun;
+    use crate::xorshift::xorshift64;
+
+    /// A random row of one axis: `u_step` (Q32: `2⁶⁴/slope`, the slope
+    /// under 2^(bits − 3) in size, rising or falling as `case` is even or
+    /// odd), `origin`, and a table's half extent (Q32, 0.5 to 12, an
+    /// integer one case in five), with `half_u` rounded down as the forms
+    /// round it.
+    fn random_row(random: &mut impl FnMut() -> u64, case: u32) -> Option<((i64, i64, i64), i64)> {
+        let slope = (random() % (1 << 34)) as i64 * if case.is_multiple_of(2) { 1 } else { -1 } / 8;
+        if slope == 0 {
+            return None;
+        }
+        let u_step = ((1i128 << 64) / slope as i128) as i64;
+        let half = (random() % (12 << 32)) as i64 + (1 << 31);
+        let half = if case.is_multiple_of(5) {
+            (half & !0xFFFF_FFFF).max(1 << 32)
+        } else {
+            half
+        };
+        let origin = (random() % (1 << 41)) as i64 - (1 << 40);
+        let half_u = i64::try_from((half as i128 * u_step as i128) >> 32).ok()?;
+        Some(((u_step, origin, half_u), half))
+    }
+
+    /// Column by column, the walk's side of the table and cell parity
+    /// against the exact `x = (u + origin)/u_step` of the same row,
+    /// wherever `x` is not within a few units of a breakpoint.
+    #[test]
+    fn the_walk_gives_the_side_and_parity_of_x() {
+        let mut random = xorshift64(0x2545_F491_4F6C_DD1D);
+        let (width, mut checked) = (240u32, 0);
+        for case in 0..4_000 {
+            let Some((row, half)) = random_row(&mut random, case) else {
+                continue;
+            };
+            let Some(mut run) = AxisRun::lines(row, half, width) else {
+                continue;
+            };
+            let (u_step, origin, _) = row;
+            let start = (random() % width as u64) as u32;
+            run.skip_to(start.max(run.enter));
+            for col in start..width {
+                if col >= run.enter {
+                    run.advance_to(col);
+                }
+                let u = 2 * col as i128 + 1 - width as i128;
+                let x = (((u << 32) + origin as i128) << 32) / u_step as i128;
+                let near = |value: i128| (x - value).abs() < 1 << 8;
+                let cell = x >> 32 << 32;
+                if [half as i128, -half as i128, cell, cell + (1 << 32)]
+                    .into_iter()
+                    .any(near)
+                {
+                    continue;
+                }
+                let inside = -half as i128 <= x && x <= half as i128;
+                assert_eq!(
+                    run.enter <= col && col < run.exit,
+                    inside,
+                    "case {case} col {col}: x {x}, {run:?}"
+                );
+                if inside {
+                    assert_eq!(
+                        run.parity as i128,
+                        (x >> 32) & 1,
+                        "case {case} col {col}: x {x}"
+                    );
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked > 50_000, "only {checked} pixels");
+    }
+
+    /// Skipping to a column by halving lands where stepping line by line
+    /// does.
+    #[test]
+    fn skip_to_is_advance_to() {
+        let mut random = xorshift64(0x9E37_79B9_7F4A_7C15);
+        let mut skipped = 0;
+        for case in 0..20_000 {
+            let Some((row, half)) = random_row(&mut random, case) else {
+                continue;
+            };
+            let Some(start) = AxisRun::lines(row, half, 240) else {
+                continue;
+            };
+            let col = (random() % 300) as u32;
+            let (mut halved, mut stepped) = (start, start);
+            halved.skip_to(col);
+            stepped.advance_to(col);
+            // (`pos` matters only while lines are left.)
+            let state = |run: AxisRun| {
+                let pos = if run.left > 0 { run.pos } else { 0 };
+                (run.parity, run.next_col, pos, run.left)
+            };
+            assert_eq!(state(halved), state(stepped), "case {case} col {col}");
+            skipped += u32::from(start.left != halved.left);
+        }
+        assert!(skipped > 5_000, "only {skipped} skips");
+    }
+
+    /// A constant coordinate: one cell for the row, on the table or not.
+    #[test]
+    fn constant_is_one_cell() {
+        let half = 10 << 32;
+        let run = AxisRun::constant(-(3 << 32) - 5, half, 240);
+        assert_eq!(
+            (run.enter, run.exit, run.parity, run.next_col),
+            (0, 240, 0, u32::MAX)
+        );
+        let off = AxisRun::constant(half + 1, half, 240);
+        assert_eq!(off.exit, 0);
+        assert_eq!(AxisRun::constant(half, half, 240).exit, 240);
+    }
+}

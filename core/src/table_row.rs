@@ -1,0 +1,329 @@
+//! The table on one row: the region it covers and its checker cells.
+//!
+//! Per frame the table is a set of forms over the pixel grid
+//! ([`TableForms`]); per row, [`TableRow::update`] takes the row's
+//! region and each axis there, and the row walk asks [`TableRow::at`]
+//! which cell a column is in and how far that lasts. Without roll (a level
+//! camera) each axis is linear along the row and walked by
+//! [`AxisRun`](crate::lines); with roll, by the Möbius [`Axis`].
+
+use crate::checker::{Axis, AxisMap};
+use crate::conic::{first_col_at, last_col_at, ratio_q32, Lin};
+use crate::lines::AxisRun;
+use crate::wide::{mul_i64_i32, mul_q32};
+use embedded_graphics_core::pixelcolor::Rgb888;
+
+/// One table axis without roll, where its coordinate varies along the
+/// rows: on row `v` it crosses `x = X` at `u* = X·S(v) − O(v)` (Q32 of
+/// `u`, [`AxisMap::Lines`]), with `S = 2⁶⁴·w/(offset·D_u)` and
+/// `O = e·S + 2³²·D_row/D_u` in Q32 bits, both linear in `v` as `w` and
+/// `D_row` are; and at the edges `±half` at `±H(v) − O(v)`, `H = half·S`.
+/// (Since `t·w = offset`, `(X − x(0))·S` is `X·S − O`: no depth needed.)
+///
+/// Each pair is `(value at v = 0, change per unit of v)`, rounded down
+/// once per frame, so on row `v` (exact integer arithmetic from there)
+/// `S` is within `1 + |v|` Q32 units of its exact form, `O` within
+/// `(2 + |e|)·(1 + |v|)` and `H` within `(1 + half)·(1 + |v|)` (`e` and
+/// `half` in table units), and a line's crossing `X·S − O` within
+/// `(|X| + |e| + 2)·(1 + |v|)` units: for the standard table's `x`
+/// (`|X| ≤ 11`, `e = 0`) at 240 rows (`|v| < 240`) under 2⁻¹⁸ of a `u`
+/// unit, 2⁻¹⁷ of a pixel.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct LinesForm {
+    step: (i64, i64),
+    origin: (i64, i64),
+    half: (i64, i64),
+}
+
+impl LinesForm {
+    /// For the table's `w` (no roll: `w.u = 0`), an axis direction with
+    /// `dir.u ≠ 0`, the eye's coordinate and the table's half extent.
+    pub fn new(w: &Lin, dir: &Lin, offset: i64, eye: i64, half: i64) -> Option<Self> {
+        let den = offset as i128 * dir.u as i128;
+        // 2⁶⁴·w/(offset·D_u) = ratio_q32(w·2³², offset·D_u).
+        let step_of = |w_part: i64| ratio_q32((w_part as i128) << 32, den);
+        let step = (step_of(w.c)?, step_of(w.v)?);
+        let origin_of =
+            |s: i64, d: i64| mul_q32(eye, s)?.checked_add(ratio_q32(d as i128, dir.u as i128)?);
+        Some(Self {
+            step,
+            origin: (origin_of(step.0, dir.c)?, origin_of(step.1, dir.v)?),
+            half: (mul_q32(half, step.0)?, mul_q32(half, step.1)?),
+        })
+    }
+
+    /// Row `v`'s values: from `last`, the row above (`v + 2`), by one
+    /// subtraction each, else by products. (The same integers either way:
+    /// the form is exact in `v` once its coefficients are rounded.)
+    fn at(&self, v: i32, last: Option<LinesRow>) -> Option<LinesRow> {
+        if let Some(last) = last.filter(|last| last.v.checked_sub(2) == Some(v)) {
+            let down =
+                |value: i64, (_, per_v): (i64, i64)| value.checked_sub(per_v.checked_mul(2)?);
+            return Some(LinesRow {
+                v,
+                u_step: down(last.u_step, self.step)?,
+                origin: down(last.origin, self.origin)?,
+                half_u: down(last.half_u, self.half)?,
+            });
+        }
+        let at = |(c, per_v): (i64, i64)| c.checked_add(mul_i64_i32(per_v, v)?);
+        Some(LinesRow {
+            v,
+            u_step: at(self.step)?,
+            origin: at(self.origin)?,
+            half_u: at(self.half)?,
+        })
+    }
+}
+
+/// A [`LinesForm`] on row `v`.
+#[derive(Clone, Copy, Debug)]
+struct LinesRow {
+    v: i32,
+    u_step: i64,
+    origin: i64,
+    half_u: i64,
+}
+
+/// The table as forms over the pixel grid.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct TableForms {
+    pub offset: i64,
+    pub eye: (i64, i64),
+    pub half: i64,
+    pub dir: (Lin, Lin),
+    /// `w = −D_y`: the plane hit is `t = offset/w`.
+    pub w: Lin,
+    /// Per axis, without roll and where the coordinate varies along the
+    /// rows, its crossings ([`LinesForm`]).
+    pub lines: (Option<LinesForm>, Option<LinesForm>),
+    /// `[even, odd][shadowed, lit]`.
+    pub colours: [[Rgb888; 2]; 2],
+}
+
+/// The table's two axes on one row.
+#[derive(Clone, Copy, Debug)]
+enum RowAxes {
+    /// Without roll: each axis as its columns; the table shows on columns
+    /// `[lo, hi)`, where the row's region and both axes' extents meet.
+    Runs {
+        x: AxisRun,
+        z: AxisRun,
+        lo: u32,
+        hi: u32,
+    },
+    /// With roll: each axis a Möbius function of `u`, walked from the
+    /// region's first column.
+    Mobius(Axis, Axis),
+}
+
+/// The table on one row: its region and the two axes.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct TableRow {
+    /// The row's table region, `[first, end)`: where `0 < t ≤ T_MAX`.
+    first: u32,
+    end: u32,
+    width: u32,
+    axes: Option<RowAxes>,
+    /// `[even, odd][shadowed, lit]`.
+    pub colours: [[Rgb888; 2]; 2],
+    /// Each axis's lines form at the last row it was taken for, to step
+    /// to the next row by subtractions ([`LinesForm::at`]).
+    lines: [Option<LinesRow>; 2],
+    /// `w` and each axis's `D_row` at the last row they were taken for
+    /// ([`lin_at`]).
+    rows: [Option<(i32, i64)>; 3],
+}
+
+/// `lin`'s value at `u = 0` on row `v` (that of [`Lin::row`]): from
+/// `last`, if it is the row above (`v + 2`), by one subtraction, the same
+/// integer; then `last` holds row `v`.
+fn lin_at(lin: &Lin, v: i32, last: &mut Option<(i32, i64)>) -> Option<i64> {
+    let value = match *last {
+        Some((above, value)) if above.checked_sub(2) == Some(v) => {
+            value.checked_sub(lin.v.checked_mul(2)?)?
+        }
+        _ => lin.row(v)?.0,
+    };
+    *last = Some((v, value));
+    Some(value)
+}
+
+impl TableRow {
+    /// The table on row `v` of a `width`-pixel frame, or `None` if a value
+    /// leaves the fast path's formats (the row is then traced per pixel).
+    pub fn new(table: &TableForms, v: i32, width: u32) -> Option<Self> {
+        let mut row = Self {
+            first: 0,
+            end: 0,
+            width,
+            axes: None,
+            colours: table.colours,
+            lines: [None; 2],
+            rows: [None; 3],
+        };
+        row.update(table, v)?;
+        Some(row)
+    }
+
+    /// This row `v`'s region and axes, in place.
+    pub fn update(&mut self, table: &TableForms, v: i32) -> Option<()> {
+        let width = self.width;
+        let [row_w, row_x, row_z] = &mut self.rows;
+        let w = (lin_at(&table.w, v, row_w)?, table.w.u);
+        // The plane is hit with 0 < t = offset/w ≤ T_MAX where
+        // sign(offset)·w ≥ |offset|/T_MAX (rounded up).
+        let floor = (table.offset.unsigned_abs() as i64 + 8191) >> 13;
+        let (a, b) = if table.offset < 0 {
+            (w.0.checked_neg()?, w.1.checked_neg()?)
+        } else {
+            w
+        };
+        let u_bound = |threshold: i64| ratio_q32((threshold - a) as i128, b as i128);
+        let (first, end) = if table.offset == 0 {
+            (0, 0)
+        } else if b == 0 {
+            if a >= floor.max(1) {
+                (0, width)
+            } else {
+                (0, 0)
+            }
+        } else {
+            let bound = u_bound(floor.max(1))?;
+            let clip = |col: i64| col.clamp(0, width as i64) as u32;
+            if b > 0 {
+                (clip(first_col_at(bound, width)), width)
+            } else {
+                (0, clip(last_col_at(bound, width) + 1))
+            }
+        };
+        (self.first, self.end) = (first, end);
+        self.axes = None;
+        if first >= end {
+            return Some(());
+        }
+        let half = table.half;
+        if w.1 == 0 {
+            // Without roll (w constant along the row) x(u) is linear: its
+            // crossings come from the per-frame lines form, or, where it
+            // does not vary along the row, its one value from the row's
+            // depth t = offset/w.
+            let run = |dir: &Lin,
+                       eye: i64,
+                       lines: &Option<LinesForm>,
+                       last: &mut Option<LinesRow>,
+                       last_row: &mut Option<(i32, i64)>| {
+                if let Some(lines) = lines {
+                    let row = lines.at(v, *last)?;
+                    *last = Some(row);
+                    return AxisRun::lines((row.u_step, row.origin, row.half_u), half, width);
+                }
+                let d_row = lin_at(dir, v, last_row)?;
+                let t = depth(table.offset, w.0)?;
+                let x = eye.checked_add(mul_q32(t, d_row)?)?;
+                Some(AxisRun::constant(x, half, width))
+            };
+            let [last_x, last_z] = &mut self.lines;
+            let mut x = run(&table.dir.0, table.eye.0, &table.lines.0, last_x, row_x)?;
+            let mut z = run(&table.dir.1, table.eye.1, &table.lines.1, last_z, row_z)?;
+            let lo = first.max(x.enter).max(z.enter);
+            let hi = end.min(x.exit).min(z.exit);
+            if lo < hi {
+                x.skip_to(lo);
+                z.skip_to(lo);
+                self.axes = Some(RowAxes::Runs { x, z, lo, hi });
+            }
+            return Some(());
+        }
+        // With roll, a Möbius function of u.
+        let map = |dir: &Lin, eye: i64| {
+            let (d_row, d_u) = dir.row(v)?;
+            Some(AxisMap {
+                off_d: (
+                    table.offset as i128 * d_row as i128,
+                    table.offset as i128 * d_u as i128,
+                ),
+                w,
+                eye,
+            })
+        };
+        let positive = table.offset > 0;
+        let x = Axis::new(
+            map(&table.dir.0, table.eye.0)?,
+            positive,
+            half,
+            width,
+            first,
+        )?;
+        let z = Axis::new(
+            map(&table.dir.1, table.eye.1)?,
+            positive,
+            half,
+            width,
+            first,
+        )?;
+        self.axes = Some(RowAxes::Mobius(x, z));
+        Some(())
+    }
+
+    /// The parity of the cell column `col` shows (`None`: not the table),
+    /// and the first column after it where that may change; `col` follows
+    /// the last call's column along the row.
+    #[inline(always)]
+    pub fn at(&mut self, col: u32) -> (Option<usize>, u32) {
+        let width = self.width;
+        match self.axes.as_mut() {
+            None => (None, width),
+            Some(RowAxes::Runs { x, z, lo, hi }) => {
+                if col < *lo {
+                    return (None, *lo);
+                }
+                if col >= *hi {
+                    return (None, width);
+                }
+                x.advance_to(col);
+                z.advance_to(col);
+                let end = (*hi).min(x.next_col).min(z.next_col);
+                (Some((x.parity ^ z.parity) as usize), end)
+            }
+            Some(RowAxes::Mobius(x, z)) => {
+                if col < self.first {
+                    return (None, self.first);
+                }
+                if col >= self.end {
+                    return (None, width);
+                }
+                for axis in [&mut *x, &mut *z] {
+                    while axis.next_col <= col {
+                        if axis.advance().is_none() {
+                            axis.next_col = u32::MAX;
+                        }
+                    }
+                }
+                let end = self.end.min(x.next_col).min(z.next_col);
+                if !(x.inside && z.inside) {
+                    return (None, end);
+                }
+                (Some(((x.floor as i64 + z.floor as i64) & 1) as usize), end)
+            }
+        }
+    }
+}
+
+/// `t = offset/w` (both Q32, of one sign: a row of the table region), Q32,
+/// with `2⁶²/|w|` from [`lut::recip_u64`](crate::lut) (within 2⁻³⁰
+/// relative): `t` within `t·2⁻³⁰` and a unit (the row's depth, for its table
+/// coordinates).
+fn depth(offset: i64, w: i64) -> Option<i64> {
+    let magnitude = w.unsigned_abs();
+    if magnitude == 0 || (offset < 0) != (w < 0) {
+        return None;
+    }
+    let inv = crate::lut::recip_u64(magnitude); // 2³⁰/w, Q32
+
+    // ⌊4·|offset|·inv/2³²⌋ = ⌊|offset|·inv/2³⁰⌋, while both fit an i64.
+    match (offset.unsigned_abs().checked_mul(4), i64::try_from(inv)) {
+        (Some(scaled), Ok(inv)) if scaled <= i64::MAX as u64 => mul_q32(scaled as i64, inv),
+        _ => i64::try_from((offset.unsigned_abs() as u128 * inv as u128) >> 30).ok(),
+    }
+}
