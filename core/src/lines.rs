@@ -16,6 +16,7 @@
 //! a line going to the side the row walks into. A constant coordinate (the
 //! axis along the view, for a level camera) has one cell for the row.
 
+use crate::table_row::LinesRow;
 use crate::wide::mul_i64_i32;
 
 /// One axis on one row: the columns inside the table's extent along it,
@@ -52,48 +53,50 @@ impl AxisRun {
         }
     }
 
-    /// The axis whose row crosses `x = X` at `X·u_step − origin` and the
-    /// edges `±half` at `±half_u − origin` (all Q32 of `u`); `None` if
-    /// `u_step` is 0 or a crossing leaves `i64`.
+    /// The axis whose row crosses `x = X` at `X·u_step − origin`, the
+    /// edges `±half` at `±half_u − origin` and its outermost lines `±n` at
+    /// `±line_u − origin` (all Q32 of `u`; `line_u = n·u_step`, `n` the
+    /// largest integer under `half`); `None` if `u_step` is 0 or a
+    /// crossing leaves `i64`.
     ///
     /// Its lines are the integers strictly inside `(−half, half)`, from
-    /// `−n` to `n` with `n = ⌈half⌉ − 1`; the cell at the entering edge is
-    /// `⌊−half⌋ = −n − 1` (rising) or `⌊half − ε⌋ = n` (falling).
-    pub fn lines((u_step, origin, half_u): (i64, i64, i64), half: i64, width: u32) -> Option<Self> {
+    /// `−n` to `n`; the cell at the entering edge is `⌊−half⌋ = −n − 1`
+    /// (rising) or `⌊half − ε⌋ = n` (falling).
+    pub fn lines(row: &LinesRow, half: i64, width: u32) -> Option<Self> {
+        let LinesRow {
+            u_step,
+            origin,
+            half_u,
+            line_u,
+            ..
+        } = *row;
         let rising = u_step > 0;
         if u_step == 0 {
             return None;
         }
-        let n = i32::try_from((half - 1) >> 32).ok()?.max(0);
+        let n = u32::try_from((half - 1) >> 32).ok()?;
         // (W − 1)·2³² + 2³³, less one unit where x rises: then
         // `(u* + bias) >> 33` is ⌈(u* + W − 1)/2⌉ (the first column with
         // u ≥ u*) or ⌊(u* + W − 1)/2⌋ + 1 (the first with u > u*).
         let bias = (((width as i64) - 1) << 32) + (1 << 33) - i64::from(rising);
-        let col_of = |u_star: i64| Some(col(u_star.checked_add(bias)?));
-        let low_edge = half_u.checked_neg()?.checked_sub(origin)?;
-        let high_edge = half_u.checked_sub(origin)?;
-        // The first line met and the last, X·u_step − origin + bias; the
-        // walk's sums stay between the two, so they cannot overflow.
-        let line_pos = |line: i32| {
-            mul_i64_i32(u_step, line)?
-                .checked_sub(origin)?
-                .checked_add(bias)
-        };
-        let (enter, exit, first, last, parity) = if rising {
-            (low_edge, high_edge, -n, n, (n + 1) & 1)
+        let past = |at: i64| at.checked_sub(origin)?.checked_add(bias);
+        let (low_edge, high_edge) = (past(half_u.checked_neg()?)?, past(half_u)?);
+        // The first line met and the last; the walk's sums stay between
+        // the two, so they cannot overflow.
+        let (low_line, high_line) = (past(line_u.checked_neg()?)?, past(line_u)?);
+        let (enter, exit, pos, parity) = if rising {
+            (low_edge, high_edge, low_line, (n + 1) & 1)
         } else {
-            (high_edge, low_edge, n, -n, n & 1)
+            (high_edge, low_edge, high_line, n & 1)
         };
-        let pos = line_pos(first)?;
-        line_pos(last)?;
         Some(Self {
-            enter: col_of(enter)?,
-            exit: col_of(exit)?,
-            parity: parity as u32,
+            enter: col(enter),
+            exit: col(exit),
+            parity,
             next_col: col(pos),
             pos,
             step: u_step.checked_abs()?,
-            left: 2 * n as u32 + 1,
+            left: 2 * n + 1,
         })
     }
 
@@ -116,6 +119,16 @@ impl AxisRun {
     /// [`advance_to`](Self::advance_to) for a start column `at` far along
     /// the row, by halving over the lines left instead of one line at a time.
     pub fn skip_to(&mut self, at: u32) {
+        if self.left <= 32 {
+            // A few additions cost less than the products of halving.
+            self.advance_to(at);
+        } else {
+            self.halve_to(at);
+        }
+    }
+
+    /// [`skip_to`](Self::skip_to) by halving.
+    fn halve_to(&mut self, at: u32) {
         if self.next_col > at {
             return;
         }
@@ -159,6 +172,7 @@ fn col(pos: i64) -> u32 {
 #[cfg(test)]
 mod tests {
     use super::AxisRun;
+    use crate::table_row::LinesRow;
     use crate::xorshift::xorshift64;
 
     /// A random row of one axis: `u_step` (Q32: `2⁶⁴/slope`, the slope
@@ -166,7 +180,7 @@ mod tests {
     /// odd), `origin`, and a table's half extent (Q32, 0.5 to 12, an
     /// integer one case in five), with `half_u` rounded down as the forms
     /// round it.
-    fn random_row(random: &mut impl FnMut() -> u64, case: u32) -> Option<((i64, i64, i64), i64)> {
+    fn random_row(random: &mut impl FnMut() -> u64, case: u32) -> Option<(LinesRow, i64)> {
         let slope = (random() % (1 << 34)) as i64 * if case.is_multiple_of(2) { 1 } else { -1 } / 8;
         if slope == 0 {
             return None;
@@ -180,7 +194,15 @@ mod tests {
         };
         let origin = (random() % (1 << 41)) as i64 - (1 << 40);
         let half_u = i64::try_from((half as i128 * u_step as i128) >> 32).ok()?;
-        Some(((u_step, origin, half_u), half))
+        let line_u = u_step.checked_mul((half - 1) >> 32)?;
+        let row = LinesRow {
+            v: 0,
+            u_step,
+            origin,
+            half_u,
+            line_u,
+        };
+        Some((row, half))
     }
 
     /// Column by column, the walk's side of the table and cell parity
@@ -194,10 +216,10 @@ mod tests {
             let Some((row, half)) = random_row(&mut random, case) else {
                 continue;
             };
-            let Some(mut run) = AxisRun::lines(row, half, width) else {
+            let Some(mut run) = AxisRun::lines(&row, half, width) else {
                 continue;
             };
-            let (u_step, origin, _) = row;
+            let (u_step, origin) = (row.u_step, row.origin);
             let start = (random() % width as u64) as u32;
             run.skip_to(start.max(run.enter));
             for col in start..width {
@@ -234,7 +256,8 @@ mod tests {
     }
 
     /// Skipping to a column by halving lands where stepping line by line
-    /// does.
+    /// does (for any number of lines: the standard table's are few enough
+    /// that `skip_to` steps them).
     #[test]
     fn skip_to_is_advance_to() {
         let mut random = xorshift64(0x9E37_79B9_7F4A_7C15);
@@ -243,12 +266,12 @@ mod tests {
             let Some((row, half)) = random_row(&mut random, case) else {
                 continue;
             };
-            let Some(start) = AxisRun::lines(row, half, 240) else {
+            let Some(start) = AxisRun::lines(&row, half, 240) else {
                 continue;
             };
             let col = (random() % 300) as u32;
             let (mut halved, mut stepped) = (start, start);
-            halved.skip_to(col);
+            halved.halve_to(col);
             stepped.advance_to(col);
             // (`pos` matters only while lines are left.)
             let state = |run: AxisRun| {

@@ -19,6 +19,9 @@ use embedded_graphics_core::pixelcolor::Rgb888;
 /// `O = e·S + 2³²·D_row/D_u` in Q32 bits, both linear in `v` as `w` and
 /// `D_row` are; and at the edges `±half` at `±H(v) − O(v)`, `H = half·S`.
 /// (Since `t·w = offset`, `(X − x(0))·S` is `X·S − O`: no depth needed.)
+/// The outermost checker line `n` (the largest integer under `half`) is
+/// crossed at `±L(v) − O(v)`, `L = n·S`: the same integers as the product
+/// `n·S(v)`, as `n` times each coefficient is exact.
 ///
 /// Each pair is `(value at v = 0, change per unit of v)`, rounded down
 /// once per frame, so on row `v` (exact integer arithmetic from there)
@@ -33,6 +36,7 @@ pub(crate) struct LinesForm {
     step: (i64, i64),
     origin: (i64, i64),
     half: (i64, i64),
+    line: (i64, i64),
 }
 
 impl LinesForm {
@@ -45,10 +49,12 @@ impl LinesForm {
         let step = (step_of(w.c)?, step_of(w.v)?);
         let origin_of =
             |s: i64, d: i64| mul_q32(eye, s)?.checked_add(ratio_q32(d as i128, dir.u as i128)?);
+        let n = i32::try_from((half - 1) >> 32).ok()?.max(0);
         Some(Self {
             step,
             origin: (origin_of(step.0, dir.c)?, origin_of(step.1, dir.v)?),
             half: (mul_q32(half, step.0)?, mul_q32(half, step.1)?),
+            line: (mul_i64_i32(step.0, n)?, mul_i64_i32(step.1, n)?),
         })
     }
 
@@ -64,6 +70,7 @@ impl LinesForm {
                 u_step: down(last.u_step, self.step)?,
                 origin: down(last.origin, self.origin)?,
                 half_u: down(last.half_u, self.half)?,
+                line_u: down(last.line_u, self.line)?,
             });
         }
         let at = |(c, per_v): (i64, i64)| c.checked_add(mul_i64_i32(per_v, v)?);
@@ -72,17 +79,21 @@ impl LinesForm {
             u_step: at(self.step)?,
             origin: at(self.origin)?,
             half_u: at(self.half)?,
+            line_u: at(self.line)?,
         })
     }
 }
 
 /// A [`LinesForm`] on row `v`.
 #[derive(Clone, Copy, Debug)]
-struct LinesRow {
-    v: i32,
-    u_step: i64,
-    origin: i64,
-    half_u: i64,
+pub(crate) struct LinesRow {
+    /// The row.
+    pub v: i32,
+    /// `S`, `O`, `H` and `L` on this row (Q32 of `u`).
+    pub u_step: i64,
+    pub origin: i64,
+    pub half_u: i64,
+    pub line_u: i64,
 }
 
 /// The table as forms over the pixel grid.
@@ -216,7 +227,7 @@ impl TableRow {
                 if let Some(lines) = lines {
                     let row = lines.at(v, *last)?;
                     *last = Some(row);
-                    return AxisRun::lines((row.u_step, row.origin, row.half_u), half, width);
+                    return AxisRun::lines(&row, half, width);
                 }
                 let d_row = lin_at(dir, v, last_row)?;
                 let t = depth(table.offset, w.0)?;
