@@ -22,11 +22,10 @@
 //! `Rgb565` draw finds by comparisons alone.
 //!
 //! # Error budget of a pixel's `n·L`
-//! For a pixel `n` steps into its row (`n ≤ 240` on the benchmark frame),
+//! For a pixel `n` steps into its row (`n < 240` on a 240-pixel row),
 //! against `n·L` of the exact forms at that pixel:
-//! - `g` and `A`: each within `(n + 1 + n²/2^(shift+1))·2⁻³⁰` ([`Quad`];
-//!   under 4·10⁻⁷ for the bench rows); in `n·L` at most their sum, as
-//!   `A ≥ 1`.
+//! - `g` and `A`: each within `(1 + n + n²/2)/2·2⁻³⁰` ([`Quad`]; 1.4·10⁻⁵
+//!   at `n = 240`); in `n·L` at most their sum, as `A ≥ 1`.
 //! - `ξ` within `(n + 2)·2⁻²⁸` (9·10⁻⁷ at `n = 240`). Where `|ξ| ≤ 0.92` the
 //!   root's slope is at most 2.4, so `√(1 − ξ²)` is within 2.2·10⁻⁶ of its
 //!   value plus the table's 4.4·10⁻⁶; from there to 0.995 the rim table is
@@ -42,11 +41,11 @@
 //!   the floor to Q15 by under 2⁻¹⁵, so within 2·2⁻¹⁵, about 6.1·10⁻⁵
 //!   (a negative `n·L` becomes 0, which the shading's clamp does anyway).
 //!
-//! Away from the rim that is 1.8·10⁻⁴ in `n·L`. The shading scales it by
+//! Away from the rim that is 2.0·10⁻⁴ in `n·L`. The shading scales it by
 //! at most 255, and [`QuickShade`](crate::color) adds its own 0.01: each
-//! channel is within 0.06 of a step of the exact value before rounding, so
+//! channel is within 0.07 of a step of the exact value before rounding, so
 //! no sphere pixel away from the rim can be more than one step off, and one
-//! rounds differently only where the exact channel is within 0.06 of a half
+//! rounds differently only where the exact channel is within 0.07 of a half
 //! (and then, in Rgb565, only where that moves it across a 5- or 6-bit
 //! step). The accuracy tests measure the outcome (`tests/tests/accuracy.rs`:
 //! 99.99 % of the 240×240 frame exact in Rgb565, none more than one step
@@ -88,45 +87,35 @@ pub(crate) struct SphereStep {
     a: Quad,
 }
 
-/// A quadratic stepped by 32-bit additions: `value` in Q30, its first and
-/// second differences in Q(30 + `shift`), `shift` (0–8) as large as the
-/// row's differences allow.
+/// A quadratic stepped by 32-bit additions: `value` and its first and
+/// second differences, all Q30.
 ///
-/// Each step adds `first >> shift`, which rounds down by under one Q30
-/// unit, and `first` itself is off by under `n/2` units of Q(30 + shift)
-/// after `n` steps; so after `n` pixels `value` is within `n + n²/2⁽ˢʰⁱᶠᵗ⁺¹⁾`
-/// Q30 units of the polynomial (for 240 pixels and shift 8, under 353 units,
-/// 3.3·10⁻⁷).
+/// The three are rounded to the nearest Q30 unit once per row, so `first`
+/// is within `(1 + k)/2` units after `k` steps, and after `n` pixels
+/// `value` within `(1 + n + n²/2)/2` units of the polynomial (2.4·10⁻⁶ for
+/// a 100-pixel run, 1.4·10⁻⁵ for 240). Finer differences (Q38, with a shift
+/// per step) kept that under 4·10⁻⁷ but cost 1.2 instructions a frame pixel
+/// on a M0, in the shift's register, and changed no pixel of the frame.
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct Quad {
     value: i32,
     first: i32,
     second: i32,
-    shift: u32,
 }
 
 impl Quad {
     /// From the value and differences in Q57, for `pixels` steps.
     fn new(value: i64, first: i64, second: i64, pixels: u32) -> Option<Self> {
-        let value = i32::try_from(value >> 27).ok()?;
-        // The largest first difference over the row, Q57.
+        // Q57 to the nearest Q30.
+        let narrow = |x: i64| i32::try_from(x.checked_add(1 << 26)? >> 27).ok();
+        // The largest first difference over the row (Q57) fits Q30's i32,
+        // so the steps never wrap.
         let last = first.checked_add(mul_i64_i32(second, pixels as i32)?)?;
-        let largest = last.unsigned_abs().max(first.unsigned_abs());
-        // Under 2³⁰ in Q(30 + shift) means under 2^(57 − shift) in Q57.
-        // (A loop of compares: `leading_zeros` is a library call on a M0.)
-        let mut shift = 8;
-        while shift > 0 && largest >= 1 << (57 - shift) {
-            shift -= 1;
-        }
-        if largest >= 1 << 57 {
-            return None;
-        }
-        let narrow = |x: i64| i32::try_from(x >> (27 - shift)).ok();
+        narrow(last)?;
         Some(Self {
-            value,
+            value: narrow(value)?,
             first: narrow(first)?,
             second: narrow(second)?,
-            shift,
         })
     }
 
@@ -134,7 +123,7 @@ impl Quad {
     #[inline(always)]
     fn step(&mut self) -> i32 {
         let value = self.value;
-        self.value = value.wrapping_add(self.first >> self.shift);
+        self.value = value.wrapping_add(self.first);
         self.first = self.first.wrapping_add(self.second);
         value
     }
