@@ -459,11 +459,18 @@ impl<const N: usize> Fast<N> {
         if failed {
             return None;
         }
-        for ((slot, shadow), span) in walk.shadows.iter_mut().zip(&self.shadows).zip(shadow_spans) {
-            *slot = (0, 0);
+        // The row's shadow spans, the empty ones left out.
+        walk.shadow_count = 0;
+        for (shadow, span) in self.shadows.iter().zip(shadow_spans) {
             if shadow.is_some() {
                 if let Some(span) = span.ok()? {
-                    *slot = span.cols(size.width, 0);
+                    let cols = span.cols(size.width, 0);
+                    if let (true, Some(slot)) =
+                        (cols.0 < cols.1, walk.shadows.get_mut(walk.shadow_count))
+                    {
+                        *slot = cols;
+                        walk.shadow_count += 1;
+                    }
                 }
             }
         }
@@ -630,8 +637,10 @@ struct RowWalk<const N: usize> {
     sky: Rgb888,
     /// In power order (`None`: not on this row).
     spheres: [Option<SphereRow>; N],
-    /// Each sphere's shadow columns `[first, end)`.
+    /// The shadow columns `[first, end)` on this row, the first
+    /// `shadow_count` of them (each a sphere's, none empty).
     shadows: [(u32, u32); N],
+    shadow_count: usize,
     table: Option<TableRow>,
     width: u32,
     /// Each sphere's (by index) colours as `Rgb565` steps, made for a draw
@@ -650,6 +659,7 @@ impl<const N: usize> RowWalk<N> {
             sky: Rgb888::BLACK,
             spheres: [None; N],
             shadows: [(0, 0); N],
+            shadow_count: 0,
             table: None,
             width,
             ramps: [Ramp565::default(); N],
@@ -746,7 +756,8 @@ impl<const N: usize> RowWalk<N> {
         let Some(parity) = parity else {
             return (None, end);
         };
-        let (shadowed, end) = coverage(self.shadows.iter().copied(), col, end);
+        let shadows = self.shadows.get(..self.shadow_count).unwrap_or(&[]);
+        let (shadowed, end) = coverage(shadows.iter().copied(), col, end);
         (Some((parity, usize::from(!shadowed))), end)
     }
 
