@@ -119,6 +119,22 @@ impl Quad {
         })
     }
 
+    /// `count` steps at once: `value + n·first + n(n − 1)/2·second` and
+    /// `first + n·second`, modulo 2³² as the steps are.
+    fn skip(&mut self, count: i32) {
+        // n(n − 1)/2 modulo 2³²: halve the even factor first.
+        let pairs = if count % 2 == 0 {
+            (count / 2).wrapping_mul(count.wrapping_sub(1))
+        } else {
+            count.wrapping_mul(count.wrapping_sub(1) / 2)
+        };
+        self.value = self
+            .value
+            .wrapping_add(self.first.wrapping_mul(count))
+            .wrapping_add(self.second.wrapping_mul(pairs));
+        self.first = self.first.wrapping_add(self.second.wrapping_mul(count));
+    }
+
     /// The current value (Q30), then one step.
     #[inline(always)]
     fn step(&mut self) -> i32 {
@@ -333,14 +349,14 @@ impl SphereStep {
         Some((lo, hi))
     }
 
-    /// Steps over `count` pixels.
+    /// Steps over `count` pixels at once: the integers `count` single
+    /// steps reach (the same wrapping sums, as products).
     pub fn skip(&mut self, count: u32) {
-        for _ in 0..count {
-            self.g.step();
-            self.a.step();
-            self.xi = self.xi.wrapping_add(self.d_xi);
-            self.k = self.k.wrapping_add(self.d_k);
-        }
+        let count = count as i32;
+        self.g.skip(count);
+        self.a.skip(count);
+        self.xi = self.xi.wrapping_add(self.d_xi.wrapping_mul(count));
+        self.k = self.k.wrapping_add(self.d_k.wrapping_mul(count));
     }
 
     /// `n·L` (Q30) at the current pixel if it is inside the silhouette,
@@ -407,7 +423,7 @@ fn rim_root(xi: u32) -> u32 {
 
 #[cfg(test)]
 mod tests {
-    use super::{PolyRows, SphereStep};
+    use super::{PolyRows, Quad, SphereStep};
     use crate::xorshift::{xorshift32, xorshift64};
 
     /// Whether `next` would give a value at the current pixel: its test.
@@ -481,6 +497,41 @@ mod tests {
             skipped.skip(pixels);
             assert_eq!(skipped.xi, walked.xi);
             cases += 1;
+        }
+    }
+
+    #[test]
+    fn skip_is_the_steps_one_by_one() {
+        let mut random = xorshift32(0x2545_F491);
+        for case in 0..2_000 {
+            let quad = |random: &mut dyn FnMut() -> u32| Quad {
+                value: random() as i32,
+                first: random() as i32,
+                second: random() as i32,
+            };
+            let start = SphereStep {
+                xi: random() as i32,
+                d_xi: random() as i32,
+                k: random() as i32,
+                d_k: random() as i32,
+                g: quad(&mut random),
+                a: quad(&mut random),
+            };
+            let count = random() % 400;
+            let (mut one_by_one, mut at_once) = (start, start);
+            for _ in 0..count {
+                one_by_one.g.step();
+                one_by_one.a.step();
+                one_by_one.xi = one_by_one.xi.wrapping_add(one_by_one.d_xi);
+                one_by_one.k = one_by_one.k.wrapping_add(one_by_one.d_k);
+            }
+            at_once.skip(count);
+            let state = |s: &SphereStep| (s.xi, s.k, s.g.value, s.g.first, s.a.value, s.a.first);
+            assert_eq!(
+                state(&at_once),
+                state(&one_by_one),
+                "case {case}, {count} pixels"
+            );
         }
     }
 }
