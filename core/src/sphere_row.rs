@@ -108,15 +108,21 @@ impl Quad {
     fn new(value: i64, first: i64, second: i64, pixels: u32) -> Option<Self> {
         // Q57 to the nearest Q30.
         let narrow = |x: i64| i32::try_from(x.checked_add(1 << 26)? >> 27).ok();
-        // The largest first difference over the row (Q57) fits Q30's i32,
-        // so the steps never wrap.
-        let last = first.checked_add(mul_i64_i32(second, pixels as i32)?)?;
-        narrow(last)?;
-        Some(Self {
+        let quad = Self {
             value: narrow(value)?,
             first: narrow(first)?,
             second: narrow(second)?,
-        })
+        };
+        // The first difference the steps reach, `first + k·second` for k up
+        // to `pixels`, must not wrap: it is linear in k, so its ends decide.
+        // Both under 2³⁰ in size with `pixels < 2¹⁰` and `second < 2²⁰`
+        // is the common case, in 32 bits; else the sum in 64.
+        let (first, second) = (quad.first.unsigned_abs(), quad.second.unsigned_abs());
+        if !(first < 1 << 30 && second < 1 << 20 && pixels < 1 << 10) {
+            let last = quad.first as i64 + quad.second as i64 * pixels as i64;
+            i32::try_from(last).ok()?;
+        }
+        Some(quad)
     }
 
     /// `count` steps at once: `value + n·first + n(n − 1)/2·second` and
