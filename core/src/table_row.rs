@@ -112,20 +112,15 @@ pub(crate) struct TableForms {
     pub colours: [[Rgb888; 2]; 2],
 }
 
-/// The table's two axes on one row.
+/// The table's two axes on a row without roll, each as its columns; the
+/// table shows on columns `[lo, hi)`, where the row's region and both
+/// axes' extents meet.
 #[derive(Clone, Copy, Debug)]
-enum RowAxes {
-    /// Without roll: each axis as its columns; the table shows on columns
-    /// `[lo, hi)`, where the row's region and both axes' extents meet.
-    Runs {
-        x: AxisRun,
-        z: AxisRun,
-        lo: u32,
-        hi: u32,
-    },
-    /// With roll: each axis a Möbius function of `u`, walked from the
-    /// region's first column.
-    Mobius(Axis, Axis),
+struct Runs {
+    x: AxisRun,
+    z: AxisRun,
+    lo: u32,
+    hi: u32,
 }
 
 /// The table on one row: its region and the two axes.
@@ -135,7 +130,11 @@ pub(crate) struct TableRow {
     first: u32,
     end: u32,
     width: u32,
-    axes: Option<RowAxes>,
+    /// Without roll, the axes as columns ([`AxisRun`]).
+    runs: Option<Runs>,
+    /// With roll, each axis a Möbius function of `u`, walked from the
+    /// region's first column (apart, as it is four times the size).
+    mobius: Option<(Axis, Axis)>,
     /// `[even, odd][shadowed, lit]`.
     pub colours: [[Rgb888; 2]; 2],
     /// Each axis's lines form at the last row it was taken for, to step
@@ -168,7 +167,8 @@ impl TableRow {
             first: 0,
             end: 0,
             width,
-            axes: None,
+            runs: None,
+            mobius: None,
             colours: table.colours,
             lines: [None; 2],
             rows: [None; 3],
@@ -209,7 +209,7 @@ impl TableRow {
             }
         };
         (self.first, self.end) = (first, end);
-        self.axes = None;
+        (self.runs, self.mobius) = (None, None);
         if first >= end {
             return Some(());
         }
@@ -242,7 +242,7 @@ impl TableRow {
             if lo < hi {
                 x.skip_to(lo);
                 z.skip_to(lo);
-                self.axes = Some(RowAxes::Runs { x, z, lo, hi });
+                self.runs = Some(Runs { x, z, lo, hi });
             }
             return Some(());
         }
@@ -273,7 +273,7 @@ impl TableRow {
             width,
             first,
         )?;
-        self.axes = Some(RowAxes::Mobius(x, z));
+        self.mobius = Some((x, z));
         Some(())
     }
 
@@ -283,41 +283,39 @@ impl TableRow {
     #[inline(always)]
     pub fn at(&mut self, col: u32) -> (Option<usize>, u32) {
         let width = self.width;
-        match self.axes.as_mut() {
-            None => (None, width),
-            Some(RowAxes::Runs { x, z, lo, hi }) => {
-                if col < *lo {
-                    return (None, *lo);
-                }
-                if col >= *hi {
-                    return (None, width);
-                }
-                x.advance_to(col);
-                z.advance_to(col);
-                let end = (*hi).min(x.next_col).min(z.next_col);
-                (Some((x.parity ^ z.parity) as usize), end)
+        if let Some(Runs { x, z, lo, hi }) = self.runs.as_mut() {
+            if col < *lo {
+                return (None, *lo);
             }
-            Some(RowAxes::Mobius(x, z)) => {
-                if col < self.first {
-                    return (None, self.first);
+            if col >= *hi {
+                return (None, width);
+            }
+            x.advance_to(col);
+            z.advance_to(col);
+            let end = (*hi).min(x.next_col).min(z.next_col);
+            return (Some((x.parity ^ z.parity) as usize), end);
+        }
+        let Some((x, z)) = self.mobius.as_mut() else {
+            return (None, width);
+        };
+        if col < self.first {
+            return (None, self.first);
+        }
+        if col >= self.end {
+            return (None, width);
+        }
+        for axis in [&mut *x, &mut *z] {
+            while axis.next_col <= col {
+                if axis.advance().is_none() {
+                    axis.next_col = u32::MAX;
                 }
-                if col >= self.end {
-                    return (None, width);
-                }
-                for axis in [&mut *x, &mut *z] {
-                    while axis.next_col <= col {
-                        if axis.advance().is_none() {
-                            axis.next_col = u32::MAX;
-                        }
-                    }
-                }
-                let end = self.end.min(x.next_col).min(z.next_col);
-                if !(x.inside && z.inside) {
-                    return (None, end);
-                }
-                (Some(((x.floor as i64 + z.floor as i64) & 1) as usize), end)
             }
         }
+        let end = self.end.min(x.next_col).min(z.next_col);
+        if !(x.inside && z.inside) {
+            return (None, end);
+        }
+        (Some(((x.floor as i64 + z.floor as i64) & 1) as usize), end)
     }
 }
 
