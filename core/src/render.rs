@@ -623,6 +623,17 @@ struct SphereRow {
     step: Result<SphereStep, Overflow>,
 }
 
+/// Which spheres' columns hold a column.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Cover {
+    /// None: the background shows.
+    Open,
+    /// The sphere in this slot of [`RowWalk::spheres`] alone.
+    One(usize),
+    /// Two or more.
+    Many,
+}
+
 /// How a draw colours its background runs: `plain` (the colour ignores the
 /// position, so a run is one colour) and then the table's four colours
 /// converted (`[parity][lit]`).
@@ -696,12 +707,13 @@ impl<const N: usize> RowWalk<N> {
         let mut rest = buffer;
         // Each of the two is looked up again only where it may change.
         let (mut background, mut background_end) = (None, col);
-        let (mut covered, mut cover_end) = (false, col);
+        let (mut covered, mut cover_end) = (Cover::Open, col);
+        let rgb565 = shades_rgb565::<C>(plain);
         while col < cols.end {
             if col >= cover_end {
                 (covered, cover_end) = self.coverage(col);
             }
-            if covered {
+            if covered != Cover::Open {
                 // Every pixel here is inside a silhouette: the background
                 // does not show, and is looked up again only past them.
                 let end = cover_end.min(cols.end).max(col + 1);
@@ -709,6 +721,24 @@ impl<const N: usize> RowWalk<N> {
                     return;
                 };
                 rest = tail;
+                // The common case, straight to the pixel loop: one sphere,
+                // in the fast formats, shaded to Rgb565 bits.
+                if let (Cover::One(slot), true) = (covered, rgb565) {
+                    let sphere = self.spheres.get_mut(slot).and_then(Option::as_mut);
+                    if let Some(SphereRow {
+                        index,
+                        step: Ok(step),
+                        ..
+                    }) = sphere
+                    {
+                        let ramp = self.ramps.get(*index);
+                        if let (Some(ramp), Some(at)) = (ramp, self.ramp_at.get_mut(*index)) {
+                            shade_run_rgb565(step, ramp, at, pixels);
+                            col = end;
+                            continue;
+                        }
+                    }
+                }
                 self.fill_spheres(renderer, (col, row), pixels, plain, colour);
                 col = end;
                 continue;
@@ -761,15 +791,23 @@ impl<const N: usize> RowWalk<N> {
         (Some((parity, usize::from(!shadowed))), end)
     }
 
-    /// Whether a silhouette's columns cover `col`, and the first column
-    /// after it where that may change.
-    fn coverage(&self, col: u32) -> (bool, u32) {
-        let spheres = self.spheres.iter().flatten();
-        coverage(
-            spheres.map(|sphere| (sphere.first, sphere.end)),
-            col,
-            self.width,
-        )
+    /// Which silhouettes' columns cover `col`, and the first column after
+    /// it where that may change.
+    fn coverage(&self, col: u32) -> (Cover, u32) {
+        let (mut cover, mut end) = (Cover::Open, self.width);
+        for (slot, sphere) in self.spheres.iter().enumerate() {
+            let Some(sphere) = sphere else { continue };
+            if col < sphere.first {
+                end = end.min(sphere.first);
+            } else if col < sphere.end {
+                end = end.min(sphere.end);
+                cover = match cover {
+                    Cover::Open => Cover::One(slot),
+                    _ => Cover::Many,
+                };
+            }
+        }
+        (cover, end)
     }
 
     /// Pixels from `col` on, inside the columns of one or more spheres
