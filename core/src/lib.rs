@@ -53,6 +53,7 @@ pub mod scan_f32;
 mod scanline;
 pub mod scene;
 pub mod scenes;
+mod sky;
 pub mod sphere;
 mod sphere_row;
 mod table;

@@ -18,6 +18,7 @@ use crate::exact::ExactRenderer;
 use crate::isqrt::isqrt_u128_top;
 use crate::ramp::{is_rgb565, Ramp565};
 use crate::scanline::{coverage, fill_run, send_row};
+use crate::sky::SkyRows;
 use crate::sphere_row::{skip_row, PolyRows, SphereForms, SphereStep};
 use crate::table_row::{LinesForm, TableForms, TableRow};
 use crate::vec3::V3;
@@ -525,79 +526,6 @@ fn sphere_row(
             step: Ok(step),
         }
     })
-}
-
-/// The sky colour row after row: [`ExactRenderer::sky_row`]'s exact
-/// rounding of `zenith + (horizon − zenith)·j/(H−1)`, each channel's
-/// quotient and remainder stepped by one addition per row instead of a
-/// 64-bit division per row (the same values: integer arithmetic both ways).
-#[derive(Clone, Copy, Debug)]
-struct SkyRows {
-    /// Per channel: `⌊(num + den/2)/den⌋`, the remainder, and their steps.
-    quotient: [i64; 3],
-    remainder: [i64; 3],
-    step_quotient: [i64; 3],
-    step_remainder: [i64; 3],
-    den: i64,
-    /// `H − 1` (at least 1): the blend stops there.
-    span: i64,
-    /// The row whose colour `next` gives.
-    row: i64,
-}
-
-impl SkyRows {
-    fn new(zenith: crate::Rgb, horizon: crate::Rgb, height: u32, row: u32) -> Self {
-        let span = (height as i64 - 1).max(1);
-        let den = span << 31;
-        let j = (row as i64).min(span);
-        let pairs = [
-            (zenith.r, horizon.r),
-            (zenith.g, horizon.g),
-            (zenith.b, horizon.b),
-        ];
-        let mut sky = Self {
-            quotient: [0; 3],
-            remainder: [0; 3],
-            step_quotient: [0; 3],
-            step_remainder: [0; 3],
-            den,
-            span,
-            row: j,
-        };
-        for (channel, (zenith, horizon)) in pairs.into_iter().enumerate() {
-            let (zenith, horizon) = (zenith.to_bits() as i64, horizon.to_bits() as i64);
-            // Q31 · 4095 · 255 < 2⁵¹: no overflow.
-            let num = (zenith * (span - j) + horizon * j) * 255 + den / 2;
-            let step = (horizon - zenith) * 255;
-            sky.quotient[channel] = num.div_euclid(den);
-            sky.remainder[channel] = num.rem_euclid(den);
-            sky.step_quotient[channel] = step.div_euclid(den);
-            sky.step_remainder[channel] = step.rem_euclid(den);
-        }
-        sky
-    }
-
-    /// This row's colour, then a step to the next row.
-    fn next(&mut self) -> Rgb888 {
-        let channel = |q: i64| q.clamp(0, 255) as u8;
-        let colour = Rgb888::new(
-            channel(self.quotient[0]),
-            channel(self.quotient[1]),
-            channel(self.quotient[2]),
-        );
-        if self.row < self.span {
-            for c in 0..3 {
-                self.remainder[c] += self.step_remainder[c];
-                self.quotient[c] += self.step_quotient[c];
-                if self.remainder[c] >= self.den {
-                    self.remainder[c] -= self.den;
-                    self.quotient[c] += 1;
-                }
-            }
-        }
-        self.row += 1;
-        colour
-    }
 }
 
 /// Every conic's row-to-row state during one `draw_rows` call.
