@@ -55,35 +55,36 @@ impl AxisRun {
 
     /// The axis whose row crosses `x = X` at `X·u_step − origin`, the
     /// edges `±half` at `±half_u − origin` and its outermost lines `±n` at
-    /// `±line_u − origin` (all Q32 of `u`; `line_u = n·u_step`, `n` the
-    /// largest integer under `half`); `None` if `u_step` is 0 or a
-    /// crossing leaves `i64`.
+    /// `±line_u − origin` (all Q32 of `u`, each under 2⁶⁰ in size, as
+    /// `LinesForm`'s rows are; `line_u = n·u_step`, `n` the largest
+    /// integer under `half`); `None` if `u_step` is 0.
     ///
     /// Its lines are the integers strictly inside `(−half, half)`, from
     /// `−n` to `n`; the cell at the entering edge is `⌊−half⌋ = −n − 1`
     /// (rising) or `⌊half − ε⌋ = n` (falling).
-    pub fn lines(row: &LinesRow, half: i64, width: u32) -> Option<Self> {
+    pub fn lines(row: &LinesRow, width: u32) -> Option<Self> {
         let LinesRow {
             u_step,
             origin,
             half_u,
             line_u,
+            n,
             ..
         } = *row;
         let rising = u_step > 0;
         if u_step == 0 {
             return None;
         }
-        let n = u32::try_from((half - 1) >> 32).ok()?;
         // (W − 1)·2³² + 2³³, less one unit where x rises: then
         // `(u* + bias) >> 33` is ⌈(u* + W − 1)/2⌉ (the first column with
         // u ≥ u*) or ⌊(u* + W − 1)/2⌋ + 1 (the first with u > u*).
         let bias = (((width as i64) - 1) << 32) + (1 << 33) - i64::from(rising);
-        let past = |at: i64| at.checked_sub(origin)?.checked_add(bias);
-        let (low_edge, high_edge) = (past(half_u.checked_neg()?)?, past(half_u)?);
+        // Under 2⁶⁰ + 2⁶⁰ + 2⁴⁶ in size: no wrap.
+        let past = |at: i64| at.wrapping_sub(origin).wrapping_add(bias);
+        let (low_edge, high_edge) = (past(half_u.wrapping_neg()), past(half_u));
         // The first line met and the last; the walk's sums stay between
-        // the two, so they cannot overflow.
-        let (low_line, high_line) = (past(line_u.checked_neg()?)?, past(line_u)?);
+        // the two.
+        let (low_line, high_line) = (past(line_u.wrapping_neg()), past(line_u));
         let (enter, exit, pos, parity) = if rising {
             (low_edge, high_edge, low_line, (n + 1) & 1)
         } else {
@@ -95,7 +96,7 @@ impl AxisRun {
             parity,
             next_col: col(pos),
             pos,
-            step: u_step.checked_abs()?,
+            step: u_step.unsigned_abs() as i64,
             left: 2 * n + 1,
         })
     }
@@ -194,13 +195,22 @@ mod tests {
         };
         let origin = (random() % (1 << 41)) as i64 - (1 << 40);
         let half_u = i64::try_from((half as i128 * u_step as i128) >> 32).ok()?;
-        let line_u = u_step.checked_mul((half - 1) >> 32)?;
+        let n = (half - 1) >> 32;
+        let line_u = u_step.checked_mul(n)?;
+        // The rows `LinesForm` makes: every value under 2⁶⁰.
+        if [u_step, origin, half_u, line_u]
+            .iter()
+            .any(|x| x.unsigned_abs() >= 1 << 60)
+        {
+            return None;
+        }
         let row = LinesRow {
             v: 0,
             u_step,
             origin,
             half_u,
             line_u,
+            n: n as u32,
         };
         Some((row, half))
     }
@@ -216,7 +226,7 @@ mod tests {
             let Some((row, half)) = random_row(&mut random, case) else {
                 continue;
             };
-            let Some(mut run) = AxisRun::lines(&row, half, width) else {
+            let Some(mut run) = AxisRun::lines(&row, width) else {
                 continue;
             };
             let (u_step, origin) = (row.u_step, row.origin);
@@ -263,10 +273,10 @@ mod tests {
         let mut random = xorshift64(0x9E37_79B9_7F4A_7C15);
         let mut skipped = 0;
         for case in 0..20_000 {
-            let Some((row, half)) = random_row(&mut random, case) else {
+            let Some((row, _)) = random_row(&mut random, case) else {
                 continue;
             };
-            let Some(start) = AxisRun::lines(&row, half, 240) else {
+            let Some(start) = AxisRun::lines(&row, 240) else {
                 continue;
             };
             let col = (random() % 300) as u32;

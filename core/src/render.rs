@@ -358,7 +358,7 @@ impl<const N: usize> Fast<N> {
                 // Lines forms where they apply; one that does not fit the
                 // formats sends the frame to the exact path.
                 let lines = |dir: &Lin, eye: i64| match w.u == 0 && dir.u != 0 {
-                    true => LinesForm::new(&w, dir, offset, eye, half).map(Some),
+                    true => LinesForm::new(&w, dir, offset, eye, half, exact.size.height).map(Some),
                     false => Some(None),
                 };
                 Some(TableForms {

@@ -37,50 +37,70 @@ pub(crate) struct LinesForm {
     origin: (i64, i64),
     half: (i64, i64),
     line: (i64, i64),
+    /// The outermost line, the largest integer under `half`.
+    n: u32,
 }
 
 impl LinesForm {
     /// For the table's `w` (no roll: `w.u = 0`), an axis direction with
-    /// `dir.u ≠ 0`, the eye's coordinate and the table's half extent.
-    pub fn new(w: &Lin, dir: &Lin, offset: i64, eye: i64, half: i64) -> Option<Self> {
+    /// `dir.u ≠ 0`, the eye's coordinate and the table's half extent, on a
+    /// frame `height` rows high; `None` where a row's value could reach
+    /// 2⁶⁰ in size (the frame then takes the exact path).
+    pub fn new(w: &Lin, dir: &Lin, offset: i64, eye: i64, half: i64, height: u32) -> Option<Self> {
         let den = offset as i128 * dir.u as i128;
         // 2⁶⁴·w/(offset·D_u) = ratio_q32(w·2³², offset·D_u).
         let step_of = |w_part: i64| ratio_q32((w_part as i128) << 32, den);
         let step = (step_of(w.c)?, step_of(w.v)?);
         let origin_of =
             |s: i64, d: i64| mul_q32(eye, s)?.checked_add(ratio_q32(d as i128, dir.u as i128)?);
-        let n = i32::try_from((half - 1) >> 32).ok()?.max(0);
-        Some(Self {
+        let n = u32::try_from((half - 1) >> 32).ok()?;
+        let line = |s: i64| mul_i64_i32(s, i32::try_from(n).ok()?);
+        let form = Self {
             step,
             origin: (origin_of(step.0, dir.c)?, origin_of(step.1, dir.v)?),
             half: (mul_q32(half, step.0)?, mul_q32(half, step.1)?),
-            line: (mul_i64_i32(step.0, n)?, mul_i64_i32(step.1, n)?),
-        })
+            line: (line(step.0)?, line(step.1)?),
+            n,
+        };
+        // Each value is linear in the row's |v| < height: under 2⁶⁰ at
+        // both ends, under 2⁶⁰ on every row. Then the rows' values, their
+        // steps and the walk's sums of two of them and a column bias fit
+        // an i64 without a check ([`LinesForm::at`], `AxisRun::lines`).
+        for (c, per_v) in [form.step, form.origin, form.half, form.line] {
+            let reach = c.unsigned_abs() as u128 + per_v.unsigned_abs() as u128 * height as u128;
+            if reach >= 1 << 60 {
+                return None;
+            }
+        }
+        Some(form)
     }
 
-    /// Row `v`'s values: from `last`, the row above (`v + 2`), by one
-    /// subtraction each, else by products. (The same integers either way:
-    /// the form is exact in `v` once its coefficients are rounded.)
-    fn at(&self, v: i32, last: Option<LinesRow>) -> Option<LinesRow> {
-        if let Some(last) = last.filter(|last| last.v.checked_sub(2) == Some(v)) {
-            let down =
-                |value: i64, (_, per_v): (i64, i64)| value.checked_sub(per_v.checked_mul(2)?);
-            return Some(LinesRow {
+    /// Row `v`'s values (`|v| <` the frame's height): from `last`, the row
+    /// above (`v + 2`), by one subtraction each, else by products. (The
+    /// same integers either way: the form is exact in `v` once its
+    /// coefficients are rounded, and every value is under 2⁶⁰, as
+    /// [`LinesForm::new`] checked.)
+    fn at(&self, v: i32, last: Option<LinesRow>) -> LinesRow {
+        if let Some(last) = last.filter(|last| last.v.wrapping_sub(2) == v) {
+            let down = |value: i64, (_, per_v): (i64, i64)| value.wrapping_sub(per_v << 1);
+            return LinesRow {
                 v,
-                u_step: down(last.u_step, self.step)?,
-                origin: down(last.origin, self.origin)?,
-                half_u: down(last.half_u, self.half)?,
-                line_u: down(last.line_u, self.line)?,
-            });
+                u_step: down(last.u_step, self.step),
+                origin: down(last.origin, self.origin),
+                half_u: down(last.half_u, self.half),
+                line_u: down(last.line_u, self.line),
+                n: self.n,
+            };
         }
-        let at = |(c, per_v): (i64, i64)| c.checked_add(mul_i64_i32(per_v, v)?);
-        Some(LinesRow {
+        let at = |(c, per_v): (i64, i64)| c.wrapping_add(per_v.wrapping_mul(v as i64));
+        LinesRow {
             v,
-            u_step: at(self.step)?,
-            origin: at(self.origin)?,
-            half_u: at(self.half)?,
-            line_u: at(self.line)?,
-        })
+            u_step: at(self.step),
+            origin: at(self.origin),
+            half_u: at(self.half),
+            line_u: at(self.line),
+            n: self.n,
+        }
     }
 }
 
@@ -89,11 +109,14 @@ impl LinesForm {
 pub(crate) struct LinesRow {
     /// The row.
     pub v: i32,
-    /// `S`, `O`, `H` and `L` on this row (Q32 of `u`).
+    /// `S`, `O`, `H` and `L` on this row (Q32 of `u`, each under 2⁶⁰ in
+    /// size).
     pub u_step: i64,
     pub origin: i64,
     pub half_u: i64,
     pub line_u: i64,
+    /// The outermost line `n`.
+    pub n: u32,
 }
 
 /// The table as forms over the pixel grid.
@@ -225,9 +248,9 @@ impl TableRow {
                        last: &mut Option<LinesRow>,
                        last_row: &mut Option<(i32, i64)>| {
                 if let Some(lines) = lines {
-                    let row = lines.at(v, *last)?;
+                    let row = lines.at(v, *last);
                     *last = Some(row);
-                    return AxisRun::lines(&row, half, width);
+                    return AxisRun::lines(&row, width);
                 }
                 let d_row = lin_at(dir, v, last_row)?;
                 let t = depth(table.offset, w.0)?;
