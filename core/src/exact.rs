@@ -367,21 +367,27 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
     /// rounded exactly (integer arithmetic on the Q31 channels). A
     /// one-row frame shows the zenith.
     fn sky_row(&self, row: u32) -> Rgb888 {
-        let span = (self.size.height as i64 - 1).max(1);
-        let j = (row as i64).min(span);
-        let blend = |zenith: U1F31, horizon: U1F31| {
-            let (zenith, horizon) = (zenith.to_bits() as i64, horizon.to_bits() as i64);
-            // Q31 · 4095 · 255 < 2⁵¹: no overflow.
-            let num = (zenith * (span - j) + horizon * j) * 255;
-            let den = span << 31;
-            ((num + den / 2) / den).clamp(0, 255) as u8
-        };
+        let height = self.size.height;
+        let blend = |zenith, horizon| sky_channel(zenith, horizon, height, row);
         Rgb888::new(
             blend(self.zenith.r, self.horizon.r),
             blend(self.zenith.g, self.horizon.g),
             blend(self.zenith.b, self.horizon.b),
         )
     }
+}
+
+/// One channel of the sky on row `row` of `height` (at most 4096): the
+/// blend from `zenith` to `horizon`, rounded to the nearest of 255 levels,
+/// by one 64-bit division (what the default renderer steps: `sky.rs`).
+pub(crate) fn sky_channel(zenith: U1F31, horizon: U1F31, height: u32, row: u32) -> u8 {
+    let span = (height as i64 - 1).max(1);
+    let j = (row as i64).min(span);
+    let (zenith, horizon) = (zenith.to_bits() as i64, horizon.to_bits() as i64);
+    // Q31 · 4095 · 255 < 2⁵¹: no overflow.
+    let num = (zenith * (span - j) + horizon * j) * 255;
+    let den = span << 31;
+    ((num + den / 2) / den).clamp(0, 255) as u8
 }
 
 fn q31_to_q32(x: U1F31) -> I32F32 {

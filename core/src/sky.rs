@@ -101,21 +101,15 @@ impl SkyRows {
 #[cfg(test)]
 mod tests {
     use super::SkyRows;
+    use crate::exact::sky_channel;
     use crate::xorshift::xorshift32;
     use crate::Rgb;
     use embedded_graphics_core::pixelcolor::Rgb888;
     use fixed::types::U1F31;
 
-    /// `ExactRenderer::sky_row`'s formula, by 64-bit division.
+    /// `ExactRenderer::sky_row`'s colour, by 64-bit division.
     fn divided(zenith: Rgb, horizon: Rgb, height: u32, row: u32) -> Rgb888 {
-        let span = (height as i64 - 1).max(1);
-        let j = (row as i64).min(span);
-        let blend = |zenith: U1F31, horizon: U1F31| {
-            let (zenith, horizon) = (zenith.to_bits() as i64, horizon.to_bits() as i64);
-            let num = (zenith * (span - j) + horizon * j) * 255;
-            let den = span << 31;
-            ((num + den / 2) / den).clamp(0, 255) as u8
-        };
+        let blend = |zenith, horizon| sky_channel(zenith, horizon, height, row);
         Rgb888::new(
             blend(zenith.r, horizon.r),
             blend(zenith.g, horizon.g),

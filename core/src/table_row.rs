@@ -282,20 +282,11 @@ impl TableRow {
             })
         };
         let positive = table.offset > 0;
-        let x = Axis::new(
-            map(&table.dir.0, table.eye.0)?,
-            positive,
-            half,
-            width,
-            first,
-        )?;
-        let z = Axis::new(
-            map(&table.dir.1, table.eye.1)?,
-            positive,
-            half,
-            width,
-            first,
-        )?;
+        let axis = |dir: &Lin, eye: i64| Axis::new(map(dir, eye)?, positive, half, width, first);
+        let (x, z) = (
+            axis(&table.dir.0, table.eye.0)?,
+            axis(&table.dir.1, table.eye.1)?,
+        );
         self.mobius = Some((x, z));
         Some(())
     }
