@@ -181,6 +181,16 @@ impl Ramp565 {
         let a15 = a_q15(a);
         self.steps.find(at, |start| num >= start * a15)
     }
+
+    /// [`bits`](Self::bits) where `A` is known to be at least 1 (`a` at
+    /// least 2³⁰): then `a >> 15` is already `a_q15(a)`, in [2¹⁵, 2¹⁶),
+    /// without the clamp.
+    #[inline(always)]
+    pub fn bits_at_least_one(&self, (num, a): (i32, i32), at: &mut usize) -> u16 {
+        let num = num.max(0) as u32;
+        let a15 = (a as u32) >> 15;
+        self.steps.find(at, |start| num >= start * a15)
+    }
 }
 
 /// `A` (Q30) cut to Q15, and clamped up to 1 (2¹⁵) as [`recip_near`]

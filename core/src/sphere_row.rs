@@ -56,7 +56,7 @@
 use crate::conic::{Conic, Lin, Overflow, RowSpan};
 use crate::lut::{circle, mul_hi, recip_u64, rim, rim_circle, CIRCLE_LIMIT_Q30, RIM_LIMIT_Q30};
 use crate::ramp::key;
-use crate::wide::{mul_i64_i32, mul_q32, mul_wrapping};
+use crate::wide::{mul_i64_i32, mul_q32, mul_u32_wide, mul_wrapping};
 
 /// The per-frame forms of one sphere that the row set-up needs.
 #[derive(Clone, Copy, Debug)]
@@ -355,6 +355,42 @@ impl SphereStep {
         Some((lo, hi))
     }
 
+    /// Whether `A` stays at least 1 (2³⁰ in Q30) from here on, whatever
+    /// the number of pixels, so that its key needs no clamp
+    /// ([`Ramp565::bits_at_least_one`](crate::ramp::Ramp565)): it does
+    /// unless the row passes close to the frame's centre, where `A` is 1
+    /// and stepping can leave it a unit or two under.
+    ///
+    /// The stepped values are the integer quadratic
+    /// `a(n) = v + n·f + n(n − 1)/2·s` exactly, at least its real minimum
+    /// `v − (2f − s)²/(8s)` (for `s > 0`); so with `v ≥ 2³⁰`, `f ≥ 0` or
+    /// `(2f − s)² ≤ 8s·(v − 2³⁰)` suffices: squares compared, no division.
+    pub fn a_at_least_one(&self) -> bool {
+        let (v, f, s) = (
+            self.a.value as i64,
+            self.a.first as i64,
+            self.a.second as i64,
+        );
+        let over = v - (1 << 30);
+        if over < 0 || s < 0 {
+            return false;
+        }
+        if f >= 0 {
+            return true;
+        }
+        // s and over are under 2³¹ (from i32s), so s·over fits a u64; a
+        // |2f − s| of 2³¹ or more is called too close (the clamp is kept).
+        let b = (2 * f - s).unsigned_abs();
+        if b >= 1 << 31 {
+            return false;
+        }
+        let (b_sq, bound) = (
+            mul_u32_wide(b as u32, b as u32),
+            mul_u32_wide(s as u32, over as u32),
+        );
+        bound >= 1 << 61 || b_sq <= bound << 3
+    }
+
     /// Steps over `count` pixels at once: the integers `count` single
     /// steps reach (the same wrapping sums, as products).
     pub fn skip(&mut self, count: u32) {
@@ -465,6 +501,43 @@ mod tests {
                 "{k} rows"
             );
         }
+    }
+
+    /// Where `a_at_least_one` says so, every stepped `A` is at least 2³⁰:
+    /// near 1 with every sign of slope, over 2,000 pixels (or until `A`
+    /// reaches 2).
+    #[test]
+    fn a_at_least_one_is_sound() {
+        let mut random = xorshift32(0x9E37_79B9);
+        let (mut said, mut cases) = (0, 0);
+        while cases < 5_000 {
+            cases += 1;
+            let step = SphereStep {
+                a: Quad {
+                    value: (1 << 30) + (random() % (1 << 20)) as i32 - (1 << 10),
+                    first: (random() % (1 << 22)) as i32 - (1 << 21),
+                    second: (random() % (1 << 12)) as i32,
+                },
+                ..SphereStep::default()
+            };
+            if !step.a_at_least_one() {
+                continue;
+            }
+            said += 1;
+            // Up to 2,000 pixels, or until A would reach 2 (runs never do:
+            // A < 2 on the frame).
+            let mut a = step.a;
+            let (mut exact, mut first) = (a.value as i64, a.first as i64);
+            for n in 0..2_000 {
+                if exact >= 1 << 31 {
+                    break;
+                }
+                assert!(a.step() >= 1 << 30, "{:?} at pixel {n}", step.a);
+                exact += first;
+                first += a.second as i64;
+            }
+        }
+        assert!(said > 500, "only {said} of {cases}");
     }
 
     #[test]
