@@ -3,9 +3,9 @@
 //!
 //! Without roll (`w` constant along the row) the table coordinate is
 //! linear in the pixel coordinate `u`, and the row crosses `x = X` at
-//! `u* = X·u_step − origin` ([`AxisMap::Lines`](crate::checker)'s form,
-//! stepped per row by `LinesForm` in `table_row.rs`); the table's edges
-//! `±half` at `±half_u − origin`. So on one row an axis is two edge columns
+//! `u* = X·u_step − origin` (`LinesForm` in `table_row.rs`, stepped per
+//! row), the table's edges `±half` at `±half_u − origin`. So on one row an
+//! axis is two edge columns
 //! and an arithmetic progression of line columns, and the walk steps from
 //! one line to the next by one addition: exact, as the sum of integer
 //! steps is the product `X·u_step` itself.

@@ -15,7 +15,7 @@ use embedded_graphics_core::pixelcolor::Rgb888;
 
 /// One table axis without roll, where its coordinate varies along the
 /// rows: on row `v` it crosses `x = X` at `u* = X·S(v) − O(v)` (Q32 of
-/// `u`, [`AxisMap::Lines`]), with `S = 2⁶⁴·w/(offset·D_u)` and
+/// `u`, walked by [`AxisRun::lines`]), with `S = 2⁶⁴·w/(offset·D_u)` and
 /// `O = e·S + 2³²·D_row/D_u` in Q32 bits, both linear in `v` as `w` and
 /// `D_row` are; and at the edges `±half` at `±H(v) − O(v)`, `H = half·S`.
 /// (Since `t·w = offset`, `(X − x(0))·S` is `X·S − O`: no depth needed.)
