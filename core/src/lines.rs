@@ -5,10 +5,9 @@
 //! linear in the pixel coordinate `u`, and the row crosses `x = X` at
 //! `u* = X·u_step − origin` (`LinesForm` in `table_row.rs`, stepped per
 //! row), the table's edges `±half` at `±half_u − origin`. So on one row an
-//! axis is two edge columns
-//! and an arithmetic progression of line columns, and the walk steps from
-//! one line to the next by one addition: exact, as the sum of integer
-//! steps is the product `X·u_step` itself.
+//! axis is two edge columns and an arithmetic progression of line columns,
+//! and the walk steps from one line to the next by one addition: exact, as
+//! the sum of integer steps is the product `X·u_step` itself.
 //!
 //! A pixel is past a breakpoint `u*` from the first column with `u ≥ u*`
 //! (the coordinate rising along the row) or `u > u*` (falling): the rule
