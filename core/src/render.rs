@@ -652,19 +652,9 @@ impl<const N: usize> RowWalk<N> {
                 // The common case, straight to the pixel loop: one sphere,
                 // in the fast formats, shaded to Rgb565 bits.
                 if let (Cover::One(slot), true) = (covered, rgb565) {
-                    let sphere = self.spheres.get_mut(slot).and_then(Option::as_mut);
-                    if let Some(SphereRow {
-                        index,
-                        step: Ok(step),
-                        ..
-                    }) = sphere
-                    {
-                        let ramp = self.ramps.get(*index);
-                        if let (Some(ramp), Some(at)) = (ramp, self.ramp_at.get_mut(*index)) {
-                            shade_run_rgb565(step, ramp, at, pixels);
-                            col = end;
-                            continue;
-                        }
+                    if self.shade_rgb565(slot, pixels) {
+                        col = end;
+                        continue;
                     }
                 }
                 self.fill_spheres(renderer, (col, row), pixels, plain, colour);
@@ -778,6 +768,9 @@ impl<const N: usize> RowWalk<N> {
         }
         if count == 1 {
             // The common case: one sphere, its state in locals.
+            if shades_rgb565::<C>(plain) && self.shade_rgb565(active[0], pixels) {
+                return;
+            }
             let Some(Some(sphere)) = self.spheres.get_mut(active[0]) else {
                 return;
             };
@@ -785,14 +778,7 @@ impl<const N: usize> RowWalk<N> {
             let (Ok(step), Some(Some(silhouette))) = (&mut sphere.step, silhouette) else {
                 return;
             };
-            let shade = &silhouette.colour;
-            let ramp = self.ramps.get(sphere.index);
-            let at = self.ramp_at.get_mut(sphere.index);
-            if let (true, Some(ramp), Some(at)) = (shades_rgb565::<C>(plain), ramp, at) {
-                shade_run_rgb565(step, ramp, at, pixels);
-            } else {
-                shade_run(step, shade, pixels, (col, row), colour);
-            }
+            shade_run(step, &silhouette.colour, pixels, (col, row), colour);
             return;
         }
         for (pixel, c) in pixels.iter_mut().zip(col..) {
@@ -821,6 +807,27 @@ impl<const N: usize> RowWalk<N> {
                     colour,
                 ),
             }
+        }
+    }
+
+    /// Shades `pixels` (`Rgb565` ones: see [`shade_run_rgb565`]) through
+    /// the ramp of the sphere in slot `slot`, if its state is in the fast
+    /// formats; `false`, with nothing written, if not.
+    fn shade_rgb565<C: 'static>(&mut self, slot: usize, pixels: &mut [C]) -> bool {
+        let Some(Some(SphereRow {
+            index,
+            step: Ok(step),
+            ..
+        })) = self.spheres.get_mut(slot)
+        else {
+            return false;
+        };
+        match (self.ramps.get(*index), self.ramp_at.get_mut(*index)) {
+            (Some(ramp), Some(at)) => {
+                shade_run_rgb565(step, ramp, at, pixels);
+                true
+            }
+            _ => false,
         }
     }
 
