@@ -20,17 +20,20 @@ const ROOT_STEPS: usize = 192;
 /// Intervals of the reciprocal table on `a ∈ [1, 2)`.
 const RECIP_STEPS: usize = 1024;
 
-/// `√(1 − (i/1024)²)` in Q30, rounded down.
-static CIRCLE: [u32; CIRCLE_STEPS + 1] = circle_table();
 /// `√(1 − ξ²)` at `ξ = (943·8 + i)/8192` in Q30, rounded down; one knot
 /// past the last interval, so that `ξ` at the limit itself (the left end of
 /// an interval, position 0) finds its right neighbour.
 static RIM_CIRCLE: [u32; RIM_STEPS + 2] = rim_circle_table();
+/// `√(1 − ξ²)` in Q30, rounded down, at `ξ = (j − 943)/1024` for knot `j`:
+/// from `−943/1024` to `944/1024`, both sides of 0, so that a `ξ` of
+/// either sign up to the limit needs no `|ξ|` ([`signed_circle`]).
+static SIGNED_CIRCLE: [u32; SIGNED_KNOTS] = signed_circle_table();
 /// `√((64 + i)/256)` in Q30, rounded down.
 static ROOT: [u32; ROOT_STEPS + 1] = root_table();
 /// `1/(1 + i/1024)` in Q31, rounded down.
 static RECIP: [u32; RECIP_STEPS + 1] = recip_table();
 
+/// `√(1 − (i/1024)²)` in Q30, rounded down.
 const fn circle_table() -> [u32; CIRCLE_STEPS + 1] {
     let mut table = [0; CIRCLE_STEPS + 1];
     let mut i = 0;
@@ -39,6 +42,20 @@ const fn circle_table() -> [u32; CIRCLE_STEPS + 1] {
         let xi = (i as u64) << 20;
         table[i] = isqrt_u64((1 << 60) - xi * xi);
         i += 1;
+    }
+    table
+}
+
+/// Knots of [`SIGNED_CIRCLE`]: 943 intervals left of 0 and 944 right.
+const SIGNED_KNOTS: usize = 943 + 944 + 1;
+
+const fn signed_circle_table() -> [u32; SIGNED_KNOTS] {
+    let circle = circle_table();
+    let mut table = [0; SIGNED_KNOTS];
+    let mut j = 0;
+    while j < SIGNED_KNOTS {
+        table[j] = circle[j.abs_diff(943)];
+        j += 1;
     }
     table
 }
@@ -83,7 +100,7 @@ const fn recip_table() -> [u32; RECIP_STEPS + 1] {
     table
 }
 
-/// `|ξ|` up to which [`circle`] is within its bound: beyond it the curve
+/// `|ξ|` up to which [`signed_circle`] is within its bound: beyond it the curve
 /// bends too fast for linear interpolation (its second derivative is
 /// `(1 − ξ²)^(−3/2)`), and the caller takes the exact root.
 pub(crate) const CIRCLE_LIMIT_Q30: u32 = 943 << 20; // ξ ≤ 0.9209
@@ -101,25 +118,48 @@ fn falling(table: &[u32], offset: u32, interval_bits: u32) -> Option<u32> {
     Some(left - (((left - right) * frac) >> 10))
 }
 
-/// `√(1 − ξ²)` for `ξ` in Q30 with `ξ ≤` [`CIRCLE_LIMIT_Q30`], in Q30.
+/// What [`signed_circle`] adds to `ξ` (Q30): `ξ = −943/1024` is 0.
+pub(crate) const SIGNED_BIAS_Q30: u32 = 943 << 20;
+
+/// `ξ + `[`SIGNED_BIAS_Q30`] up to which [`signed_circle`] holds: `|ξ| ≤`
+/// [`CIRCLE_LIMIT_Q30`] is `ξ + bias` in `[0, 2·limit]`, one unsigned
+/// comparison.
+pub(crate) const SIGNED_LIMIT_Q30: u32 = 2 * CIRCLE_LIMIT_Q30;
+
+/// `√(1 − ξ²)` for `ξ` of either sign with `|ξ| ≤` [`CIRCLE_LIMIT_Q30`],
+/// in Q30, from `x = ξ + `[`SIGNED_BIAS_Q30`] (Q30, at most
+/// [`SIGNED_LIMIT_Q30`]).
 ///
 /// Linear interpolation between knots `h = 1/1024` apart is within
 /// `h²/8 · max|f''| = h²/8 · (1 − 0.9219²)^(−3/2) < 2.1·10⁻⁶` of the
-/// curve (the last interval used ends at 944/1024 = 0.9219); the position
-/// within the interval is cut to 10 bits (`ξ` to 2⁻²⁰), which adds at most
-/// the slope, `0.9219/√(1 − 0.9219²) < 2.4`, times 2⁻²⁰: under 2.3·10⁻⁶.
-/// So within 4.4·10⁻⁶, plus two Q30 units of rounding.
-pub(crate) fn circle(xi_q30: u32) -> u32 {
-    // The curve falls: left ≥ right, and (left − right)·frac < 2³² for
-    // every interval up to the limit (left − right < 2²².)
-    falling(&CIRCLE, xi_q30, 20).unwrap_or(0)
+/// curve (the last intervals used end at ±944/1024 = ±0.9219); the
+/// position within the interval is cut to 9 bits (`ξ` to 2⁻¹⁹), which adds
+/// at most the slope, `0.9219/√(1 − 0.9219²) < 2.4`, times 2⁻¹⁹: under
+/// 4.6·10⁻⁶. So within 6.7·10⁻⁶, plus two Q30 units of rounding.
+///
+/// The interpolation is signed (the curve rises left of 0): with
+/// `|right − left| < 2²²` up to the limit, a 9-bit position keeps their
+/// product inside an `i32` (10 bits, as for the falling rim tables, would
+/// not). Taking `ξ` biased, rather than `|ξ|`, saved about 4 instructions
+/// a sphere pixel on a M0.
+#[inline(always)]
+pub(crate) fn signed_circle(x_q30: u32) -> u32 {
+    let index = (x_q30 >> 20) as usize;
+    let frac = ((x_q30 >> 11) & 0x1ff) as i32;
+    match (SIGNED_CIRCLE.get(index), SIGNED_CIRCLE.get(index + 1)) {
+        (Some(&left), Some(&right)) => {
+            let slope = right.wrapping_sub(left) as i32;
+            left.wrapping_add(((slope * frac) >> 9) as u32)
+        }
+        _ => 0,
+    }
 }
 
 /// `|ξ|` up to which [`rim_circle`] is within its bound (ξ ≤ 0.99512).
 pub(crate) const RIM_LIMIT_Q30: u32 = CIRCLE_LIMIT_Q30 + ((RIM_STEPS as u32) << 17);
 
 /// `√(1 − ξ²)` for `ξ` in Q30 from [`CIRCLE_LIMIT_Q30`] to
-/// [`RIM_LIMIT_Q30`], in Q30: [`circle`] on the rim, from knots eight times
+/// [`RIM_LIMIT_Q30`], in Q30: [`signed_circle`] on the rim, from knots eight times
 /// closer.
 ///
 /// Linear interpolation between knots `h = 2⁻¹³` apart is within
@@ -256,8 +296,8 @@ pub(crate) fn recip_u64(d: u64) -> u64 {
 #[cfg(test)]
 mod tests {
     use super::{
-        circle, mul_hi_pieces, recip, recip_near, recip_u64, rim, rim_circle, CIRCLE_LIMIT_Q30,
-        RIM_LIMIT_Q30,
+        circle_table, mul_hi_pieces, recip, recip_near, recip_u64, rim, rim_circle, signed_circle,
+        CIRCLE_LIMIT_Q30, RIM_LIMIT_Q30, SIGNED_BIAS_Q30, SIGNED_LIMIT_Q30,
     };
     use crate::xorshift::{xorshift32, xorshift64};
 
@@ -288,8 +328,17 @@ mod tests {
     }
 
     #[test]
-    fn circle_is_within_its_bound() {
-        check_circle(circle, (0, CIRCLE_LIMIT_Q30, 1 << 20), 4.4e-6);
+    fn signed_circle_is_within_its_bound_on_both_sides() {
+        let step = 1 << 20;
+        let left = |x: u32| signed_circle(SIGNED_BIAS_Q30 - x);
+        let right = |x: u32| signed_circle(SIGNED_BIAS_Q30 + x);
+        check_circle(left, (0, CIRCLE_LIMIT_Q30, step), 6.7e-6);
+        check_circle(right, (0, CIRCLE_LIMIT_Q30, step), 6.7e-6);
+        // The ends of its range are knots.
+        let knots = circle_table();
+        assert_eq!(signed_circle(0), knots[943]);
+        assert_eq!(signed_circle(SIGNED_LIMIT_Q30), knots[943]);
+        assert_eq!(signed_circle(SIGNED_BIAS_Q30), knots[0]);
     }
 
     #[test]

@@ -28,7 +28,7 @@
 //!   at `n = 240`); in `n·L` at most their sum, as `A ≥ 1`.
 //! - `ξ` within `(n + 2)·2⁻²⁸` (9·10⁻⁷ at `n = 240`). Where `|ξ| ≤ 0.92` the
 //!   root's slope is at most 2.4, so `√(1 − ξ²)` is within 2.2·10⁻⁶ of its
-//!   value plus the table's 4.4·10⁻⁶; from there to 0.995 the rim table is
+//!   value plus the table's 6.7·10⁻⁶; from there to 0.995 the rim table is
 //!   within 3.3·10⁻⁶, past that the rim's root within 1.6·10⁻⁵ relative,
 //!   but a root near 0 moves by up to `√(2·e_ξ)` (the
 //!   slope is unbounded at the silhouette): that is the pixels within about
@@ -54,7 +54,10 @@
 //! the frame that changed one pixel.
 
 use crate::conic::{Conic, Lin, Overflow, RowSpan};
-use crate::lut::{circle, mul_hi, recip_u64, rim, rim_circle, CIRCLE_LIMIT_Q30, RIM_LIMIT_Q30};
+use crate::lut::{
+    mul_hi, recip_u64, rim, rim_circle, signed_circle, RIM_LIMIT_Q30, SIGNED_BIAS_Q30,
+    SIGNED_LIMIT_Q30,
+};
 use crate::ramp::key;
 use crate::wide::{mul_i64_i32, mul_q32, mul_u32_wide, mul_wrapping};
 
@@ -71,11 +74,16 @@ pub(crate) struct SphereForms {
     pub sigma_over_r: i64,
 }
 
+/// [`SIGNED_BIAS_Q30`] in Q28: what [`SphereStep`] keeps added to `ξ`.
+const XI_BIAS: i32 = (SIGNED_BIAS_Q30 >> 2) as i32;
+
 /// The stepped state of one sphere on one row.
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct SphereStep {
-    /// `ξ`, Q28. Its difference is rounded down by under one unit, so after
-    /// `n` pixels `ξ` is within `n + 1` units (`n·3.7·10⁻⁹`).
+    /// `ξ`, Q28, plus [`XI_BIAS`] (modulo 2³², as it steps): so `ξ` in
+    /// Q30 is already biased as [`signed_circle`] takes it. Its difference
+    /// is rounded down by under one unit, so after `n` pixels `ξ` is within
+    /// `n + 1` units (`n·3.7·10⁻⁹`).
     xi: i32,
     d_xi: i32,
     /// `k`, Q29: within `n + 1` units after `n` pixels (`n·1.9·10⁻⁹`).
@@ -317,7 +325,7 @@ impl SphereStep {
         let k = i32::try_from(mul_q32(factor, d_l_at)? >> 3).ok()?;
         let d_k = i32::try_from(mul_q32(factor, d_l_u)? >> 2).ok()?;
         Some(Self {
-            xi,
+            xi: xi.wrapping_add(XI_BIAS),
             d_xi,
             k,
             d_k,
@@ -339,10 +347,10 @@ impl SphereStep {
             return (pixels == 0).then_some((0, 0));
         }
         let last =
-            (self.xi as i64).checked_add(mul_i64_i32(self.d_xi as i64, pixels as i32 - 1)?)?;
+            (self.xi() as i64).checked_add(mul_i64_i32(self.d_xi as i64, pixels as i32 - 1)?)?;
         let last = i32::try_from(last).ok()?;
         let limit = 1 << 28;
-        let (mut lo, mut xi) = (0, self.xi);
+        let (mut lo, mut xi) = (0, self.xi());
         while lo < pixels && xi < -limit {
             xi = xi.wrapping_add(self.d_xi);
             lo += 1;
@@ -391,6 +399,11 @@ impl SphereStep {
         bound >= 1 << 61 || b_sq <= bound << 3
     }
 
+    /// `ξ` (Q28), without the bias.
+    fn xi(&self) -> i32 {
+        self.xi.wrapping_sub(XI_BIAS)
+    }
+
     /// Steps over `count` pixels at once: the integers `count` single
     /// steps reach (the same wrapping sums, as products).
     pub fn skip(&mut self, count: u32) {
@@ -405,7 +418,7 @@ impl SphereStep {
     /// then steps to the next pixel.
     #[inline(always)]
     pub fn next(&mut self) -> Option<i32> {
-        if self.xi.unsigned_abs() > 1 << 28 {
+        if self.xi().unsigned_abs() > 1 << 28 {
             self.skip(1);
             return None;
         }
@@ -427,18 +440,24 @@ impl SphereStep {
     /// ([`Ramp565::bits`](crate::ramp::Ramp565::bits)).
     #[inline(always)]
     pub fn next_ratio(&mut self) -> (i32, i32) {
-        let xi = self.xi.unsigned_abs();
+        let biased = self.xi;
         let k = self.k;
         let g = self.g.step();
         let a = self.a.step();
         self.xi = self.xi.wrapping_add(self.d_xi);
         self.k = self.k.wrapping_add(self.d_k);
-        debug_assert!(xi <= 1 << 28, "next_inside outside the silhouette");
-        let xi = xi << 2; // Q30
-        let root = if xi <= CIRCLE_LIMIT_Q30 {
-            circle(xi)
+        let xi = biased.wrapping_sub(XI_BIAS);
+        debug_assert!(
+            xi.unsigned_abs() <= 1 << 28,
+            "next_inside outside the silhouette"
+        );
+        // ξ in Q30 plus its bias (|ξ| ≤ 1, so ξ fits Q30): under the
+        // limit, the signed table's position.
+        let biased = (biased << 2) as u32;
+        let root = if biased <= SIGNED_LIMIT_Q30 {
+            signed_circle(biased)
         } else {
-            rim_root(xi)
+            rim_root(xi.unsigned_abs() << 2)
         };
         // k·root in Q30 by one 32-bit product: k to Q15 (|k| < 2, so under
         // 2¹⁶ in size) times root to Q15 (≤ 2¹⁵), under 2³¹: within 2⁻¹⁵
@@ -465,12 +484,12 @@ fn rim_root(xi: u32) -> u32 {
 
 #[cfg(test)]
 mod tests {
-    use super::{PolyRows, Quad, SphereStep};
+    use super::{PolyRows, Quad, SphereStep, XI_BIAS};
     use crate::xorshift::{xorshift32, xorshift64};
 
     /// Whether `next` would give a value at the current pixel: its test.
     fn is_inside(step: &SphereStep) -> bool {
-        step.xi.unsigned_abs() <= 1 << 28
+        step.xi().unsigned_abs() <= 1 << 28
     }
 
     #[test]
@@ -551,13 +570,13 @@ mod tests {
             let d_xi = (random() >> (2 + random() % 20)) as i32;
             let pixels = random() % 300;
             let step = SphereStep {
-                xi: if cases % 7 == 0 { -(1 << 28) } else { xi },
+                xi: (if cases % 7 == 0 { -(1 << 28) } else { xi }).wrapping_add(XI_BIAS),
                 d_xi,
                 ..SphereStep::default()
             };
             let Some((lo, hi)) = step.inside(pixels) else {
                 // Only where ξ would leave i32 on the way.
-                let last = step.xi as i64 + step.d_xi as i64 * (pixels as i64 - 1);
+                let last = step.xi() as i64 + step.d_xi as i64 * (pixels as i64 - 1);
                 assert!(last > i32::MAX as i64, "{step:?} {pixels}");
                 continue;
             };
