@@ -138,7 +138,7 @@ pub(crate) struct TableForms {
 /// The table's two axes on a row without roll, each as its columns; the
 /// table shows on columns `[lo, hi)`, where the row's region and both
 /// axes' extents meet.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 struct Runs {
     x: AxisRun,
     z: AxisRun,
@@ -153,8 +153,11 @@ pub(crate) struct TableRow {
     first: u32,
     end: u32,
     width: u32,
-    /// Without roll, the axes as columns ([`AxisRun`]).
-    runs: Option<Runs>,
+    /// Without roll, the axes as columns ([`AxisRun`]), if `runs_on`.
+    /// Kept in place from row to row: built there, not moved (a move is a
+    /// `memcpy` call on a M0, 140 instructions a row).
+    runs: Runs,
+    runs_on: bool,
     /// With roll, each axis a Möbius function of `u`, walked from the
     /// region's first column (apart, as it is four times the size).
     mobius: Option<(Axis, Axis)>,
@@ -190,7 +193,8 @@ impl TableRow {
             first: 0,
             end: 0,
             width,
-            runs: None,
+            runs: Runs::default(),
+            runs_on: false,
             mobius: None,
             colours: table.colours,
             lines: [None; 2],
@@ -232,7 +236,7 @@ impl TableRow {
             }
         };
         (self.first, self.end) = (first, end);
-        (self.runs, self.mobius) = (None, None);
+        (self.runs_on, self.mobius) = (false, None);
         if first >= end {
             return Some(());
         }
@@ -258,14 +262,16 @@ impl TableRow {
                 Some(AxisRun::constant(x, half, width))
             };
             let [last_x, last_z] = &mut self.lines;
-            let mut x = run(&table.dir.0, table.eye.0, &table.lines.0, last_x, row_x)?;
-            let mut z = run(&table.dir.1, table.eye.1, &table.lines.1, last_z, row_z)?;
-            let lo = first.max(x.enter).max(z.enter);
-            let hi = end.min(x.exit).min(z.exit);
+            let runs = &mut self.runs;
+            runs.x = run(&table.dir.0, table.eye.0, &table.lines.0, last_x, row_x)?;
+            runs.z = run(&table.dir.1, table.eye.1, &table.lines.1, last_z, row_z)?;
+            let lo = first.max(runs.x.enter).max(runs.z.enter);
+            let hi = end.min(runs.x.exit).min(runs.z.exit);
             if lo < hi {
-                x.skip_to(lo);
-                z.skip_to(lo);
-                self.runs = Some(Runs { x, z, lo, hi });
+                runs.x.skip_to(lo);
+                runs.z.skip_to(lo);
+                (runs.lo, runs.hi) = (lo, hi);
+                self.runs_on = true;
             }
             return Some(());
         }
@@ -297,7 +303,8 @@ impl TableRow {
     #[inline(always)]
     pub fn at(&mut self, col: u32) -> (Option<usize>, u32) {
         let width = self.width;
-        if let Some(Runs { x, z, lo, hi }) = self.runs.as_mut() {
+        if self.runs_on {
+            let Runs { x, z, lo, hi } = &mut self.runs;
             if col < *lo {
                 return (None, *lo);
             }
