@@ -58,17 +58,19 @@ fn div_by_u63(x: u128, d: u64, shift: u32) -> u64 {
     let mut rest = (x >> steps) as u64;
     // The low `steps` bits of x, left-aligned: the next bit is the top one.
     let mut low = (x as u64) << ((64 - steps) % 64);
-    let mut quotient = 0u64;
+    // `low` shifts out the dividend's bits at the top as the quotient's
+    // come in at the bottom: after `steps` steps it is the quotient. A
+    // doubling is an add and an add-with-carry on a M0 (a shift of a `u64`
+    // is three instructions a word), and the compare is the subtraction.
     for _ in 0..steps {
-        rest = rest << 1 | low >> 63;
-        low <<= 1;
-        quotient <<= 1;
-        if rest >= d {
-            rest -= d;
-            quotient |= 1;
+        rest = rest.wrapping_add(rest) | low >> 63;
+        low = low.wrapping_add(low);
+        if let Some(less) = rest.checked_sub(d) {
+            rest = less;
+            low |= 1;
         }
     }
-    quotient
+    low
 }
 
 /// `num/den` rounded toward zero: what Rust's `i128` division gives,

@@ -392,6 +392,8 @@ impl<const N: usize> Fast<N> {
     /// Every conic's spans, and the sky, from row `row` on.
     fn steppers(&self, exact: &ExactRenderer<N>, row: u32) -> Option<Steppers<N>> {
         let v0 = exact.size.height as i32 - 2 * row as i32 - 1;
+        // The walks of `g` and `A` start at column 0.
+        let u0 = 1 - exact.size.width as i32;
         let mut steppers = Steppers {
             sky: SkyRows::new(exact.zenith, exact.horizon, exact.size.height, row),
             silhouettes: [Ok(SpanRows::default()); N],
@@ -403,8 +405,8 @@ impl<const N: usize> Fast<N> {
             if let Some(silhouette) = silhouette {
                 *slot = silhouette.spans.rows(v0);
                 *polys = (
-                    PolyRows::new(&silhouette.forms.g, v0),
-                    PolyRows::new(&silhouette.forms.a, v0),
+                    PolyRows::new(&silhouette.forms.g, (u0, v0)),
+                    PolyRows::new(&silhouette.forms.a, (u0, v0)),
                 );
             }
         }
@@ -511,20 +513,15 @@ fn sphere_row(
         end,
         step: Err(Overflow),
     };
-    let Ok(mut step) = SphereStep::new(forms, polys, &span, at) else {
+    let Ok(found) = SphereStep::new(forms, polys, &span, at) else {
         return Some(padded);
     };
-    let Some((lo, hi)) = step.inside(end - first) else {
-        return Some(padded);
-    };
-    (lo < hi).then(|| {
-        step.skip(lo);
-        SphereRow {
-            index,
-            first: first + lo,
-            end: first + hi,
-            step: Ok(step),
-        }
+    let (step, lo, hi) = found?;
+    Some(SphereRow {
+        index,
+        first: first + lo,
+        end: first + hi,
+        step: Ok(step),
     })
 }
 

@@ -166,31 +166,52 @@ pub(crate) fn skip_row(polys: &mut (PolyRows, PolyRows)) {
     polys.1.skip();
 }
 
-/// One form's polynomial `c2·u² + c1(v)·u + c0(v)` along the rows, stepped
-/// from row to row (`v` to `v − 2`), in Q57 modulo 2⁶⁴.
+/// One form `q(u, v)` (a [`Conic`]) at a point that walks the frame: from
+/// row to row (`v` to `v − 2`) and, on each row, to the first pixel the
+/// sphere needs (`u` by steps of 2). Its value and both first differences
+/// there, in Q57 modulo 2⁶⁴, each step three additions of the constant
+/// second differences (the forward differences of a quadratic, in two
+/// variables):
 ///
-/// The coefficients themselves can be far larger than 2⁶³ in Q57 (`c0` is
-/// the form at `u = 0`, perhaps far from the sphere), but every operation
-/// here is an integer addition or product, exact modulo 2⁶⁴; so a value
-/// whose true size is under 2⁶³ (64 in Q57) comes out exactly. [`next`]
-/// is only asked for values where that holds: at a span's first pixel
-/// (padded, `ρ ≥ 1/2`) and the one after it, `|g| < 37` and `A < 2` (see
-/// `SphereStep::try_new`).
+/// - `du = q(u + 2, v) − q(u, v) = uu·(4u + 4) + 2·uv·v + 2·u_`, which a
+///   step in `u` changes by `8·uu` and a row by `−4·uv`;
+/// - `dv = q(u, v − 2) − q(u, v) = vv·(4 − 4v) − 2·uv·u − 2·v_`, which a
+///   row changes by `8·vv` and a step in `u` by `−4·uv`.
 ///
-/// The start values and differences are the exact Q64 ones rounded down
-/// to Q57, so after `n` rows `c1` is within `n + 1` units and `c0` within
-/// `n²/2 + n + 1`; at `|u| < 2⁹` the value is so within 2¹⁹ units of Q57
-/// (2⁻³⁸), far below the Q30 the pixel loop keeps.
+/// The walk replaced a per-row Horner evaluation at the row's first pixel
+/// (four 64-bit products a form, about 280 instructions a row on a M0 with
+/// `Quad::new`); a row now costs one step in `v` and the pixel or two the
+/// first pixel moved by, and only a far move takes products.
+///
+/// The coefficients themselves can be far larger than 2⁶³ in Q57 (`c` is
+/// the form at `u = v = 0`, perhaps far from the sphere), but every
+/// operation here is an integer addition or product, exact modulo 2⁶⁴; so a
+/// value whose true size is under 2⁶³ (64 in Q57) comes out exactly.
+/// [`next`] is only asked for values where that holds: at a row's first
+/// pixel inside the silhouette (`ρ ≥ 1/2`) and the one after it, `|g| < 14`
+/// and `A < 2` (see `SphereStep::new`).
+///
+/// The start values and the second differences are the exact Q64 ones
+/// rounded down to Q57 (under one unit each). After `n` steps in all (rows
+/// and pixel moves), each first difference is so within `n + 1` units and
+/// the value within `n²/2 + n + 1`: a frame of `H` rows whose first pixels
+/// move by under `3·W` pixels in all takes `n < 2¹³` for frames up to
+/// 1024 × 1024, within 2²⁶ units of Q57 (2⁻³¹), far below the Q30 the
+/// pixel loop keeps.
 ///
 /// [`next`]: PolyRows::next
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct PolyRows {
-    c2: i64,
-    c1: i64,
-    d_c1: i64,
-    c0: i64,
-    d_c0: i64,
-    dd_c0: i64,
+    /// `q`, `du` and `dv` at (`u`, the current row).
+    value: i64,
+    du: i64,
+    dv: i64,
+    /// `8·uu`, `−4·uv` and `8·vv`.
+    duu: i64,
+    duv: i64,
+    dvv: i64,
+    /// The pixel coordinate the walk is at.
+    u: i32,
     /// Rows skipped but not yet stepped over: most rows miss the sphere,
     /// and [`PolyRows::catch_up`] steps over them in one go when it is met.
     pending: u32,
@@ -199,8 +220,8 @@ pub(crate) struct PolyRows {
 impl PolyRows {
     /// Whether every coefficient of `form` is under 2⁹⁶ in size (so that
     /// [`PolyRows::new`]'s exact Q64 start values cannot overflow for
-    /// `|v| < 2¹³`), and `8·uu` under 2⁶² in Q57 (the loop's second
-    /// difference).
+    /// `|u|, |v| < 2¹³`), and `8·uu` under 2⁶² in Q57 (the second
+    /// difference the pixel loop is given).
     pub fn fits(form: &Conic) -> bool {
         [form.uu, form.uv, form.vv, form.u, form.v, form.c]
             .iter()
@@ -208,39 +229,36 @@ impl PolyRows {
             && form.uu.unsigned_abs() >> 7 < 1 << 59
     }
 
-    /// At row coordinate `v0`, for a form that [`fits`](Self::fits).
-    pub fn new(form: &Conic, v0: i32) -> Self {
-        let v = v0 as i128;
+    /// At pixel coordinate `u0` of row coordinate `v0`, for a form that
+    /// [`fits`](Self::fits).
+    pub fn new(form: &Conic, (u0, v0): (i32, i32)) -> Self {
+        let (u, v) = (u0 as i128, v0 as i128);
         // Q64 → Q57, modulo 2⁶⁴.
         let q57 = |x: i128| (x >> 7) as i64;
         Self {
-            c2: q57(form.uu),
-            c1: q57(form.uv * v + form.u),
-            d_c1: q57(-2 * form.uv),
-            c0: q57(form.vv * v * v + form.v * v + form.c),
-            // c0(v − 2) − c0(v) = vv·(4 − 4v) − 2·v_, and its own
-            // difference is 8·vv.
-            d_c0: q57(form.vv * (4 - 4 * v) - 2 * form.v),
-            dd_c0: q57(8 * form.vv),
+            value: q57((form.uu * u + form.uv * v + form.u) * u
+                + (form.vv * v + form.v) * v
+                + form.c),
+            du: q57(form.uu * (4 * u + 4) + 2 * form.uv * v + 2 * form.u),
+            dv: q57(form.vv * (4 - 4 * v) - 2 * form.uv * u - 2 * form.v),
+            duu: q57(8 * form.uu),
+            duv: q57(-4 * form.uv),
+            dvv: q57(8 * form.vv),
+            u: u0,
             pending: 0,
         }
     }
 
     /// This row's value, first and second difference (steps of 2 in `u`)
-    /// at `u0` (Q57, modulo 2⁶⁴), then a step to the next row.
+    /// at `u0` (Q57, modulo 2⁶⁴), then a step to the next row. `u0` is a
+    /// pixel coordinate of the frame the walk began in (of the parity of
+    /// `new`'s).
     fn next(&mut self, u0: i32) -> (i64, i64, i64) {
         self.catch_up();
-        let (c2, c1, c0) = (self.c2, self.c1, self.c0);
+        self.move_to(u0);
+        let at = (self.value, self.du, self.duu);
         self.step();
-        // Horner: two products for the value and the difference.
-        let c2_u0 = mul_wrapping(c2, u0);
-        let value = mul_wrapping(c2_u0.wrapping_add(c1), u0).wrapping_add(c0);
-        // q(u + 2) − q(u) = c2·(4u + 4) + 2·c1; its own difference is 8·c2.
-        let first = c2_u0
-            .wrapping_add(c2)
-            .wrapping_mul(4)
-            .wrapping_add(c1.wrapping_mul(2));
-        (value, first, c2.wrapping_mul(8))
+        at
     }
 
     /// A step to the next row without evaluating (made when next needed).
@@ -250,14 +268,63 @@ impl PolyRows {
 
     /// One step to the next row.
     fn step(&mut self) {
-        self.c1 = self.c1.wrapping_add(self.d_c1);
-        self.c0 = self.c0.wrapping_add(self.d_c0);
-        self.d_c0 = self.d_c0.wrapping_add(self.dd_c0);
+        self.value = self.value.wrapping_add(self.dv);
+        self.dv = self.dv.wrapping_add(self.dvv);
+        self.du = self.du.wrapping_add(self.duv);
+    }
+
+    /// Along the row to pixel coordinate `u0`: a few pixels one by one,
+    /// further at once (the integers the single steps reach, as products
+    /// modulo 2⁶⁴: after `k` steps `q + k·du + k(k − 1)/2·duu`, `du +
+    /// k·duu` and `dv + k·duv`).
+    fn move_to(&mut self, u0: i32) {
+        let k = u0.wrapping_sub(self.u) >> 1;
+        self.u = u0;
+        // (Written out: as loops, LLVM made them 64-bit products.)
+        match k {
+            0 => {}
+            1 => self.right(),
+            2 => {
+                self.right();
+                self.right();
+            }
+            -1 => self.left(),
+            -2 => {
+                self.left();
+                self.left();
+            }
+            _ => {
+                // |k| < 2¹⁵ (pixel coordinates), so k(k − 1)/2 fits an i32.
+                let pairs = k.wrapping_mul(k.wrapping_sub(1)) / 2;
+                self.value = self
+                    .value
+                    .wrapping_add(mul_wrapping(self.du, k))
+                    .wrapping_add(mul_wrapping(self.duu, pairs));
+                self.du = self.du.wrapping_add(mul_wrapping(self.duu, k));
+                self.dv = self.dv.wrapping_add(mul_wrapping(self.duv, k));
+            }
+        }
+    }
+
+    /// One pixel to the right (`u + 2`).
+    #[inline(always)]
+    fn right(&mut self) {
+        self.value = self.value.wrapping_add(self.du);
+        self.du = self.du.wrapping_add(self.duu);
+        self.dv = self.dv.wrapping_add(self.duv);
+    }
+
+    /// One pixel to the left (`u − 2`).
+    #[inline(always)]
+    fn left(&mut self) {
+        self.du = self.du.wrapping_sub(self.duu);
+        self.value = self.value.wrapping_sub(self.du);
+        self.dv = self.dv.wrapping_sub(self.duv);
     }
 
     /// The `pending` steps at once, modulo 2⁶⁴ as they are one by one:
-    /// after `k` steps `c1 + k·d_c1`, `c0 + k·d_c0 + k(k − 1)/2·dd_c0` and
-    /// `d_c0 + k·dd_c0`. A few steps are cheaper made one by one.
+    /// after `k` rows `q + k·dv + k(k − 1)/2·dvv`, `dv + k·dvv` and
+    /// `du + k·duv`. A few steps are cheaper made one by one.
     fn catch_up(&mut self) {
         let k = core::mem::take(&mut self.pending);
         if !(4..=1 << 15).contains(&k) {
@@ -268,56 +335,91 @@ impl PolyRows {
         }
         // k ≤ 2¹⁵, so k(k − 1)/2 < 2³¹: both fit an i32.
         let (k, pairs) = (k as i32, (k * (k - 1) / 2) as i32);
-        self.c1 = self.c1.wrapping_add(mul_wrapping(self.d_c1, k));
-        self.c0 = self
-            .c0
-            .wrapping_add(mul_wrapping(self.d_c0, k))
-            .wrapping_add(mul_wrapping(self.dd_c0, pairs));
-        self.d_c0 = self.d_c0.wrapping_add(mul_wrapping(self.dd_c0, k));
+        self.value = self
+            .value
+            .wrapping_add(mul_wrapping(self.dv, k))
+            .wrapping_add(mul_wrapping(self.dvv, pairs));
+        self.dv = self.dv.wrapping_add(mul_wrapping(self.dvv, k));
+        self.du = self.du.wrapping_add(mul_wrapping(self.duv, k));
     }
 }
 
 impl SphereStep {
-    /// The state at pixel coordinate `u0` of this row, for `pixels` steps;
-    /// steps `rows` (the forms `g` and `A`) to the next row.
+    /// The state at the first pixel inside the silhouette among the
+    /// `pixels` from pixel coordinate `u0` of row `v` (the padded span),
+    /// with the offsets `[lo, hi)` of those inside ([`inside`]); `None` if
+    /// none is. Steps `rows` (the forms `g` and `A`) to the next row.
+    ///
+    /// `ξ` comes first, at `u0`, to find `[lo, hi)`; then `g`, `A` and `k`
+    /// are taken at the first pixel inside, so nothing is stepped over the
+    /// padding (it cost about 150 instructions a row on a M0).
+    ///
+    /// [`inside`]: Self::inside
     pub fn new(
         forms: &SphereForms,
         rows: &mut (PolyRows, PolyRows),
         span: &RowSpan,
         (v, u0, pixels): (i32, i32, u32),
-    ) -> Result<Self, Overflow> {
-        let g = rows.0.next(u0);
-        let a = rows.1.next(u0);
-        Self::try_new(forms, g, a, span, (v, u0, pixels)).ok_or(Overflow)
-    }
-
-    fn try_new(
-        forms: &SphereForms,
-        (g, d_g, dd_g): (i64, i64, i64),
-        (a, d_a, dd_a): (i64, i64, i64),
-        span: &RowSpan,
-        (v, u0, pixels): (i32, i32, u32),
-    ) -> Option<Self> {
-        // Why `g` and `A` at u0 and u0 + 2 are small enough for PolyRows'
+    ) -> Result<Option<(Self, u32, u32)>, Overflow> {
+        let Some(probe) = Self::xi_at(span, u0) else {
+            skip_row(rows);
+            return Err(Overflow);
+        };
+        let Some((lo, hi)) = probe.inside(pixels) else {
+            skip_row(rows);
+            return Err(Overflow);
+        };
+        if lo >= hi {
+            skip_row(rows);
+            return Ok(None);
+        }
+        // lo < pixels ≤ the row's width: u0 + 2·lo is a pixel of the row.
+        let u1 = u0 + 2 * lo as i32;
+        // Why `g` and `A` at u1 and u1 + 2 are small enough for PolyRows'
         // modular arithmetic: g/A = L·p/r, with p the perpendicular from the
         // centre to the ray, and |p|² = r² − disc/A, disc = σ²(ρ² − (u − m)²)
         // with σ²ρ² ≤ A_m·r² (A_m: A at u = m). A is in [1, 2) on the frame,
-        // so with |u − m| ≤ ρ + δ, |p|²/r² ≤ 1 + 2·(2δ/ρ + δ²/ρ²); the padded
-        // span's first pixel and the next have δ ≤ 6, so for ρ ≥ 1/2,
-        // |p|/r < 18.4 and |g| < 37.
+        // so with |u − m| ≤ ρ + δ, |p|²/r² ≤ 1 + 2·(2δ/ρ + δ²/ρ²); u1 is
+        // inside (δ = 0) and u1 + 2 at most 2 past it, so for ρ ≥ 1/2,
+        // |p|/r ≤ 7 and |g| < 14.
+        let g = rows.0.next(u1);
+        let a = rows.1.next(u1);
+        let xi = probe.xi.wrapping_add(probe.d_xi.wrapping_mul(lo as i32));
+        let step = Self::try_new(forms, g, a, (xi, probe.d_xi), span, (v, u1, hi - lo));
+        step.map(|step| (step, lo, hi)).map(Some).ok_or(Overflow)
+    }
+
+    /// `ξ` at pixel coordinate `u` (biased) and its step, alone.
+    fn xi_at(span: &RowSpan, u: i32) -> Option<Self> {
         if span.rho < 1 << 31 {
             // ρ under half a `u` unit (a quarter pixel): ξ would leave Q28's
             // range within the padded span. The exact path takes it.
             return None;
         }
-        let to_i32 = |x: i128| i32::try_from(x).ok();
         // 2³⁰/ρ (ρ ≥ 2⁻¹ so it is at most 2³¹), within 2⁻³⁰ relative:
         // then dξ = 2/ρ is 2²⁹/ρ in Q28, and ξ = (u − m)/ρ.
         let inv = recip_u64(span.rho as u64);
-        let d_xi = to_i32((inv >> 1) as i128)?;
-        let offset = ((u0 as i64) << 32).checked_sub(span.m)?;
+        let d_xi = i32::try_from(inv >> 1).ok()?;
+        let offset = ((u as i64) << 32).checked_sub(span.m)?;
         // inv ≤ 2³¹ (ρ ≥ 2³¹ in Q32), so it is an i64; ⌊⌊x/2³²⌋/4⌋ = ⌊x/2³⁴⌋.
         let xi = i32::try_from(mul_q32(offset, inv as i64)? >> 2).ok()?;
+        Some(Self {
+            xi: xi.wrapping_add(XI_BIAS),
+            d_xi,
+            ..Self::default()
+        })
+    }
+
+    /// The rest of the state at pixel coordinate `u0`, for `pixels` steps,
+    /// from `g` and `A` there and `ξ` (biased) with its step.
+    fn try_new(
+        forms: &SphereForms,
+        (g, d_g, dd_g): (i64, i64, i64),
+        (a, d_a, dd_a): (i64, i64, i64),
+        (xi, d_xi): (i32, i32),
+        span: &RowSpan,
+        (v, u0, pixels): (i32, i32, u32),
+    ) -> Option<Self> {
         // k = ρ·(σ/r)·(D·L): Q32 · Q32 → Q32, times D·L (Q32) → Q64, to Q29.
         let factor = mul_q32(span.rho, forms.sigma_over_r)?;
         let (d_l, d_l_u) = forms.d_l.row(v)?;
@@ -325,7 +427,7 @@ impl SphereStep {
         let k = i32::try_from(mul_q32(factor, d_l_at)? >> 3).ok()?;
         let d_k = i32::try_from(mul_q32(factor, d_l_u)? >> 2).ok()?;
         Some(Self {
-            xi: xi.wrapping_add(XI_BIAS),
+            xi,
             d_xi,
             k,
             d_k,
@@ -485,6 +587,7 @@ fn rim_root(xi: u32) -> u32 {
 #[cfg(test)]
 mod tests {
     use super::{PolyRows, Quad, SphereStep, XI_BIAS};
+    use crate::conic::Conic;
     use crate::xorshift::{xorshift32, xorshift64};
 
     /// Whether `next` would give a value at the current pixel: its test.
@@ -493,32 +596,104 @@ mod tests {
     }
 
     #[test]
-    fn catch_up_is_the_steps_one_by_one() {
+    fn catch_up_and_far_moves_are_the_steps_one_by_one() {
         let mut random = {
             let mut next = xorshift64(0x9E37_79B9_7F4A_7C15);
             move || next() as i64
         };
         for k in (0..40).chain([1000, 1 << 15, (1 << 15) + 1, 70_000]) {
             let start = PolyRows {
-                c2: random(),
-                c1: random(),
-                d_c1: random(),
-                c0: random(),
-                d_c0: random(),
-                dd_c0: random(),
+                value: random(),
+                du: random(),
+                dv: random(),
+                duu: random(),
+                duv: random(),
+                dvv: random(),
+                u: (random() as i32) >> 12,
                 pending: 0,
             };
+            let state = |p: &PolyRows| (p.value, p.du, p.dv, p.u, p.pending);
             let (mut lazy, mut eager) = (start, start);
             for _ in 0..k {
                 lazy.skip();
                 eager.step();
             }
             lazy.catch_up();
-            assert_eq!(
-                (lazy.c1, lazy.c0, lazy.d_c0, lazy.pending),
-                (eager.c1, eager.c0, eager.d_c0, 0),
-                "{k} rows"
-            );
+            assert_eq!(state(&lazy), state(&eager), "{k} rows");
+            // A move of k pixels either way, at once and one by one.
+            let pixels = k.min(5_000);
+            for sign in [1, -1] {
+                let (mut far, mut near) = (start, start);
+                far.move_to(start.u + sign * 2 * pixels);
+                for _ in 0..pixels {
+                    near.move_to(near.u + sign * 2);
+                }
+                assert_eq!(state(&far), state(&near), "{} pixels", sign * pixels);
+            }
+        }
+    }
+
+    /// The walk against the form evaluated exactly (Q64, rounded down to
+    /// Q57) at every point it is asked for: rows met and missed, first
+    /// pixels moving both ways, near and far, within its bound.
+    #[test]
+    fn the_walk_is_the_form_within_its_bound() {
+        let mut random = xorshift64(0x2545_F491_4F6C_DD1D);
+        for case in 0..200 {
+            let mut coefficient = |bits: u64| {
+                let x = random() as i64 as i128;
+                (x << 32) >> (64 - bits.min(64) + random() % 8)
+            };
+            let form = Conic {
+                uu: coefficient(60),
+                uv: coefficient(62),
+                vv: coefficient(60),
+                u: coefficient(80),
+                v: coefficient(80),
+                c: coefficient(90),
+            };
+            let exact = |u: i32, v: i32| {
+                let (u, v) = (u as i128, v as i128);
+                let q =
+                    (form.uu * u + form.uv * v + form.u) * u + (form.vv * v + form.v) * v + form.c;
+                (
+                    (q >> 7) as i64,
+                    ((form.uu * (4 * u + 4) + 2 * form.uv * v + 2 * form.u) >> 7) as i64,
+                )
+            };
+            let (width, height) = (240, 240);
+            let mut v = height - 1;
+            let mut walk = PolyRows::new(&form, (1 - width, v));
+            let mut steps = 0u64;
+            let mut u0 = 1 - width;
+            while v > -height {
+                if random().is_multiple_of(3) {
+                    walk.skip();
+                } else {
+                    let next = 1 - width + 2 * (random() % width as u64) as i32;
+                    // Mostly a pixel or two from the last, sometimes far.
+                    let moved = if random().is_multiple_of(8) {
+                        next
+                    } else {
+                        (u0 + 2 * ((random() % 7) as i32 - 3)).clamp(1 - width, width - 1)
+                    };
+                    steps += (moved - u0).unsigned_abs() as u64 / 2;
+                    u0 = moved;
+                    let (value, du, _) = walk.next(u0);
+                    let (want, want_du) = exact(u0, v);
+                    let bound = (steps * steps / 2 + steps + 1) as i64;
+                    assert!(
+                        value.wrapping_sub(want).unsigned_abs() <= bound as u64,
+                        "case {case}: q at ({u0}, {v})"
+                    );
+                    assert!(
+                        du.wrapping_sub(want_du).unsigned_abs() <= steps + 1,
+                        "case {case}: du at ({u0}, {v})"
+                    );
+                }
+                steps += 1;
+                v -= 2;
+            }
         }
     }
 
