@@ -390,6 +390,9 @@ impl<const N: usize> Fast<N> {
     }
 
     /// Every conic's spans, and the sky, from row `row` on.
+    // Out of line: once a draw, and inlined, its temporaries (the walks'
+    // i128 start values) took 330 bytes of the row loop's stack.
+    #[inline(never)]
     fn steppers(&self, exact: &ExactRenderer<N>, row: u32) -> Option<Steppers<N>> {
         let v0 = exact.size.height as i32 - 2 * row as i32 - 1;
         // The walks of `g` and `A` start at column 0.
