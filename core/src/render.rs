@@ -1,5 +1,5 @@
 //! The default renderer: scanline-coherent, one line buffer, one
-//! `fill_contiguous` per row.
+//! `fill_contiguous` per row (a `fill_solid` for a row of sky alone).
 //!
 //! It draws the same picture as [`ExactRenderer`] without tracing every
 //! pixel from scratch. Per frame it turns each sphere's silhouette and its
@@ -29,6 +29,7 @@ use core::slice;
 use embedded_graphics_core::pixelcolor::raw::RawU16;
 use embedded_graphics_core::pixelcolor::{BinaryColor, Rgb565, Rgb888};
 use embedded_graphics_core::prelude::*;
+use embedded_graphics_core::primitives::Rectangle;
 use fixed::types::I32F32;
 
 /// The scanline-coherent renderer of a scene for one frame size.
@@ -116,7 +117,9 @@ impl<const N: usize> Renderer<N> {
     }
 
     /// Draws rows `rows` (clipped to the frame), top to bottom, each as one
-    /// `fill_contiguous` per [`LINE_PIXELS`] columns.
+    /// `fill_contiguous` per [`LINE_PIXELS`] columns, or, where a row shows
+    /// only the sky (and its colour ignores the position), one `fill_solid`
+    /// of the whole row.
     pub fn draw_rows<D>(&self, display: &mut D, rows: Range<u32>) -> Result<(), D::Error>
     where
         D: DrawTarget,
@@ -188,6 +191,14 @@ impl<const N: usize> Renderer<N> {
                 }
                 _ => false,
             };
+            // A row of sky alone is one colour: the display fills it, and
+            // the line buffer is not written (about 420 instructions a row
+            // on a M0, for a third of `table`'s rows).
+            if let (true, true, Some(sky)) = (fast_row, plain, walk.sky_only()) {
+                let area = Rectangle::new(Point::new(0, row as i32), Size::new(size.width, 1));
+                display.fill_solid(&area, colour(sky, 0, row))?;
+                continue;
+            }
             send_row(display, &mut line, row, size.width, |cols, buffer| {
                 if fast_row {
                     walk.fill(self, cols, row, buffer, &paint, &colour)
@@ -604,6 +615,13 @@ impl<const N: usize> RowWalk<N> {
             ramps: [Ramp565::default(); N],
             ramp_at: [0; N],
         }
+    }
+
+    /// The sky's colour, if it is all this row shows: no sphere on it, and
+    /// no table.
+    fn sky_only(&self) -> Option<Rgb888> {
+        let table = self.table.as_ref().is_some_and(TableRow::shows);
+        (!table && self.spheres.iter().all(Option::is_none)).then_some(self.sky)
     }
 
     /// Makes each visible sphere's ramp.

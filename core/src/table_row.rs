@@ -297,6 +297,12 @@ impl TableRow {
         Some(())
     }
 
+    /// Whether the table may show on this row: if not, [`at`](Self::at)
+    /// says `None` for every column.
+    pub fn shows(&self) -> bool {
+        self.runs_on || self.mobius.is_some()
+    }
+
     /// The parity of the cell column `col` shows (`None`: not the table),
     /// and the first column after it where that may change; `col` follows
     /// the last call's column along the row.

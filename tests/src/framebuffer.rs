@@ -37,6 +37,9 @@ pub struct FrameBuffer<C> {
     pub calls: DrawCalls,
     /// The `area` argument of every `fill_contiguous` call, in call order.
     pub fill_contiguous_areas: Vec<Rectangle>,
+    /// The `area` argument of every `fill_contiguous` and `fill_solid`
+    /// call, in call order.
+    pub fill_areas: Vec<Rectangle>,
 }
 
 impl<C: PixelColor> FrameBuffer<C> {
@@ -48,6 +51,7 @@ impl<C: PixelColor> FrameBuffer<C> {
             pixels: vec![background; width as usize * height as usize],
             calls: DrawCalls::default(),
             fill_contiguous_areas: Vec::new(),
+            fill_areas: Vec::new(),
         }
     }
 
@@ -118,6 +122,7 @@ impl<C: PixelColor> DrawTarget for FrameBuffer<C> {
     {
         self.calls.fill_contiguous += 1;
         self.fill_contiguous_areas.push(*area);
+        self.fill_areas.push(*area);
         if area.is_zero_sized() {
             return Ok(());
         }
@@ -149,6 +154,7 @@ impl<C: PixelColor> DrawTarget for FrameBuffer<C> {
 
     fn fill_solid(&mut self, area: &Rectangle, colour: C) -> Result<(), Self::Error> {
         self.calls.fill_solid += 1;
+        self.fill_areas.push(*area);
         let visible = area.intersection(&self.bounding_box());
         for point in visible.points() {
             if let Some(index) = self.index_of(point) {

@@ -205,41 +205,55 @@ fn every_pixel_is_written() {
 }
 
 #[test]
-fn draws_one_full_width_row_per_fill_contiguous() {
-    // Widths up to 320 (the core's line buffer); the core allows an aspect
-    // ratio of at most 16, hence 16×1 as the flattest frame.
+fn draws_one_full_width_row_per_call() {
+    // Each row is one call over the whole row: `fill_contiguous`, or
+    // `fill_solid` where it is sky alone (as `table`'s top rows are). Widths
+    // up to 320 (the core's line buffer); the core allows an aspect ratio
+    // of at most 16, hence 16×1 as the flattest frame.
     for (width, height) in [(240, 240), (320, 240), (320, 20), (16, 1), (1, 3)] {
         let frame = render_core(width, height, Rgb565::BLACK);
+        let calls = frame.calls;
         assert_eq!(
-            frame.calls.fill_contiguous, height as usize,
+            calls.fill_contiguous + calls.fill_solid,
+            height as usize,
             "{width}x{height}"
         );
-        assert_eq!(frame.calls.draw_iter, 0, "{width}x{height}");
-        assert_eq!(frame.calls.fill_solid, 0, "{width}x{height}");
-        assert_eq!(frame.calls.clear, 0, "{width}x{height}");
+        assert_eq!(calls.draw_iter, 0, "{width}x{height}");
+        assert_eq!(calls.clear, 0, "{width}x{height}");
         let rows: Vec<Rectangle> = (0..height as i32)
             .map(|row| Rectangle::new(Point::new(0, row), Size::new(width, 1)))
             .collect();
-        assert_eq!(frame.fill_contiguous_areas, rows, "{width}x{height}");
+        assert_eq!(frame.fill_areas, rows, "{width}x{height}");
     }
+    // The sky rows above `table`'s spheres are one colour each: filled.
+    let frame = render_core(240, 240, Rgb565::BLACK);
+    assert!(frame.calls.fill_solid > 20, "{:?}", frame.calls);
 }
 
 #[test]
 fn wider_rows_are_split_at_line_buffer_size() {
-    // 321 columns: each row is 320 pixels then 1, still in row order.
+    // 321 columns: each row is 320 pixels then 1, still in row order; a
+    // row of sky alone is one fill of all 321.
     let (width, height) = (321, 21);
     let frame = render_core(width, height, Rgb565::BLACK);
     let line = fixray::LINE_PIXELS as u32;
-    let expected: Vec<Rectangle> = (0..height as i32)
-        .flat_map(|row| {
-            [
-                Rectangle::new(Point::new(0, row), Size::new(line, 1)),
-                Rectangle::new(Point::new(line as i32, row), Size::new(width - line, 1)),
-            ]
-        })
-        .collect();
-    assert_eq!(frame.fill_contiguous_areas, expected);
+    let mut areas = frame.fill_areas.iter();
+    for row in 0..height as i32 {
+        let whole = Rectangle::new(Point::new(0, row), Size::new(width, 1));
+        let first = Rectangle::new(Point::new(0, row), Size::new(line, 1));
+        let rest = Rectangle::new(Point::new(line as i32, row), Size::new(width - line, 1));
+        match areas.next() {
+            Some(area) if *area == whole => {}
+            Some(area) if *area == first => assert_eq!(areas.next(), Some(&rest), "row {row}"),
+            other => panic!("row {row}: {other:?}"),
+        }
+    }
+    assert_eq!(areas.next(), None);
     assert_eq!(frame.calls.draw_iter, 0);
+    assert_eq!(
+        frame.calls.fill_contiguous,
+        2 * (height as usize - frame.calls.fill_solid)
+    );
 }
 
 #[test]
@@ -254,7 +268,7 @@ fn draw_rows_draws_only_those_rows_and_matches_full_frame() {
     renderer
         .draw_rows(&mut band, 10..20)
         .unwrap_or_else(|never| match never {});
-    assert_eq!(band.calls.fill_contiguous, 10);
+    assert_eq!(band.calls.fill_contiguous + band.calls.fill_solid, 10);
     for row in 0..height {
         for col in 0..width {
             let expected = if (10..20).contains(&row) {
