@@ -4,12 +4,11 @@
 //! library call and its `u128` division, inlined, costs about 96
 //! instructions per quotient bit. The per-frame set-up divides a few dozen
 //! times (normalising the camera and the light, `1/r` per sphere, the
-//! tangent's series); these give the same quotients for less: one step per
-//! quotient bit ([`div_u128_to_u64`]), or per 16-bit digit
-//! ([`div_i128_small`]). Each is tested against Rust's own division below.
+//! tangent's quotient); these give the same quotients for less: one step per
+//! quotient bit ([`div_u128_to_u64`]). Each is tested against Rust's own
+//! division below.
 
 use crate::wide::bit_length_u128;
-use core::num::NonZeroU32;
 
 /// `⌊x/d⌋` if it is under 2⁶⁴ (`None` if not, or if `d = 0`), by shift
 /// and subtract, one quotient bit per step. The per-frame ratios of
@@ -94,44 +93,10 @@ pub(crate) fn div_q32(a: i64, b: i64) -> i64 {
     div_i128((a as i128) << 32, b as i128) as i64
 }
 
-/// `x/d` rounded toward zero, for a divisor `d < 2¹⁶`: long division by
-/// 16-bit digits, each a 32-by-16-bit step (eight library `u32` divisions
-/// instead of one step per quotient bit).
-pub(crate) fn div_i128_small(x: i128, d: NonZeroU32) -> i128 {
-    if d.get() >= 1 << 16 {
-        return x / d.get() as i128;
-    }
-    let magnitude = x.unsigned_abs();
-    let limbs = [
-        (magnitude >> 96) as u32,
-        (magnitude >> 64) as u32,
-        (magnitude >> 32) as u32,
-        magnitude as u32,
-    ];
-    // The remainder stays under d < 2¹⁶, so each partial dividend,
-    // `rem·2¹⁶ + digit`, fits a u32.
-    let (mut quotient, mut rem) = (0u128, 0u32);
-    for limb in limbs {
-        let high = rem << 16 | limb >> 16;
-        let (q_high, r_high) = (high / d, high % d);
-        let low = r_high << 16 | (limb & 0xFFFF);
-        let (q_low, r_low) = (low / d, low % d);
-        quotient = quotient << 32 | (q_high << 16 | q_low) as u128;
-        rem = r_low;
-    }
-    // (A quotient of 2¹²⁷, from i128::MIN / 1, wraps to i128::MIN itself.)
-    if x < 0 {
-        (quotient as i128).wrapping_neg()
-    } else {
-        quotient as i128
-    }
-}
-
 #[cfg(test)]
 mod tests {
-    use super::{div_i128, div_i128_small, div_q32, div_u128_to_u64};
+    use super::{div_i128, div_q32, div_u128_to_u64};
     use crate::xorshift::xorshift64;
-    use core::num::NonZeroU32;
 
     #[test]
     fn div_u128_to_u64_is_the_quotient_or_none() {
@@ -210,25 +175,6 @@ mod tests {
             let den = ((random() as i128) << 64 | random() as i128) >> (random() % 128);
             if den != 0 {
                 assert_eq!(div_i128(num, den), num / den, "{num} / {den}");
-            }
-        }
-    }
-
-    #[test]
-    fn div_i128_small_is_rusts_quotient() {
-        let mut random = xorshift64(0x9E37_79B9_7F4A_7C15);
-        for _ in 0..200_000 {
-            let x = ((random() as i128) << 64 | random() as i128) >> (random() % 128);
-            let d = (random() >> (random() % 64)) as u32 >> (random() % 32);
-            let Some(d) = NonZeroU32::new(d) else {
-                continue;
-            };
-            assert_eq!(div_i128_small(x, d), x / d.get() as i128, "{x} / {d}");
-        }
-        for x in [i128::MIN, i128::MIN + 1, i128::MAX, -1, 0, 1] {
-            for d in [1, 2, 3, 419, 420, 0xFFFF, 0x1_0000, u32::MAX] {
-                let d = NonZeroU32::new(d).unwrap();
-                assert_eq!(div_i128_small(x, d), x / d.get() as i128, "{x} / {d}");
             }
         }
     }

@@ -1,15 +1,16 @@
 //! The tangent of half a field of view, in fixed point, once per frame.
 //!
-//! Taylor series of sin and cos in Q62, with `i128` products. The camera
-//! needs `tan(fov/2)` once per frame, so this favours a short, checkable
-//! derivation over speed; its divisions go through the crate's `div`
-//! module, the same quotients as Rust's for a fraction of a Cortex-M0's
-//! cost. fov is validated to [1°, 150°], so the half-angle
-//! `x` is at most 75° = 1.309 rad; the first omitted term of either series,
-//! `x²⁰/20!`, is below 10⁻¹³, far under the Q32 result's `DELTA` (2.3·10⁻¹⁰).
+//! Taylor series of sin and cos in Q62, by Horner's rule with the
+//! coefficients `1/n!` made at compile time, so that the frame's set-up
+//! multiplies and never divides but once, for the quotient. fov is
+//! validated to [1°, 150°], so the half-angle `x` is at most 75° = 1.309
+//! rad; the first omitted term of either series, `x²⁰/20!`, is below
+//! 10⁻¹³, far under the Q32 result's `DELTA` (2.3·10⁻¹⁰). (The terms one
+//! by one, each divided by `2k·(2k + 1)`, cost some 10,000 instructions a
+//! frame more on a Cortex-M0.)
 
-use crate::div::{div_i128, div_i128_small};
-use core::num::NonZeroU32;
+use crate::div::div_i128;
+use crate::wide::mul_i64_wide;
 use fixed::types::{I16F16, I32F32};
 
 /// One in Q62.
@@ -19,27 +20,43 @@ const ONE_Q62: i128 = 1 << 62;
 /// radians. `round(π/360 · 2⁶²)`.
 const HALF_DEG_TO_RAD_Q62: i128 = 40_244_552_544_872_905;
 
-/// The series' divisors for `k = 1..=10`: `2k·(2k + 1)` for sin,
-/// `(2k − 1)·2k` for cos.
-const DIVISORS: [(NonZeroU32, NonZeroU32); 10] = {
-    let mut divisors = [(NonZeroU32::MIN, NonZeroU32::MIN); 10];
-    let mut k = 1;
-    while k <= 10 {
-        divisors[k as usize - 1] = (non_zero(2 * k * (2 * k + 1)), non_zero((2 * k - 1) * 2 * k));
-        k += 1;
+/// The last power in the series: sin to `x¹⁹/19!`, cos to `x¹⁸/18!`.
+const LAST: usize = 19;
+
+/// `1/n!` in Q62 for `n = 0..=19`, rounded to nearest.
+const INV_FACTORIAL: [i64; LAST + 1] = {
+    let mut table = [0; LAST + 1];
+    let mut factorial: i128 = 1;
+    let mut n = 0;
+    while n <= LAST {
+        if n > 0 {
+            factorial *= n as i128;
+        }
+        table[n] = ((ONE_Q62 + factorial / 2) / factorial) as i64;
+        n += 1;
     }
-    divisors
+    table
 };
 
-const fn non_zero(x: u32) -> NonZeroU32 {
-    match NonZeroU32::new(x) {
-        Some(x) => x,
-        None => NonZeroU32::MIN,
-    }
+/// `⌊a·b/2⁶²⌋` for Q62 values: every one here is under 2 in size, so both
+/// fit an `i64` and their product an `i128`.
+fn mul_q62(a: i64, b: i64) -> i64 {
+    (mul_i64_wide(a, b) >> 62) as i64
 }
 
-fn mul_q62(a: i128, b: i128) -> i128 {
-    (a * b) >> 62
+/// `c_first − y·(c_{first+2} − y·(… − y·c_LAST))` (Q62), the alternating
+/// series in `y = x²` from `1/first!` on, by Horner's rule: every partial
+/// value is at most 1 in size.
+fn alternating(first: usize, y: i64) -> i64 {
+    let mut value = 0;
+    let mut n = first + (LAST - first) / 2 * 2;
+    loop {
+        value = INV_FACTORIAL.get(n).copied().unwrap_or(0) - mul_q62(value, y);
+        if n < first + 2 {
+            return value;
+        }
+        n -= 2;
+    }
 }
 
 /// `tan(fov_deg / 2)` as `I32F32`, for `fov_deg` in [1°, 150°].
@@ -53,18 +70,13 @@ fn mul_q62(a: i128, b: i128) -> i128 {
 /// assert!((h.to_num::<f64>() - 1.0).abs() < 1e-9);
 /// ```
 pub fn tan_half_fov(fov_deg: I16F16) -> I32F32 {
-    // fov_deg is Q16; times a Q62 constant gives Q78, shifted down to Q62.
-    let x = (fov_deg.to_bits() as i128 * HALF_DEG_TO_RAD_Q62) >> 16;
-    let x_sq = mul_q62(x, x);
-    // sin: x − x³/3! + …;  cos: 1 − x²/2! + …
-    let (mut sin, mut sin_term) = (x, x);
-    let (mut cos, mut cos_term) = (ONE_Q62, ONE_Q62);
-    for (sin_divisor, cos_divisor) in DIVISORS {
-        sin_term = -div_i128_small(mul_q62(sin_term, x_sq), sin_divisor);
-        cos_term = -div_i128_small(mul_q62(cos_term, x_sq), cos_divisor);
-        sin += sin_term;
-        cos += cos_term;
-    }
+    // fov_deg is Q16; times a Q62 constant gives Q78, shifted down to Q62:
+    // at most 1.309 (150°/2), as the caller validated, so it fits an i64.
+    let x = ((fov_deg.to_bits() as i128 * HALF_DEG_TO_RAD_Q62) >> 16) as i64;
+    let y = mul_q62(x, x);
+    // sin = x·(1/1! − y·(1/3! − …)), cos = 1/0! − y·(1/2! − …).
+    let sin = mul_q62(x, alternating(1, y)) as i128;
+    let cos = alternating(0, y) as i128;
     // cos ≥ cos 75° > 0.25, so the quotient fits comfortably.
     I32F32::from_bits(div_i128(sin << 32, cos) as i64)
 }
