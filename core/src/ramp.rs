@@ -62,17 +62,26 @@ impl<T: Copy> Steps<T> {
     /// found: neighbouring pixels are usually on the same step or the
     /// next. Indices are masked only so that the compiler knows them to be
     /// in bounds.
+    ///
+    /// Each step up or down tests one start (the one it moves past), so a
+    /// change of colour costs one comparison more than none: a third of
+    /// `table`'s sphere pixels change step.
     #[inline(always)]
     pub fn find(&self, at: &mut usize, reaches: impl Fn(T) -> bool) -> u16 {
         const MASK: usize = RAMP_LEN - 1;
         let mut i = *at & MASK;
-        loop {
-            if !reaches(self.from[i]) {
-                i = i.wrapping_sub(1) & MASK;
-            } else if reaches(self.from[i + 1]) {
+        if reaches(self.from[i]) {
+            // Up while the next start is reached: the end marker never is.
+            while reaches(self.from[i + 1]) {
                 i = (i + 1) & MASK;
-            } else {
-                break;
+            }
+        } else {
+            // Down until a start is reached: `from[0]` always is.
+            loop {
+                i = i.wrapping_sub(1) & MASK;
+                if reaches(self.from[i]) {
+                    break;
+                }
             }
         }
         *at = i;
