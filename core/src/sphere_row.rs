@@ -542,12 +542,10 @@ impl SphereStep {
     /// ([`Ramp565::bits`](crate::ramp::Ramp565::bits)).
     #[inline(always)]
     pub fn next_ratio(&mut self) -> (i32, i32) {
+        // Each stepped value is taken and stepped where it is used, which
+        // keeps fewer of them live at once (the loop spills on a M0).
         let biased = self.xi;
-        let k = self.k;
-        let g = self.g.step();
-        let a = self.a.step();
-        self.xi = self.xi.wrapping_add(self.d_xi);
-        self.k = self.k.wrapping_add(self.d_k);
+        self.xi = biased.wrapping_add(self.d_xi);
         let xi = biased.wrapping_sub(XI_BIAS);
         debug_assert!(
             xi.unsigned_abs() <= 1 << 28,
@@ -564,8 +562,11 @@ impl SphereStep {
         // k·root in Q30 by one 32-bit product: k to Q15 (|k| < 2, so under
         // 2¹⁶ in size) times root to Q15 (≤ 2¹⁵), under 2³¹: within 2⁻¹⁵
         // for k's cut and |k|·2⁻¹⁵ for the root's.
+        let k = self.k;
+        self.k = k.wrapping_add(self.d_k);
         let chord = (k >> 14).wrapping_mul((root >> 15) as i32);
-        (g.wrapping_sub(chord), a)
+        let num = self.g.step().wrapping_sub(chord);
+        (num, self.a.step())
     }
 }
 
