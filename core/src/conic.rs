@@ -237,6 +237,11 @@ pub(crate) struct SpanRows {
 impl SpanRows {
     /// This row's span (`Ok(None)` if the conic is negative on the whole
     /// row), then a step to the next row.
+    ///
+    /// The rows without a span (done, or sure to be quiet) are taken
+    /// inline, the rest out of line: most rows miss most conics, and the
+    /// call alone cost some 20 instructions per conic and row on a M0.
+    #[inline(always)]
     pub fn next(&mut self) -> Result<Option<RowSpan>, Overflow> {
         if self.done {
             return Ok(None);
@@ -246,6 +251,12 @@ impl SpanRows {
             self.pending += 1;
             return Ok(None);
         }
+        self.next_stepped()
+    }
+
+    /// [`next`](Self::next) on a row that is stepped.
+    #[inline(never)]
+    fn next_stepped(&mut self) -> Result<Option<RowSpan>, Overflow> {
         self.catch_up().ok_or(Overflow)?;
         let (m, rho_sq) = (self.m, self.rho_sq);
         if rho_sq < 0 && self.first < 0 && self.second <= 0 {
