@@ -118,6 +118,7 @@ impl AxisRun {
 
     /// [`advance_to`](Self::advance_to) for a start column `at` far along
     /// the row, by halving over the lines left instead of one line at a time.
+    #[inline(always)]
     pub fn skip_to(&mut self, at: u32) {
         if self.left <= 32 {
             // A few additions cost less than the products of halving.

@@ -113,6 +113,7 @@ pub(crate) struct Quad {
 
 impl Quad {
     /// From the value and differences in Q57, for `pixels` steps.
+    #[inline(always)]
     fn new(value: i64, first: i64, second: i64, pixels: u32) -> Option<Self> {
         // Q57 to the nearest Q30.
         let narrow = |x: i64| i32::try_from(x.checked_add(1 << 26)? >> 27).ok();
@@ -253,6 +254,7 @@ impl PolyRows {
     /// at `u0` (Q57, modulo 2⁶⁴), then a step to the next row. `u0` is a
     /// pixel coordinate of the frame the walk began in (of the parity of
     /// `new`'s).
+    #[inline(always)]
     fn next(&mut self, u0: i32) -> (i64, i64, i64) {
         self.catch_up();
         self.move_to(u0);
