@@ -279,6 +279,7 @@ impl PolyRows {
     /// further at once (the integers the single steps reach, as products
     /// modulo 2⁶⁴: after `k` steps `q + k·du + k(k − 1)/2·duu`, `du +
     /// k·duu` and `dv + k·duv`).
+    #[inline(always)]
     fn move_to(&mut self, u0: i32) {
         let k = u0.wrapping_sub(self.u) >> 1;
         self.u = u0;
