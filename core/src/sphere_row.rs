@@ -296,16 +296,12 @@ impl PolyRows {
                 self.left();
                 self.left();
             }
-            _ => {
-                // |k| < 2¹⁵ (pixel coordinates), so k(k − 1)/2 fits an i32.
-                let pairs = k.wrapping_mul(k.wrapping_sub(1)) / 2;
-                self.value = self
-                    .value
-                    .wrapping_add(mul_wrapping(self.du, k))
-                    .wrapping_add(mul_wrapping(self.duu, pairs));
-                self.du = self.du.wrapping_add(mul_wrapping(self.duu, k));
-                self.dv = self.dv.wrapping_add(mul_wrapping(self.duv, k));
-            }
+            // |k| < 2¹⁵ (pixel coordinates), so k(k − 1)/2 fits an i32.
+            _ => jump(
+                (&mut self.value, &mut self.du, &mut self.dv),
+                (self.duu, self.duv),
+                k,
+            ),
         }
     }
 
@@ -336,15 +332,26 @@ impl PolyRows {
             }
             return;
         }
-        // k ≤ 2¹⁵, so k(k − 1)/2 < 2³¹: both fit an i32.
-        let (k, pairs) = (k as i32, (k * (k - 1) / 2) as i32);
-        self.value = self
-            .value
-            .wrapping_add(mul_wrapping(self.dv, k))
-            .wrapping_add(mul_wrapping(self.dvv, pairs));
-        self.dv = self.dv.wrapping_add(mul_wrapping(self.dvv, k));
-        self.du = self.du.wrapping_add(mul_wrapping(self.duv, k));
+        // k ≤ 2¹⁵, so k(k − 1)/2 < 2³¹: it fits an i32.
+        jump(
+            (&mut self.value, &mut self.dv, &mut self.du),
+            (self.dvv, self.duv),
+            k as i32,
+        );
     }
+}
+
+/// `k` steps of a [`PolyRows`] walk in one direction at once, the integers
+/// the single steps reach modulo 2⁶⁴: the value `q + k·d + k(k − 1)/2·dd`,
+/// the difference along the direction `d + k·dd`, the one across it
+/// `e + k·de` (`k(k − 1)/2` must fit an `i32`).
+fn jump((value, along, across): (&mut i64, &mut i64, &mut i64), (dd, de): (i64, i64), k: i32) {
+    let pairs = k.wrapping_mul(k.wrapping_sub(1)) / 2;
+    *value = value
+        .wrapping_add(mul_wrapping(*along, k))
+        .wrapping_add(mul_wrapping(dd, pairs));
+    *along = along.wrapping_add(mul_wrapping(dd, k));
+    *across = across.wrapping_add(mul_wrapping(de, k));
 }
 
 impl SphereStep {
