@@ -13,19 +13,23 @@ use crate::wide::{bit_length_u64, mul_u32_wide};
 
 /// Intervals of the circle table on `ξ ∈ [0, 1]`.
 const CIRCLE_STEPS: usize = 1024;
-/// Intervals of the rim table, `2⁻¹³` apart from [`CIRCLE_LIMIT_Q30`] on.
-const RIM_STEPS: usize = 608;
+/// The circle table's last knot used on either side of 0: `ξ` up to
+/// `983/1024` takes it, past that the rim table.
+const CIRCLE_KNOT: usize = 983;
+/// Intervals of the rim table, `2⁻¹³` apart from [`CIRCLE_LIMIT_Q30`] on,
+/// to `8152/8192 = 0.99512`.
+const RIM_STEPS: usize = 8152 - 8 * CIRCLE_KNOT;
 /// Intervals of the root table on `p ∈ [1/4, 1]` (of 256 on `[0, 1]`).
 const ROOT_STEPS: usize = 192;
 /// Intervals of the reciprocal table on `a ∈ [1, 2)`.
 const RECIP_STEPS: usize = 1024;
 
-/// `√(1 − ξ²)` at `ξ = (943·8 + i)/8192` in Q30, rounded down; one knot
+/// `√(1 − ξ²)` at `ξ = (983·8 + i)/8192` in Q30, rounded down; one knot
 /// past the last interval, so that `ξ` at the limit itself (the left end of
 /// an interval, position 0) finds its right neighbour.
 static RIM_CIRCLE: [u32; RIM_STEPS + 2] = rim_circle_table();
-/// `√(1 − ξ²)` in Q30, rounded down, at `ξ = (j − 943)/1024` for knot `j`:
-/// from `−943/1024` to `944/1024`, both sides of 0, so that a `ξ` of
+/// `√(1 − ξ²)` in Q30, rounded down, at `ξ = (j − 983)/1024` for knot `j`:
+/// from `−983/1024` to `984/1024`, both sides of 0, so that a `ξ` of
 /// either sign up to the limit needs no `|ξ|` ([`signed_circle`]).
 static SIGNED_CIRCLE: [u32; SIGNED_KNOTS] = signed_circle_table();
 /// `√((64 + i)/256)` in Q30, rounded down.
@@ -46,15 +50,15 @@ const fn circle_table() -> [u32; CIRCLE_STEPS + 1] {
     table
 }
 
-/// Knots of [`SIGNED_CIRCLE`]: 943 intervals left of 0 and 944 right.
-const SIGNED_KNOTS: usize = 943 + 944 + 1;
+/// Knots of [`SIGNED_CIRCLE`]: 983 intervals left of 0 and 984 right.
+const SIGNED_KNOTS: usize = 2 * CIRCLE_KNOT + 2;
 
 const fn signed_circle_table() -> [u32; SIGNED_KNOTS] {
     let circle = circle_table();
     let mut table = [0; SIGNED_KNOTS];
     let mut j = 0;
     while j < SIGNED_KNOTS {
-        table[j] = circle[j.abs_diff(943)];
+        table[j] = circle[j.abs_diff(CIRCLE_KNOT)];
         j += 1;
     }
     table
@@ -64,8 +68,8 @@ const fn rim_circle_table() -> [u32; RIM_STEPS + 2] {
     let mut table = [0; RIM_STEPS + 2];
     let mut i = 0;
     while i <= RIM_STEPS + 1 {
-        // ξ = (943·8 + i)/8192 in Q30 is (7544 + i)·2¹⁷; 1 − ξ² in Q60.
-        let xi = ((943 * 8 + i) as u64) << 17;
+        // ξ = (983·8 + i)/8192 in Q30 is (7864 + i)·2¹⁷; 1 − ξ² in Q60.
+        let xi = ((CIRCLE_KNOT * 8 + i) as u64) << 17;
         table[i] = isqrt_u64((1 << 60) - xi * xi);
         i += 1;
     }
@@ -103,7 +107,7 @@ const fn recip_table() -> [u32; RECIP_STEPS + 1] {
 /// `|ξ|` up to which [`signed_circle`] is within its bound: beyond it the curve
 /// bends too fast for linear interpolation (its second derivative is
 /// `(1 − ξ²)^(−3/2)`), and the caller takes the exact root.
-pub(crate) const CIRCLE_LIMIT_Q30: u32 = 943 << 20; // ξ ≤ 0.9209
+pub(crate) const CIRCLE_LIMIT_Q30: u32 = (CIRCLE_KNOT as u32) << 20; // ξ ≤ 0.9600
 
 /// The falling curve `table` holds, at `offset` (knots `2^interval_bits`
 /// units of it apart): linear interpolation between the two knots around
@@ -118,8 +122,8 @@ fn falling(table: &[u32], offset: u32, interval_bits: u32) -> Option<u32> {
     Some(left - (((left - right) * frac) >> 10))
 }
 
-/// What [`signed_circle`] adds to `ξ` (Q30): `ξ = −943/1024` is 0.
-pub(crate) const SIGNED_BIAS_Q30: u32 = 943 << 20;
+/// What [`signed_circle`] adds to `ξ` (Q30): `ξ = −983/1024` is 0.
+pub(crate) const SIGNED_BIAS_Q30: u32 = CIRCLE_LIMIT_Q30;
 
 /// `ξ + `[`SIGNED_BIAS_Q30`] up to which [`signed_circle`] holds: `|ξ| ≤`
 /// [`CIRCLE_LIMIT_Q30`] is `ξ + bias` in `[0, 2·limit]`, one unsigned
@@ -131,17 +135,18 @@ pub(crate) const SIGNED_LIMIT_Q30: u32 = 2 * CIRCLE_LIMIT_Q30;
 /// [`SIGNED_LIMIT_Q30`]).
 ///
 /// Linear interpolation between knots `h = 1/1024` apart is within
-/// `h²/8 · max|f''| = h²/8 · (1 − 0.9219²)^(−3/2) < 2.1·10⁻⁶` of the
-/// curve (the last intervals used end at ±944/1024 = ±0.9219); the
+/// `h²/8 · max|f''| = h²/8 · (1 − 0.9610²)^(−3/2) < 5.7·10⁻⁶` of the
+/// curve (the last intervals used end at ±984/1024 = ±0.9610); the
 /// position within the interval is cut to 9 bits (`ξ` to 2⁻¹⁹), which adds
-/// at most the slope, `0.9219/√(1 − 0.9219²) < 2.4`, times 2⁻¹⁹: under
-/// 4.6·10⁻⁶. So within 6.7·10⁻⁶, plus two Q30 units of rounding.
+/// at most the slope, `0.9610/√(1 − 0.9610²) < 3.5`, times 2⁻¹⁹: under
+/// 6.7·10⁻⁶. So within 1.24·10⁻⁵, plus two Q30 units of rounding.
 ///
 /// The interpolation is signed (the curve rises left of 0): with
-/// `|right − left| < 2²²` up to the limit, a 9-bit position keeps their
-/// product inside an `i32` (10 bits, as for the falling rim tables, would
-/// not). Taking `ξ` biased, rather than `|ξ|`, saved about 4 instructions
-/// a sphere pixel on a M0.
+/// `|right − left| ≤ 3.5·2²⁰ < 2²²` up to the limit, a 9-bit position keeps
+/// their product inside an `i32` (10 bits, as for the falling rim tables,
+/// would not). Taking `ξ` biased, rather than `|ξ|`, saved about 4
+/// instructions a sphere pixel on a M0; the limit at 0.96 rather than 0.92
+/// sends three in four fewer pixels to the rim's out-of-line root.
 #[inline(always)]
 pub(crate) fn signed_circle(x_q30: u32) -> u32 {
     let index = (x_q30 >> 20) as usize;
@@ -332,12 +337,12 @@ mod tests {
         let step = 1 << 20;
         let left = |x: u32| signed_circle(SIGNED_BIAS_Q30 - x);
         let right = |x: u32| signed_circle(SIGNED_BIAS_Q30 + x);
-        check_circle(left, (0, CIRCLE_LIMIT_Q30, step), 6.7e-6);
-        check_circle(right, (0, CIRCLE_LIMIT_Q30, step), 6.7e-6);
+        check_circle(left, (0, CIRCLE_LIMIT_Q30, step), 1.24e-5);
+        check_circle(right, (0, CIRCLE_LIMIT_Q30, step), 1.24e-5);
         // The ends of its range are knots.
         let knots = circle_table();
-        assert_eq!(signed_circle(0), knots[943]);
-        assert_eq!(signed_circle(SIGNED_LIMIT_Q30), knots[943]);
+        assert_eq!(signed_circle(0), knots[983]);
+        assert_eq!(signed_circle(SIGNED_LIMIT_Q30), knots[983]);
         assert_eq!(signed_circle(SIGNED_BIAS_Q30), knots[0]);
     }
 

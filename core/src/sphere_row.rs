@@ -26,9 +26,9 @@
 //! against `n·L` of the exact forms at that pixel:
 //! - `g` and `A`: each within `(1 + n + n²/2)/2·2⁻³⁰` ([`Quad`]; 1.4·10⁻⁵
 //!   at `n = 240`); in `n·L` at most their sum, as `A ≥ 1`.
-//! - `ξ` within `(n + 2)·2⁻²⁸` (9·10⁻⁷ at `n = 240`). Where `|ξ| ≤ 0.92` the
-//!   root's slope is at most 2.4, so `√(1 − ξ²)` is within 2.2·10⁻⁶ of its
-//!   value plus the table's 6.7·10⁻⁶; from there to 0.995 the rim table is
+//! - `ξ` within `(n + 2)·2⁻²⁸` (9·10⁻⁷ at `n = 240`). Where `|ξ| ≤ 0.96` the
+//!   root's slope is at most 3.5, so `√(1 − ξ²)` is within 3.2·10⁻⁶ of its
+//!   value plus the table's 1.24·10⁻⁵; from there to 0.995 the rim table is
 //!   within 3.3·10⁻⁶, past that the rim's root within 1.6·10⁻⁵ relative,
 //!   but a root near 0 moves by up to `√(2·e_ξ)` (the
 //!   slope is unbounded at the silhouette): that is the pixels within about
@@ -36,12 +36,12 @@
 //! - The chord `k·√(1 − ξ²)`, one 32-bit product of both cut to Q15:
 //!   `|k| ≤ √(A_m·A) < 2` (`A_m`: `A` at `u = m`; at `u = m`, `k/A` is half
 //!   the central chord's component along `L`, over `r`), so within
-//!   `2·e_root + 2⁻¹⁵ + 2·2⁻¹⁵ + (n + 2)·2⁻²⁹`, about 1.1·10⁻⁴.
+//!   `2·e_root + 2⁻¹⁵ + 2·2⁻¹⁵ + (n + 2)·2⁻²⁹`, about 1.2·10⁻⁴.
 //! - The key: `A` cut to Q15 moves `num/A` by at most `|n·L|·2⁻¹⁵`, and
 //!   the floor to Q15 by under 2⁻¹⁵, so within 2·2⁻¹⁵, about 6.1·10⁻⁵
 //!   (a negative `n·L` becomes 0, which the shading's clamp does anyway).
 //!
-//! Away from the rim that is 2.0·10⁻⁴ in `n·L`. The shading scales it by
+//! Away from the rim that is 2.1·10⁻⁴ in `n·L`. The shading scales it by
 //! at most 255, and [`QuickShade`](crate::color) adds its own 0.01: each
 //! channel is within 0.07 of a step of the exact value before rounding, so
 //! no sphere pixel away from the rim can be more than one step off, and one
