@@ -58,9 +58,9 @@ fn div_by_u63(x: u128, d: u64, shift: u32) -> u64 {
     // The low `steps` bits of x, left-aligned: the next bit is the top one.
     let mut low = (x as u64) << ((64 - steps) % 64);
     // `low` shifts out the dividend's bits at the top as the quotient's
-    // come in at the bottom: after `steps` steps it is the quotient. A
-    // doubling is an add and an add-with-carry on a M0 (a shift of a `u64`
-    // is three instructions a word), and the compare is the subtraction.
+    // come in at the bottom: after `steps` steps it is the quotient, which
+    // so needs no register of its own (that, not the form of the shifts,
+    // is what it saved on a M0), and the compare is the subtraction.
     for _ in 0..steps {
         rest = rest.wrapping_add(rest) | low >> 63;
         low = low.wrapping_add(low);

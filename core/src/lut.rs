@@ -302,7 +302,7 @@ pub(crate) fn recip_u64(d: u64) -> u64 {
 mod tests {
     use super::{
         circle_table, mul_hi_pieces, recip, recip_near, recip_u64, rim, rim_circle, signed_circle,
-        CIRCLE_LIMIT_Q30, RIM_LIMIT_Q30, SIGNED_BIAS_Q30, SIGNED_LIMIT_Q30,
+        CIRCLE_KNOT, CIRCLE_LIMIT_Q30, RIM_LIMIT_Q30, SIGNED_BIAS_Q30, SIGNED_LIMIT_Q30,
     };
     use crate::xorshift::{xorshift32, xorshift64};
 
@@ -341,8 +341,8 @@ mod tests {
         check_circle(right, (0, CIRCLE_LIMIT_Q30, step), 1.24e-5);
         // The ends of its range are knots.
         let knots = circle_table();
-        assert_eq!(signed_circle(0), knots[983]);
-        assert_eq!(signed_circle(SIGNED_LIMIT_Q30), knots[983]);
+        assert_eq!(signed_circle(0), knots[CIRCLE_KNOT]);
+        assert_eq!(signed_circle(SIGNED_LIMIT_Q30), knots[CIRCLE_KNOT]);
         assert_eq!(signed_circle(SIGNED_BIAS_Q30), knots[0]);
     }
 

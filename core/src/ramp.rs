@@ -64,8 +64,8 @@ impl<T: Copy> Steps<T> {
     /// in bounds.
     ///
     /// Each step up or down tests one start (the one it moves past), so a
-    /// change of colour costs one comparison more than none: a third of
-    /// `table`'s sphere pixels change step.
+    /// change of colour costs one comparison more than none: over a third
+    /// of `table`'s sphere pixels change step.
     #[inline(always)]
     pub fn find(&self, at: &mut usize, reaches: impl Fn(T) -> bool) -> u16 {
         const MASK: usize = RAMP_LEN - 1;

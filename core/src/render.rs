@@ -192,8 +192,8 @@ impl<const N: usize> Renderer<N> {
                 _ => false,
             };
             // A row of sky alone is one colour: the display fills it, and
-            // the line buffer is not written (about 420 instructions a row
-            // on a M0, for a third of `table`'s rows).
+            // the line buffer is not written (about 400 instructions a row
+            // on a M0, for 54 of `table`'s 240 rows).
             if let (true, true, Some(sky)) = (fast_row, plain, walk.sky_only()) {
                 let area = Rectangle::new(Point::new(0, row as i32), Size::new(size.width, 1));
                 display.fill_solid(&area, colour(sky, 0, row))?;
