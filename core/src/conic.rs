@@ -16,8 +16,8 @@
 use crate::div::div_u128_to_u64;
 use crate::lut::{mul_hi, recip, rim};
 use crate::wide::{
-    bit_length_u128, mul_i128_i64_q32, mul_i128_u32, mul_i64_i32, mul_i64_wide, mul_q32,
-    mul_u32_wide,
+    bit_length_u128, bit_length_u64, mul_i128_i64_q32, mul_i128_u32, mul_i64_i32, mul_i64_wide,
+    mul_q32, mul_u32_wide,
 };
 
 /// A linear form `c + u·du + v·dv` over the pixel grid, Q32.
@@ -335,16 +335,35 @@ impl SpanRows {
 /// root in this file). A 64-bit digit-by-digit root costs some 900
 /// instructions on a Cortex-M0; this about 100.
 fn root_q64(x: u128) -> Option<i64> {
-    if x == 0 {
-        return Some(0);
-    }
-    let bits = bit_length_u128(x);
     // An even t with 2^(t−2) ≤ x < 2^t: m = x·2^(62−t) is in [2⁶⁰, 2⁶²).
-    let t = bits + (bits & 1);
-    let m = if t <= 62 {
-        (x << (62 - t)) as u64
+    // By 64-bit halves: a `u128` shift by a variable is a long library
+    // routine on a M0, and ρ² on a frame is in [2⁶⁴, 2⁹⁶) (ρ from 1 to
+    // 2¹⁶ in Q32), where only the high half's length is needed.
+    let (high, low) = ((x >> 64) as u64, x as u64);
+    let (t, m) = if high == 0 {
+        if low == 0 {
+            return Some(0);
+        }
+        let bits = bit_length_u64(low);
+        let t = bits + (bits & 1); // at most 64
+        (
+            t,
+            if t <= 62 {
+                low << (62 - t)
+            } else {
+                low >> (t - 62)
+            },
+        )
     } else {
-        (x >> (t - 62)) as u64
+        let bits = 64 + bit_length_u64(high);
+        let t = bits + (bits & 1); // 66 to 128
+        let shift = t - 62; // 4 to 66
+        let m = if shift < 64 {
+            (high << (64 - shift)) | (low >> shift)
+        } else {
+            high >> (shift - 64)
+        };
+        (t, m)
     };
     let r0 = rim((m >> 32) as u32); // √(m/2⁶²) in Q30, in [2²⁹, 2³⁰]
 
@@ -353,15 +372,15 @@ fn root_q64(x: u128) -> Option<i64> {
     let diff = (m >> 2) as i64 - mul_u32_wide(r0, r0) as i64;
     let inv = recip(r0 << 1); // 1/(2·r0), Q31
     let correction = mul_hi((diff >> 16) as i32, inv) >> 13; // Q43 → Q30
-    let r1 = (r0 as i64 + correction as i64) as u64;
-    // √x = √m·2^((t−62)/2) and √m = r1·2 (Q30 of √(m/2⁶²) times 2³¹).
-    let exponent = (t as i32 - 62) / 2 + 1;
-    let root = if exponent >= 0 {
-        (r1 as u128) << exponent
-    } else {
-        (r1 >> (-exponent) as u32) as u128
-    };
-    i64::try_from(root).ok()
+    let r1 = (r0 as i64 + correction as i64) as u64; // under 2³¹
+                                                     // √x = √m·2^((t−62)/2) and √m = r1·2 (Q30 of √(m/2⁶²) times 2³¹).
+    let exponent = (t as i32 - 62) / 2 + 1; // −30 to 34
+    match exponent {
+        // r1·2³¹ is under 2⁶²: no check.
+        0..=31 => Some((r1 << exponent) as i64),
+        32.. => i64::try_from((r1 as u128) << exponent).ok(),
+        _ => Some((r1 >> (-exponent) as u32) as i64),
+    }
 }
 
 #[cfg(test)]

@@ -48,6 +48,7 @@ pub mod plane;
 mod ramp;
 mod real;
 mod render;
+mod row_axis;
 #[cfg(feature = "f32")]
 pub mod scan_f32;
 mod scanline;

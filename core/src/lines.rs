@@ -39,14 +39,14 @@ pub(crate) struct AxisRun {
 }
 
 impl AxisRun {
-    /// A coordinate `x` (Q32) that does not change along the row, on a
-    /// table of half extent `half` (Q32), for a row `width` pixels wide.
-    pub fn constant(x: i64, half: i64, width: u32) -> Self {
-        let inside = -half <= x && x <= half;
+    /// A coordinate that does not change along the row, of cell parity
+    /// `parity`, on the table or not (`inside`), for a row `width` pixels
+    /// wide.
+    pub fn constant(parity: u32, inside: bool, width: u32) -> Self {
         Self {
             enter: 0,
             exit: if inside { width } else { 0 },
-            parity: ((x >> 32) & 1) as u32,
+            parity,
             next_col: u32::MAX,
             ..Self::default()
         }
@@ -297,14 +297,11 @@ mod tests {
     /// A constant coordinate: one cell for the row, on the table or not.
     #[test]
     fn constant_is_one_cell() {
-        let half = 10 << 32;
-        let run = AxisRun::constant(-(3 << 32) - 5, half, 240);
+        let run = AxisRun::constant(1, true, 240);
         assert_eq!(
             (run.enter, run.exit, run.parity, run.next_col),
-            (0, 240, 0, u32::MAX)
+            (0, 240, 1, u32::MAX)
         );
-        let off = AxisRun::constant(half + 1, half, 240);
-        assert_eq!(off.exit, 0);
-        assert_eq!(AxisRun::constant(half, half, 240).exit, 240);
+        assert_eq!(AxisRun::constant(0, false, 240).exit, 0);
     }
 }

@@ -17,6 +17,7 @@ use crate::conic::{Conic, Lin, Overflow, RowSpan, SpanRows, Spans};
 use crate::exact::ExactRenderer;
 use crate::isqrt::isqrt_u128_top;
 use crate::ramp::{is_rgb565, Ramp565};
+use crate::row_axis::CellForm;
 use crate::scanline::{coverage, fill_run, send_row};
 use crate::sky::SkyRows;
 use crate::sphere_row::{skip_row, PolyRows, SphereForms, SphereStep};
@@ -368,8 +369,13 @@ impl<const N: usize> Fast<N> {
                 );
                 // Lines forms where they apply; one that does not fit the
                 // formats sends the frame to the exact path.
+                let height = exact.size.height;
                 let lines = |dir: &Lin, eye: i64| match w.u == 0 && dir.u != 0 {
-                    true => LinesForm::new(&w, dir, offset, eye, half, exact.size.height).map(Some),
+                    true => LinesForm::new(&w, dir, offset, eye, half, height).map(Some),
+                    false => Some(None),
+                };
+                let cells = |dir: &Lin, eye: i64| match w.u == 0 && dir.u == 0 && offset != 0 {
+                    true => CellForm::new(&w, dir, offset, eye, half, height).map(Some),
                     false => Some(None),
                 };
                 Some(TableForms {
@@ -379,6 +385,7 @@ impl<const N: usize> Fast<N> {
                     dir: (d[0], d[2]),
                     w,
                     lines: (lines(&d[0], eye.0)?, lines(&d[2], eye.1)?),
+                    cells: (cells(&d[0], eye.0)?, cells(&d[2], eye.1)?),
                     colours: [
                         [shade(&table.even, false), shade(&table.even, true)],
                         [shade(&table.odd, false), shade(&table.odd, true)],

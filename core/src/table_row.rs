@@ -10,6 +10,7 @@
 use crate::checker::{Axis, AxisMap};
 use crate::conic::{first_col_at, last_col_at, ratio_q32, Lin};
 use crate::lines::AxisRun;
+use crate::row_axis::{CellForm, CellRow};
 use crate::wide::{mul_i64_i32, mul_q32};
 use embedded_graphics_core::pixelcolor::Rgb888;
 
@@ -131,6 +132,9 @@ pub(crate) struct TableForms {
     /// Per axis, without roll and where the coordinate varies along the
     /// rows, its crossings ([`LinesForm`]).
     pub lines: (Option<LinesForm>, Option<LinesForm>),
+    /// Per axis, without roll and where the coordinate is constant along
+    /// each row, its cell walked down the rows ([`CellForm`]).
+    pub cells: (Option<CellForm>, Option<CellForm>),
     /// `[even, odd][shadowed, lit]`.
     pub colours: [[Rgb888; 2]; 2],
 }
@@ -166,9 +170,10 @@ pub(crate) struct TableRow {
     /// Each axis's lines form at the last row it was taken for, to step
     /// to the next row by subtractions ([`LinesForm::at`]).
     lines: [Option<LinesRow>; 2],
-    /// `w` and each axis's `D_row` at the last row they were taken for
-    /// ([`lin_at`]).
-    rows: [Option<(i32, i64)>; 3],
+    /// Each constant axis's cell walk at the last row it was taken for.
+    cells: [Option<CellRow>; 2],
+    /// `w` at the last row it was taken for ([`lin_at`]).
+    row_w: Option<(i32, i64)>,
 }
 
 /// `lin`'s value at `u = 0` on row `v` (that of [`Lin::row`]): from
@@ -198,7 +203,8 @@ impl TableRow {
             mobius: None,
             colours: table.colours,
             lines: [None; 2],
-            rows: [None; 3],
+            cells: [None; 2],
+            row_w: None,
         };
         row.update(table, v)?;
         Some(row)
@@ -207,8 +213,7 @@ impl TableRow {
     /// This row `v`'s region and axes, in place.
     pub fn update(&mut self, table: &TableForms, v: i32) -> Option<()> {
         let width = self.width;
-        let [row_w, row_x, row_z] = &mut self.rows;
-        let w = (lin_at(&table.w, v, row_w)?, table.w.u);
+        let w = (lin_at(&table.w, v, &mut self.row_w)?, table.w.u);
         // The plane is hit with 0 < t = offset/w ≤ T_MAX where
         // sign(offset)·w ≥ |offset|/T_MAX (rounded up).
         let floor = (table.offset.unsigned_abs() as i64 + 8191) >> 13;
@@ -244,27 +249,25 @@ impl TableRow {
         if w.1 == 0 {
             // Without roll (w constant along the row) x(u) is linear: its
             // crossings come from the per-frame lines form, or, where it
-            // does not vary along the row, its one value from the row's
-            // depth t = offset/w.
-            let run = |dir: &Lin,
-                       eye: i64,
-                       lines: &Option<LinesForm>,
+            // does not vary along the row, its cell from the cell walk
+            // down the rows.
+            let run = |lines: &Option<LinesForm>,
+                       cells: &Option<CellForm>,
                        last: &mut Option<LinesRow>,
-                       last_row: &mut Option<(i32, i64)>| {
+                       last_cell: &mut Option<CellRow>| {
                 if let Some(lines) = lines {
                     let row = lines.at(v, *last);
                     *last = Some(row);
                     return AxisRun::lines(&row, width);
                 }
-                let d_row = lin_at(dir, v, last_row)?;
-                let t = depth(table.offset, w.0)?;
-                let x = eye.checked_add(mul_q32(t, d_row)?)?;
-                Some(AxisRun::constant(x, half, width))
+                cells.as_ref()?.step(v, last_cell)?;
+                let row = last_cell.as_ref()?;
+                Some(AxisRun::constant(row.parity(), row.inside(), width))
             };
-            let [last_x, last_z] = &mut self.lines;
+            let ([last_x, last_z], [cell_x, cell_z]) = (&mut self.lines, &mut self.cells);
             let runs = &mut self.runs;
-            runs.x = run(&table.dir.0, table.eye.0, &table.lines.0, last_x, row_x)?;
-            runs.z = run(&table.dir.1, table.eye.1, &table.lines.1, last_z, row_z)?;
+            runs.x = run(&table.lines.0, &table.cells.0, last_x, cell_x)?;
+            runs.z = run(&table.lines.1, &table.cells.1, last_z, cell_z)?;
             let lo = first.max(runs.x.enter).max(runs.z.enter);
             let hi = end.min(runs.x.exit).min(runs.z.exit);
             if lo < hi {
@@ -343,23 +346,5 @@ impl TableRow {
             return (None, end);
         }
         (Some(((x.floor as i64 + z.floor as i64) & 1) as usize), end)
-    }
-}
-
-/// `t = offset/w` (both Q32, of one sign: a row of the table region), Q32,
-/// with `2⁶²/|w|` from [`lut::recip_u64`](crate::lut) (within 2⁻³⁰
-/// relative): `t` within `t·2⁻³⁰` and a unit (the row's depth, for its table
-/// coordinates).
-fn depth(offset: i64, w: i64) -> Option<i64> {
-    let magnitude = w.unsigned_abs();
-    if magnitude == 0 || (offset < 0) != (w < 0) {
-        return None;
-    }
-    let inv = crate::lut::recip_u64(magnitude); // 2³⁰/w, Q32
-
-    // ⌊4·|offset|·inv/2³²⌋ = ⌊|offset|·inv/2³⁰⌋, while both fit an i64.
-    match (offset.unsigned_abs().checked_mul(4), i64::try_from(inv)) {
-        (Some(scaled), Ok(inv)) if scaled <= i64::MAX as u64 => mul_q32(scaled as i64, inv),
-        _ => i64::try_from((offset.unsigned_abs() as u128 * inv as u128) >> 30).ok(),
     }
 }
