@@ -451,25 +451,25 @@ impl<const N: usize> Fast<N> {
         let size = exact.size;
         let v = size.height as i32 - 2 * row as i32 - 1;
         walk.sky = steppers.sky.next();
-        // Step every conic to the next row, whatever happens to this one.
-        let mut silhouette_spans = [Ok(None); N];
-        for (span, stepper) in silhouette_spans.iter_mut().zip(&mut steppers.silhouettes) {
-            *span = stepper.as_mut().map_err(|e| *e).and_then(SpanRows::next);
-        }
-        let mut shadow_spans = [Ok(None); N];
-        for (span, stepper) in shadow_spans.iter_mut().zip(&mut steppers.shadows) {
-            *span = stepper.as_mut().map_err(|e| *e).and_then(SpanRows::next);
-        }
+        // Every conic steps to the next row, whatever happens to this one
+        // (each sphere index is in `order` once): a failed one sends the
+        // row to the exact path only after all have stepped.
         let mut failed = false;
         for (slot, &index) in walk.spheres.iter_mut().zip(&self.order) {
             *slot = None;
-            let Some(Some(silhouette)) = self.silhouettes.get(index) else {
+            let (Some(Some(silhouette)), Some(Ok(stepper)), Some(polys)) = (
+                self.silhouettes.get(index),
+                steppers.silhouettes.get_mut(index),
+                steppers.polys.get_mut(index),
+            ) else {
+                // A sphere not in view, or whose rows could not be set up
+                // (then every row is traced per pixel).
+                failed |= matches!(self.silhouettes.get(index), Some(Some(_)));
                 continue;
             };
-            let polys = &mut steppers.polys[index];
             // A span that could not be stepped: this row is traced per
             // pixel, but the forms still step (rows below need them).
-            match silhouette_spans[index] {
+            match stepper.next() {
                 Ok(Some(span)) => {
                     *slot = sphere_row(index, &silhouette.forms, polys, span, (v, size.width));
                 }
@@ -480,14 +480,14 @@ impl<const N: usize> Fast<N> {
                 }
             }
         }
-        if failed {
-            return None;
-        }
         // The row's shadow spans, the empty ones left out.
         walk.shadow_count = 0;
-        for (shadow, span) in self.shadows.iter().zip(shadow_spans) {
-            if shadow.is_some() {
-                if let Some(span) = span.ok()? {
+        for (shadow, stepper) in self.shadows.iter().zip(&mut steppers.shadows) {
+            if shadow.is_none() {
+                continue;
+            }
+            match stepper.as_mut().map_err(|e| *e).and_then(SpanRows::next) {
+                Ok(Some(span)) => {
                     let cols = span.cols(size.width, 0);
                     if let (true, Some(slot)) =
                         (cols.0 < cols.1, walk.shadows.get_mut(walk.shadow_count))
@@ -496,7 +496,12 @@ impl<const N: usize> Fast<N> {
                         walk.shadow_count += 1;
                     }
                 }
+                Ok(None) => {}
+                Err(_) => failed = true,
             }
+        }
+        if failed {
+            return None;
         }
         match (&self.table, &mut walk.table) {
             (Some(forms), Some(table)) => table.update(forms, v)?,
