@@ -169,6 +169,9 @@ pub(crate) struct RowSpan {
     pub m: i64,
     /// `ρ`, Q32, rounded down.
     pub rho: i64,
+    /// What [`RowSpan::inv`] needs of the root: `r1` and `1/(2·r0)` (Q30
+    /// and Q31, see [`root_q64`]) and the exponent, `ρ = r1·2^exponent`.
+    root: (u32, u32, i32),
 }
 
 impl Spans {
@@ -272,10 +275,8 @@ impl SpanRows {
             self.quiet = self.quiet_rows();
             return Ok(None);
         }
-        Ok(Some(RowSpan {
-            m,
-            rho: root_q64(rho_sq as u128).ok_or(Overflow)?,
-        }))
+        let (rho, root) = root_q64(rho_sq as u128).ok_or(Overflow)?;
+        Ok(Some(RowSpan { m, rho, root }))
     }
 }
 
@@ -334,7 +335,7 @@ impl SpanRows {
 /// squares the error: within about 10⁻⁹ relative (tested against the exact
 /// root in this file). A 64-bit digit-by-digit root costs some 900
 /// instructions on a Cortex-M0; this about 100.
-fn root_q64(x: u128) -> Option<i64> {
+fn root_q64(x: u128) -> Option<(i64, (u32, u32, i32))> {
     // An even t with 2^(t−2) ≤ x < 2^t: m = x·2^(62−t) is in [2⁶⁰, 2⁶²).
     // By 64-bit halves: a `u128` shift by a variable is a long library
     // routine on a M0, and ρ² on a frame is in [2⁶⁴, 2⁹⁶) (ρ from 1 to
@@ -342,7 +343,7 @@ fn root_q64(x: u128) -> Option<i64> {
     let (high, low) = ((x >> 64) as u64, x as u64);
     let (t, m) = if high == 0 {
         if low == 0 {
-            return Some(0);
+            return Some((0, (0, 0, 0)));
         }
         let bits = bit_length_u64(low);
         let t = bits + (bits & 1); // at most 64
@@ -375,17 +376,18 @@ fn root_q64(x: u128) -> Option<i64> {
     let r1 = (r0 as i64 + correction as i64) as u64; // under 2³¹
                                                      // √x = √m·2^((t−62)/2) and √m = r1·2 (Q30 of √(m/2⁶²) times 2³¹).
     let exponent = (t as i32 - 62) / 2 + 1; // −30 to 34
-    match exponent {
+    let root = match exponent {
         // r1·2³¹ is under 2⁶²: no check.
-        0..=31 => Some((r1 << exponent) as i64),
-        32.. => i64::try_from((r1 as u128) << exponent).ok(),
-        _ => Some((r1 >> (-exponent) as u32) as i64),
-    }
+        0..=31 => (r1 << exponent) as i64,
+        32.. => i64::try_from((r1 as u128) << exponent).ok()?,
+        _ => (r1 >> (-exponent) as u32) as i64,
+    };
+    Some((root, (r1 as u32, inv, exponent)))
 }
 
 #[cfg(test)]
 mod tests {
-    use super::{root_q64, SpanRows};
+    use super::{root_q64, RowSpan, SpanRows};
     use crate::xorshift::xorshift64;
 
     /// Rows passed over as quiet and caught up give what stepping every
@@ -430,21 +432,44 @@ mod tests {
 
     #[test]
     fn root_q64_is_within_its_bound() {
+        let mut worst: f64 = 0.0;
         let mut x: u128 = 1;
         let mut random = xorshift64(0x9E37_79B9_7F4A_7C15);
         while x < 1 << 126 {
             for _ in 0..64 {
                 let value = x + (random() as u128 % x.max(1));
                 let exact = (value as f64).sqrt();
-                let root = root_q64(value).unwrap() as f64;
+                let (root, parts) = root_q64(value).unwrap();
+                let span = RowSpan {
+                    m: 0,
+                    rho: root,
+                    root: parts,
+                };
+                let root = root as f64;
                 // About 10⁻⁹ relative, plus one unit for the rounding.
                 assert!(
                     (root - exact).abs() <= exact * 2e-9 + 1.0,
                     "{value}: {root} vs {exact}"
                 );
+                // 2⁶²/ρ within 2⁻³⁰ relative and two units, from 2³¹ on.
+                if root >= (1u64 << 31) as f64 {
+                    let expected = (1u128 << 62) as f64 / root;
+                    let inv = span.inv().unwrap() as f64;
+                    let error = (inv - expected).abs();
+                    assert!(
+                        error <= expected / (1u64 << 30) as f64 + 2.0,
+                        "{value}: {inv} vs {expected}"
+                    );
+                    worst = worst.max(error / expected);
+                } else {
+                    assert_eq!(span.inv(), None);
+                }
             }
             x <<= 1;
         }
+        // The reciprocal comes near its bound (3.3·10⁻¹⁰ from the tables,
+        // against 9.3·10⁻¹⁰): a weaker step would show.
+        assert!(worst > 1e-10, "worst {worst}");
     }
 }
 
@@ -453,6 +478,30 @@ mod tests {
 pub(crate) struct Overflow;
 
 impl RowSpan {
+    /// `2⁶²/ρ` (`2³⁰/ρ` in Q32) within `2⁻³⁰` relative and two units, for
+    /// `ρ ≥ 2³¹` (a half; `None` below): from the root's own `1/(2·r0)`
+    /// (within 1.2·10⁻⁶ of it, so within 1.8·10⁻⁵ of `1/(2·r1)`) by one
+    /// Newton step for `1/r1`, which squares that to 3.3·10⁻¹⁰ (tested).
+    /// A reciprocal of `ρ` from scratch (the table after normalising `ρ`
+    /// again, then the same step) cost some 160 instructions a row on a
+    /// M0; this about 80.
+    pub fn inv(&self) -> Option<u64> {
+        let (r1, y0, exponent) = self.root;
+        // ρ ≥ 2³¹ exactly where exponent ≥ 2 (t ≥ 64), and is then
+        // r1·2^exponent exactly: 2⁶²/ρ = (2⁶⁰/r1)·2^(2 − exponent).
+        if exponent < 2 {
+            return None;
+        }
+        // y1 = y0·(2 − m·y0) for m = 2·r1 in Q30 (in [1, 2]) and y0 = 1/m
+        // in Q31: m·y0 is Q61, within 2⁴⁶ of 2⁶¹.
+        let error = (1i64 << 61) - mul_u32_wide(r1 << 1, y0) as i64;
+        let small = error >> 20; // under 2²⁶ in size
+        let magnitude = mul_u32_wide(small.unsigned_abs() as u32, y0) as i64;
+        let step = if small < 0 { -magnitude } else { magnitude };
+        let y1 = (y0 as i64 + (step >> 41)) as u64; // 2⁶⁰/r1, about 2³¹ at most
+        Some(y1 >> (exponent - 2) as u32) // a shift of 0 to 32
+    }
+
     /// The columns whose `u = 2·col + 1 − width` lies in `[m − ρ − 2·pad,
     /// m + ρ + 2·pad]`, clipped to the row: `pad` pixels of margin each side.
     pub fn cols(&self, width: u32, pad: i64) -> (u32, u32) {

@@ -9,7 +9,6 @@
 //! midpoint and random points between.
 
 use crate::isqrt::isqrt_u64;
-use crate::wide::{bit_length_u64, mul_u32_wide};
 
 /// Intervals of the circle table on `ξ ∈ [0, 1]`.
 const CIRCLE_STEPS: usize = 1024;
@@ -263,45 +262,10 @@ pub(crate) fn mul_hi_pieces(a: i32, b: u32) -> i32 {
         .wrapping_add(carry as i32)
 }
 
-/// `2⁶²/d` for `d ≥ 1`, within 2⁻³⁰ relative (plus two units): [`recip`]'s table for
-/// the top bits of `d`, then one Newton step. A 64-bit division is a
-/// library loop of some 500 instructions on a Cortex-M0; this is about 60.
-/// (Tested against the exact quotient in `fixray`'s unit tests.)
-pub(crate) fn recip_u64(d: u64) -> u64 {
-    if d == 0 {
-        return u64::MAX;
-    }
-    let zeros = 64 - bit_length_u64(d);
-    // m = (d << zeros)/2⁶³ in [1, 2), its top word m31 in Q31 (by 32-bit
-    // shifts: a 64-bit shift by a variable is a library call on a M0).
-    let (high, low) = ((d >> 32) as u32, d as u32);
-    let m31 = match zeros {
-        0 => high,
-        1..=31 => high << zeros | low >> (32 - zeros),
-        _ => low << (zeros - 32),
-    };
-    let y0 = recip(m31 >> 1); // 1/m in Q31, within 1.2·10⁻⁶
-
-    // y1 = y0·(2 − m·y0): m·y0 is Q62, within 2⁴³ of 2⁶².
-    let error = (1u64 << 62).wrapping_sub(mul_u32_wide(m31, y0)) as i64;
-    // |error| < 2⁴³, so error >> 20 is under 2²³: a 32×32 product.
-    let small = error >> 20;
-    let magnitude = mul_u32_wide(small.unsigned_abs() as u32, y0) as i64;
-    let correction = if small < 0 { -magnitude } else { magnitude };
-    // y0 ≤ 2³¹ and the correction is far smaller: y1 < 2³².
-    let y1 = (y0 as i64 + (correction >> 42)) as u32;
-    // 2⁶²/d = (1/m)·2^(zeros − 1) = ⌊y1·2^(zeros − 32)⌋, under 2⁶³.
-    match zeros {
-        0 => 0,
-        1..=31 => (y1 >> (32 - zeros)) as u64,
-        _ => (y1 as u64) << (zeros - 32),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::{
-        circle_table, mul_hi_pieces, recip, recip_near, recip_u64, rim, rim_circle, signed_circle,
+        circle_table, mul_hi_pieces, recip, recip_near, rim, rim_circle, signed_circle,
         CIRCLE_KNOT, CIRCLE_LIMIT_Q30, RIM_LIMIT_Q30, SIGNED_BIAS_Q30, SIGNED_LIMIT_Q30,
     };
     use crate::xorshift::{xorshift32, xorshift64};
@@ -384,24 +348,6 @@ mod tests {
             assert_eq!(recip_near(a), 1 << 31);
             let a = a.max(0) as u32;
             assert!(recip(a).abs_diff(1 << 31) <= 1);
-        }
-    }
-
-    #[test]
-    fn recip_u64_is_within_its_bound() {
-        let mut random = xorshift64(0x2545_F491_4F6C_DD1D);
-        for bits in 0..64 {
-            for _ in 0..64 {
-                let seed = random();
-                let d = (1u64 << bits) | (seed >> (63 - bits));
-                let exact = (1u128 << 62) / d as u128;
-                let got = recip_u64(d) as u128;
-                let error = exact.abs_diff(got) as f64;
-                assert!(
-                    error <= exact as f64 * 2f64.powi(-30) + 2.0,
-                    "{d}: {got} vs {exact}"
-                );
-            }
         }
     }
 

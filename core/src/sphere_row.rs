@@ -55,8 +55,7 @@
 
 use crate::conic::{Conic, Lin, Overflow, RowSpan};
 use crate::lut::{
-    mul_hi, recip_u64, rim, rim_circle, signed_circle, RIM_LIMIT_Q30, SIGNED_BIAS_Q30,
-    SIGNED_LIMIT_Q30,
+    mul_hi, rim, rim_circle, signed_circle, RIM_LIMIT_Q30, SIGNED_BIAS_Q30, SIGNED_LIMIT_Q30,
 };
 use crate::ramp::key;
 use crate::wide::{mul_i64_i32, mul_q32, mul_u32_wide, mul_wrapping};
@@ -408,7 +407,7 @@ impl SphereStep {
         }
         // 2³⁰/ρ (ρ ≥ 2⁻¹ so it is at most 2³¹), within 2⁻³⁰ relative:
         // then dξ = 2/ρ is 2²⁹/ρ in Q28, and ξ = (u − m)/ρ.
-        let inv = recip_u64(span.rho as u64);
+        let inv = span.inv()?;
         let d_xi = i32::try_from(inv >> 1).ok()?;
         let offset = ((u as i64) << 32).checked_sub(span.m)?;
         // inv ≤ 2³¹ (ρ ≥ 2³¹ in Q32), so it is an i64; ⌊⌊x/2³²⌋/4⌋ = ⌊x/2³⁴⌋.
