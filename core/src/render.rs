@@ -304,6 +304,7 @@ impl<const N: usize> Fast<N> {
                     a,
                     d_l,
                     sigma_over_r,
+                    seconds: PolyRows::second_q30(&g).zip(PolyRows::second_q30(&a)),
                 },
                 colour: QuickShade::new(albedo, ambient),
             });
@@ -471,7 +472,14 @@ impl<const N: usize> Fast<N> {
             // pixel, but the forms still step (rows below need them).
             match stepper.next() {
                 Ok(Some(span)) => {
-                    *slot = sphere_row(index, &silhouette.forms, polys, span, (v, size.width));
+                    sphere_row(
+                        slot,
+                        index,
+                        &silhouette.forms,
+                        polys,
+                        &span,
+                        (v, size.width),
+                    );
                 }
                 Ok(None) => skip_row(polys),
                 Err(_) => {
@@ -512,15 +520,29 @@ impl<const N: usize> Fast<N> {
     }
 }
 
-/// A sphere's state on row `v` from its span there; steps `polys` to the
-/// next row. Out of line: inlined, its state crowded the registers of the
-/// row's other set-up.
+/// A sphere's state on row `v` from its span there, into `slot` (left
+/// `None` where no pixel of the row is inside); steps `polys` to the next
+/// row. Out of line: inlined, its state crowded the registers of the row's
+/// other set-up. (Written in place: a returned `SphereRow` was copied.)
 #[inline(never)]
 fn sphere_row(
+    slot: &mut Option<SphereRow>,
     index: usize,
     forms: &SphereForms,
     polys: &mut (PolyRows, PolyRows),
-    span: RowSpan,
+    span: &RowSpan,
+    (v, width): (i32, u32),
+) {
+    *slot = sphere_row_state(index, forms, polys, span, (v, width));
+}
+
+/// [`sphere_row`]'s state.
+#[inline(always)]
+fn sphere_row_state(
+    index: usize,
+    forms: &SphereForms,
+    polys: &mut (PolyRows, PolyRows),
+    span: &RowSpan,
     (v, width): (i32, u32),
 ) -> Option<SphereRow> {
     let (first, end) = span.cols(width, 1);
@@ -539,7 +561,7 @@ fn sphere_row(
         end,
         step: Err(Overflow),
     };
-    let Ok(found) = SphereStep::new(forms, polys, &span, at) else {
+    let Ok(found) = SphereStep::new(forms, polys, span, at) else {
         return Some(padded);
     };
     let (step, lo, hi) = found?;

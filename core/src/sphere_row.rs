@@ -71,6 +71,9 @@ pub(crate) struct SphereForms {
     pub d_l: Lin,
     /// `σ/r`, with `σ = √|uu|` of the discriminant, Q32.
     pub sigma_over_r: i64,
+    /// The second differences of `g` and `A` along a row, Q30
+    /// ([`PolyRows::second_q30`]); `None`: outside the pixel loop's format.
+    pub seconds: Option<(i32, i32)>,
 }
 
 /// [`SIGNED_BIAS_Q30`] in Q28: what [`SphereStep`] keeps added to `ξ`.
@@ -111,15 +114,15 @@ pub(crate) struct Quad {
 }
 
 impl Quad {
-    /// From the value and differences in Q57, for `pixels` steps.
+    /// From the value and first difference in Q57 and the second in Q30
+    /// (a form's, [`PolyRows::second_q30`], once a frame), for `pixels`
+    /// steps.
     #[inline(always)]
-    fn new(value: i64, first: i64, second: i64, pixels: u32) -> Option<Self> {
-        // Q57 to the nearest Q30.
-        let narrow = |x: i64| i32::try_from(x.checked_add(1 << 26)? >> 27).ok();
+    fn new(value: i64, first: i64, second: i32, pixels: u32) -> Option<Self> {
         let quad = Self {
             value: narrow(value)?,
             first: narrow(first)?,
-            second: narrow(second)?,
+            second,
         };
         // The first difference the steps reach, `first + k·second` for k up
         // to `pixels`, must not wrap: it is linear in k, so its ends decide.
@@ -157,6 +160,12 @@ impl Quad {
         self.first = self.first.wrapping_add(self.second);
         value
     }
+}
+
+/// Q57 to the nearest Q30, if it fits an `i32`.
+#[inline(always)]
+fn narrow(x: i64) -> Option<i32> {
+    i32::try_from(x.checked_add(1 << 26)? >> 27).ok()
 }
 
 /// A sphere's two [`PolyRows`], `g` and `A`, step over a row that misses
@@ -229,6 +238,14 @@ impl PolyRows {
             && form.uu.unsigned_abs() >> 7 < 1 << 59
     }
 
+    /// The second difference along a row (steps of 2 in `u`) that the
+    /// walk of `form` gives each row, `8·uu` in Q57, to the nearest Q30
+    /// (`None` if that does not fit an `i32`): the same on every row, so
+    /// narrowed once a frame.
+    pub fn second_q30(form: &Conic) -> Option<i32> {
+        narrow((form.uu.wrapping_mul(8) >> 7) as i64)
+    }
+
     /// At pixel coordinate `u0` of row coordinate `v0`, for a form that
     /// [`fits`](Self::fits).
     pub fn new(form: &Conic, (u0, v0): (i32, i32)) -> Self {
@@ -249,15 +266,15 @@ impl PolyRows {
         }
     }
 
-    /// This row's value, first and second difference (steps of 2 in `u`)
-    /// at `u0` (Q57, modulo 2⁶⁴), then a step to the next row. `u0` is a
+    /// This row's value and first difference (a step of 2 in `u`) at `u0`
+    /// (Q57, modulo 2⁶⁴), then a step to the next row. `u0` is a
     /// pixel coordinate of the frame the walk began in (of the parity of
     /// `new`'s).
     #[inline(always)]
-    fn next(&mut self, u0: i32) -> (i64, i64, i64) {
+    fn next(&mut self, u0: i32) -> (i64, i64) {
         self.catch_up();
         self.move_to(u0);
-        let at = (self.value, self.du, self.duu);
+        let at = (self.value, self.du);
         self.step();
         at
     }
@@ -423,8 +440,8 @@ impl SphereStep {
     /// from `g` and `A` there and `ξ` (biased) with its step.
     fn try_new(
         forms: &SphereForms,
-        (g, d_g, dd_g): (i64, i64, i64),
-        (a, d_a, dd_a): (i64, i64, i64),
+        (g, d_g): (i64, i64),
+        (a, d_a): (i64, i64),
         (xi, d_xi): (i32, i32),
         span: &RowSpan,
         (v, u0, pixels): (i32, i32, u32),
@@ -440,8 +457,8 @@ impl SphereStep {
             d_xi,
             k,
             d_k,
-            g: Quad::new(g, d_g, dd_g, pixels)?,
-            a: Quad::new(a, d_a, dd_a, pixels)?,
+            g: Quad::new(g, d_g, forms.seconds?.0, pixels)?,
+            a: Quad::new(a, d_a, forms.seconds?.1, pixels)?,
         })
     }
 
@@ -689,7 +706,7 @@ mod tests {
                     };
                     steps += (moved - u0).unsigned_abs() as u64 / 2;
                     u0 = moved;
-                    let (value, du, _) = walk.next(u0);
+                    let (value, du) = walk.next(u0);
                     let (want, want_du) = exact(u0, v);
                     let bound = (steps * steps / 2 + steps + 1) as i64;
                     assert!(
