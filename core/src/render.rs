@@ -451,7 +451,8 @@ impl<const N: usize> Fast<N> {
     ) -> Option<()> {
         let size = exact.size;
         let v = size.height as i32 - 2 * row as i32 - 1;
-        walk.sky = steppers.sky.next();
+        // The sky's colour only where a row may show it (made up then).
+        steppers.sky.skip();
         // Every conic steps to the next row, whatever happens to this one
         // (each sphere index is in `order` once): a failed one sends the
         // row to the exact path only after all have stepped.
@@ -515,6 +516,11 @@ impl<const N: usize> Fast<N> {
             (Some(forms), Some(table)) => table.update(forms, v)?,
             (Some(forms), table) => *table = Some(TableRow::new(forms, v, size.width)?),
             _ => {}
+        }
+        // Where the table fills the row, no pixel shows the sky, and
+        // `walk.sky` (the last colour taken) goes unused.
+        if !walk.table.as_ref().is_some_and(TableRow::fills_row) {
+            walk.sky = steppers.sky.last_skipped();
         }
         Some(())
     }

@@ -39,6 +39,8 @@ pub(crate) struct SkyRows {
     span: i32,
     /// The row whose colour `next` gives.
     row: i32,
+    /// Rows passed over ([`skip`](SkyRows::skip)) and not yet stepped.
+    pending: u32,
 }
 
 impl SkyRows {
@@ -71,12 +73,37 @@ impl SkyRows {
             channels,
             span: span as i32,
             row: j as i32,
+            pending: 0,
         }
     }
 
-    /// This row's colour, then a step to the next row.
+    /// Passes over a row without its colour: the rows passed over are
+    /// stepped when a colour is next asked for. Below the horizon, where the
+    /// table fills the rows, none is (about 120 instructions a row on a M0).
+    pub fn skip(&mut self) {
+        self.pending = self.pending.saturating_add(1);
+    }
+
+    /// The colour of the last row passed over (as if it had not been), once
+    /// every row before it is stepped.
+    pub fn last_skipped(&mut self) -> Rgb888 {
+        self.pending = self.pending.saturating_sub(1);
+        self.next()
+    }
+
+    /// The colour of the row after those passed over, then a step to the
+    /// next row.
     pub fn next(&mut self) -> Rgb888 {
+        for _ in 0..core::mem::take(&mut self.pending) {
+            self.step();
+        }
         let [r, g, b] = self.channels.map(|channel| channel.q.clamp(0, 255) as u8);
+        self.step();
+        Rgb888::new(r, g, b)
+    }
+
+    /// A step to the next row.
+    fn step(&mut self) {
         if self.row < self.span {
             let span = self.span;
             for channel in &mut self.channels {
@@ -94,7 +121,6 @@ impl SkyRows {
             }
         }
         self.row += 1;
-        Rgb888::new(r, g, b)
     }
 }
 
@@ -137,13 +163,23 @@ mod tests {
                 case as u32 % height
             };
             let mut sky = SkyRows::new(zenith, horizon, height, start);
-            // Past the last row too: the blend stops at the horizon.
+            // Past the last row too: the blend stops at the horizon. Some
+            // rows are passed over (`skip`, in runs of up to two) and made
+            // up when a colour is next asked for, by either call.
             for row in start..height + 3 {
-                assert_eq!(
-                    sky.next(),
-                    divided(zenith, horizon, height, row),
-                    "case {case}: row {row} of {height}"
-                );
+                let expected = divided(zenith, horizon, height, row);
+                let got = match (row as usize + case) % 5 {
+                    0 | 1 => {
+                        sky.skip();
+                        continue;
+                    }
+                    2 => sky.next(),
+                    _ => {
+                        sky.skip();
+                        sky.last_skipped()
+                    }
+                };
+                assert_eq!(got, expected, "case {case}: row {row} of {height}");
             }
         }
     }

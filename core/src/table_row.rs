@@ -300,6 +300,13 @@ impl TableRow {
         Some(())
     }
 
+    /// Whether the table holds every column of this row: then
+    /// [`at`](Self::at) says `Some` for each (without roll; with roll it
+    /// says `false`, not knowing).
+    pub fn fills_row(&self) -> bool {
+        self.runs_on && self.runs.lo == 0 && self.runs.hi == self.width
+    }
+
     /// Whether the table may show on this row: if not, [`at`](Self::at)
     /// says `None` for every column.
     pub fn shows(&self) -> bool {
