@@ -489,6 +489,11 @@ impl<const N: usize> Fast<N> {
                 }
             }
         }
+        for (cols, sphere) in walk.cols.iter_mut().zip(&walk.spheres) {
+            *cols = sphere
+                .as_ref()
+                .map_or((0, 0), |sphere| (sphere.first, sphere.end));
+        }
         // The row's shadow spans, the empty ones left out.
         walk.shadow_count = 0;
         for (shadow, stepper) in self.shadows.iter().zip(&mut steppers.shadows) {
@@ -627,6 +632,9 @@ struct RowWalk<const N: usize> {
     sky: Rgb888,
     /// In power order (`None`: not on this row).
     spheres: [Option<SphereRow>; N],
+    /// Each slot's columns `[first, end)`, `(0, 0)` for `None`: apart, for
+    /// [`RowWalk::coverage`], which reads nothing else of them.
+    cols: [(u32, u32); N],
     /// The shadow columns `[first, end)` on this row, the first
     /// `shadow_count` of them (each a sphere's, none empty).
     shadows: [(u32, u32); N],
@@ -648,6 +656,7 @@ impl<const N: usize> RowWalk<N> {
         Self {
             sky: Rgb888::BLACK,
             spheres: [None; N],
+            cols: [(0, 0); N],
             shadows: [(0, 0); N],
             shadow_count: 0,
             table: None,
@@ -771,12 +780,11 @@ impl<const N: usize> RowWalk<N> {
     /// it where that may change.
     fn coverage(&self, col: u32) -> (Cover, u32) {
         let (mut cover, mut end) = (Cover::Open, self.width);
-        for (slot, sphere) in self.spheres.iter().enumerate() {
-            let Some(sphere) = sphere else { continue };
-            if col < sphere.first {
-                end = end.min(sphere.first);
-            } else if col < sphere.end {
-                end = end.min(sphere.end);
+        for (slot, &(first, stop)) in self.cols.iter().enumerate() {
+            if col < first {
+                end = end.min(first);
+            } else if col < stop {
+                end = end.min(stop);
                 cover = match cover {
                     Cover::Open => Cover::One(slot),
                     _ => Cover::Many,
