@@ -176,11 +176,11 @@ pub(crate) struct RowSpan {
 
 impl Spans {
     /// The rows' spans from row `v0` on, stepped row by row.
-    pub fn rows(&self, v0: i32) -> Result<SpanRows, Overflow> {
-        self.try_rows(v0).ok_or(Overflow)
+    pub fn rows(&self, v0: i32, height: u32) -> Result<SpanRows, Overflow> {
+        self.try_rows(v0, height).ok_or(Overflow)
     }
 
-    fn try_rows(&self, v0: i32) -> Option<SpanRows> {
+    fn try_rows(&self, v0: i32, height: u32) -> Option<SpanRows> {
         let q32 = |x: i64| x as i128;
         // ρ²(v) = m(v)² + g(v) = p2·v² + p1·v + p0, exactly, in Q64.
         let p2 = q32(self.m_v)
@@ -202,6 +202,23 @@ impl Spans {
         // Rows step v by −2: ρ²(v − 2) − ρ²(v) = p2·(4 − 4v) − 2·p1, whose
         // own difference is 8·p2. Integer additions: no drift.
         let first = p2.checked_mul(4 - 4 * v)?.checked_sub(p1.checked_mul(2)?)?;
+        // On every row a draw steps to, |v| ≤ height + 1 < 2^reach (the
+        // step past the last row included). With these bit lengths (not
+        // products: this is per draw) |p2·v²| < 2¹¹⁹, |p1·v| < 2¹²¹ and
+        // |p0| < 2¹²², so |ρ²| < 2¹²³; the first difference
+        // p2·(4 − 4v) − 2·p1 is under 2¹²³ and the second, 8·p2, under
+        // 2¹¹⁹. The row steps' additions then cannot wrap, and need no
+        // check (next_stepped).
+        let bits = |x: i128| bit_length_u128(x.unsigned_abs());
+        let reach = bit_length_u64(height as u64 + 3);
+        let (p2_bits, p1_bits) = (bits(p2), bits(p1));
+        if p2_bits + 2 * reach + 3 > 122
+            || p1_bits + reach + 1 > 122
+            || bits(p0) > 122
+            || v0.unsigned_abs() > height
+        {
+            return None;
+        }
         Some(SpanRows {
             m: i64::try_from(m).ok()?,
             d_m: self.m_v.checked_mul(-2)?,
@@ -269,8 +286,11 @@ impl SpanRows {
             return Ok(None);
         }
         self.m = self.m.checked_add(self.d_m).ok_or(Overflow)?;
-        self.rho_sq = self.rho_sq.checked_add(self.first).ok_or(Overflow)?;
-        self.first = self.first.checked_add(self.second).ok_or(Overflow)?;
+        // Both stay under 2¹²³ in size on the draw's rows, and the second
+        // difference under 2¹¹⁹ (`Spans::rows` checked): the sums are exact
+        // without a check.
+        self.rho_sq = self.rho_sq.wrapping_add(self.first);
+        self.first = self.first.wrapping_add(self.second);
         if rho_sq < 0 {
             self.quiet = self.quiet_rows();
             return Ok(None);
@@ -387,7 +407,7 @@ fn root_q64(x: u128) -> Option<(i64, (u32, u32, i32))> {
 
 #[cfg(test)]
 mod tests {
-    use super::{root_q64, RowSpan, SpanRows};
+    use super::{root_q64, RowSpan, SpanRows, Spans};
     use crate::xorshift::xorshift64;
 
     /// Rows passed over as quiet and caught up give what stepping every
@@ -427,6 +447,30 @@ mod tests {
         assert!(
             quiet > 100_000 && spans > 50_000,
             "{quiet} quiet rows, {spans} spans"
+        );
+    }
+
+    /// Rows whose `ρ²` could pass 2¹²³ somewhere on the frame are refused
+    /// up front (the row steps add without a check), the rest taken.
+    #[test]
+    fn rows_too_large_for_unchecked_steps_are_refused() {
+        let spans = |m_v: i64, m_c: i64| Spans {
+            m_v,
+            m_c,
+            g_vv: 0,
+            g_v: 0,
+            g_c: 0,
+            scale: 1,
+        };
+        // m_v² is p2: 2¹¹⁰ times v² (2¹⁶ at 240 rows) passes 2¹¹⁹.
+        assert!(spans(1 << 55, 0).rows(239, 240).is_err());
+        assert!(spans(1 << 40, 0).rows(239, 240).is_ok());
+        // m_c² is p0: 2¹²⁴ is refused, 2¹²⁰ taken.
+        assert!(spans(0, 1 << 62).rows(239, 240).is_err());
+        assert!(spans(0, 1 << 60).rows(239, 240).is_ok());
+        assert!(
+            spans(1, 1).rows(241, 240).is_err(),
+            "a row outside the frame"
         );
     }
 

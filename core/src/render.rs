@@ -425,7 +425,7 @@ impl<const N: usize> Fast<N> {
         let spheres = steppers.silhouettes.iter_mut().zip(&mut steppers.polys);
         for ((slot, polys), silhouette) in spheres.zip(&self.silhouettes) {
             if let Some(silhouette) = silhouette {
-                *slot = silhouette.spans.rows(v0);
+                *slot = silhouette.spans.rows(v0, exact.size.height);
                 *polys = (
                     PolyRows::new(&silhouette.forms.g, (u0, v0)),
                     PolyRows::new(&silhouette.forms.a, (u0, v0)),
@@ -434,7 +434,7 @@ impl<const N: usize> Fast<N> {
         }
         for (slot, shadow) in steppers.shadows.iter_mut().zip(&self.shadows) {
             if let Some(spans) = shadow {
-                *slot = spans.rows(v0);
+                *slot = spans.rows(v0, exact.size.height);
             }
         }
         Some(steppers)

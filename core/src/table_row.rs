@@ -5,7 +5,9 @@
 //! region and each axis there, and the row walk asks [`TableRow::at`]
 //! which cell a column is in and how far that lasts. Without roll (a level
 //! camera) each axis is linear along the row and walked by
-//! [`AxisRun`](crate::lines); with roll, by the Möbius [`Axis`].
+//! [`AxisRun`](crate::lines), or, where it does not vary along the row, is
+//! one cell walked down the rows ([`row_axis`](crate::row_axis)); with
+//! roll, by the Möbius [`Axis`].
 
 use crate::checker::{Axis, AxisMap};
 use crate::conic::{first_col_at, last_col_at, ratio_q32, Lin};
