@@ -68,6 +68,17 @@ fn output_settings(color: ColorKind, scale: u32) -> OutputSettings {
 /// display) and a 1×1 hidden window. Everything is dropped before the
 /// simulator starts SDL again.
 fn probe_display() -> Result<(), String> {
+    // On X11 and Wayland desktops, no display named is no display: and
+    // SDL's video init would try each driver, where an SDL built with
+    // Wayland support prints libwayland's own complaint (XDG_RUNTIME_DIR)
+    // to stderr before falling back.
+    #[cfg(all(unix, not(target_os = "macos")))]
+    {
+        let named = |var: &str| env::var_os(var).is_some_and(|value| !value.is_empty());
+        if !named("DISPLAY") && !named("WAYLAND_DISPLAY") && !named("SDL_VIDEODRIVER") {
+            return Err("neither DISPLAY nor WAYLAND_DISPLAY is set".to_owned());
+        }
+    }
     let sdl = sdl2::init()?;
     let video = sdl.video()?;
     // With no display SDL 2.26 quietly falls back to its offscreen driver,
