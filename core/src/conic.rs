@@ -354,7 +354,8 @@ impl SpanRows {
 /// step with `1/(2r)` from [`recip`]'s table instead of a division, which
 /// squares the error: within about 10⁻⁹ relative (tested against the exact
 /// root in this file). A 64-bit digit-by-digit root costs some 900
-/// instructions on a Cortex-M0; this about 100.
+/// instructions on a Cortex-M0; this about 100. With the root, the parts
+/// [`RowSpan::inv`] takes `1/ρ` from: `r1`, `1/(2·r0)` and the exponent.
 fn root_q64(x: u128) -> Option<(i64, (u32, u32, i32))> {
     // An even t with 2^(t−2) ≤ x < 2^t: m = x·2^(62−t) is in [2⁶⁰, 2⁶²).
     // By 64-bit halves: a `u128` shift by a variable is a long library
@@ -394,7 +395,8 @@ fn root_q64(x: u128) -> Option<(i64, (u32, u32, i32))> {
     let inv = recip(r0 << 1); // 1/(2·r0), Q31
     let correction = mul_hi((diff >> 16) as i32, inv) >> 13; // Q43 → Q30
     let r1 = (r0 as i64 + correction as i64) as u64; // under 2³¹
-                                                     // √x = √m·2^((t−62)/2) and √m = r1·2 (Q30 of √(m/2⁶²) times 2³¹).
+
+    // √x = √m·2^((t−62)/2) and √m = r1·2 (Q30 of √(m/2⁶²) times 2³¹).
     let exponent = (t as i32 - 62) / 2 + 1; // −30 to 34
     let root = match exponent {
         // r1·2³¹ is under 2⁶²: no check.
