@@ -243,7 +243,14 @@ impl PolyRows {
     /// (`None` if that does not fit an `i32`): the same on every row, so
     /// narrowed once a frame.
     pub fn second_q30(form: &Conic) -> Option<i32> {
-        narrow((form.uu.wrapping_mul(8) >> 7) as i64)
+        narrow(Self::second_q57(form))
+    }
+
+    /// `8·uu` in Q57 (modulo 2⁶⁴, as the walk keeps it): the walk's
+    /// second difference along a row, and [`second_q30`](Self::second_q30)'s
+    /// source, one expression for both.
+    fn second_q57(form: &Conic) -> i64 {
+        (form.uu.wrapping_mul(8) >> 7) as i64
     }
 
     /// At pixel coordinate `u0` of row coordinate `v0`, for a form that
@@ -258,7 +265,7 @@ impl PolyRows {
                 + form.c),
             du: q57(form.uu * (4 * u + 4) + 2 * form.uv * v + 2 * form.u),
             dv: q57(form.vv * (4 - 4 * v) - 2 * form.uv * u - 2 * form.v),
-            duu: q57(8 * form.uu),
+            duu: Self::second_q57(form),
             duv: q57(-4 * form.uv),
             dvv: q57(8 * form.vv),
             u: u0,
