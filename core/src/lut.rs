@@ -27,10 +27,13 @@ const RECIP_STEPS: usize = 1024;
 /// past the last interval, so that `ξ` at the limit itself (the left end of
 /// an interval, position 0) finds its right neighbour.
 static RIM_CIRCLE: [u32; RIM_STEPS + 2] = rim_circle_table();
-/// `√(1 − ξ²)` in Q30, rounded down, at `ξ = (j − 983)/1024` for knot `j`:
-/// from `−983/1024` to `984/1024`, both sides of 0, so that a `ξ` of
-/// either sign up to the limit needs no `|ξ|` ([`signed_circle`]).
-static SIGNED_CIRCLE: [u32; SIGNED_KNOTS] = signed_circle_table();
+/// `√(1 − ξ²)` at `ξ = (j − 983)/1024` for knot `j`, from `−983/1024` to
+/// `983/1024`, both sides of 0 (so that a `ξ` of either sign up to the
+/// limit needs no `|ξ|`: [`signed_circle`]), packed one entry an interval:
+/// the knot in Q15 in the high half, rounded up and at most 2¹⁵; the
+/// difference to the next knot in Q23, rounded, as an `i16`, in the low
+/// half. (The knots are the Q30 ones of `signed_circle_knots`.)
+static SIGNED_CIRCLE: [u32; SIGNED_KNOTS - 1] = signed_circle_table();
 /// `√((64 + i)/256)` in Q30, rounded down.
 static ROOT: [u32; ROOT_STEPS + 1] = root_table();
 /// `1/(1 + i/1024)` in Q31, rounded down.
@@ -52,12 +55,35 @@ const fn circle_table() -> [u32; CIRCLE_STEPS + 1] {
 /// Knots of [`SIGNED_CIRCLE`]: 983 intervals left of 0 and 984 right.
 const SIGNED_KNOTS: usize = 2 * CIRCLE_KNOT + 2;
 
-const fn signed_circle_table() -> [u32; SIGNED_KNOTS] {
+/// `√(1 − ξ²)` in Q30, rounded down, at `ξ = (j − 983)/1024` for knot `j`.
+const fn signed_circle_knots() -> [u32; SIGNED_KNOTS] {
     let circle = circle_table();
     let mut table = [0; SIGNED_KNOTS];
     let mut j = 0;
     while j < SIGNED_KNOTS {
         table[j] = circle[j.abs_diff(CIRCLE_KNOT)];
+        j += 1;
+    }
+    table
+}
+
+const fn signed_circle_table() -> [u32; SIGNED_KNOTS - 1] {
+    let knots = signed_circle_knots();
+    let mut table = [0; SIGNED_KNOTS - 1];
+    let mut j = 0;
+    while j < SIGNED_KNOTS - 1 {
+        let (left, right) = (knots[j] as i64, knots[j + 1] as i64);
+        // Q30 → Q15 plus one unit, rounded down (the interpolation's floor
+        // takes up to one off: see `signed_circle`), but never past 1:
+        // 2¹⁵ + 1 times a Q15 `k` could leave the chord's `i32` product.
+        let mut base = (left + (1 << 15)) >> 15;
+        if base > 1 << 15 {
+            base = 1 << 15;
+        }
+        // Q30 → Q23, to the nearest: |slope| ≤ 3.5·2⁻¹⁰ is under 2¹⁵ there.
+        let slope = (right - left + (1 << 6)) >> 7;
+        assert!(-(1 << 15) <= slope && slope < 1 << 15);
+        table[j] = ((base as u32) << 16) | (slope as u16 as u32);
         j += 1;
     }
     table
@@ -130,30 +156,35 @@ pub(crate) const SIGNED_BIAS_Q30: u32 = CIRCLE_LIMIT_Q30;
 pub(crate) const SIGNED_LIMIT_Q30: u32 = 2 * CIRCLE_LIMIT_Q30;
 
 /// `√(1 − ξ²)` for `ξ` of either sign with `|ξ| ≤` [`CIRCLE_LIMIT_Q30`],
-/// in Q30, from `x = ξ + `[`SIGNED_BIAS_Q30`] (Q30, at most
-/// [`SIGNED_LIMIT_Q30`]).
+/// in Q15 (at most 2¹⁵), from `x = ξ + `[`SIGNED_BIAS_Q30`] (Q30, at most
+/// [`SIGNED_LIMIT_Q30`]): within `1.24·10⁻⁵ + 1.002·2⁻¹⁵` (4.3·10⁻⁵).
 ///
 /// Linear interpolation between knots `h = 1/1024` apart is within
 /// `h²/8 · max|f''| = h²/8 · (1 − 0.9610²)^(−3/2) < 5.7·10⁻⁶` of the
 /// curve (the last intervals used end at ±984/1024 = ±0.9610); the
 /// position within the interval is cut to 9 bits (`ξ` to 2⁻¹⁹), which adds
 /// at most the slope, `0.9610/√(1 − 0.9610²) < 3.5`, times 2⁻¹⁹: under
-/// 6.7·10⁻⁶. So within 1.24·10⁻⁵, plus two Q30 units of rounding.
+/// 6.7·10⁻⁶. In Q15, the knot is raised by up to one unit, the slope's
+/// rounding moves the sum by under 0.002 of one, and the floor of the
+/// interpolated part takes under one off: together under 1.002 units
+/// either way (plus a Q30 unit, the knots' own rounding).
 ///
-/// The interpolation is signed (the curve rises left of 0): with
-/// `|right − left| ≤ 3.5·2²⁰ < 2²²` up to the limit, a 9-bit position keeps
-/// their product inside an `i32` (10 bits, as for the falling rim tables,
-/// would not). Taking `ξ` biased, rather than `|ξ|`, saved about 4
-/// instructions a sphere pixel on a M0; the limit at 0.96 rather than 0.92
-/// sends three in four fewer pixels to the rim's out-of-line root.
+/// One packed entry a pixel, read straight into the Q15 the chord's
+/// product takes: two Q30 knots, their difference and the cut to Q15 cost
+/// 20 k instructions more a frame on a M0. The interpolation is signed
+/// (the curve rises left of 0). Taking `ξ` biased, rather than `|ξ|`,
+/// saved about 4 instructions a sphere pixel on a M0; the limit at 0.96
+/// rather than 0.92 sends three in four fewer pixels to the rim's
+/// out-of-line root.
 #[inline(always)]
 pub(crate) fn signed_circle(x_q30: u32) -> u32 {
     let index = (x_q30 >> 20) as usize;
     let frac = ((x_q30 >> 11) & 0x1ff) as i32;
-    match (SIGNED_CIRCLE.get(index), SIGNED_CIRCLE.get(index + 1)) {
-        (Some(&left), Some(&right)) => {
-            let slope = right.wrapping_sub(left) as i32;
-            left.wrapping_add(((slope * frac) >> 9) as u32)
+    match SIGNED_CIRCLE.get(index) {
+        Some(&packed) => {
+            // |slope·frac| < 2¹⁵·2⁹; Q23 times a 9-bit fraction to Q15 is 2⁻¹⁷.
+            let slope = packed as u16 as i16 as i32;
+            ((packed >> 16) as i32).wrapping_add((slope * frac) >> 17) as u32
         }
         _ => 0,
     }
@@ -270,6 +301,7 @@ mod tests {
     };
     use crate::xorshift::{xorshift32, xorshift64};
 
+    const Q15: f64 = (1u64 << 15) as f64;
     const Q30: f64 = (1u64 << 30) as f64;
     const Q31: f64 = (1u64 << 31) as f64;
 
@@ -298,16 +330,27 @@ mod tests {
 
     #[test]
     fn signed_circle_is_within_its_bound_on_both_sides() {
-        let step = 1 << 20;
-        let left = |x: u32| signed_circle(SIGNED_BIAS_Q30 - x);
-        let right = |x: u32| signed_circle(SIGNED_BIAS_Q30 + x);
-        check_circle(left, (0, CIRCLE_LIMIT_Q30, step), 1.24e-5);
-        check_circle(right, (0, CIRCLE_LIMIT_Q30, step), 1.24e-5);
-        // The ends of its range are knots.
+        // Every input it tells apart (it reads bits 11 and up), both ends
+        // included: within 1.24·10⁻⁵ plus 1.002 Q15 units and one Q30 unit
+        // of the curve, and never above 1.
+        let bound = 1.24e-5 + 1.002 / Q15 + 1.0 / Q30;
+        let mut worst: f64 = 0.0;
+        for x in (0..=SIGNED_LIMIT_Q30 >> 11).map(|x| x << 11) {
+            let xi = (x as f64 - SIGNED_BIAS_Q30 as f64) / Q30;
+            let exact = (1.0 - xi * xi).sqrt();
+            let got = signed_circle(x);
+            assert!(got <= 1 << 15, "ξ = {xi}: {got}");
+            let error = (got as f64 / Q15 - exact).abs();
+            assert!(error <= bound, "ξ = {xi}: {got} vs {exact}");
+            worst = worst.max(error);
+        }
+        // The bound is near what the table reaches, not loose.
+        assert!(worst > 0.8 * bound, "{worst} against {bound}");
+        // The ends of its range are knots, and ξ = 0 is 1.
         let knots = circle_table();
-        assert_eq!(signed_circle(0), knots[CIRCLE_KNOT]);
-        assert_eq!(signed_circle(SIGNED_LIMIT_Q30), knots[CIRCLE_KNOT]);
-        assert_eq!(signed_circle(SIGNED_BIAS_Q30), knots[0]);
+        assert_eq!(signed_circle(0), (knots[CIRCLE_KNOT] + (1 << 15)) >> 15);
+        assert_eq!(signed_circle(SIGNED_LIMIT_Q30), signed_circle(0));
+        assert_eq!(signed_circle(SIGNED_BIAS_Q30), 1 << 15);
     }
 
     #[test]

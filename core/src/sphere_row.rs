@@ -28,15 +28,17 @@
 //!   at `n = 240`); in `n·L` at most their sum, as `A ≥ 1`.
 //! - `ξ` within `(n + 2)·2⁻²⁸` (9·10⁻⁷ at `n = 240`). Where `|ξ| ≤ 0.96` the
 //!   root's slope is at most 3.5, so `√(1 − ξ²)` is within 3.2·10⁻⁶ of its
-//!   value plus the table's 1.24·10⁻⁵; from there to 0.995 the rim table is
+//!   value plus the table's 1.24·10⁻⁵ (the table gives it in Q15, within
+//!   1.002·2⁻¹⁵ more either way); from there to 0.995 the rim table is
 //!   within 3.3·10⁻⁶, past that the rim's root within 1.6·10⁻⁵ relative,
 //!   but a root near 0 moves by up to `√(2·e_ξ)` (the
 //!   slope is unbounded at the silhouette): that is the pixels within about
 //!   `e_ξ·ρ` of the edge.
-//! - The chord `k·√(1 − ξ²)`, one 32-bit product of both cut to Q15:
+//! - The chord `k·√(1 − ξ²)`, one 32-bit product of both in Q15 (`k` cut
+//!   to it, the root so, or cut to it past the table):
 //!   `|k| ≤ √(A_m·A) < 2` (`A_m`: `A` at `u = m`; at `u = m`, `k/A` is half
 //!   the central chord's component along `L`, over `r`), so within
-//!   `2·e_root + 2⁻¹⁵ + 2·2⁻¹⁵ + (n + 2)·2⁻²⁹`, about 1.2·10⁻⁴.
+//!   `2·e_root + 2⁻¹⁵ + 2·1.002·2⁻¹⁵ + (n + 2)·2⁻²⁹`, about 1.2·10⁻⁴.
 //! - The key: `A` cut to Q15 moves `num/A` by at most `|n·L|·2⁻¹⁵`, and
 //!   the floor to Q15 by under 2⁻¹⁵, so within 2·2⁻¹⁵, about 6.1·10⁻⁵
 //!   (a negative `n·L` becomes 0, which the shading's clamp does anyway).
@@ -590,14 +592,14 @@ impl SphereStep {
         let root = if biased <= SIGNED_LIMIT_Q30 {
             signed_circle(biased)
         } else {
-            rim_root(xi.unsigned_abs() << 2)
+            rim_root(xi.unsigned_abs() << 2) >> 15
         };
         // k·root in Q30 by one 32-bit product: k to Q15 (|k| < 2, so under
-        // 2¹⁶ in size) times root to Q15 (≤ 2¹⁵), under 2³¹: within 2⁻¹⁵
-        // for k's cut and |k|·2⁻¹⁵ for the root's.
+        // 2¹⁶ in size) times the root in Q15 (≤ 2¹⁵), under 2³¹: within
+        // 2⁻¹⁵ for k's cut and |k|·1.002·2⁻¹⁵ for the root's.
         let k = self.k;
         self.k = k.wrapping_add(self.d_k);
-        let chord = (k >> 14).wrapping_mul((root >> 15) as i32);
+        let chord = (k >> 14).wrapping_mul(root as i32);
         let num = self.g.step().wrapping_sub(chord);
         (num, self.a.step())
     }
