@@ -164,10 +164,13 @@ impl Quad {
     }
 }
 
-/// Q57 to the nearest Q30, if it fits an `i32`.
+/// Q57 to the nearest Q30, if it fits an `i32`. (Where `x + 2²⁶` wraps,
+/// `x` is within 2²⁶ of `i64::MAX` and the wrapped sum within 2²⁶ of
+/// `i64::MIN`: shifted, neither fits, so the wrapping sum refuses it as a
+/// checked one would, without the overflow test.)
 #[inline(always)]
 fn narrow(x: i64) -> Option<i32> {
-    i32::try_from(x.checked_add(1 << 26)? >> 27).ok()
+    i32::try_from(x.wrapping_add(1 << 26) >> 27).ok()
 }
 
 /// A sphere's two [`PolyRows`], `g` and `A`, step over a row that misses
@@ -622,7 +625,7 @@ fn rim_root(xi: u32) -> u32 {
 
 #[cfg(test)]
 mod tests {
-    use super::{PolyRows, Quad, SphereStep, XI_BIAS};
+    use super::{narrow, PolyRows, Quad, SphereStep, XI_BIAS};
     use crate::conic::Conic;
     use crate::xorshift::{xorshift32, xorshift64};
 
@@ -806,6 +809,21 @@ mod tests {
             skipped.skip(pixels);
             assert_eq!(skipped.xi, walked.xi);
             cases += 1;
+        }
+    }
+
+    #[test]
+    fn narrow_is_the_checked_rounding() {
+        let checked = |x: i64| i32::try_from(x.checked_add(1 << 26)? >> 27).ok();
+        let edges = [0, 1, -1, i64::MAX, i64::MIN, i64::MAX - (1 << 26), 1 << 57];
+        let mut random = xorshift64(0x0DDB_1A5E_5BAD_5EED);
+        let random = (0..100_000).map(|_| (random() as i64) >> (random() % 64));
+        for x in edges
+            .into_iter()
+            .chain(edges.map(|x| x.wrapping_add(1 << 26) - 1))
+            .chain(random)
+        {
+            assert_eq!(narrow(x), checked(x), "{x}");
         }
     }
 
