@@ -181,27 +181,34 @@ impl Spans {
     }
 
     fn try_rows(&self, v0: i32, height: u32) -> Option<SpanRows> {
-        let q32 = |x: i64| x as i128;
+        // Q32 to Q64 (exact: under 2⁹⁵ in size), and the products of two
+        // Q32 values (exact in an i128) and of a Q64 one by a row
+        // coordinate, built from 32-bit products (Rust's checked i128
+        // products are chains of library calls on a Cortex-M0: 17 k
+        // instructions a draw more). The row factors (v², 4 − 4v, with
+        // |v| ≤ 4097 for frames up to 4096 rows) fit a u32; a product
+        // that would not fit an i128 is None, as `checked_mul`'s.
+        let q64 = |x: i64| (x as i128) << 32;
+        let by_v = |x: i128, v: i64| {
+            let product = mul_i128_u32(x, u32::try_from(v.unsigned_abs()).ok()?)?;
+            if v < 0 {
+                product.checked_neg()
+            } else {
+                Some(product)
+            }
+        };
         // ρ²(v) = m(v)² + g(v) = p2·v² + p1·v + p0, exactly, in Q64.
-        let p2 = q32(self.m_v)
-            .checked_mul(q32(self.m_v))?
-            .checked_add(q32(self.g_vv).checked_mul(1 << 32)?)?;
-        let p1 = q32(self.m_v)
-            .checked_mul(q32(self.m_c))?
-            .checked_mul(2)?
-            .checked_add(q32(self.g_v).checked_mul(1 << 32)?)?;
-        let p0 = q32(self.m_c)
-            .checked_mul(q32(self.m_c))?
-            .checked_add(q32(self.g_c).checked_mul(1 << 32)?)?;
-        let v = v0 as i128;
-        let m = q32(self.m_v).checked_mul(v)?.checked_add(q32(self.m_c))?;
-        let rho_sq = p2
-            .checked_mul(v * v)?
-            .checked_add(p1.checked_mul(v)?)?
+        let p2 = mul_i64_wide(self.m_v, self.m_v).checked_add(q64(self.g_vv))?;
+        let p1 = by_v(mul_i64_wide(self.m_v, self.m_c), 2)?.checked_add(q64(self.g_v))?;
+        let p0 = mul_i64_wide(self.m_c, self.m_c).checked_add(q64(self.g_c))?;
+        let v = v0 as i64;
+        let m = mul_i64_wide(self.m_v, v).checked_add(self.m_c as i128)?;
+        let rho_sq = by_v(p2, v * v)?
+            .checked_add(by_v(p1, v)?)?
             .checked_add(p0)?;
         // Rows step v by −2: ρ²(v − 2) − ρ²(v) = p2·(4 − 4v) − 2·p1, whose
         // own difference is 8·p2. Integer additions: no drift.
-        let first = p2.checked_mul(4 - 4 * v)?.checked_sub(p1.checked_mul(2)?)?;
+        let first = by_v(p2, 4 - 4 * v)?.checked_sub(by_v(p1, 2)?)?;
         // On every row a draw steps to, |v| ≤ height + 1 < 2^reach (the
         // step past the last row included). With these bit lengths (not
         // products: this is per draw) |p2·v²| < 2¹¹⁹, |p1·v| < 2¹²¹ and
@@ -224,7 +231,7 @@ impl Spans {
             d_m: self.m_v.checked_mul(-2)?,
             rho_sq,
             first,
-            second: p2.checked_mul(8)?,
+            second: by_v(p2, 8)?,
             done: false,
             quiet: 0,
             pending: 0,
