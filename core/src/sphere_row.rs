@@ -60,7 +60,7 @@ use crate::lut::{
     mul_hi, rim, rim_circle, signed_circle, RIM_LIMIT_Q30, SIGNED_BIAS_Q30, SIGNED_LIMIT_Q30,
 };
 use crate::ramp::key;
-use crate::wide::{mul_i64_i32, mul_q32, mul_u32_wide, mul_wrapping};
+use crate::wide::{mul_i128_i32_wrapping, mul_i64_i32, mul_q32, mul_u32_wide, mul_wrapping};
 
 /// The per-frame forms of one sphere that the row set-up needs.
 #[derive(Clone, Copy, Debug)]
@@ -260,20 +260,21 @@ impl PolyRows {
 
     /// At pixel coordinate `u0` of row coordinate `v0`, for a form that
     /// [`fits`](Self::fits).
-    pub fn new(form: &Conic, (u0, v0): (i32, i32)) -> Self {
-        let (u, v) = (u0 as i128, v0 as i128);
+    pub fn new(form: &Conic, (u, v): (i32, i32)) -> Self {
         // Q64 → Q57, modulo 2⁶⁴.
         let q57 = |x: i128| (x >> 7) as i64;
+        // Products by a pixel or row coordinate (|u|, |v| < 2¹³) from
+        // 32-bit pieces: Rust's i128 product is library calls on a M0.
+        let by = mul_i128_i32_wrapping;
+        let (uu, uv, vv) = (form.uu, form.uv, form.vv);
         Self {
-            value: q57((form.uu * u + form.uv * v + form.u) * u
-                + (form.vv * v + form.v) * v
-                + form.c),
-            du: q57(form.uu * (4 * u + 4) + 2 * form.uv * v + 2 * form.u),
-            dv: q57(form.vv * (4 - 4 * v) - 2 * form.uv * u - 2 * form.v),
+            value: q57(by(by(uu, u) + by(uv, v) + form.u, u) + by(by(vv, v) + form.v, v) + form.c),
+            du: q57(by(uu, 4 * u + 4) + by(2 * uv, v) + 2 * form.u),
+            dv: q57(by(vv, 4 - 4 * v) - by(2 * uv, u) - 2 * form.v),
             duu: Self::second_q57(form),
             duv: q57(-4 * form.uv),
             dvv: q57(8 * form.vv),
-            u: u0,
+            u,
             pending: 0,
         }
     }

@@ -183,6 +183,25 @@ pub(crate) fn mul_i128_u32(x: i128, k: u32) -> Option<i128> {
     }
 }
 
+/// `x·k` modulo 2¹²⁸ (Rust's `wrapping_mul`), from four [`mul_u32_wide`]
+/// products of `x`'s words by `|k|`: the two's complement words times
+/// `|k|` are `x·|k|` modulo 2¹²⁸, negated for a negative `k`.
+pub(crate) fn mul_i128_i32_wrapping(x: i128, k: i32) -> i128 {
+    let (x, k_abs) = (x as u128, k.unsigned_abs());
+    let (mut product, mut carry) = (0u128, 0u64);
+    for i in 0..4 {
+        let step = mul_u32_wide((x >> (32 * i)) as u32, k_abs) + carry;
+        product |= ((step as u32) as u128) << (32 * i);
+        carry = step >> 32;
+    }
+    let product = product as i128;
+    if k < 0 {
+        product.wrapping_neg()
+    } else {
+        product
+    }
+}
+
 /// The number of significant bits of `x` (0 for 0), by five compares:
 /// `leading_zeros` is a library call on a Cortex-M0 (no `CLZ`).
 #[inline(always)]
@@ -218,8 +237,9 @@ pub(crate) fn bit_length_u128(x: u128) -> u32 {
 #[cfg(test)]
 mod tests {
     use super::{
-        bit_length_u128, bit_length_u32, bit_length_u64, mul_i128_i64_q32, mul_i128_u32,
-        mul_i64_i32, mul_i64_wide, mul_q32, mul_u32_pieces, mul_u32_wide, mul_wrapping,
+        bit_length_u128, bit_length_u32, bit_length_u64, mul_i128_i32_wrapping, mul_i128_i64_q32,
+        mul_i128_u32, mul_i64_i32, mul_i64_wide, mul_q32, mul_u32_pieces, mul_u32_wide,
+        mul_wrapping,
     };
     use crate::xorshift::xorshift64;
 
@@ -270,6 +290,26 @@ mod tests {
             let a = (random() as i64) >> (random() % 64);
             let b = (random() as i64) >> (random() % 64);
             assert_eq!(mul_q32(a, b), exact(a, b), "{a} · {b}");
+        }
+    }
+
+    #[test]
+    fn mul_i128_i32_wrapping_is_wrapping_mul() {
+        let mut random = xorshift64(0xA076_1D64_78BD_642F);
+        let edges = [0, 1, -1, i128::MAX, i128::MIN, 1 << 96, -(1 << 100) + 7];
+        for x in edges {
+            for k in [0, 1, -1, 2, -2, i32::MAX, i32::MIN] {
+                assert_eq!(mul_i128_i32_wrapping(x, k), x.wrapping_mul(k as i128));
+            }
+        }
+        for _ in 0..100_000 {
+            let x = (((random() as u128) << 64 | random() as u128) as i128) >> (random() % 128);
+            let k = (random() as i32) >> (random() % 32);
+            assert_eq!(
+                mul_i128_i32_wrapping(x, k),
+                x.wrapping_mul(k as i128),
+                "{x} · {k}"
+            );
         }
     }
 
