@@ -228,7 +228,8 @@ impl Spans {
         }
         Some(SpanRows {
             m: i64::try_from(m).ok()?,
-            d_m: self.m_v.checked_mul(-2)?,
+            // −2·m_v as a shift and a negation (exact in an i128).
+            d_m: i64::try_from(-((self.m_v as i128) << 1)).ok()?,
             rho_sq,
             first,
             second: by_v(p2, 8)?,

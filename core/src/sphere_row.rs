@@ -272,8 +272,9 @@ impl PolyRows {
             du: q57(by(uu, 4 * u + 4) + by(2 * uv, v) + 2 * form.u),
             dv: q57(by(vv, 4 - 4 * v) - by(2 * uv, u) - 2 * form.v),
             duu: Self::second_q57(form),
-            duv: q57(-4 * form.uv),
-            dvv: q57(8 * form.vv),
+            // (Shifts: LLVM multiplies an i128 by −4 with library calls.)
+            duv: q57(-(form.uv << 2)),
+            dvv: q57(form.vv << 3),
             u,
             pending: 0,
         }
