@@ -16,8 +16,8 @@
 use crate::div::div_u128_to_u64;
 use crate::lut::{mul_hi, recip, rim};
 use crate::wide::{
-    bit_length_u128, bit_length_u64, mul_i128_i64_q32, mul_i128_u32, mul_i64_i32, mul_i64_wide,
-    mul_q32, mul_u32_wide,
+    bit_length_u128, bit_length_u64, mul_i128_i32, mul_i128_i64_q32, mul_i128_u32, mul_i64_i32,
+    mul_i64_wide, mul_q32, mul_u32_wide,
 };
 
 /// A linear form `c + u·du + v·dv` over the pixel grid, Q32.
@@ -186,17 +186,10 @@ impl Spans {
         // coordinate, built from 32-bit products (Rust's checked i128
         // products are chains of library calls on a Cortex-M0: 17 k
         // instructions a draw more). The row factors (v², 4 − 4v, with
-        // |v| ≤ 4097 for frames up to 4096 rows) fit a u32; a product
-        // that would not fit an i128 is None, as `checked_mul`'s.
+        // |v| ≤ 4097 for frames up to 4096 rows) fit an i32; the products
+        // are `checked_mul`'s.
         let q64 = |x: i64| (x as i128) << 32;
-        let by_v = |x: i128, v: i64| {
-            let product = mul_i128_u32(x, u32::try_from(v.unsigned_abs()).ok()?)?;
-            if v < 0 {
-                product.checked_neg()
-            } else {
-                Some(product)
-            }
-        };
+        let by_v = |x: i128, v: i64| mul_i128_i32(x, i32::try_from(v).ok()?);
         // ρ²(v) = m(v)² + g(v) = p2·v² + p1·v + p0, exactly, in Q64.
         let p2 = mul_i64_wide(self.m_v, self.m_v).checked_add(q64(self.g_vv))?;
         let p1 = by_v(mul_i64_wide(self.m_v, self.m_c), 2)?.checked_add(q64(self.g_v))?;

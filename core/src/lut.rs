@@ -30,7 +30,8 @@ static RIM_CIRCLE: [u32; RIM_STEPS + 2] = rim_circle_table();
 /// `√(1 − ξ²)` at `ξ = (j − 983)/1024` for knot `j`, from `−983/1024` to
 /// `983/1024`, both sides of 0 (so that a `ξ` of either sign up to the
 /// limit needs no `|ξ|`: [`signed_circle`]), packed one entry an interval:
-/// the knot in Q15 in the high half, rounded up and at most 2¹⁵; the
+/// the knot in Q15 in the high half, raised by one unit, rounded down and
+/// at most 2¹⁵; the
 /// difference to the next knot in Q23, rounded, as an `i16`, in the low
 /// half. (The knots are the Q30 ones of `signed_circle_knots`.)
 static SIGNED_CIRCLE: [u32; SIGNED_KNOTS - 1] = signed_circle_table();

@@ -158,24 +158,29 @@ pub(crate) fn mul_i128_i64_q32(x: i128, k: i64) -> Option<i128> {
     })
 }
 
-/// `x·k`, or `None` if it does not fit an `i128` (what `x.checked_mul(k
-/// as i128)` gives): four [`mul_u32_wide`] products of the magnitude's
-/// words, where Rust's checked `i128` product is a chain of library calls
-/// on a Cortex-M0.
-pub(crate) fn mul_i128_u32(x: i128, k: u32) -> Option<i128> {
-    let magnitude = x.unsigned_abs();
-    let limb = |i: u32| (magnitude >> (32 * i)) as u32;
-    // Word by word with the carry: each step's sum is under 2⁶⁴.
+/// `x·k` word by word: the low 128 bits and the carry out of them (under
+/// 2³²), from four [`mul_u32_wide`] products (each step's sum is under
+/// 2⁶⁴). The products below share it.
+#[inline(always)]
+fn mul_u128_u32(x: u128, k: u32) -> (u128, u64) {
     let (mut product, mut carry) = (0u128, 0u64);
     for i in 0..4 {
-        let step = mul_u32_wide(limb(i), k) + carry;
+        let step = mul_u32_wide((x >> (32 * i)) as u32, k) + carry;
         product |= ((step as u32) as u128) << (32 * i);
         carry = step >> 32;
     }
+    (product, carry)
+}
+
+/// The signed product of magnitudes `|x|·|k|` (with its carry, from
+/// [`mul_u128_u32`]), negative if `negative`, or `None` if it does not fit
+/// an `i128`.
+#[inline(always)]
+fn signed_product((product, carry): (u128, u64), negative: bool) -> Option<i128> {
     if carry != 0 {
         return None;
     }
-    if x < 0 {
+    if negative {
         // −2¹²⁷ is the one negative value past i128::MAX.
         0i128.checked_sub_unsigned(product)
     } else {
@@ -183,17 +188,26 @@ pub(crate) fn mul_i128_u32(x: i128, k: u32) -> Option<i128> {
     }
 }
 
-/// `x·k` modulo 2¹²⁸ (Rust's `wrapping_mul`), from four [`mul_u32_wide`]
-/// products of `x`'s words by `|k|`: the two's complement words times
-/// `|k|` are `x·|k|` modulo 2¹²⁸, negated for a negative `k`.
+/// `x·k`, or `None` if it does not fit an `i128` (what `x.checked_mul(k
+/// as i128)` gives): four [`mul_u32_wide`] products of the magnitude's
+/// words, where Rust's checked `i128` product is a chain of library calls
+/// on a Cortex-M0.
+pub(crate) fn mul_i128_u32(x: i128, k: u32) -> Option<i128> {
+    signed_product(mul_u128_u32(x.unsigned_abs(), k), x < 0)
+}
+
+/// `x·k`, or `None` if it does not fit an `i128` (what `x.checked_mul(k
+/// as i128)` gives), as [`mul_i128_u32`] for a `k` of either sign.
+pub(crate) fn mul_i128_i32(x: i128, k: i32) -> Option<i128> {
+    let magnitude = mul_u128_u32(x.unsigned_abs(), k.unsigned_abs());
+    signed_product(magnitude, (x < 0) != (k < 0))
+}
+
+/// `x·k` modulo 2¹²⁸ (Rust's `wrapping_mul`), from [`mul_u128_u32`]: the
+/// two's complement words times `|k|` are `x·|k|` modulo 2¹²⁸, negated for
+/// a negative `k`.
 pub(crate) fn mul_i128_i32_wrapping(x: i128, k: i32) -> i128 {
-    let (x, k_abs) = (x as u128, k.unsigned_abs());
-    let (mut product, mut carry) = (0u128, 0u64);
-    for i in 0..4 {
-        let step = mul_u32_wide((x >> (32 * i)) as u32, k_abs) + carry;
-        product |= ((step as u32) as u128) << (32 * i);
-        carry = step >> 32;
-    }
+    let (product, _) = mul_u128_u32(x as u128, k.unsigned_abs());
     let product = product as i128;
     if k < 0 {
         product.wrapping_neg()
@@ -237,9 +251,9 @@ pub(crate) fn bit_length_u128(x: u128) -> u32 {
 #[cfg(test)]
 mod tests {
     use super::{
-        bit_length_u128, bit_length_u32, bit_length_u64, mul_i128_i32_wrapping, mul_i128_i64_q32,
-        mul_i128_u32, mul_i64_i32, mul_i64_wide, mul_q32, mul_u32_pieces, mul_u32_wide,
-        mul_wrapping,
+        bit_length_u128, bit_length_u32, bit_length_u64, mul_i128_i32, mul_i128_i32_wrapping,
+        mul_i128_i64_q32, mul_i128_u32, mul_i64_i32, mul_i64_wide, mul_q32, mul_u32_pieces,
+        mul_u32_wide, mul_wrapping,
     };
     use crate::xorshift::xorshift64;
 
@@ -290,6 +304,31 @@ mod tests {
             let a = (random() as i64) >> (random() % 64);
             let b = (random() as i64) >> (random() % 64);
             assert_eq!(mul_q32(a, b), exact(a, b), "{a} · {b}");
+        }
+    }
+
+    #[test]
+    fn mul_i128_i32_is_checked_mul() {
+        let mut random = xorshift64(0x94D0_49BB_1331_11EB);
+        let edges = [
+            0,
+            1,
+            -1,
+            i128::MAX,
+            i128::MIN,
+            1 << 126,
+            -(1 << 126),
+            1 << 96,
+        ];
+        for x in edges {
+            for k in [0, 1, -1, 2, -2, i32::MAX, i32::MIN] {
+                assert_eq!(mul_i128_i32(x, k), x.checked_mul(k as i128), "{x} · {k}");
+            }
+        }
+        for _ in 0..100_000 {
+            let x = (((random() as u128) << 64 | random() as u128) as i128) >> (random() % 128);
+            let k = (random() as i32) >> (random() % 32);
+            assert_eq!(mul_i128_i32(x, k), x.checked_mul(k as i128), "{x} · {k}");
         }
     }
 
