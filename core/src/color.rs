@@ -1,5 +1,6 @@
 //! Linear colours in `U1F31`, and their rounding to `Rgb888`.
 
+use crate::wide::mul_u32_wide;
 use embedded_graphics_core::pixelcolor::Rgb888;
 use fixed::types::U1F31;
 
@@ -56,7 +57,10 @@ pub(crate) struct Scaled255 {
 impl Scaled255 {
     pub fn new(rgb: Rgb) -> Self {
         // Q31 · 255 fits u64; dropping 7 bits gives Q24.
-        let scale = |c: U1F31| ((c.to_bits() as u64 * 255) >> 7) as u32;
+        let scale = |c: U1F31| {
+            let c = c.to_bits() as u64;
+            (((c << 8) - c) >> 7) as u32
+        };
         Self {
             channels: [scale(rgb.r), scale(rgb.g), scale(rgb.b)],
         }
@@ -69,7 +73,7 @@ impl Scaled255 {
     /// rounds half up. The error before rounding is under 2⁻²³ of a step.
     pub fn shade(&self, k_q31: u32) -> Rgb888 {
         let round = |scaled: u32| {
-            let q55 = scaled as u64 * k_q31 as u64;
+            let q55 = mul_u32_wide(scaled, k_q31);
             (((q55 + (1 << 54)) >> 55) as u32).min(255) as u8
         };
         let [r, g, b] = self.channels;
@@ -98,11 +102,17 @@ pub(crate) struct QuickShade {
 impl QuickShade {
     /// From the albedo and `k_a` (both Q31).
     pub fn new(rgb: Rgb, ambient: U1F31) -> Self {
-        let ambient = ambient.to_bits() as u128;
-        let diffuse = (1u128 << 31) - ambient;
-        // Q31 · Q31 · 255 = Q62 of the 0–255 scale.
-        let base = |c: U1F31| (((c.to_bits() as u128 * ambient * 255) >> 39) as u32) + (1 << 22);
-        let slope = |c: U1F31| ((c.to_bits() as u128 * diffuse * 255 + (1 << 53)) >> 54) as u32;
+        let ambient = ambient.to_bits();
+        let diffuse = (1 << 31) - ambient;
+        // Q31 · Q31 · 255 = Q62 of the 0–255 scale: the Q62 product exact
+        // in a u64, times 255 as a shift and a subtraction (Rust's u128
+        // products were 90 library calls a frame on a M0).
+        let times_255 = |c: U1F31, k: u32| {
+            let product = mul_u32_wide(c.to_bits(), k) as u128;
+            (product << 8) - product
+        };
+        let base = |c: U1F31| ((times_255(c, ambient) >> 39) as u32) + (1 << 22);
+        let slope = |c: U1F31| ((times_255(c, diffuse) + (1 << 53)) >> 54) as u32;
         Self {
             base: [base(rgb.r), base(rgb.g), base(rgb.b)],
             slope: [slope(rgb.r), slope(rgb.g), slope(rgb.b)],
@@ -183,6 +193,34 @@ mod tests {
     use embedded_graphics_core::pixelcolor::{Rgb565, Rgb888};
     use embedded_graphics_core::prelude::*;
     use fixed::types::U1F31;
+
+    /// The products from 32-bit pieces give `u128` arithmetic's bits.
+    #[test]
+    fn quick_shade_is_the_wide_formula() {
+        let levels = [0, 1, 2, 0x4000_0000, 0x7FFF_FFFE, 0x7FFF_FFFF, 0x8000_0000];
+        let mut random = crate::xorshift::xorshift64(0xFEED_FACE_CAFE_BEEF);
+        let edges = levels
+            .iter()
+            .flat_map(|&c| levels.iter().map(move |&k| (c, k)));
+        let drawn = (0..10_000).map(|_| {
+            let word = random();
+            ((word as u32) >> 1, ((word >> 32) as u32) % 0x8000_0001)
+        });
+        let cases = edges.chain(drawn);
+        for (c, ambient) in cases {
+            let (c, k) = (U1F31::from_bits(c), U1F31::from_bits(ambient));
+            let shade = QuickShade::new(Rgb { r: c, g: c, b: c }, k);
+            let (wide_c, wide_a) = (c.to_bits() as u128, ambient as u128);
+            let diffuse = (1u128 << 31) - wide_a;
+            let base = (((wide_c * wide_a * 255) >> 39) as u32) + (1 << 22);
+            let slope = ((wide_c * diffuse * 255 + (1 << 53)) >> 54) as u32;
+            assert_eq!(
+                (shade.base, shade.slope),
+                ([base; 3], [slope; 3]),
+                "{c} {k}"
+            );
+        }
+    }
 
     #[test]
     fn scale_channel_is_embedded_graphics_conversion() {

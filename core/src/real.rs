@@ -8,6 +8,7 @@
 //! - [`variants`](crate::variants): narrower formats, cheaper roots, `f32`.
 
 use crate::isqrt::isqrt_u128_top;
+use crate::wide::wide_mul_q32;
 use core::ops::{Add, Mul, Neg, Sub};
 use fixed::types::I32F32;
 
@@ -108,7 +109,7 @@ impl Real for I32F32 {
     }
 
     fn root_disc(a: Self, b: Self, c: Self) -> Option<Self> {
-        let disc = b.wide_mul(b).checked_sub(a.wide_mul(c))?;
+        let disc = wide_mul_q32(b, b).checked_sub(wide_mul_q32(a, c))?;
         if disc < 0 {
             return None;
         }
@@ -118,7 +119,7 @@ impl Real for I32F32 {
     }
 
     fn sq_ge_product(b: Self, a: Self, c: Self) -> bool {
-        b.wide_mul(b) >= a.wide_mul(c)
+        wide_mul_q32(b, b) >= wide_mul_q32(a, c)
     }
 
     fn floor_i32(self) -> i32 {
@@ -134,7 +135,7 @@ impl Real for I32F32 {
     }
 
     fn dot3(a: [Self; 3], b: [Self; 3]) -> Self {
-        let wide = a[0].wide_mul(b[0]) + a[1].wide_mul(b[1]) + a[2].wide_mul(b[2]);
+        let wide = wide_mul_q32(a[0], b[0]) + wide_mul_q32(a[1], b[1]) + wide_mul_q32(a[2], b[2]);
         I32F32::from_bits((wide.to_bits() >> 32) as i64)
     }
 }

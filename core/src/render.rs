@@ -23,6 +23,7 @@ use crate::sky::SkyRows;
 use crate::sphere_row::{skip_row, PolyRows, SphereForms, SphereStep};
 use crate::table_row::{LinesForm, TableForms, TableRow};
 use crate::vec3::V3;
+use crate::wide::{mul_i128_i32, mul_i64_wide, wide_mul_q32};
 use crate::{Scene, SceneError, LINE_PIXELS};
 use core::any::Any;
 use core::ops::Range;
@@ -240,14 +241,25 @@ impl<const N: usize> Fast<N> {
         // to spare: A·n·L and the chord stay under 2 in size though each is
         // within 1.1·10⁻⁴ (sphere_row.rs). A is convex, so its largest
         // value is at a corner.
-        let (w, h) = (exact.size.width as i128, exact.size.height as i128);
+        // (Checked products by the corner's coordinates, from 32-bit
+        // pieces: Rust's i128 products were 72 library calls a frame on a
+        // M0. |u|, |v| < 2¹³, so u·v fits an i32.)
+        let (w, h) = (exact.size.width as i32, exact.size.height as i32);
         for (u, v) in [
             (1 - w, 1 - h),
             (1 - w, h - 1),
             (w - 1, 1 - h),
             (w - 1, h - 1),
         ] {
-            let at = a.uu * u * u + a.uv * u * v + a.vv * v * v + a.u * u + a.v * v + a.c;
+            let at = [
+                mul_i128_i32(a.uu, u * u)?,
+                mul_i128_i32(a.uv, u * v)?,
+                mul_i128_i32(a.vv, v * v)?,
+                mul_i128_i32(a.u, u)?,
+                mul_i128_i32(a.v, v)?,
+            ]
+            .into_iter()
+            .try_fold(a.c, i128::checked_add)?;
             if at >= (2 << 64) - (1 << 52) {
                 return None;
             }
@@ -296,7 +308,7 @@ impl<const N: usize> Fast<N> {
             }
             let sigma = i64::try_from(sigma).ok()?;
             let sigma_over_r =
-                i64::try_from((sigma as i128 * bits(sphere.inv_radius) as i128) >> 32).ok()?;
+                i64::try_from(mul_i64_wide(sigma, bits(sphere.inv_radius)) >> 32).ok()?;
             *slot = Some(Silhouette {
                 spans,
                 forms: SphereForms {
@@ -315,15 +327,17 @@ impl<const N: usize> Fast<N> {
             for other in &exact.spheres[i + 1..] {
                 let gap = one.centre.sub(other.centre);
                 let reach = one.radius + other.radius;
-                let dist_sq = gap.x.wide_mul(gap.x) + gap.y.wide_mul(gap.y) + gap.z.wide_mul(gap.z);
-                if dist_sq < reach.wide_mul(reach) {
+                let dist_sq = wide_mul_q32(gap.x, gap.x)
+                    + wide_mul_q32(gap.y, gap.y)
+                    + wide_mul_q32(gap.z, gap.z);
+                if dist_sq < wide_mul_q32(reach, reach) {
                     return None;
                 }
                 // The other's shadow cylinder (along ±L) reaching this one.
                 let along = gap.dot(light);
-                let perp_sq = dist_sq - along.wide_mul(along);
+                let perp_sq = dist_sq - wide_mul_q32(along, along);
                 let reach = reach + margin;
-                if perp_sq < reach.wide_mul(reach) {
+                if perp_sq < wide_mul_q32(reach, reach) {
                     return None;
                 }
             }

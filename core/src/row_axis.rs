@@ -80,7 +80,15 @@ fn wide(a: i64, b: i64) -> i128 {
 
 /// The form `c + v·per_v` (Q64) as a [`Form`].
 fn form(c: i128, per_v: i128) -> Option<Form> {
-    Some((c, per_v.checked_mul(-2)?))
+    Some((c, times_minus_two(per_v)?))
+}
+
+/// `x·(−2)`, or `None` where it overflows: `checked_mul(−2)`'s answer for
+/// every `x` (−x fails only at `MIN`, whose product overflows too), as a
+/// negation and an addition where a M0 made library calls.
+fn times_minus_two(x: i128) -> Option<i128> {
+    let negated = x.checked_neg()?;
+    negated.checked_add(negated)
 }
 
 impl CellForm {
@@ -97,7 +105,9 @@ impl CellForm {
         let size = offset.unsigned_abs() as i64;
         let sign = offset.signum();
         let n = (wide(size, dir.c), wide(size, dir.v));
-        let w = (w.c.checked_mul(sign)?, w.v.checked_mul(sign)?);
+        // (Times the sign as a negation: a M0 made library calls.)
+        let signed = |x: i64| if sign < 0 { x.checked_neg() } else { Some(x) };
+        let w = (signed(w.c)?, signed(w.v)?);
         let scaled = |k: i64| (wide(k, w.0), wide(k, w.1));
         let (up, down) = (
             scaled(half.checked_add(eye)?),
@@ -105,7 +115,7 @@ impl CellForm {
         );
         let cell = Self {
             n: form(n.0, n.1)?,
-            w: (w.0, w.1.checked_mul(-2)?),
+            w: (w.0, w.1.checked_neg()?.checked_mul(2)?),
             low: form(n.0.checked_add(up.0)?, n.1.checked_add(up.1)?)?,
             high: form(down.0.checked_sub(n.0)?, down.1.checked_sub(n.1)?)?,
             eye,
@@ -207,9 +217,35 @@ impl CellRow {
 
 #[cfg(test)]
 mod tests {
-    use super::CellForm;
+    use super::{times_minus_two, CellForm};
     use crate::conic::Lin;
     use crate::xorshift::xorshift64;
+
+    #[test]
+    fn times_minus_two_is_the_checked_product() {
+        let edges = [
+            0,
+            1,
+            -1,
+            i128::MAX,
+            i128::MIN,
+            i128::MIN + 1,
+            1 << 126,
+            (1 << 126) - 1,
+            (1 << 126) + 1,
+            -(1 << 126),
+            -(1 << 126) + 1,
+            -(1 << 126) - 1,
+        ];
+        for x in edges {
+            assert_eq!(times_minus_two(x), x.checked_mul(-2), "{x}");
+        }
+        let mut random = xorshift64(0x0DDB_A11C_AFE5_1DE5);
+        for _ in 0..100_000 {
+            let x = (((random() as i128) << 64) | random() as i128) >> (random() % 128);
+            assert_eq!(times_minus_two(x), x.checked_mul(-2), "{x}");
+        }
+    }
 
     /// The walk's cell and inside-ness against the exact rational
     /// `x = eye + offset·D/w` (an `i128` division), row after row down a

@@ -3,6 +3,7 @@
 //! the per-frame camera basis).
 
 use crate::div::div_q32;
+use crate::wide::wide_mul_q32 as mul;
 use crate::Real;
 use fixed::types::{I16F16, I32F32, I64F64};
 
@@ -127,13 +128,13 @@ impl Wide3 {
 
     /// The dot product with every bit kept, in Q64.
     fn dot_wide(self, rhs: Self) -> I64F64 {
-        self.x.wide_mul(rhs.x) + self.y.wide_mul(rhs.y) + self.z.wide_mul(rhs.z)
+        mul(self.x, rhs.x) + mul(self.y, rhs.y) + mul(self.z, rhs.z)
     }
 
     pub fn cross(self, rhs: Self) -> Self {
-        let x = self.y.wide_mul(rhs.z) - self.z.wide_mul(rhs.y);
-        let y = self.z.wide_mul(rhs.x) - self.x.wide_mul(rhs.z);
-        let z = self.x.wide_mul(rhs.y) - self.y.wide_mul(rhs.x);
+        let x = mul(self.y, rhs.z) - mul(self.z, rhs.y);
+        let y = mul(self.z, rhs.x) - mul(self.x, rhs.z);
+        let z = mul(self.x, rhs.y) - mul(self.y, rhs.x);
         let narrow = |w: I64F64| I32F32::from_bits((w.to_bits() >> 32) as i64);
         Self::new(narrow(x), narrow(y), narrow(z))
     }

@@ -9,6 +9,8 @@
 //! pieces whose high words are zero. Every function is exact, and tested
 //! against Rust's own product below.
 
+use fixed::types::{I32F32, I64F64};
+
 /// `a·b`, exactly: [`mul_u32_pieces`] where the core has no long multiply
 /// (`fixray_mul32`, from `build.rs`), the hardware's `UMULL` (or `MULHU`)
 /// everywhere else.
@@ -126,6 +128,19 @@ pub(crate) fn mul_i64_wide(a: i64, b: i64) -> i128 {
     } else {
         magnitude as i128
     }
+}
+
+/// `a·b` with every bit kept, Q64: `fixed`'s `I32F32::wide_mul`, the same
+/// bits. Where the core has no long multiply (`fixray_mul32`) from
+/// [`mul_i64_wide`]: on a M0 some 60 instructions less than the four
+/// `__aeabi_lmul` calls of Rust's `i128` product (11.8 k a `table` frame);
+/// elsewhere `fixed`'s own (on a M4F this route made 9 KB more code).
+#[inline]
+pub(crate) fn wide_mul_q32(a: I32F32, b: I32F32) -> I64F64 {
+    #[cfg(fixray_mul32)]
+    return I64F64::from_bits(mul_i64_wide(a.to_bits(), b.to_bits()));
+    #[cfg(not(fixray_mul32))]
+    return a.wide_mul(b);
 }
 
 /// `⌊x·k/2³²⌋`, or `None` if `x·k` itself does not fit an `i128`: what
@@ -253,7 +268,7 @@ mod tests {
     use super::{
         bit_length_u128, bit_length_u32, bit_length_u64, mul_i128_i32, mul_i128_i32_wrapping,
         mul_i128_i64_q32, mul_i128_u32, mul_i64_i32, mul_i64_wide, mul_q32, mul_u32_pieces,
-        mul_u32_wide, mul_wrapping,
+        mul_u32_wide, mul_wrapping, I32F32, I64F64,
     };
     use crate::xorshift::xorshift64;
 
@@ -414,6 +429,13 @@ mod tests {
             let a = (random() as i64) >> (random() % 64);
             let b = (random() as i64) >> (random() % 64);
             assert_eq!(mul_i64_wide(a, b), a as i128 * b as i128, "{a} · {b}");
+            // So `wide_mul_q32`'s M0 route is `fixed`'s `wide_mul`, bit
+            // for bit.
+            let (a, b) = (I32F32::from_bits(a), I32F32::from_bits(b));
+            assert_eq!(
+                I64F64::from_bits(mul_i64_wide(a.to_bits(), b.to_bits())),
+                a.wide_mul(b)
+            );
         }
         for a in [0, 1, -1, i64::MAX, i64::MIN] {
             for b in [0, 1, -1, i64::MAX, i64::MIN] {
