@@ -209,7 +209,7 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
     }
 
     /// Draws the whole frame on a 1-bit display through 4×4 ordered
-    /// dithering on luma ([`dither`](crate::dither::dither)).
+    /// dithering on luma ([`dither`]).
     ///
     /// ```
     /// # use embedded_graphics::{mock_display::MockDisplay, pixelcolor::BinaryColor, prelude::*};

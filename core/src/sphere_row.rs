@@ -610,8 +610,9 @@ impl SphereStep {
     }
 }
 
-/// `√(1 − ξ²)` (Q30) for `ξ` (Q30) past [`CIRCLE_LIMIT_Q30`], where the
-/// curve is too steep for the circle table: the finer rim table up to
+/// `√(1 − ξ²)` (Q30) for `ξ` (Q30) past
+/// [`CIRCLE_LIMIT_Q30`](crate::lut::CIRCLE_LIMIT_Q30), where the curve is
+/// too steep for the circle table: the finer rim table up to
 /// [`RIM_LIMIT_Q30`], past that the root of `1 − ξ²`. Out of line and
 /// cold: a few pixels a row at most, and inlined it took registers from
 /// the pixel loop.

@@ -11,7 +11,7 @@
 
 use fixed::types::{I32F32, I64F64};
 
-/// `a·b`, exactly: [`mul_u32_pieces`] where the core has no long multiply
+/// `a·b`, exactly: `mul_u32_pieces` where the core has no long multiply
 /// (`fixray_mul32`, from `build.rs`), the hardware's `UMULL` (or `MULHU`)
 /// everywhere else.
 #[inline(always)]

@@ -1,0 +1,197 @@
+//! The fast path's per-row set-up: every conic stepped to the row, each
+//! sphere's span solved and its pixel state made, the table's row walk.
+
+use super::row_walk::{RowWalk, SphereRow};
+use super::Fast;
+use crate::conic::{Overflow, RowSpan, SpanRows};
+use crate::exact::ExactRenderer;
+use crate::sky::SkyRows;
+use crate::sphere_row::{skip_row, PolyRows, SphereForms, SphereStep};
+use crate::table_row::TableRow;
+
+impl<const N: usize> Fast<N> {
+    /// Every conic's spans, and the sky, from row `row` on.
+    // Out of line: once a draw, and inlined, its temporaries (the walks'
+    // i128 start values) took 330 bytes of the row loop's stack.
+    #[inline(never)]
+    pub(super) fn steppers(&self, exact: &ExactRenderer<N>, row: u32) -> Option<Steppers<N>> {
+        let v0 = exact.size.height as i32 - 2 * row as i32 - 1;
+        // The walks of `g` and `A` start at column 0.
+        let u0 = 1 - exact.size.width as i32;
+        let mut steppers = Steppers {
+            sky: SkyRows::new(exact.zenith, exact.horizon, exact.size.height, row),
+            silhouettes: [Ok(SpanRows::default()); N],
+            polys: [(PolyRows::default(), PolyRows::default()); N],
+            shadows: [Ok(SpanRows::default()); N],
+        };
+        let spheres = steppers.silhouettes.iter_mut().zip(&mut steppers.polys);
+        for ((slot, polys), silhouette) in spheres.zip(&self.silhouettes) {
+            if let Some(silhouette) = silhouette {
+                *slot = silhouette.spans.rows(v0, exact.size.height);
+                *polys = (
+                    PolyRows::new(&silhouette.forms.g, (u0, v0)),
+                    PolyRows::new(&silhouette.forms.a, (u0, v0)),
+                );
+            }
+        }
+        for (slot, shadow) in steppers.shadows.iter_mut().zip(&self.shadows) {
+            if let Some(spans) = shadow {
+                *slot = spans.rows(v0, exact.size.height);
+            }
+        }
+        Some(steppers)
+    }
+
+    /// Row `row`'s spans and table walk into `walk`, or `None` to trace
+    /// it per pixel; steps `steppers` to the next row.
+    pub(super) fn row(
+        &self,
+        exact: &ExactRenderer<N>,
+        row: u32,
+        steppers: &mut Steppers<N>,
+        walk: &mut RowWalk<N>,
+    ) -> Option<()> {
+        let size = exact.size;
+        let v = size.height as i32 - 2 * row as i32 - 1;
+        // The sky's colour only where a row may show it (made up then).
+        steppers.sky.skip();
+        // Every conic steps to the next row, whatever happens to this one
+        // (each sphere index is in `order` once): a failed one sends the
+        // row to the exact path only after all have stepped.
+        let mut failed = false;
+        for (slot, &index) in walk.spheres.iter_mut().zip(&self.order) {
+            *slot = None;
+            let (Some(Some(silhouette)), Some(Ok(stepper)), Some(polys)) = (
+                self.silhouettes.get(index),
+                steppers.silhouettes.get_mut(index),
+                steppers.polys.get_mut(index),
+            ) else {
+                // A sphere not in view, or whose rows could not be set up
+                // (then every row is traced per pixel).
+                failed |= matches!(self.silhouettes.get(index), Some(Some(_)));
+                continue;
+            };
+            // A span that could not be stepped: this row is traced per
+            // pixel, but the forms still step (rows below need them).
+            match stepper.next() {
+                Ok(Some(span)) => {
+                    sphere_row(
+                        slot,
+                        index,
+                        &silhouette.forms,
+                        polys,
+                        &span,
+                        (v, size.width),
+                    );
+                }
+                Ok(None) => skip_row(polys),
+                Err(_) => {
+                    failed = true;
+                    skip_row(polys);
+                }
+            }
+        }
+        for (cols, sphere) in walk.cols.iter_mut().zip(&walk.spheres) {
+            *cols = sphere
+                .as_ref()
+                .map_or((0, 0), |sphere| (sphere.first, sphere.end));
+        }
+        // The row's shadow spans, the empty ones left out.
+        walk.shadow_count = 0;
+        for (shadow, stepper) in self.shadows.iter().zip(&mut steppers.shadows) {
+            if shadow.is_none() {
+                continue;
+            }
+            match stepper.as_mut().map_err(|e| *e).and_then(SpanRows::next) {
+                Ok(Some(span)) => {
+                    let cols = span.cols(size.width, 0);
+                    if let (true, Some(slot)) =
+                        (cols.0 < cols.1, walk.shadows.get_mut(walk.shadow_count))
+                    {
+                        *slot = cols;
+                        walk.shadow_count += 1;
+                    }
+                }
+                Ok(None) => {}
+                Err(_) => failed = true,
+            }
+        }
+        if failed {
+            return None;
+        }
+        match (&self.table, &mut walk.table) {
+            (Some(forms), Some(table)) => table.update(forms, v)?,
+            (Some(forms), table) => *table = Some(TableRow::new(forms, v, size.width)?),
+            _ => {}
+        }
+        // Where the table fills the row, no pixel shows the sky, and
+        // `walk.sky` (the last colour taken) goes unused.
+        if !walk.table.as_ref().is_some_and(TableRow::fills_row) {
+            walk.sky = steppers.sky.last_skipped();
+        }
+        Some(())
+    }
+}
+
+/// A sphere's state on row `v` from its span there, into `slot` (left
+/// `None` where no pixel of the row is inside); steps `polys` to the next
+/// row. Out of line: inlined, its state crowded the registers of the row's
+/// other set-up. (Written in place: a returned `SphereRow` was copied.)
+#[inline(never)]
+pub(super) fn sphere_row(
+    slot: &mut Option<SphereRow>,
+    index: usize,
+    forms: &SphereForms,
+    polys: &mut (PolyRows, PolyRows),
+    span: &RowSpan,
+    (v, width): (i32, u32),
+) {
+    *slot = sphere_row_state(index, forms, polys, span, (v, width));
+}
+
+/// [`sphere_row`]'s state.
+#[inline(always)]
+pub(super) fn sphere_row_state(
+    index: usize,
+    forms: &SphereForms,
+    polys: &mut (PolyRows, PolyRows),
+    span: &RowSpan,
+    (v, width): (i32, u32),
+) -> Option<SphereRow> {
+    let (first, end) = span.cols(width, 1);
+    if first >= end {
+        skip_row(polys);
+        return None;
+    }
+    let u0 = 2 * first as i32 + 1 - width as i32;
+    let at = (v, u0, end - first);
+    // The sphere's columns are those inside the silhouette, so that the
+    // walk never needs the background under it; a state outside the fast
+    // formats keeps the padded span, which the exact path traces.
+    let padded = SphereRow {
+        index,
+        first,
+        end,
+        step: Err(Overflow),
+    };
+    let Ok(found) = SphereStep::new(forms, polys, span, at) else {
+        return Some(padded);
+    };
+    let (step, lo, hi) = found?;
+    Some(SphereRow {
+        index,
+        first: first + lo,
+        end: first + hi,
+        step: Ok(step),
+    })
+}
+
+/// Every conic's row-to-row state during one `draw_rows` call.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Steppers<const N: usize> {
+    pub(super) sky: SkyRows,
+    pub(super) silhouettes: [Result<SpanRows, Overflow>; N],
+    /// Each silhouette's `g` and `A` along the rows.
+    pub(super) polys: [(PolyRows, PolyRows); N],
+    pub(super) shadows: [Result<SpanRows, Overflow>; N],
+}
