@@ -54,13 +54,17 @@ pub(crate) struct Scaled255 {
     channels: [u32; 3],
 }
 
+/// `x·255`, exactly, as a shift and a subtraction: a `u64` product is a
+/// library call on a M0.
+fn times_255(x: u64) -> u128 {
+    let x = x as u128;
+    (x << 8) - x
+}
+
 impl Scaled255 {
     pub fn new(rgb: Rgb) -> Self {
         // Q31 · 255 fits u64; dropping 7 bits gives Q24.
-        let scale = |c: U1F31| {
-            let c = c.to_bits() as u64;
-            (((c << 8) - c) >> 7) as u32
-        };
+        let scale = |c: U1F31| (times_255(c.to_bits() as u64) >> 7) as u32;
         Self {
             channels: [scale(rgb.r), scale(rgb.g), scale(rgb.b)],
         }
@@ -105,14 +109,11 @@ impl QuickShade {
         let ambient = ambient.to_bits();
         let diffuse = (1 << 31) - ambient;
         // Q31 · Q31 · 255 = Q62 of the 0–255 scale: the Q62 product exact
-        // in a u64, times 255 as a shift and a subtraction (Rust's u128
-        // products were 90 library calls a frame on a M0).
-        let times_255 = |c: U1F31, k: u32| {
-            let product = mul_u32_wide(c.to_bits(), k) as u128;
-            (product << 8) - product
-        };
-        let base = |c: U1F31| ((times_255(c, ambient) >> 39) as u32) + (1 << 22);
-        let slope = |c: U1F31| ((times_255(c, diffuse) + (1 << 53)) >> 54) as u32;
+        // in a u64 (Rust's u128 products were 90 library calls a frame on
+        // a M0).
+        let scaled = |c: U1F31, k: u32| times_255(mul_u32_wide(c.to_bits(), k));
+        let base = |c: U1F31| ((scaled(c, ambient) >> 39) as u32) + (1 << 22);
+        let slope = |c: U1F31| ((scaled(c, diffuse) + (1 << 53)) >> 54) as u32;
         Self {
             base: [base(rgb.r), base(rgb.g), base(rgb.b)],
             slope: [slope(rgb.r), slope(rgb.g), slope(rgb.b)],

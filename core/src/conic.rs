@@ -316,9 +316,8 @@ impl SpanRows {
     /// Any lower bound of that quotient is as sure, and the rows past it
     /// are stepped as before: the bound is `⌊gap'/(slope' + 1)⌋`, both cut
     /// to the slope's top 16 bits (exact where it has no more), one `u32`
-    /// division. It is within
-    /// `2⁻¹⁵·q + 2` of the quotient `q` (tested), and on a M0 about 300
-    /// instructions cheaper than the exact `u128` one.
+    /// division. It is within `2⁻¹⁵·q + 2` of the quotient `q` (tested),
+    /// and on a M0 about 300 instructions cheaper than the exact `u128` one.
     fn quiet_rows(&self) -> u32 {
         const MOST: u32 = 1 << 16;
         if self.rho_sq >= 0 || self.first <= 0 || self.second > 0 {

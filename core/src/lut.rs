@@ -31,9 +31,9 @@ static RIM_CIRCLE: [u32; RIM_STEPS + 2] = rim_circle_table();
 /// `983/1024`, both sides of 0 (so that a `ξ` of either sign up to the
 /// limit needs no `|ξ|`: [`signed_circle`]), packed one entry an interval:
 /// the knot in Q15 in the high half, raised by one unit, rounded down and
-/// at most 2¹⁵; the
-/// difference to the next knot in Q23, rounded, as an `i16`, in the low
-/// half. (The knots are the Q30 ones of `signed_circle_knots`.)
+/// at most 2¹⁵; the difference to the next knot in Q23, rounded, as an
+/// `i16`, in the low half. (The knots are the Q30 ones of
+/// `signed_circle_knots`.)
 static SIGNED_CIRCLE: [u32; SIGNED_KNOTS - 1] = signed_circle_table();
 /// `√((64 + i)/256)` in Q30, rounded down.
 static ROOT: [u32; ROOT_STEPS + 1] = root_table();

@@ -322,9 +322,18 @@ mod tests {
         }
     }
 
+    /// Both `i128 × i32` products, checked and wrapping, against Rust's.
     #[test]
-    fn mul_i128_i32_is_checked_mul() {
+    fn mul_i128_i32_products_are_rusts() {
         let mut random = xorshift64(0x94D0_49BB_1331_11EB);
+        let check = |x: i128, k: i32| {
+            assert_eq!(mul_i128_i32(x, k), x.checked_mul(k as i128), "{x} · {k}");
+            assert_eq!(
+                mul_i128_i32_wrapping(x, k),
+                x.wrapping_mul(k as i128),
+                "{x} · {k}"
+            );
+        };
         let edges = [
             0,
             1,
@@ -334,36 +343,17 @@ mod tests {
             1 << 126,
             -(1 << 126),
             1 << 96,
+            -(1 << 100) + 7,
         ];
         for x in edges {
             for k in [0, 1, -1, 2, -2, i32::MAX, i32::MIN] {
-                assert_eq!(mul_i128_i32(x, k), x.checked_mul(k as i128), "{x} · {k}");
+                check(x, k);
             }
         }
-        for _ in 0..100_000 {
+        for _ in 0..200_000 {
             let x = (((random() as u128) << 64 | random() as u128) as i128) >> (random() % 128);
             let k = (random() as i32) >> (random() % 32);
-            assert_eq!(mul_i128_i32(x, k), x.checked_mul(k as i128), "{x} · {k}");
-        }
-    }
-
-    #[test]
-    fn mul_i128_i32_wrapping_is_wrapping_mul() {
-        let mut random = xorshift64(0xA076_1D64_78BD_642F);
-        let edges = [0, 1, -1, i128::MAX, i128::MIN, 1 << 96, -(1 << 100) + 7];
-        for x in edges {
-            for k in [0, 1, -1, 2, -2, i32::MAX, i32::MIN] {
-                assert_eq!(mul_i128_i32_wrapping(x, k), x.wrapping_mul(k as i128));
-            }
-        }
-        for _ in 0..100_000 {
-            let x = (((random() as u128) << 64 | random() as u128) as i128) >> (random() % 128);
-            let k = (random() as i32) >> (random() % 32);
-            assert_eq!(
-                mul_i128_i32_wrapping(x, k),
-                x.wrapping_mul(k as i128),
-                "{x} · {k}"
-            );
+            check(x, k);
         }
     }
 
