@@ -32,6 +32,7 @@
 mod camera;
 mod checker;
 mod color;
+mod column_a;
 mod conic;
 pub mod dither;
 mod div;

@@ -19,6 +19,7 @@ mod row_walk;
 use self::pixel_loop::shades_rgb565;
 use self::row_walk::{trace_cols, Paint, RowWalk};
 use crate::color::{QuickShade, Scaled255};
+use crate::column_a::{a_form, directions, AForms};
 use crate::conic::{Conic, Lin, Spans};
 use crate::exact::ExactRenderer;
 use crate::isqrt::isqrt_u128_top;
@@ -68,6 +69,8 @@ struct Fast<const N: usize> {
     /// lit).
     shadows: [Option<Spans>; N],
     table: Option<TableForms>,
+    /// `A = D·D` as a column's part plus a row's ([`column_a`](crate::column_a)).
+    a_parts: AForms,
 }
 
 /// A sphere in front of the eye, as forms over the pixel grid.
@@ -172,6 +175,11 @@ impl<const N: usize> Renderer<N> {
         // One walk for all rows, refilled in place: it is a few hundred
         // bytes, and a copy per row cost more than its set-up.
         let mut walk = RowWalk::empty(size.width);
+        if let Some(fast) = self.fast.as_ref() {
+            // `A`'s column parts, for the draw where a row fits the line
+            // buffer, else for its first chunk (the walk makes the others).
+            walk.a_cols.make(&fast.a_parts, 0, size.width);
+        }
         if let Some(fast) = self
             .fast
             .as_ref()
@@ -219,25 +227,13 @@ impl<const N: usize> Fast<N> {
     fn new(exact: &ExactRenderer<N>, scene: &Scene<N>) -> Option<Self> {
         let basis = &exact.basis;
         let bits = |x: I32F32| x.to_bits();
-        let dir = |f: I32F32, c: I32F32, r: I32F32| Lin {
-            c: bits(f),
-            u: bits(c),
-            v: bits(r),
-        };
-        let (f, sc, sr) = (basis.forward, basis.step_col, basis.step_row);
-        let d = [
-            dir(f.x, sc.x, sr.x),
-            dir(f.y, sc.y, sr.y),
-            dir(f.z, sc.z, sr.z),
-        ];
+        let d = directions(basis);
         let dot_lin = |v: V3<I32F32>| -> Option<Lin> {
             d[0].scale(bits(v.x))?
                 .add(&d[1].scale(bits(v.y))?)?
                 .add(&d[2].scale(bits(v.z))?)
         };
-        let a = Conic::product(&d[0], &d[0])?
-            .add(&Conic::product(&d[1], &d[1])?)?
-            .add(&Conic::product(&d[2], &d[2])?)?;
+        let a = a_form(&d)?;
         // The pixel loop keeps A = D·D in [1, 2) (its 1/A table), with 2⁻¹²
         // to spare: A·n·L and the chord stay under 2 in size though each is
         // within 1.1·10⁻⁴ (sphere_row.rs). A is convex, so its largest
@@ -276,7 +272,7 @@ impl<const N: usize> Fast<N> {
             let albedo = spec.albedo;
             let radius = sphere.radius;
             // (centre − eye)·F: where the sphere is along the view.
-            let ahead = -sphere.oc.dot(f);
+            let ahead = -sphere.oc.dot(basis.forward);
             if ahead < -radius - margin {
                 continue; // entirely behind the eye: never seen
             }
@@ -304,7 +300,7 @@ impl<const N: usize> Fast<N> {
                 .scale(bits(sphere.oc.dot(light)))?
                 .sub(&Conic::product(&b, &d_l)?)?
                 .scale(bits(sphere.inv_radius))?;
-            if !PolyRows::fits(&g) || !PolyRows::fits(&a) {
+            if !PolyRows::fits(&g) {
                 return None;
             }
             let sigma = i64::try_from(sigma).ok()?;
@@ -314,10 +310,9 @@ impl<const N: usize> Fast<N> {
                 spans,
                 forms: SphereForms {
                     g,
-                    a,
                     d_l,
                     sigma_over_r,
-                    seconds: PolyRows::second_q30(&g).zip(PolyRows::second_q30(&a)),
+                    second: PolyRows::second_q30(&g),
                 },
                 colour: QuickShade::new(albedo, ambient),
             });
@@ -420,6 +415,7 @@ impl<const N: usize> Fast<N> {
             silhouettes,
             shadows,
             table,
+            a_parts: AForms::new(&a, (exact.size.width, exact.size.height))?,
         })
     }
 }

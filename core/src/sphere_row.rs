@@ -14,18 +14,20 @@
 //! half the chord. The textbook `(oc·L + t·(D·L))/r` adds two terms of size
 //! `|oc|/r` that cancel, and loses that factor in precision.
 //!
-//! Per pixel, `ξ` and `k` step by constant differences, `g` and `A` by
-//! second differences (exact integer additions: the only error is the
-//! rounding of the row's start values and differences, stated at each
-//! field); `√(1 − ξ²)` comes from [`lut`](crate::lut), and `n·L` is taken
+//! Per pixel, `ξ` and `k` step by constant differences, `g` by second
+//! differences (exact integer additions: the only error is the rounding of
+//! the row's start values and differences, stated at each field); `A` is
+//! its column's part plus its row's ([`column_a`](crate::column_a)); `√(1 − ξ²)` comes from [`lut`](crate::lut), and `n·L` is taken
 //! as the key `⌊max(num, 0)/⌊A·2¹⁵⌋⌋` ([`ramp::key`](crate::ramp)), which an
 //! `Rgb565` draw finds by comparisons alone.
 //!
 //! # Error budget of a pixel's `n·L`
 //! For a pixel `n` steps into its row (`n < 240` on a 240-pixel row),
 //! against `n·L` of the exact forms at that pixel:
-//! - `g` and `A`: each within `(1 + n + n²/2)/2·2⁻³⁰` ([`Quad`]; 1.4·10⁻⁵
-//!   at `n = 240`); in `n·L` at most their sum, as `A ≥ 1`.
+//! - `g` within `(1 + n + n²/2)/2·2⁻³⁰` ([`Quad`]; 1.4·10⁻⁵ at
+//!   `n = 240`), `A` within 2⁻²⁹ plus the frame's cross term `δ`, at most
+//!   2⁻¹⁴ (0 for `table`; [`column_a`](crate::column_a)); in `n·L` at most
+//!   their sum, as `A ≥ 1` and `|n·L| ≤ 1`.
 //! - `ξ` within `(n + 2)·2⁻²⁸` (9·10⁻⁷ at `n = 240`). Where `|ξ| ≤ 0.96` the
 //!   root's slope is at most 3.5, so `√(1 − ξ²)` is within 3.2·10⁻⁶ of its
 //!   value plus the table's 1.24·10⁻⁵ (the table gives it in Q15, within
@@ -43,11 +45,12 @@
 //!   the floor to Q15 by under 2⁻¹⁵, so within 2·2⁻¹⁵, about 6.1·10⁻⁵
 //!   (a negative `n·L` becomes 0, which the shading's clamp does anyway).
 //!
-//! Away from the rim that is 2.1·10⁻⁴ in `n·L`. The shading scales it by
-//! at most 255, and [`QuickShade`](crate::color) adds its own 0.01: each
-//! channel is within 0.07 of a step of the exact value before rounding, so
-//! no sphere pixel away from the rim can be more than one step off, and one
-//! rounds differently only where the exact channel is within 0.07 of a half
+//! Away from the rim that is `2.0·10⁻⁴ + δ` in `n·L` (at most 2.6·10⁻⁴).
+//! The shading scales it by at most 255, and [`QuickShade`](crate::color)
+//! adds its own 0.01: each channel is within 0.07 of a step of the exact
+//! value before rounding (0.08 with the largest `δ`), so no sphere pixel
+//! away from the rim can be more than one step off, and one rounds
+//! differently only where the exact channel is within 0.07 of a half
 //! (and then, in Rgb565, only where that moves it across a 5- or 6-bit
 //! step). The accuracy tests measure the outcome (`tests/tests/accuracy.rs`:
 //! 99.99 % of the 240×240 frame exact in Rgb565, none more than one step
@@ -60,22 +63,20 @@ use crate::lut::{
     mul_hi, rim, rim_circle, signed_circle, RIM_LIMIT_Q30, SIGNED_BIAS_Q30, SIGNED_LIMIT_Q30,
 };
 use crate::ramp::key;
-use crate::wide::{mul_i128_i32_wrapping, mul_i64_i32, mul_q32, mul_u32_wide, mul_wrapping};
+use crate::wide::{mul_i128_i32_wrapping, mul_i64_i32, mul_q32, mul_wrapping};
 
 /// The per-frame forms of one sphere that the row set-up needs.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct SphereForms {
     /// `g = G/r = (A·(oc·L) − B·(D·L))/r`, Q64.
     pub g: Conic,
-    /// `A = D·D`, Q64.
-    pub a: Conic,
     /// `D·L`, Q32.
     pub d_l: Lin,
     /// `σ/r`, with `σ = √|uu|` of the discriminant, Q32.
     pub sigma_over_r: i64,
-    /// The second differences of `g` and `A` along a row, Q30
+    /// The second difference of `g` along a row, Q30
     /// ([`PolyRows::second_q30`]); `None`: outside the pixel loop's format.
-    pub seconds: Option<(i32, i32)>,
+    pub second: Option<i32>,
 }
 
 /// [`SIGNED_BIAS_Q30`] in Q28: what [`SphereStep`] keeps added to `ξ`.
@@ -95,8 +96,9 @@ pub(crate) struct SphereStep {
     d_k: i32,
     /// `g`, stepped by a [`Quad`].
     g: Quad,
-    /// `A`, stepped by a [`Quad`].
-    a: Quad,
+    /// `A`'s part for the row, `Q(v)` in Q30: a pixel's `A` is this plus
+    /// its column's part ([`column_a`](crate::column_a)).
+    q_row: i32,
 }
 
 /// A quadratic stepped by 32-bit additions: `value` and its first and
@@ -169,15 +171,8 @@ impl Quad {
 /// `i64::MIN`: shifted, neither fits, so the wrapping sum refuses it as a
 /// checked one would, without the overflow test.)
 #[inline(always)]
-fn narrow(x: i64) -> Option<i32> {
+pub(crate) fn narrow(x: i64) -> Option<i32> {
     i32::try_from(x.wrapping_add(1 << 26) >> 27).ok()
-}
-
-/// A sphere's two [`PolyRows`], `g` and `A`, step over a row that misses
-/// the sphere (made when next needed).
-pub(crate) fn skip_row(polys: &mut (PolyRows, PolyRows)) {
-    polys.0.skip();
-    polys.1.skip();
 }
 
 /// One form `q(u, v)` (a [`Conic`]) at a point that walks the frame: from
@@ -285,12 +280,19 @@ impl PolyRows {
     /// pixel coordinate of the frame the walk began in (of the parity of
     /// `new`'s).
     #[inline(always)]
-    fn next(&mut self, u0: i32) -> (i64, i64) {
+    pub fn next(&mut self, u0: i32) -> (i64, i64) {
         self.catch_up();
         self.move_to(u0);
         let at = (self.value, self.du);
         self.step();
         at
+    }
+
+    /// The value at the current pixel, its first difference along the row
+    /// (`u + 2`) and the second (Q57, modulo 2⁶⁴): the walk along one row
+    /// that [`right`](Self::right) makes, without the rest.
+    pub fn along_row(&self) -> (i64, i64, i64) {
+        (self.value, self.du, self.duu)
     }
 
     /// A step to the next row without evaluating (made when next needed).
@@ -388,7 +390,8 @@ impl SphereStep {
     /// The state at the first pixel inside the silhouette among the
     /// `pixels` from pixel coordinate `u0` of row `v` (the padded span),
     /// with the offsets `[lo, hi)` of those inside ([`inside`]); `None` if
-    /// none is. Steps `rows` (the forms `g` and `A`) to the next row.
+    /// none is. Steps `rows` (the form `g`) to the next row; `q_row` is
+    /// `A`'s part for the row ([`column_a`](crate::column_a)).
     ///
     /// `ξ` comes first, at `u0`, to find `[lo, hi)`; then `g`, `A` and `k`
     /// are taken at the first pixel inside, so nothing is stepped over the
@@ -397,20 +400,21 @@ impl SphereStep {
     /// [`inside`]: Self::inside
     pub fn new(
         forms: &SphereForms,
-        rows: &mut (PolyRows, PolyRows),
+        rows: &mut PolyRows,
         span: &RowSpan,
         (v, u0, pixels): (i32, i32, u32),
+        q_row: i32,
     ) -> Result<Option<(Self, u32, u32)>, Overflow> {
         let Some(probe) = Self::xi_at(span, u0) else {
-            skip_row(rows);
+            rows.skip();
             return Err(Overflow);
         };
         let Some((lo, hi)) = probe.inside(pixels) else {
-            skip_row(rows);
+            rows.skip();
             return Err(Overflow);
         };
         if lo >= hi {
-            skip_row(rows);
+            rows.skip();
             return Ok(None);
         }
         // lo < pixels ≤ the row's width: u0 + 2·lo is a pixel of the row.
@@ -422,10 +426,10 @@ impl SphereStep {
         // so with |u − m| ≤ ρ + δ, |p|²/r² ≤ 1 + 2·(2δ/ρ + δ²/ρ²); u1 is
         // inside (δ = 0) and u1 + 2 at most 2 past it, so for ρ ≥ 1/2,
         // |p|/r ≤ 7 and |g| < 14.
-        let g = rows.0.next(u1);
-        let a = rows.1.next(u1);
+        let g = rows.next(u1);
         let xi = probe.xi.wrapping_add(probe.d_xi.wrapping_mul(lo as i32));
-        let step = Self::try_new(forms, g, a, (xi, probe.d_xi), span, (v, u1, hi - lo));
+        let at = (v, u1, hi - lo);
+        let step = Self::try_new(forms, g, (xi, probe.d_xi), span, at, q_row);
         step.map(|step| (step, lo, hi)).map(Some).ok_or(Overflow)
     }
 
@@ -455,10 +459,10 @@ impl SphereStep {
     fn try_new(
         forms: &SphereForms,
         (g, d_g): (i64, i64),
-        (a, d_a): (i64, i64),
         (xi, d_xi): (i32, i32),
         span: &RowSpan,
         (v, u0, pixels): (i32, i32, u32),
+        q_row: i32,
     ) -> Option<Self> {
         // k = ρ·(σ/r)·(D·L): Q32 · Q32 → Q32, times D·L (Q32) → Q64, to Q29.
         let factor = mul_q32(span.rho, forms.sigma_over_r)?;
@@ -471,8 +475,8 @@ impl SphereStep {
             d_xi,
             k,
             d_k,
-            g: Quad::new(g, d_g, forms.seconds?.0, pixels)?,
-            a: Quad::new(a, d_a, forms.seconds?.1, pixels)?,
+            g: Quad::new(g, d_g, forms.second?, pixels)?,
+            q_row,
         })
     }
 
@@ -505,40 +509,9 @@ impl SphereStep {
         Some((lo, hi))
     }
 
-    /// Whether `A` stays at least 1 (2³⁰ in Q30) from here on, whatever
-    /// the number of pixels, so that its key needs no clamp
-    /// ([`Ramp565::bits_at_least_one`](crate::ramp::Ramp565)): it does
-    /// unless the row passes close to the frame's centre, where `A` is 1
-    /// and stepping can leave it a unit or two under.
-    ///
-    /// The stepped values are the integer quadratic
-    /// `a(n) = v + n·f + n(n − 1)/2·s` exactly, at least its real minimum
-    /// `v − (2f − s)²/(8s)` (for `s > 0`); so with `v ≥ 2³⁰`, `f ≥ 0` or
-    /// `(2f − s)² ≤ 8s·(v − 2³⁰)` suffices: squares compared, no division.
-    pub fn a_at_least_one(&self) -> bool {
-        let (v, f, s) = (
-            self.a.value as i64,
-            self.a.first as i64,
-            self.a.second as i64,
-        );
-        let over = v - (1 << 30);
-        if over < 0 || s < 0 {
-            return false;
-        }
-        if f >= 0 {
-            return true;
-        }
-        // s and over are under 2³¹ (from i32s), so s·over fits a u64; a
-        // |2f − s| of 2³¹ or more is called too close (the clamp is kept).
-        let b = (2 * f - s).unsigned_abs();
-        if b >= 1 << 31 {
-            return false;
-        }
-        let (b_sq, bound) = (
-            mul_u32_wide(b as u32, b as u32),
-            mul_u32_wide(s as u32, over as u32),
-        );
-        bound >= 1 << 61 || b_sq <= bound << 3
+    /// `A`'s part for the row (Q30).
+    pub fn q_row(&self) -> i32 {
+        self.q_row
     }
 
     /// `ξ` (Q28), without the bias.
@@ -551,27 +524,27 @@ impl SphereStep {
     pub fn skip(&mut self, count: u32) {
         let count = count as i32;
         self.g.skip(count);
-        self.a.skip(count);
         self.xi = self.xi.wrapping_add(self.d_xi.wrapping_mul(count));
         self.k = self.k.wrapping_add(self.d_k.wrapping_mul(count));
     }
 
     /// `n·L` (Q30) at the current pixel if it is inside the silhouette,
-    /// then steps to the next pixel.
+    /// then steps to the next pixel; `a_col` is `A`'s part for the pixel's
+    /// column ([`column_a`](crate::column_a)).
     #[inline(always)]
-    pub fn next(&mut self) -> Option<i32> {
+    pub fn next(&mut self, a_col: i32) -> Option<i32> {
         if self.xi().unsigned_abs() > 1 << 28 {
             self.skip(1);
             return None;
         }
-        Some(self.next_inside())
+        Some(self.next_inside(a_col))
     }
 
     /// [`next`](Self::next) for a pixel known to be inside (one of
     /// [`inside`](Self::inside)'s range).
     #[inline(always)]
-    pub fn next_inside(&mut self) -> i32 {
-        let (num, a) = self.next_ratio();
+    pub fn next_inside(&mut self, a_col: i32) -> i32 {
+        let (num, a) = self.next_ratio(a_col);
         // n·L in Q15 (the ramp's key, under 2¹⁶), to Q30 (under 2³¹).
         (key(num, a) << 15) as i32
     }
@@ -581,7 +554,7 @@ impl SphereStep {
     /// only compares `n·L` with given values
     /// ([`Ramp565::bits`](crate::ramp::Ramp565::bits)).
     #[inline(always)]
-    pub fn next_ratio(&mut self) -> (i32, i32) {
+    pub fn next_ratio(&mut self, a_col: i32) -> (i32, i32) {
         // Each stepped value is taken and stepped where it is used, which
         // keeps fewer of them live at once (the loop spills on a M0).
         let biased = self.xi;
@@ -606,7 +579,7 @@ impl SphereStep {
         self.k = k.wrapping_add(self.d_k);
         let chord = (k >> 14).wrapping_mul(root as i32);
         let num = self.g.step().wrapping_sub(chord);
-        (num, self.a.step())
+        (num, self.q_row.wrapping_add(a_col))
     }
 }
 
@@ -739,43 +712,6 @@ mod tests {
         }
     }
 
-    /// Where `a_at_least_one` says so, every stepped `A` is at least 2³⁰:
-    /// near 1 with every sign of slope, over 2,000 pixels (or until `A`
-    /// reaches 2).
-    #[test]
-    fn a_at_least_one_is_sound() {
-        let mut random = xorshift32(0x9E37_79B9);
-        let (mut said, mut cases) = (0, 0);
-        while cases < 5_000 {
-            cases += 1;
-            let step = SphereStep {
-                a: Quad {
-                    value: (1 << 30) + (random() % (1 << 20)) as i32 - (1 << 10),
-                    first: (random() % (1 << 22)) as i32 - (1 << 21),
-                    second: (random() % (1 << 12)) as i32,
-                },
-                ..SphereStep::default()
-            };
-            if !step.a_at_least_one() {
-                continue;
-            }
-            said += 1;
-            // Up to 2,000 pixels, or until A would reach 2 (runs never do:
-            // A < 2 on the frame).
-            let mut a = step.a;
-            let (mut exact, mut first) = (a.value as i64, a.first as i64);
-            for n in 0..2_000 {
-                if exact >= 1 << 31 {
-                    break;
-                }
-                assert!(a.step() >= 1 << 30, "{:?} at pixel {n}", step.a);
-                exact += first;
-                first += a.second as i64;
-            }
-        }
-        assert!(said > 500, "only {said} of {cases}");
-    }
-
     #[test]
     fn inside_is_the_range_next_gives_values_for() {
         let mut random = xorshift32(0x9E37_79B9);
@@ -845,18 +781,17 @@ mod tests {
                 k: random() as i32,
                 d_k: random() as i32,
                 g: quad(&mut random),
-                a: quad(&mut random),
+                q_row: random() as i32,
             };
             let count = random() % 400;
             let (mut one_by_one, mut at_once) = (start, start);
             for _ in 0..count {
                 one_by_one.g.step();
-                one_by_one.a.step();
                 one_by_one.xi = one_by_one.xi.wrapping_add(one_by_one.d_xi);
                 one_by_one.k = one_by_one.k.wrapping_add(one_by_one.d_k);
             }
             at_once.skip(count);
-            let state = |s: &SphereStep| (s.xi, s.k, s.g.value, s.g.first, s.a.value, s.a.first);
+            let state = |s: &SphereStep| (s.xi, s.k, s.g.value, s.g.first, s.q_row);
             assert_eq!(
                 state(&at_once),
                 state(&one_by_one),

@@ -18,6 +18,9 @@ pub(super) fn shades_rgb565<C: 'static>(plain: bool) -> bool {
 /// colours, from the sphere's [`Ramp565`] (`*at` is its step at the last
 /// pixel), without the trip through `Rgb888`. (`C` is `Rgb565` here: the
 /// cast below only names the type, for the compiler, which removes it.)
+/// `a_cols` holds `A`'s part for each pixel's column
+/// ([`column_a`](crate::column_a)), `at_least_one` whether `A` is at least 1
+/// on all of them.
 ///
 /// A loop of its own: one `shade_run` taking the pixel's colouring as a
 /// closure measured 0.6 instructions per frame pixel dearer on a M0 (57.4
@@ -30,59 +33,88 @@ pub(super) fn shade_run_rgb565<C: 'static>(
     step: &mut SphereStep,
     ramp: &Ramp565,
     at: &mut usize,
-    pixels: &mut [C],
+    (pixels, a_cols): (&mut [C], &[i32]),
+    at_least_one: bool,
 ) {
-    // Away from the frame's centre A stays at least 1, and the key needs
-    // no clamp: one comparison per run (0.9 instructions a frame pixel
-    // fewer on a M0, the frame unchanged).
-    if step.a_at_least_one() {
-        shade_loop(step, at, pixels, |ratio, at| {
+    // Where A stays at least 1 (away from the frame's centre) the key
+    // needs no clamp: one comparison per run (0.9 instructions a frame
+    // pixel fewer on a M0, the frame unchanged).
+    if at_least_one {
+        shade_loop(step, at, (pixels, a_cols), |ratio, at| {
             ramp.bits_at_least_one(ratio, at)
         });
     } else {
-        shade_loop(step, at, pixels, |ratio, at| ramp.bits(ratio, at));
+        shade_loop(step, at, (pixels, a_cols), |ratio, at| ramp.bits(ratio, at));
     }
 }
 
-/// [`shade_run_rgb565`]'s loop, with the ramp's search `bits`.
+/// [`shade_run_rgb565`]'s loop, with the ramp's search `bits`. (Each four
+/// pixels are an array and their body a function called four times: as a
+/// zipped iterator LLVM did not unroll it, and as a closure did not inline
+/// it, 170 k and 84 k instructions a frame dearer on a M0.)
 #[inline(always)]
-pub(super) fn shade_loop<C: 'static>(
+pub(super) fn shade_loop<C: 'static, B>(
     step: &mut SphereStep,
     at: &mut usize,
-    pixels: &mut [C],
-    bits: impl Fn((i32, i32), &mut usize) -> u16,
-) {
+    (pixels, a_cols): (&mut [C], &[i32]),
+    bits: B,
+) where
+    B: Fn((i32, i32), &mut usize) -> u16,
+{
     let (mut state, mut step_at) = (*step, *at);
-    let mut shade = |pixel: &mut C| {
-        let bits = bits(state.next_ratio(), &mut step_at);
-        if let Some(pixel) = (pixel as &mut dyn Any).downcast_mut::<Rgb565>() {
-            *pixel = Rgb565::from(RawU16::new(bits));
-        }
-    };
     let mut fours = pixels.chunks_exact_mut(4);
-    for four in &mut fours {
-        four.iter_mut().for_each(&mut shade);
+    let mut a_fours = a_cols.chunks_exact(4);
+    for (four, a_four) in (&mut fours).zip(&mut a_fours) {
+        let (Ok(four), Ok(a_four)) = (<&mut [C; 4]>::try_from(four), <&[i32; 4]>::try_from(a_four))
+        else {
+            continue;
+        };
+        let [p0, p1, p2, p3] = four;
+        shade_one(&mut state, &mut step_at, p0, a_four[0], &bits);
+        shade_one(&mut state, &mut step_at, p1, a_four[1], &bits);
+        shade_one(&mut state, &mut step_at, p2, a_four[2], &bits);
+        shade_one(&mut state, &mut step_at, p3, a_four[3], &bits);
     }
-    fours.into_remainder().iter_mut().for_each(shade);
+    let rest = fours.into_remainder().iter_mut();
+    for (pixel, &a_col) in rest.zip(a_fours.remainder()) {
+        shade_one(&mut state, &mut step_at, pixel, a_col, &bits);
+    }
     (*step, *at) = (state, step_at);
 }
 
+/// One pixel of [`shade_loop`].
+#[inline(always)]
+fn shade_one<C: 'static, B>(
+    state: &mut SphereStep,
+    at: &mut usize,
+    pixel: &mut C,
+    a_col: i32,
+    bits: &B,
+) where
+    B: Fn((i32, i32), &mut usize) -> u16,
+{
+    let bits = bits(state.next_ratio(a_col), at);
+    if let Some(pixel) = (pixel as &mut dyn Any).downcast_mut::<Rgb565>() {
+        *pixel = Rgb565::from(RawU16::new(bits));
+    }
+}
+
 /// The pixel loop of one sphere over `pixels` (from column `col` of row
-/// `row`), all inside its silhouette; out of line so that its state has
-/// the registers to itself.
+/// `row`), all inside its silhouette, `a_cols` `A`'s part for each
+/// column; out of line so that its state has the registers to itself.
 #[inline(never)]
 pub(super) fn shade_run<C, F>(
     step: &mut SphereStep,
     shade: &QuickShade,
-    pixels: &mut [C],
+    (pixels, a_cols): (&mut [C], &[i32]),
     (col, row): (u32, u32),
     colour: &F,
 ) where
     F: Fn(Rgb888, u32, u32) -> C,
 {
     let (mut state, shade) = (*step, *shade);
-    for (pixel, c) in pixels.iter_mut().zip(col..) {
-        *pixel = colour(shade.rgb(state.next_inside()), c, row);
+    for ((pixel, c), &a_col) in pixels.iter_mut().zip(col..).zip(a_cols) {
+        *pixel = colour(shade.rgb(state.next_inside(a_col)), c, row);
     }
     *step = state;
 }

@@ -3,10 +3,11 @@
 
 use super::row_walk::{RowWalk, SphereRow};
 use super::Fast;
+use crate::column_a::row_part;
 use crate::conic::{Overflow, RowSpan, SpanRows};
 use crate::exact::ExactRenderer;
 use crate::sky::SkyRows;
-use crate::sphere_row::{skip_row, PolyRows, SphereForms, SphereStep};
+use crate::sphere_row::{PolyRows, SphereForms, SphereStep};
 use crate::table_row::TableRow;
 
 impl<const N: usize> Fast<N> {
@@ -16,22 +17,20 @@ impl<const N: usize> Fast<N> {
     #[inline(never)]
     pub(super) fn steppers(&self, exact: &ExactRenderer<N>, row: u32) -> Option<Steppers<N>> {
         let v0 = exact.size.height as i32 - 2 * row as i32 - 1;
-        // The walks of `g` and `A` start at column 0.
+        // The walks of `g` start at column 0.
         let u0 = 1 - exact.size.width as i32;
         let mut steppers = Steppers {
             sky: SkyRows::new(exact.zenith, exact.horizon, exact.size.height, row),
             silhouettes: [Ok(SpanRows::default()); N],
-            polys: [(PolyRows::default(), PolyRows::default()); N],
+            polys: [PolyRows::default(); N],
+            a_rows: self.a_parts.rows(v0),
             shadows: [Ok(SpanRows::default()); N],
         };
         let spheres = steppers.silhouettes.iter_mut().zip(&mut steppers.polys);
         for ((slot, polys), silhouette) in spheres.zip(&self.silhouettes) {
             if let Some(silhouette) = silhouette {
                 *slot = silhouette.spans.rows(v0, exact.size.height);
-                *polys = (
-                    PolyRows::new(&silhouette.forms.g, (u0, v0)),
-                    PolyRows::new(&silhouette.forms.a, (u0, v0)),
-                );
+                *polys = PolyRows::new(&silhouette.forms.g, (u0, v0));
             }
         }
         for (slot, shadow) in steppers.shadows.iter_mut().zip(&self.shadows) {
@@ -59,6 +58,8 @@ impl<const N: usize> Fast<N> {
         // (each sphere index is in `order` once): a failed one sends the
         // row to the exact path only after all have stepped.
         let mut failed = false;
+        // A's part for the row, taken when a sphere first needs it.
+        let mut q_row = None;
         for (slot, &index) in walk.spheres.iter_mut().zip(&self.order) {
             *slot = None;
             let (Some(Some(silhouette)), Some(Ok(stepper)), Some(polys)) = (
@@ -75,21 +76,30 @@ impl<const N: usize> Fast<N> {
             // pixel, but the forms still step (rows below need them).
             match stepper.next() {
                 Ok(Some(span)) => {
+                    let q = *q_row.get_or_insert_with(|| row_part(&mut steppers.a_rows));
+                    let Some(q) = q else {
+                        failed = true;
+                        polys.skip();
+                        continue;
+                    };
                     sphere_row(
                         slot,
                         index,
                         &silhouette.forms,
                         polys,
                         &span,
-                        (v, size.width),
+                        (v, size.width, q),
                     );
                 }
-                Ok(None) => skip_row(polys),
+                Ok(None) => polys.skip(),
                 Err(_) => {
                     failed = true;
-                    skip_row(polys);
+                    polys.skip();
                 }
             }
+        }
+        if q_row.is_none() {
+            steppers.a_rows.skip();
         }
         for (cols, sphere) in walk.cols.iter_mut().zip(&walk.spheres) {
             *cols = sphere
@@ -135,18 +145,18 @@ impl<const N: usize> Fast<N> {
 
 /// A sphere's state on row `v` from its span there, into `slot` (left
 /// `None` where no pixel of the row is inside); steps `polys` to the next
-/// row. Out of line: inlined, its state crowded the registers of the row's
+/// row. `q` is `A`'s part for the row. Out of line: inlined, its state crowded the registers of the row's
 /// other set-up. (Written in place: a returned `SphereRow` was copied.)
 #[inline(never)]
 pub(super) fn sphere_row(
     slot: &mut Option<SphereRow>,
     index: usize,
     forms: &SphereForms,
-    polys: &mut (PolyRows, PolyRows),
+    polys: &mut PolyRows,
     span: &RowSpan,
-    (v, width): (i32, u32),
+    at: (i32, u32, i32),
 ) {
-    *slot = sphere_row_state(index, forms, polys, span, (v, width));
+    *slot = sphere_row_state(index, forms, polys, span, at);
 }
 
 /// [`sphere_row`]'s state.
@@ -154,13 +164,13 @@ pub(super) fn sphere_row(
 pub(super) fn sphere_row_state(
     index: usize,
     forms: &SphereForms,
-    polys: &mut (PolyRows, PolyRows),
+    polys: &mut PolyRows,
     span: &RowSpan,
-    (v, width): (i32, u32),
+    (v, width, q_row): (i32, u32, i32),
 ) -> Option<SphereRow> {
     let (first, end) = span.cols(width, 1);
     if first >= end {
-        skip_row(polys);
+        polys.skip();
         return None;
     }
     let u0 = 2 * first as i32 + 1 - width as i32;
@@ -174,7 +184,7 @@ pub(super) fn sphere_row_state(
         end,
         step: Err(Overflow),
     };
-    let Ok(found) = SphereStep::new(forms, polys, span, at) else {
+    let Ok(found) = SphereStep::new(forms, polys, span, at, q_row) else {
         return Some(padded);
     };
     let (step, lo, hi) = found?;
@@ -191,7 +201,9 @@ pub(super) fn sphere_row_state(
 pub(super) struct Steppers<const N: usize> {
     pub(super) sky: SkyRows,
     pub(super) silhouettes: [Result<SpanRows, Overflow>; N],
-    /// Each silhouette's `g` and `A` along the rows.
-    pub(super) polys: [(PolyRows, PolyRows); N],
+    /// Each silhouette's `g` along the rows.
+    pub(super) polys: [PolyRows; N],
+    /// `A`'s part for each row ([`column_a`](crate::column_a)).
+    pub(super) a_rows: PolyRows,
     pub(super) shadows: [Result<SpanRows, Overflow>; N],
 }

@@ -3,12 +3,14 @@
 
 use super::pixel_loop::{shade_run, shade_run_rgb565, shades_rgb565};
 use super::{Fast, Renderer};
+use crate::column_a::AColumns;
 use crate::conic::Overflow;
 use crate::exact::ExactRenderer;
 use crate::ramp::Ramp565;
 use crate::scanline::{coverage, fill_run};
 use crate::sphere_row::SphereStep;
 use crate::table_row::TableRow;
+use crate::LINE_PIXELS;
 use core::ops::Range;
 use core::slice;
 use embedded_graphics_core::pixelcolor::Rgb888;
@@ -68,6 +70,8 @@ pub(super) struct RowWalk<const N: usize> {
     /// Each sphere's step of its ramp at the last pixel shaded through it,
     /// where the next search starts.
     pub(super) ramp_at: [usize; N],
+    /// `A`'s part for each column of the chunk being filled.
+    pub(super) a_cols: AColumns,
 }
 
 impl<const N: usize> RowWalk<N> {
@@ -83,6 +87,7 @@ impl<const N: usize> RowWalk<N> {
             width,
             ramps: [Ramp565::default(); N],
             ramp_at: [0; N],
+            a_cols: AColumns::default(),
         }
     }
 
@@ -116,6 +121,12 @@ impl<const N: usize> RowWalk<N> {
         F: Fn(Rgb888, u32, u32) -> C,
     {
         let plain = paint.plain;
+        if let (true, Some(fast)) = (self.width > LINE_PIXELS as u32, renderer.fast.as_ref()) {
+            // Each chunk of a row wider than the line buffer (narrower
+            // rows have theirs made once a draw). Should a value not fit,
+            // no sphere pixel finds its part, and each is traced exactly.
+            self.a_cols.make(&fast.a_parts, cols.start, self.width);
+        }
         let sky = colour(self.sky, cols.start, row);
         let mut col = cols.start;
         // The pixels from `col` on.
@@ -139,7 +150,7 @@ impl<const N: usize> RowWalk<N> {
                 // The common case, straight to the pixel loop: one sphere,
                 // in the fast formats, shaded to Rgb565 bits.
                 if let (Cover::One(slot), true) = (covered, rgb565) {
-                    if self.shade_rgb565(slot, pixels) {
+                    if self.shade_rgb565(slot, col, pixels) {
                         col = end;
                         continue;
                     }
@@ -252,11 +263,17 @@ impl<const N: usize> RowWalk<N> {
                 }
             }
         }
+        // The common case: one sphere, its state in locals.
+        if count == 1 && shades_rgb565::<C>(plain) && self.shade_rgb565(active[0], col, pixels) {
+            return;
+        }
+        let cols = col..col + pixels.len() as u32;
+        let Some(a_cols) = self.a_cols.get(col, pixels.len()) else {
+            trace_cols(&renderer.exact, cols, row, pixels, colour);
+            self.skip_spheres(col, pixels.len() as u32);
+            return;
+        };
         if count == 1 {
-            // The common case: one sphere, its state in locals.
-            if shades_rgb565::<C>(plain) && self.shade_rgb565(active[0], pixels) {
-                return;
-            }
             let Some(Some(sphere)) = self.spheres.get_mut(active[0]) else {
                 return;
             };
@@ -264,10 +281,16 @@ impl<const N: usize> RowWalk<N> {
             let (Ok(step), Some(Some(silhouette))) = (&mut sphere.step, silhouette) else {
                 return;
             };
-            shade_run(step, &silhouette.colour, pixels, (col, row), colour);
+            shade_run(
+                step,
+                &silhouette.colour,
+                (pixels, a_cols),
+                (col, row),
+                colour,
+            );
             return;
         }
-        for (pixel, c) in pixels.iter_mut().zip(col..) {
+        for ((pixel, c), &a_col) in pixels.iter_mut().zip(col..).zip(a_cols) {
             let mut rgb = None;
             for &slot in active.get(..count).unwrap_or(&[]) {
                 let Some(Some(sphere)) = self.spheres.get_mut(slot) else {
@@ -277,7 +300,7 @@ impl<const N: usize> RowWalk<N> {
                 let (Ok(step), Some(Some(silhouette))) = (&mut sphere.step, silhouette) else {
                     continue;
                 };
-                if let Some(n_dot_l) = step.next() {
+                if let Some(n_dot_l) = step.next(a_col) {
                     rgb = rgb.or_else(|| Some(silhouette.colour.rgb(n_dot_l)));
                 }
             }
@@ -296,10 +319,16 @@ impl<const N: usize> RowWalk<N> {
         }
     }
 
-    /// Shades `pixels` (`Rgb565` ones: see [`shade_run_rgb565`]) through
-    /// the ramp of the sphere in slot `slot`, if its state is in the fast
-    /// formats; `false`, with nothing written, if not.
-    pub(super) fn shade_rgb565<C: 'static>(&mut self, slot: usize, pixels: &mut [C]) -> bool {
+    /// Shades `pixels` from column `col` (`Rgb565` ones: see
+    /// [`shade_run_rgb565`]) through the ramp of the sphere in slot
+    /// `slot`, if its state is in the fast formats; `false`, with nothing
+    /// written, if not.
+    pub(super) fn shade_rgb565<C: 'static>(
+        &mut self,
+        slot: usize,
+        col: u32,
+        pixels: &mut [C],
+    ) -> bool {
         let Some(Some(SphereRow {
             index,
             step: Ok(step),
@@ -308,9 +337,11 @@ impl<const N: usize> RowWalk<N> {
         else {
             return false;
         };
-        match (self.ramps.get(*index), self.ramp_at.get_mut(*index)) {
-            (Some(ramp), Some(at)) => {
-                shade_run_rgb565(step, ramp, at, pixels);
+        let a_cols = self.a_cols.get(col, pixels.len());
+        match (self.ramps.get(*index), self.ramp_at.get_mut(*index), a_cols) {
+            (Some(ramp), Some(at), Some(a_cols)) => {
+                let at_least_one = self.a_cols.at_least_one(step.q_row());
+                shade_run_rgb565(step, ramp, at, (pixels, a_cols), at_least_one);
                 true
             }
             _ => false,
@@ -323,9 +354,7 @@ impl<const N: usize> RowWalk<N> {
         for sphere in self.spheres.iter_mut().flatten() {
             if sphere.first <= col && col < sphere.end {
                 if let Ok(step) = &mut sphere.step {
-                    for _ in 0..count {
-                        step.next();
-                    }
+                    step.skip(count);
                 }
             }
         }

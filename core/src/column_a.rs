@@ -1,0 +1,355 @@
+//! `A = D·D` at a pixel as a column's part plus a row's, for the pixel
+//! loops: a table lookup and an addition instead of a stepped quadratic.
+//!
+//! `A(u, v) = uu·u² + uv·u·v + vv·v² + u_·u + v_·v + c` does not depend on
+//! the sphere. For a camera basis that is orthonormal (the forward vector
+//! against the row and column steps, and those two against each other) the
+//! cross term `uv` is 0 in exact arithmetic and rounding-level in the
+//! forms; so `A` is `P(u) + Q(v)` with
+//!
+//! - `P(u) = A(u, 0) = uu·u² + u_·u + c`, one value per column, made once
+//!   per draw (once per [`LINE_PIXELS`] chunk on wider frames), and
+//! - `Q(v) = vv·v² + v_·v`, one value per row,
+//!
+//! and what is left out, `uv·u·v`, is bounded once per frame
+//! ([`AForms::new`]). This took `A` out of the pixel loop's stepped state
+//! (three words of it) and out of each sphere's row set-up: on a M0 the
+//! pixel loop went from 76.4 to 74.2 instructions a sphere pixel, the
+//! `table` frame from 2,006,440 to 1,991,760 (the tables' making, about
+//! 18 k, included); on a M4F from 1,362,000 to 1,329,080.
+//!
+//! # Error
+//! Both parts are walked by [`PolyRows`] in Q57 (far under a Q30 unit of
+//! drift, see there) and rounded to the nearest Q30 unit, so a pixel's `A`
+//! is within `1 + 2⁻¹⁸` Q30 units (2⁻²⁹ in all) plus the cross term, which
+//! `AForms::new` keeps under [`CROSS_LIMIT_Q64`] (2⁻¹⁴; for `table` at
+//! 240 × 240 it is under 2⁻³⁴). As `A ≥ 1` and `|n·L| ≤ 1`, that moves
+//! `n·L = num/A` by at most as much ([`sphere_row`](crate::sphere_row)
+//! has the whole budget).
+
+use crate::camera::Basis;
+use crate::conic::{Conic, Lin};
+use crate::sphere_row::{narrow, PolyRows};
+use crate::wide::mul_i128_i32;
+use crate::LINE_PIXELS;
+use fixed::types::I32F32;
+
+/// The ray direction `D = F + u·step_col + v·step_row` of `basis`, per
+/// component, as linear forms of the pixel coordinates (Q32).
+pub(crate) fn directions(basis: &Basis<I32F32>) -> [Lin; 3] {
+    let bits = |x: I32F32| x.to_bits();
+    let dir = |f: I32F32, c: I32F32, r: I32F32| Lin {
+        c: bits(f),
+        u: bits(c),
+        v: bits(r),
+    };
+    let (f, sc, sr) = (basis.forward, basis.step_col, basis.step_row);
+    [
+        dir(f.x, sc.x, sr.x),
+        dir(f.y, sc.y, sr.y),
+        dir(f.z, sc.z, sr.z),
+    ]
+}
+
+/// `A = D·D` as a form (Q64), exact.
+pub(crate) fn a_form(d: &[Lin; 3]) -> Option<Conic> {
+    Conic::product(&d[0], &d[0])?
+        .add(&Conic::product(&d[1], &d[1])?)?
+        .add(&Conic::product(&d[2], &d[2])?)
+}
+
+/// The largest cross term `|uv·u·v|` a frame may leave out, Q64: 2⁻¹⁴.
+///
+/// `uv = 2·step_col·step_row` is the rounding of the basis vectors (each
+/// component within 2⁻³² of an orthonormal basis scaled by `h/H`, with
+/// `h = tan(fov/2)`), about `(h/H)·2⁻²⁹` at most, and `|u·v| < W·H`, so
+/// the term is about `h·W·2⁻²⁹` at most: 2⁻¹⁵ for 4096 columns at 150°.
+/// The tests find at most 2⁻¹⁶·⁴ over random cameras, and none for
+/// `table` (its column step is the x axis exactly).
+const CROSS_LIMIT_Q64: i128 = 1 << 50;
+
+/// `A`'s two parts as forms.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct AForms {
+    /// `P(u) = A(u, 0)`.
+    cols: Conic,
+    /// `Q(v) = A(0, v) − c`.
+    rows: Conic,
+}
+
+impl AForms {
+    /// The parts of `a` for a `width × height` frame; `None` if its cross
+    /// term can exceed [`CROSS_LIMIT_Q64`] on the frame or a part does not
+    /// fit [`PolyRows`] (the frame then takes the exact path).
+    pub fn new(a: &Conic, (width, height): (u32, u32)) -> Option<Self> {
+        // |u| ≤ W − 1 and |v| ≤ H − 1, each under 2¹³: the product fits.
+        let corner = i32::try_from((width.max(1) - 1) * (height.max(1) - 1)).ok()?;
+        if mul_i128_i32(a.uv, corner)?.unsigned_abs() >= CROSS_LIMIT_Q64 as u128 {
+            return None;
+        }
+        let zero = Conic {
+            uu: 0,
+            uv: 0,
+            vv: 0,
+            u: 0,
+            v: 0,
+            c: 0,
+        };
+        let forms = Self {
+            cols: Conic {
+                uu: a.uu,
+                u: a.u,
+                c: a.c,
+                ..zero
+            },
+            rows: Conic {
+                vv: a.vv,
+                v: a.v,
+                ..zero
+            },
+        };
+        (PolyRows::fits(&forms.cols) && PolyRows::fits(&forms.rows)).then_some(forms)
+    }
+
+    /// The rows' part walked from row coordinate `v0` down
+    /// ([`PolyRows::next`] gives `Q(v)` in Q57 as its value).
+    pub fn rows(&self, v0: i32) -> PolyRows {
+        PolyRows::new(&self.rows, (0, v0))
+    }
+}
+
+/// `Q(v)` in Q30 from the rows' walk at this row (then stepped to the
+/// next row), `None` if it does not fit an `i32`.
+pub(crate) fn row_part(rows: &mut PolyRows) -> Option<i32> {
+    narrow(rows.next(0).0)
+}
+
+/// `P(u)` of one chunk of columns, Q30.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct AColumns {
+    values: [i32; LINE_PIXELS],
+    /// The chunk's first column (`u32::MAX`: none made) and its length.
+    start: u32,
+    len: u32,
+    /// The least of the chunk's values (for the pixel loop's clamp test).
+    least: i32,
+}
+
+impl Default for AColumns {
+    fn default() -> Self {
+        Self {
+            values: [0; LINE_PIXELS],
+            start: u32::MAX,
+            len: 0,
+            least: 0,
+        }
+    }
+}
+
+impl AColumns {
+    /// Makes the table for the chunk of columns from `start` of a
+    /// `width`-pixel frame (at most [`LINE_PIXELS`] of them), unless it
+    /// already is; if a value does not fit an `i32`, none is made.
+    #[inline(always)]
+    pub fn make(&mut self, forms: &AForms, start: u32, width: u32) {
+        if self.start != start {
+            self.make_from(forms, start, width);
+        }
+    }
+
+    /// [`make`](Self::make)'s work, out of line (once a draw on frames up
+    /// to [`LINE_PIXELS`] wide): the columns' `P(u)` walked by its forward
+    /// differences in Q57, as [`PolyRows`] walks a row.
+    #[inline(never)]
+    fn make_from(&mut self, forms: &AForms, start: u32, width: u32) {
+        self.start = u32::MAX;
+        let len = width.saturating_sub(start).min(LINE_PIXELS as u32);
+        let u0 = (2 * start as i32).wrapping_add(1 - width as i32);
+        let (mut value, mut du, duu) = PolyRows::new(&forms.cols, (u0, 0)).along_row();
+        let mut least = i32::MAX;
+        for slot in self.values.iter_mut().take(len as usize) {
+            let Some(at) = narrow(value) else {
+                return;
+            };
+            *slot = at;
+            least = least.min(at);
+            value = value.wrapping_add(du);
+            du = du.wrapping_add(duu);
+        }
+        (self.start, self.len, self.least) = (start, len, least);
+    }
+
+    /// `P(u)` for the `len` columns from `col` (inside the chunk made),
+    /// Q30.
+    #[inline(always)]
+    pub fn get(&self, col: u32, len: usize) -> Option<&[i32]> {
+        let offset = col.wrapping_sub(self.start) as usize;
+        let end = offset.checked_add(len)?;
+        if end > self.len as usize {
+            return None;
+        }
+        self.values.get(offset..end)
+    }
+
+    /// Whether `A = P(u) + q_row` is at least 1 (2³⁰ in Q30) on every
+    /// column of the chunk.
+    #[inline(always)]
+    pub fn at_least_one(&self, q_row: i32) -> bool {
+        self.least as i64 + q_row as i64 >= 1 << 30
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{a_form, directions, row_part, AColumns, AForms, CROSS_LIMIT_Q64};
+    use crate::camera::Basis;
+    use crate::conic::Conic;
+    use crate::xorshift::xorshift64;
+    use crate::LINE_PIXELS;
+    use crate::{Camera, Vec3, I16F16};
+
+    /// A random `A`-like form: `c` near 1, `uu` and `vv` positive, the
+    /// rest small, all Q64 (for frames up to 1024 pixels a side, `A`
+    /// stays under 2).
+    fn random_form(random: &mut impl FnMut() -> u64) -> Conic {
+        let small = |x: u64, bits: u32| (x % (1 << bits)) as i128 - (1 << (bits - 1));
+        Conic {
+            uu: (random() % (1 << 42)) as i128,
+            uv: small(random(), 24),
+            vv: (random() % (1 << 42)) as i128,
+            u: small(random(), 40),
+            v: small(random(), 40),
+            c: (1i128 << 64) + small(random(), 50),
+        }
+    }
+
+    /// The form at pixel coordinates `(u, v)`, exactly (Q64).
+    fn exact(a: &Conic, (u, v): (i128, i128)) -> i128 {
+        a.uu * u * u + a.uv * u * v + a.vv * v * v + a.u * u + a.v * v + a.c
+    }
+
+    /// Each column's part plus each row's is the exact form at the pixel
+    /// within the stated bound (`1 + 2⁻¹⁸` Q30 units and the cross term,
+    /// which is under its limit), checked at every pixel of random
+    /// frames; each chunk's least value is its least.
+    #[test]
+    fn parts_are_a_within_their_bound() {
+        let mut random = xorshift64(0x2545_F491_4F6C_DD1D);
+        let mut checked = 0;
+        for case in 0..120 {
+            let a = random_form(&mut random);
+            let (width, height) = (100 + case % 600, 80 + case % 170);
+            let forms = AForms::new(&a, (width, height)).expect("a small cross term");
+            let mut table = AColumns::default();
+            let mut rows = forms.rows(height as i32 - 1);
+            for row in 0..height {
+                let v = height as i128 - 2 * row as i128 - 1;
+                let q_row = row_part(&mut rows).expect("a small form fits");
+                for start in (0..width).step_by(LINE_PIXELS) {
+                    table.make(&forms, start, width);
+                    let count = (width - start).min(LINE_PIXELS as u32);
+                    let values = table.get(start, count as usize).expect("made");
+                    assert_eq!(Some(&table.least), values.iter().min());
+                    let all = values.iter().all(|&x| x as i64 + q_row as i64 >= 1 << 30);
+                    assert_eq!(table.at_least_one(q_row), all);
+                    for (col, &value) in (start..).zip(values) {
+                        let u = 2 * col as i128 + 1 - width as i128;
+                        let got = (value as i128 + q_row as i128) << 34;
+                        let cross = (a.uv * u * v).abs();
+                        assert!(cross < CROSS_LIMIT_Q64);
+                        let error = (got - exact(&a, (u, v))).abs();
+                        assert!(
+                            error <= (1 << 34) + (1 << 16) + cross,
+                            "case {case} ({col}, {row}): {error}"
+                        );
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert!(checked > 2_000_000, "only {checked} pixels");
+    }
+
+    /// Cameras the scene type allows keep the cross term under half its
+    /// limit, so that no frame is sent to the exact path by it: any field
+    /// of view, roll and direction, frames up to 4096 pixels a side (the
+    /// largest of 30,000 is 2⁴⁷·⁶ in Q64; about 2²⁹ at 240 × 240).
+    #[test]
+    fn cameras_keep_the_cross_term_small() {
+        let mut random = xorshift64(0x5DEE_CE66_D1CE_4E5B);
+        let mut coordinate = move || (random() % (40 << 16)) as i64 - (20 << 16);
+        let mut worst = 0u128;
+        for case in 0..30_000 {
+            let point = |c: &mut dyn FnMut() -> i64| {
+                Vec3::new(
+                    I16F16::from_bits(c() as i32),
+                    I16F16::from_bits(c() as i32),
+                    I16F16::from_bits(c() as i32),
+                )
+            };
+            let (eye, target, up) = (
+                point(&mut coordinate),
+                point(&mut coordinate),
+                point(&mut coordinate),
+            );
+            let fov = I16F16::from_bits((1 + case % 150) << 16);
+            let camera = Camera::new(eye, target, up, fov);
+            if camera.validate().is_err() {
+                continue;
+            }
+            let (width, height) =
+                [(240, 240), (4096, 256), (256, 4096), (4096, 4096)][case as usize % 4];
+            let Some(basis) = Basis::new(&camera, width, height) else {
+                continue;
+            };
+            let a = a_form(&directions(&basis)).expect("fits");
+            let corner = ((width - 1) * (height - 1)) as i128;
+            worst = worst.max((a.uv * corner).unsigned_abs());
+        }
+        assert!(worst < CROSS_LIMIT_Q64 as u128 >> 1, "{worst}");
+    }
+
+    /// The standard scene's frame has no cross term at all: its camera
+    /// looks along the y–z plane, so its column step is the x axis and
+    /// the row step has no x component, exactly.
+    #[test]
+    fn the_standard_frame_has_no_cross_term() {
+        let camera = *crate::scenes::table().camera();
+        let basis = Basis::new(&camera, 240, 240).expect("valid");
+        let a = a_form(&directions(&basis)).expect("fits");
+        assert_eq!(a.uv, 0);
+    }
+
+    /// A cross term over the limit sends the frame to the exact path.
+    #[test]
+    fn a_large_cross_term_is_refused() {
+        let mut random = xorshift64(7);
+        let mut a = random_form(&mut random);
+        a.uv = CROSS_LIMIT_Q64 / (239 * 239) + 1;
+        assert!(AForms::new(&a, (240, 240)).is_none());
+        a.uv = -a.uv;
+        assert!(AForms::new(&a, (240, 240)).is_none());
+        a.uv = CROSS_LIMIT_Q64 / (239 * 239) - 1;
+        assert!(AForms::new(&a, (240, 240)).is_some());
+    }
+
+    /// Columns outside the chunk made get no values; a chunk is made again
+    /// only for another start.
+    #[test]
+    fn only_the_chunk_made_is_looked_up() {
+        let mut random = xorshift64(11);
+        let a = random_form(&mut random);
+        let forms = AForms::new(&a, (700, 100)).expect("fits");
+        let mut table = AColumns::default();
+        assert_eq!(table.get(0, 1), None);
+        table.make(&forms, 320, 700);
+        assert_eq!(table.get(320, 320).map(<[i32]>::len), Some(320));
+        assert_eq!(table.get(330, 10), Some(&table.values[10..20]));
+        assert_eq!(table.get(319, 2), None);
+        assert_eq!(table.get(630, 11), None);
+        table.make(&forms, 640, 700);
+        assert_eq!(table.get(640, 60).map(<[i32]>::len), Some(60));
+        assert_eq!(table.get(640, 61), None);
+        assert_eq!(table.get(330, 10), None);
+    }
+}
