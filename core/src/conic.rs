@@ -35,6 +35,21 @@ impl Lin {
         Some((base, self.u))
     }
 
+    /// [`row`](Self::row)'s value at `u = 0` on row `v`: from `last`, if it
+    /// holds the row above (`v + 2`), by one subtraction (the same integer,
+    /// as the form is exact in `v`), else by the product; then `last` holds
+    /// row `v`.
+    pub fn row_after(&self, v: i32, last: &mut Option<(i32, i64)>) -> Option<i64> {
+        let value = match *last {
+            Some((above, value)) if above.checked_sub(2) == Some(v) => {
+                value.checked_sub(self.v.checked_mul(2)?)?
+            }
+            _ => self.row(v)?.0,
+        };
+        *last = Some((v, value));
+        Some(value)
+    }
+
     /// The form times `k` (Q32), rounded toward −∞.
     pub fn scale(&self, k: i64) -> Option<Self> {
         let mul = |x: i64| mul_q32(x, k);

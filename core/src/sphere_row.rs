@@ -175,6 +175,30 @@ pub(crate) fn narrow(x: i64) -> Option<i32> {
     i32::try_from(x.wrapping_add(1 << 26) >> 27).ok()
 }
 
+/// One sphere's forms walked down the rows: `g` ([`PolyRows`]) and `D·L`
+/// at `u = 0` ([`Lin::row_after`]).
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct SphereRows {
+    pub g: PolyRows,
+    pub d_l: Option<(i32, i64)>,
+}
+
+impl SphereRows {
+    /// At pixel coordinate `u0` of row coordinate `v0`.
+    pub fn new(forms: &SphereForms, at: (i32, i32)) -> Self {
+        Self {
+            g: PolyRows::new(&forms.g, at),
+            d_l: None,
+        }
+    }
+
+    /// A step over a row that misses the sphere (`D·L` is taken again by
+    /// its product on the next row that needs it).
+    pub fn skip(&mut self) {
+        self.g.skip();
+    }
+}
+
 /// One form `q(u, v)` (a [`Conic`]) at a point that walks the frame: from
 /// row to row (`v` to `v − 2`) and, on each row, to the first pixel the
 /// sphere needs (`u` by steps of 2). Its value and both first differences
@@ -400,7 +424,7 @@ impl SphereStep {
     /// [`inside`]: Self::inside
     pub fn new(
         forms: &SphereForms,
-        rows: &mut PolyRows,
+        rows: &mut SphereRows,
         span: &RowSpan,
         (v, u0, pixels): (i32, i32, u32),
         q_row: i32,
@@ -426,10 +450,11 @@ impl SphereStep {
         // so with |u − m| ≤ ρ + δ, |p|²/r² ≤ 1 + 2·(2δ/ρ + δ²/ρ²); u1 is
         // inside (δ = 0) and u1 + 2 at most 2 past it, so for ρ ≥ 1/2,
         // |p|/r ≤ 7 and |g| < 14.
-        let g = rows.next(u1);
+        let g = rows.g.next(u1);
         let xi = probe.xi.wrapping_add(probe.d_xi.wrapping_mul(lo as i32));
-        let at = (v, u1, hi - lo);
-        let step = Self::try_new(forms, g, (xi, probe.d_xi), span, at, q_row);
+        let at = (u1, hi - lo);
+        let d_l = forms.d_l.row_after(v, &mut rows.d_l).ok_or(Overflow)?;
+        let step = Self::try_new(forms, (g, d_l), (xi, probe.d_xi), span, at, q_row);
         step.map(|step| (step, lo, hi)).map(Some).ok_or(Overflow)
     }
 
@@ -458,15 +483,15 @@ impl SphereStep {
     /// from `g` and `A` there and `ξ` (biased) with its step.
     fn try_new(
         forms: &SphereForms,
-        (g, d_g): (i64, i64),
+        ((g, d_g), d_l): ((i64, i64), i64),
         (xi, d_xi): (i32, i32),
         span: &RowSpan,
-        (v, u0, pixels): (i32, i32, u32),
+        (u0, pixels): (i32, u32),
         q_row: i32,
     ) -> Option<Self> {
         // k = ρ·(σ/r)·(D·L): Q32 · Q32 → Q32, times D·L (Q32) → Q64, to Q29.
         let factor = mul_q32(span.rho, forms.sigma_over_r)?;
-        let (d_l, d_l_u) = forms.d_l.row(v)?;
+        let d_l_u = forms.d_l.u;
         let d_l_at = d_l.checked_add(mul_i64_i32(d_l_u, u0)?)?;
         let k = i32::try_from(mul_q32(factor, d_l_at)? >> 3).ok()?;
         let d_k = i32::try_from(mul_q32(factor, d_l_u)? >> 2).ok()?;

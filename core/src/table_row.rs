@@ -174,22 +174,8 @@ pub(crate) struct TableRow {
     lines: [Option<LinesRow>; 2],
     /// Each constant axis's cell walk at the last row it was taken for.
     cells: [Option<CellRow>; 2],
-    /// `w` at the last row it was taken for ([`lin_at`]).
+    /// `w` at the last row it was taken for ([`Lin::row_after`]).
     row_w: Option<(i32, i64)>,
-}
-
-/// `lin`'s value at `u = 0` on row `v` (that of [`Lin::row`]): from
-/// `last`, if it is the row above (`v + 2`), by one subtraction, the same
-/// integer; then `last` holds row `v`.
-fn lin_at(lin: &Lin, v: i32, last: &mut Option<(i32, i64)>) -> Option<i64> {
-    let value = match *last {
-        Some((above, value)) if above.checked_sub(2) == Some(v) => {
-            value.checked_sub(lin.v.checked_mul(2)?)?
-        }
-        _ => lin.row(v)?.0,
-    };
-    *last = Some((v, value));
-    Some(value)
 }
 
 impl TableRow {
@@ -215,7 +201,7 @@ impl TableRow {
     /// This row `v`'s region and axes, in place.
     pub fn update(&mut self, table: &TableForms, v: i32) -> Option<()> {
         let width = self.width;
-        let w = (lin_at(&table.w, v, &mut self.row_w)?, table.w.u);
+        let w = (table.w.row_after(v, &mut self.row_w)?, table.w.u);
         // The plane is hit with 0 < t = offset/w ≤ T_MAX where
         // sign(offset)·w ≥ |offset|/T_MAX (rounded up).
         let floor = (table.offset.unsigned_abs() as i64 + 8191) >> 13;

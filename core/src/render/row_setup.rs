@@ -7,7 +7,7 @@ use crate::column_a::row_part;
 use crate::conic::{Overflow, RowSpan, SpanRows};
 use crate::exact::ExactRenderer;
 use crate::sky::SkyRows;
-use crate::sphere_row::{PolyRows, SphereForms, SphereStep};
+use crate::sphere_row::{PolyRows, SphereForms, SphereRows, SphereStep};
 use crate::table_row::TableRow;
 
 impl<const N: usize> Fast<N> {
@@ -22,7 +22,7 @@ impl<const N: usize> Fast<N> {
         let mut steppers = Steppers {
             sky: SkyRows::new(exact.zenith, exact.horizon, exact.size.height, row),
             silhouettes: [Ok(SpanRows::default()); N],
-            polys: [PolyRows::default(); N],
+            polys: [SphereRows::default(); N],
             a_rows: self.a_parts.rows(v0),
             shadows: [Ok(SpanRows::default()); N],
         };
@@ -30,7 +30,7 @@ impl<const N: usize> Fast<N> {
         for ((slot, polys), silhouette) in spheres.zip(&self.silhouettes) {
             if let Some(silhouette) = silhouette {
                 *slot = silhouette.spans.rows(v0, exact.size.height);
-                *polys = PolyRows::new(&silhouette.forms.g, (u0, v0));
+                *polys = SphereRows::new(&silhouette.forms, (u0, v0));
             }
         }
         for (slot, shadow) in steppers.shadows.iter_mut().zip(&self.shadows) {
@@ -152,7 +152,7 @@ pub(super) fn sphere_row(
     slot: &mut Option<SphereRow>,
     index: usize,
     forms: &SphereForms,
-    polys: &mut PolyRows,
+    polys: &mut SphereRows,
     span: &RowSpan,
     at: (i32, u32, i32),
 ) {
@@ -164,7 +164,7 @@ pub(super) fn sphere_row(
 pub(super) fn sphere_row_state(
     index: usize,
     forms: &SphereForms,
-    polys: &mut PolyRows,
+    polys: &mut SphereRows,
     span: &RowSpan,
     (v, width, q_row): (i32, u32, i32),
 ) -> Option<SphereRow> {
@@ -201,8 +201,8 @@ pub(super) fn sphere_row_state(
 pub(super) struct Steppers<const N: usize> {
     pub(super) sky: SkyRows,
     pub(super) silhouettes: [Result<SpanRows, Overflow>; N],
-    /// Each silhouette's `g` along the rows.
-    pub(super) polys: [PolyRows; N],
+    /// Each silhouette's `g` and `D·L` along the rows.
+    pub(super) polys: [SphereRows; N],
     /// `A`'s part for each row ([`column_a`](crate::column_a)).
     pub(super) a_rows: PolyRows,
     pub(super) shadows: [Result<SpanRows, Overflow>; N],
