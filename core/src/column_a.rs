@@ -20,12 +20,14 @@
 //!
 //! # Error
 //! Both parts are walked by [`PolyRows`] in Q57 (far under a Q30 unit of
-//! drift, see there) and rounded to the nearest Q30 unit, so a pixel's `A`
-//! is within `1 + 2⁻¹⁸` Q30 units (2⁻²⁹ in all) plus the cross term, which
-//! `AForms::new` keeps under [`CROSS_LIMIT_Q64`] (2⁻¹⁴; for `table` at
-//! 240 × 240 it is under 2⁻³⁴). As `A ≥ 1` and `|n·L| ≤ 1`, that moves
-//! `n·L = num/A` by at most as much ([`sphere_row`](crate::sphere_row)
-//! has the whole budget).
+//! drift, see there), rounded to the nearest Q30 unit and then to the
+//! nearest Q15 unit, the format the pixel loop's key divides by: so a
+//! pixel's `A` is within `1 + 2⁻¹⁴` Q15 units (2⁻¹⁵ in all, where a cut to
+//! Q15 of an exact `A` is within one unit too) plus the cross term, which
+//! `AForms::new` keeps under [`CROSS_LIMIT_Q64`] (2⁻¹⁴; 0 for `table`). As
+//! `A ≥ 1` and `|n·L| ≤ 1`, that moves `n·L = num/A` by at most as much
+//! ([`sphere_row`](crate::sphere_row) has the whole budget). Adding the
+//! parts in Q15, not cutting their Q30 sum, saves the pixel loop a shift.
 
 use crate::camera::Basis;
 use crate::conic::{Conic, Lin};
@@ -118,21 +120,28 @@ impl AForms {
     }
 }
 
-/// `Q(v)` in Q30 from the rows' walk at this row (then stepped to the
-/// next row), `None` if it does not fit an `i32`.
+/// `Q(v)` in Q15, to the nearest, from the rows' walk at this row (then
+/// stepped to the next row); `None` if it does not fit an `i32`.
 pub(crate) fn row_part(rows: &mut PolyRows) -> Option<i32> {
-    narrow(rows.next(0).0)
+    narrow(rows.next(0).0).map(to_q15)
 }
 
-/// `P(u)` of one chunk of columns, Q30.
+/// Q30 to the nearest Q15 (`x` under 2³¹ − 2¹⁴ in size, so no wrap).
+fn to_q15(x: i32) -> i32 {
+    (x + (1 << 14)) >> 15
+}
+
+/// `P(u)` of one chunk of columns, Q15.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct AColumns {
     values: [i32; LINE_PIXELS],
     /// The chunk's first column (`u32::MAX`: none made) and its length.
     start: u32,
     len: u32,
-    /// The least of the chunk's values (for the pixel loop's clamp test).
+    /// The least and the largest of the chunk's values (for the pixel
+    /// loop's clamp test).
     least: i32,
+    most: i32,
 }
 
 impl Default for AColumns {
@@ -142,6 +151,7 @@ impl Default for AColumns {
             start: u32::MAX,
             len: 0,
             least: 0,
+            most: 0,
         }
     }
 }
@@ -166,21 +176,22 @@ impl AColumns {
         let len = width.saturating_sub(start).min(LINE_PIXELS as u32);
         let u0 = (2 * start as i32).wrapping_add(1 - width as i32);
         let (mut value, mut du, duu) = PolyRows::new(&forms.cols, (u0, 0)).along_row();
-        let mut least = i32::MAX;
+        let (mut least, mut most) = (i32::MAX, i32::MIN);
         for slot in self.values.iter_mut().take(len as usize) {
             let Some(at) = narrow(value) else {
                 return;
             };
+            let at = to_q15(at);
             *slot = at;
-            least = least.min(at);
+            (least, most) = (least.min(at), most.max(at));
             value = value.wrapping_add(du);
             du = du.wrapping_add(duu);
         }
-        (self.start, self.len, self.least) = (start, len, least);
+        (self.start, self.len, self.least, self.most) = (start, len, least, most);
     }
 
     /// `P(u)` for the `len` columns from `col` (inside the chunk made),
-    /// Q30.
+    /// Q15.
     #[inline(always)]
     pub fn get(&self, col: u32, len: usize) -> Option<&[i32]> {
         let offset = col.wrapping_sub(self.start) as usize;
@@ -191,11 +202,15 @@ impl AColumns {
         self.values.get(offset..end)
     }
 
-    /// Whether `A = P(u) + q_row` is at least 1 (2³⁰ in Q30) on every
-    /// column of the chunk.
+    /// Whether `A = P(u) + q_row` (Q15) is in [1, 2) on every column of
+    /// the chunk, so that the pixel loop's key needs no clamp.
     #[inline(always)]
     pub fn at_least_one(&self, q_row: i32) -> bool {
-        self.least as i64 + q_row as i64 >= 1 << 30
+        let (least, most) = (
+            self.least as i64 + q_row as i64,
+            self.most as i64 + q_row as i64,
+        );
+        least >= 1 << 15 && most < 1 << 16
     }
 }
 
@@ -229,9 +244,10 @@ mod tests {
     }
 
     /// Each column's part plus each row's is the exact form at the pixel
-    /// within the stated bound (`1 + 2⁻¹⁸` Q30 units and the cross term,
-    /// which is under its limit), checked at every pixel of random
-    /// frames; each chunk's least value is its least.
+    /// within the stated bound (a Q15 unit, 2⁻¹⁴ of one more for the Q30
+    /// steps, and the cross term, which is under its limit), checked at
+    /// every pixel of random frames; each chunk's least value is its
+    /// least.
     #[test]
     fn parts_are_a_within_their_bound() {
         let mut random = xorshift64(0x2545_F491_4F6C_DD1D);
@@ -250,16 +266,19 @@ mod tests {
                     let count = (width - start).min(LINE_PIXELS as u32);
                     let values = table.get(start, count as usize).expect("made");
                     assert_eq!(Some(&table.least), values.iter().min());
-                    let all = values.iter().all(|&x| x as i64 + q_row as i64 >= 1 << 30);
+                    let all = values.iter().all(|&x| {
+                        let a15 = x as i64 + q_row as i64;
+                        (1 << 15..1 << 16).contains(&a15)
+                    });
                     assert_eq!(table.at_least_one(q_row), all);
                     for (col, &value) in (start..).zip(values) {
                         let u = 2 * col as i128 + 1 - width as i128;
-                        let got = (value as i128 + q_row as i128) << 34;
+                        let got = (value as i128 + q_row as i128) << 49;
                         let cross = (a.uv * u * v).abs();
                         assert!(cross < CROSS_LIMIT_Q64);
                         let error = (got - exact(&a, (u, v))).abs();
                         assert!(
-                            error <= (1 << 34) + (1 << 16) + cross,
+                            error <= (1 << 49) + (1 << 35) + cross,
                             "case {case} ({col}, {row}): {error}"
                         );
                         checked += 1;

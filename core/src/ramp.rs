@@ -169,50 +169,50 @@ impl Ramp565 {
         }
     }
 
-    /// The colour of `n·L = num/A` (both Q30, from
-    /// [`SphereStep::next_ratio`](crate::sphere_row::SphereStep::next_ratio)),
+    /// The colour of `n·L = num/A` (`num` in Q30, `A` as `a15`, in Q15,
+    /// from [`SphereStep::next_ratio`](crate::sphere_row::SphereStep::next_ratio)),
     /// starting the search at step `*at` and leaving there the step found:
     /// neighbouring pixels are usually on the same step or the next.
     ///
-    /// No division: with `A` cut to Q15 (`a15 = ⌊A·2¹⁵⌋`, in [2¹⁵, 2¹⁶)
-    /// for `A` in [1, 2)), the key `⌊max(num, 0)/a15⌋` is at least `T`
-    /// exactly when `max(num, 0) ≥ T·a15`, a 32-bit product; so the colour
-    /// is `QuickShade::rgb565` of that key (this file's tests check it).
-    /// The key is `n·L` in Q15 within 2⁻¹⁵ of `n·L` for the cut of `A`, as
-    /// `(num >> 15)·(1/A)` was.
+    /// No division: with `a15` clamped to [2¹⁵, 2¹⁶) ([`clamp_a15`]), the
+    /// key `⌊max(num, 0)/a15⌋` is at least `T` exactly when
+    /// `max(num, 0) ≥ T·a15`, a 32-bit product; so the colour is
+    /// `QuickShade::rgb565` of that key (this file's tests check it). The
+    /// key is `n·L` in Q15 within 2⁻¹⁵ of `n·L` for `A`'s rounding to Q15
+    /// (at most one unit), as `(num >> 15)·(1/A)` was.
     ///
-    /// Safe for any input: `a15` is in [2¹⁵, 2¹⁶) ([`a_q15`]), so that
+    /// Safe for any input: the clamped `a15` is in [2¹⁵, 2¹⁶), so that
     /// `END·a15` is at least 2³¹, above every `max(num, 0)`, and under 2³²;
     /// every `max(num, 0)` reaches `0·a15`.
     #[inline(always)]
-    pub fn bits(&self, (num, a): (i32, i32), at: &mut usize) -> u16 {
+    pub fn bits(&self, (num, a15): (i32, i32), at: &mut usize) -> u16 {
         let num = num.max(0) as u32;
-        let a15 = a_q15(a);
+        let a15 = clamp_a15(a15);
         self.steps.find(at, |start| num >= start * a15)
     }
 
-    /// [`bits`](Self::bits) where `A` is known to be at least 1 (`a` at
-    /// least 2³⁰): then `a >> 15` is already `a_q15(a)`, in [2¹⁵, 2¹⁶),
-    /// without the clamp.
+    /// [`bits`](Self::bits) where `a15` is known to be in [2¹⁵, 2¹⁶) (`A`
+    /// at least 1 and under 2: the row walk checks it per row), without the
+    /// clamp.
     #[inline(always)]
-    pub fn bits_at_least_one(&self, (num, a): (i32, i32), at: &mut usize) -> u16 {
+    pub fn bits_at_least_one(&self, (num, a15): (i32, i32), at: &mut usize) -> u16 {
         let num = num.max(0) as u32;
-        let a15 = (a as u32) >> 15;
+        let a15 = a15 as u32;
         self.steps.find(at, |start| num >= start * a15)
     }
 }
 
-/// `A` (Q30) cut to Q15, and clamped up to 1 (2¹⁵) as [`recip_near`]
-/// clamps it: `A` is at least 1 in exact arithmetic, a unit or two under it
-/// after stepping at the middle of a frame. In [2¹⁵, 2¹⁶) for any `i32`:
-/// the divisor of [`key`].
+/// `A` in Q15 clamped to [2¹⁵, 2¹⁶) (1 to 2, as [`recip_near`] clamps it):
+/// `A` is at least 1 in exact arithmetic, a unit under it after rounding at
+/// the middle of a frame, and under 2 on a frame the fast path takes. The
+/// divisor of [`key`].
 #[inline(always)]
-fn a_q15(a_q30: i32) -> u32 {
-    (a_q30 >> 15).max(1 << 15) as u32
+fn clamp_a15(a15: i32) -> u32 {
+    a15.clamp(1 << 15, (1 << 16) - 1) as u32
 }
 
-/// `n·L = num/A` (both Q30) as the fast path keys it, `⌊max(num, 0)/a15⌋`
-/// with `a15 = ⌊A·2¹⁵⌋` ([`a_q15`]): `n·L` in Q15, clamped below at 0,
+/// `n·L = num/A` (`num` in Q30, `A` in Q15) as the fast path keys it,
+/// `⌊max(num, 0)/a15⌋` with `a15` clamped ([`clamp_a15`]): `n·L` in Q15, clamped below at 0,
 /// under 2¹⁶. Every colour of a sphere pixel is that of this key, through a
 /// [`Ramp565`] (which compares products and never divides) or through this
 /// quotient itself (for other colour types), so that both give the same
@@ -222,10 +222,10 @@ fn a_q15(a_q30: i32) -> u32 {
 /// then made exact by a step or two each way (32-bit products: `key·a15`
 /// stays under 2³² for any key under 2¹⁶).
 #[inline(always)]
-pub(crate) fn key(num: i32, a_q30: i32) -> u32 {
-    let (num, a15) = (num.max(0) as u32, a_q15(a_q30));
+pub(crate) fn key(num: i32, a15: i32) -> u32 {
+    let (num, a15) = (num.max(0) as u32, clamp_a15(a15));
     // (num >> 15) < 2¹⁶ times 1/A in Q15 (≤ 2¹⁵): under 2³¹, Q30.
-    let mut key = ((num >> 15) * (recip_near(a_q30) >> 16)) >> 15;
+    let mut key = ((num >> 15) * (recip_near((a15 << 15) as i32) >> 16)) >> 15;
     while key > 0 && key * a15 > num {
         key -= 1;
     }
@@ -308,7 +308,7 @@ impl Changes {
 
 #[cfg(test)]
 mod tests {
-    use super::{a_q15, key, Ramp565, END};
+    use super::{clamp_a15, key, Ramp565, END};
     use crate::color::{QuickShade, Rgb};
     use crate::xorshift::xorshift32;
     use fixed::types::U1F31;
@@ -333,8 +333,8 @@ mod tests {
 
     /// What [`Ramp565::bits`] promises: `QuickShade::rgb565` of the key
     /// `⌊max(num, 0)/a15⌋` (in Q30, where `rgb565` clamps it).
-    fn expected(shade: &QuickShade, (num, a): (i32, i32)) -> u16 {
-        let key = num.max(0) as u32 / a_q15(a); // under 2¹⁶
+    fn expected(shade: &QuickShade, (num, a15): (i32, i32)) -> u16 {
+        let key = num.max(0) as u32 / clamp_a15(a15); // under 2¹⁶
         shade.rgb565((key << 15) as i32)
     }
 
@@ -351,7 +351,7 @@ mod tests {
                 _ => ((random() >> 2) | (1 << 30)) as i32,
             };
             let exact = num as f64 * (1u64 << 45) as f64 / a as f64 / (1u64 << 30) as f64;
-            let got = key(num, a) as f64;
+            let got = key(num, a >> 15) as f64;
             assert!((got - exact).abs() <= 3.0, "{num}/{a}: {got} vs {exact}");
         }
     }
@@ -375,14 +375,24 @@ mod tests {
                 0 => random() as i32,
                 _ => ((random() >> 2) | (1 << 30)) as i32,
             };
-            assert_eq!(key(num, a), num.max(0) as u32 / a_q15(a), "{num}/{a}");
+            assert_eq!(
+                key(num, a >> 15),
+                num.max(0) as u32 / clamp_a15(a >> 15),
+                "{num}/{a}"
+            );
         }
         for num in edges {
             for a in edges
                 .into_iter()
                 .chain([(1 << 30) + 1, i32::MAX - (1 << 15)])
             {
-                assert_eq!(key(num, a), num.max(0) as u32 / a_q15(a), "{num}/{a}");
+                assert_eq!(
+                    key(num, a >> 15),
+                    num.max(0) as u32 / clamp_a15(a >> 15),
+                    "{num}/{a}"
+                );
+                // Any `a15`, beyond 2¹⁶ too, is clamped.
+                assert_eq!(key(num, a), num.max(0) as u32 / clamp_a15(a), "{num}/{a}");
             }
         }
     }
@@ -390,7 +400,7 @@ mod tests {
     /// For `A` (Q30): numerators at every Q15 key's threshold and one
     /// below it, over [0, 1] and a little past, and far outside.
     fn numerators(a: i32) -> impl DoubleEndedIterator<Item = i32> {
-        let a15 = a_q15(a);
+        let a15 = clamp_a15(a >> 15);
         let at = move |key: u32| (key * a15) as i32;
         let steps = (0..(1 << 15) + 3).flat_map(move |key| [at(key), at(key) - 1]);
         steps.chain([i32::MIN, -1, 0, 1, i32::MAX - 1, i32::MAX])
@@ -406,8 +416,8 @@ mod tests {
             let mut at = 0;
             for a in denominators {
                 for num in numerators(a).chain(numerators(a).rev()) {
-                    let got = ramp.bits((num, a), &mut at);
-                    assert_eq!(got, expected(&shade, (num, a)), "{shade:?} {num}/{a}");
+                    let got = ramp.bits((num, a >> 15), &mut at);
+                    assert_eq!(got, expected(&shade, (num, a >> 15)), "{shade:?} {num}/{a}");
                 }
             }
         }
@@ -420,14 +430,14 @@ mod tests {
             let ramp = Ramp565::new(&shade);
             for _ in 0..20_000 {
                 let num = (random() as i32) >> (random() % 3);
-                // Mostly A in [1, 2); any i32 one time in eight.
-                let a = match random() % 8 {
+                // Mostly A in [1, 2) (Q15); any i32 one time in eight.
+                let a15 = match random() % 8 {
                     0 => random() as i32,
-                    _ => ((random() >> 2) | (1 << 30)) as i32,
+                    _ => (((random() >> 2) | (1 << 30)) >> 15) as i32,
                 };
                 let mut at = random() as usize;
-                let got = ramp.bits((num, a), &mut at);
-                assert_eq!(got, expected(&shade, (num, a)), "{shade:?} {num}/{a}");
+                let got = ramp.bits((num, a15), &mut at);
+                assert_eq!(got, expected(&shade, (num, a15)), "{shade:?} {num}/{a15}");
             }
         }
     }

@@ -25,9 +25,7 @@
 //! For a pixel `n` steps into its row (`n < 240` on a 240-pixel row),
 //! against `n·L` of the exact forms at that pixel:
 //! - `g` within `(1 + n + n²/2)/2·2⁻³⁰` ([`Quad`]; 1.4·10⁻⁵ at
-//!   `n = 240`), `A` within 2⁻²⁹ plus the frame's cross term `δ`, at most
-//!   2⁻¹⁴ (0 for `table`; [`column_a`](crate::column_a)); in `n·L` at most
-//!   their sum, as `A ≥ 1` and `|n·L| ≤ 1`.
+//!   `n = 240`); in `n·L` as much, as `A ≥ 1`.
 //! - `ξ` within `(n + 2)·2⁻²⁸` (9·10⁻⁷ at `n = 240`). Where `|ξ| ≤ 0.96` the
 //!   root's slope is at most 3.5, so `√(1 − ξ²)` is within 3.2·10⁻⁶ of its
 //!   value plus the table's 1.24·10⁻⁵ (the table gives it in Q15, within
@@ -41,9 +39,11 @@
 //!   `|k| ≤ √(A_m·A) < 2` (`A_m`: `A` at `u = m`; at `u = m`, `k/A` is half
 //!   the central chord's component along `L`, over `r`), so within
 //!   `2·e_root + 2⁻¹⁵ + 2·1.002·2⁻¹⁵ + (n + 2)·2⁻²⁹`, about 1.2·10⁻⁴.
-//! - The key: `A` cut to Q15 moves `num/A` by at most `|n·L|·2⁻¹⁵`, and
-//!   the floor to Q15 by under 2⁻¹⁵, so within 2·2⁻¹⁵, about 6.1·10⁻⁵
-//!   (a negative `n·L` becomes 0, which the shading's clamp does anyway).
+//! - The key: `A` in Q15, within `(1 + 2⁻¹⁴)·2⁻¹⁵` plus the frame's cross
+//!   term `δ` (at most 2⁻¹⁴, 0 for `table`; [`column_a`](crate::column_a)),
+//!   moves `num/A` by at most `|n·L|` times that, and the floor to Q15 by
+//!   under 2⁻¹⁵: so within `2·2⁻¹⁵ + δ`, about 6.1·10⁻⁵ without `δ` (a
+//!   negative `n·L` becomes 0, which the shading's clamp does anyway).
 //!
 //! Away from the rim that is `2.0·10⁻⁴ + δ` in `n·L` (at most 2.6·10⁻⁴).
 //! The shading scales it by at most 255, and [`QuickShade`](crate::color)
@@ -96,7 +96,7 @@ pub(crate) struct SphereStep {
     d_k: i32,
     /// `g`, stepped by a [`Quad`].
     g: Quad,
-    /// `A`'s part for the row, `Q(v)` in Q30: a pixel's `A` is this plus
+    /// `A`'s part for the row, `Q(v)` in Q15: a pixel's `A` is this plus
     /// its column's part ([`column_a`](crate::column_a)).
     q_row: i32,
 }
@@ -534,7 +534,7 @@ impl SphereStep {
         Some((lo, hi))
     }
 
-    /// `A`'s part for the row (Q30).
+    /// `A`'s part for the row (Q15).
     pub fn q_row(&self) -> i32 {
         self.q_row
     }
@@ -575,7 +575,8 @@ impl SphereStep {
     }
 
     /// [`next_inside`](Self::next_inside) before its division: `n·L` as
-    /// `num/A`, both Q30 (`A` in [1, 2), `|num| < 2`), for a caller that
+    /// `num/A`, `num` in Q30 (`|num| < 2`) and `A` in Q15 (in [1, 2)), for
+    /// a caller that
     /// only compares `n·L` with given values
     /// ([`Ramp565::bits`](crate::ramp::Ramp565::bits)).
     #[inline(always)]
