@@ -62,9 +62,16 @@ pub(super) fn shade_loop<C: 'static, B>(
     B: Fn((i32, i32), &mut usize) -> u16,
 {
     let (mut state, mut step_at) = (*step, *at);
-    let mut fours = pixels.chunks_exact_mut(4);
-    let mut a_fours = a_cols.chunks_exact(4);
-    for (four, a_four) in (&mut fours).zip(&mut a_fours) {
+    // Split first, so that the zip is of the chunk iterators themselves
+    // (one index for both: zipped by reference they kept a count each).
+    let body = pixels.len().min(a_cols.len()) / 4 * 4;
+    let (Some((pixels, pixels_tail)), Some((a_cols, a_tail))) = (
+        pixels.split_at_mut_checked(body),
+        a_cols.split_at_checked(body),
+    ) else {
+        return;
+    };
+    for (four, a_four) in pixels.chunks_exact_mut(4).zip(a_cols.chunks_exact(4)) {
         let (Ok(four), Ok(a_four)) = (<&mut [C; 4]>::try_from(four), <&[i32; 4]>::try_from(a_four))
         else {
             continue;
@@ -75,8 +82,7 @@ pub(super) fn shade_loop<C: 'static, B>(
         shade_one(&mut state, &mut step_at, p2, a_four[2], &bits);
         shade_one(&mut state, &mut step_at, p3, a_four[3], &bits);
     }
-    let rest = fours.into_remainder().iter_mut();
-    for (pixel, &a_col) in rest.zip(a_fours.remainder()) {
+    for (pixel, &a_col) in pixels_tail.iter_mut().zip(a_tail) {
         shade_one(&mut state, &mut step_at, pixel, a_col, &bits);
     }
     (*step, *at) = (state, step_at);
