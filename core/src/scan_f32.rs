@@ -18,8 +18,9 @@
 //!
 //! Inside a row's span, with `ξ = (u − m)/ρ`, `k = √|p|·ρ·(D·L)/r` and
 //! `A = D·D`, the near hit's `n·L = (g − √(1 − ξ²)·k)/A`, exactly as in
-//! `sphere_row.rs`: `ξ` and `k` step linearly, `g` and `A` by second
-//! differences (`f32` additions), and a pixel costs one square root and one
+//! `sphere_row.rs` (which now takes `A` from a column table instead): `ξ`
+//! and `k` step linearly, `g` and `A` by second differences (`f32`
+//! additions), and a pixel costs one square root and one
 //! division. The table is one depth per row (no roll), so its checker
 //! lines and edges are crossing columns (one multiply each) and its
 //! shadows spans of the line test `|(P − c) × L|² ≤ r²·L·L` (one root per

@@ -443,7 +443,7 @@ impl SphereStep {
         }
         // lo < pixels ≤ the row's width: u0 + 2·lo is a pixel of the row.
         let u1 = u0 + 2 * lo as i32;
-        // Why `g` and `A` at u1 and u1 + 2 are small enough for PolyRows'
+        // Why `g` at u1 and u1 + 2 is small enough for PolyRows'
         // modular arithmetic: g/A = L·p/r, with p the perpendicular from the
         // centre to the ray, and |p|² = r² − disc/A, disc = σ²(ρ² − (u − m)²)
         // with σ²ρ² ≤ A_m·r² (A_m: A at u = m). A is in [1, 2) on the frame,
@@ -480,7 +480,8 @@ impl SphereStep {
     }
 
     /// The rest of the state at pixel coordinate `u0`, for `pixels` steps,
-    /// from `g` and `A` there and `ξ` (biased) with its step.
+    /// from `g` there, `D·L` at `u = 0` on the row, `ξ` (biased) with its
+    /// step, and `A`'s part for the row.
     fn try_new(
         forms: &SphereForms,
         ((g, d_g), d_l): ((i64, i64), i64),

@@ -36,9 +36,10 @@ pub(super) fn shade_run_rgb565<C: 'static>(
     (pixels, a_cols): (&mut [C], &[i32]),
     at_least_one: bool,
 ) {
-    // Where A stays at least 1 (away from the frame's centre) the key
-    // needs no clamp: one comparison per run (0.9 instructions a frame
-    // pixel fewer on a M0, the frame unchanged).
+    // Where A stays in [1, 2) (away from the frame's centre, where it is
+    // 1 and rounding can leave it a unit under) the key needs no clamp:
+    // one test per run (0.9 instructions a frame pixel fewer on a M0 when
+    // A was stepped, the frame unchanged).
     if at_least_one {
         shade_loop(step, at, (pixels, a_cols), |ratio, at| {
             ramp.bits_at_least_one(ratio, at)
