@@ -16,7 +16,9 @@
 //! (three words of it) and out of each sphere's row set-up: on a M0 the
 //! pixel loop went from 76.4 to 74.2 instructions a sphere pixel, the
 //! `table` frame from 2,006,440 to 1,991,760 (the tables' making, about
-//! 18 k, included); on a M4F from 1,362,000 to 1,329,080.
+//! 18 k, included); on a M4F from 1,362,000 to 1,329,080. Adding the parts
+//! in Q15 took the loop to 72.6 and the frame (from 1,981,680 by then) to
+//! 1,964,120.
 //!
 //! # Error
 //! Both parts are walked by [`PolyRows`] in Q57 (far under a Q30 unit of
@@ -292,7 +294,7 @@ mod tests {
     /// Cameras the scene type allows keep the cross term under half its
     /// limit, so that no frame is sent to the exact path by it: any field
     /// of view, roll and direction, frames up to 4096 pixels a side (the
-    /// largest of 30,000 is 2⁴⁷·⁶ in Q64; about 2²⁹ at 240 × 240).
+    /// largest of 30,000 is 2⁴⁷·⁶ in Q64, at 4096 columns and 150°).
     #[test]
     fn cameras_keep_the_cross_term_small() {
         let mut random = xorshift64(0x5DEE_CE66_D1CE_4E5B);
