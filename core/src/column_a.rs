@@ -8,7 +8,8 @@
 //! forms; so `A` is `P(u) + Q(v)` with
 //!
 //! - `P(u) = A(u, 0) = uu·u² + u_·u + c`, one value per column, made once
-//!   per draw (once per [`LINE_PIXELS`] chunk on wider frames), and
+//!   per draw (on frames wider than [`LINE_PIXELS`], a window of that many
+//!   columns, made again where a sphere's run falls outside it), and
 //! - `Q(v) = vv·v² + v_·v`, one value per row,
 //!
 //! and what is left out, `uv·u·v`, is bounded once per frame
@@ -159,20 +160,39 @@ impl Default for AColumns {
 }
 
 impl AColumns {
-    /// Makes the table for the chunk of columns from `start` of a
-    /// `width`-pixel frame (at most [`LINE_PIXELS`] of them), unless it
-    /// already is; if a value does not fit an `i32`, none is made.
+    /// Makes the table hold the `len` columns from `col` of a
+    /// `width`-pixel frame, unless it already does: a window of up to
+    /// [`LINE_PIXELS`] columns, from a quarter of that left of `col` (so
+    /// that the next rows' runs, which start near it, find theirs), or from
+    /// `col` for a longer run, and never past the frame's end. On frames up
+    /// to [`LINE_PIXELS`] wide the window is the whole row, made once a
+    /// draw; on wider ones, once for each run outside the last window (the
+    /// table is not remade for columns no sphere needs). If a value does
+    /// not fit an `i32`, none is made.
     #[inline(always)]
-    pub fn make(&mut self, forms: &AForms, start: u32, width: u32) {
-        if self.start != start {
-            self.make_from(forms, start, width);
+    pub fn cover(&mut self, forms: &AForms, (col, len): (u32, usize), width: u32) {
+        let offset = col.wrapping_sub(self.start) as usize;
+        if offset.saturating_add(len) > self.len as usize {
+            self.cover_from(forms, (col, len), width);
         }
     }
 
-    /// [`make`](Self::make)'s work, out of line (once a draw on frames up
-    /// to [`LINE_PIXELS`] wide): the columns' `P(u)` walked by its forward
-    /// differences in Q57, as [`PolyRows`] walks a row.
+    /// [`cover`](Self::cover) where the window misses the run: the
+    /// window's start. (Out of line, as the walk's registers are busy.)
     #[inline(never)]
+    fn cover_from(&mut self, forms: &AForms, (col, len): (u32, usize), width: u32) {
+        let margin = LINE_PIXELS / 4;
+        let from = if len + margin <= LINE_PIXELS {
+            col.saturating_sub(margin as u32)
+        } else {
+            col
+        };
+        let last_start = width.saturating_sub(LINE_PIXELS as u32);
+        self.make_from(forms, from.min(last_start), width);
+    }
+
+    /// The table's columns' `P(u)` from `start`, walked by its forward
+    /// differences in Q57, as [`PolyRows`] walks a row.
     fn make_from(&mut self, forms: &AForms, start: u32, width: u32) {
         self.start = u32::MAX;
         let len = width.saturating_sub(start).min(LINE_PIXELS as u32);
@@ -192,7 +212,7 @@ impl AColumns {
         (self.start, self.len, self.least, self.most) = (start, len, least, most);
     }
 
-    /// `P(u)` for the `len` columns from `col` (inside the chunk made),
+    /// `P(u)` for the `len` columns from `col` (inside the window made),
     /// Q15.
     #[inline(always)]
     pub fn get(&self, col: u32, len: usize) -> Option<&[i32]> {
@@ -264,9 +284,9 @@ mod tests {
                 let v = height as i128 - 2 * row as i128 - 1;
                 let q_row = row_part(&mut rows).expect("a small form fits");
                 for start in (0..width).step_by(LINE_PIXELS) {
-                    table.make(&forms, start, width);
-                    let count = (width - start).min(LINE_PIXELS as u32);
-                    let values = table.get(start, count as usize).expect("made");
+                    let count = (width - start).min(LINE_PIXELS as u32) as usize;
+                    table.cover(&forms, (start, count), width);
+                    let values = table.get(start, count).expect("made");
                     assert_eq!(Some(&table.least), values.iter().min());
                     let all = values.iter().all(|&x| {
                         let a15 = x as i64 + q_row as i64;
@@ -354,23 +374,39 @@ mod tests {
         assert!(AForms::new(&a, (240, 240)).is_some());
     }
 
-    /// Columns outside the chunk made get no values; a chunk is made again
-    /// only for another start.
+    /// A run's columns are always covered; the window is the whole row on
+    /// a narrow frame, and on a wide one starts a quarter buffer left of
+    /// the run (or at it, for a long run), never past the frame's end, and
+    /// is not remade for a run inside it.
     #[test]
-    fn only_the_chunk_made_is_looked_up() {
+    fn windows_cover_each_run() {
         let mut random = xorshift64(11);
         let a = random_form(&mut random);
-        let forms = AForms::new(&a, (700, 100)).expect("fits");
+        let narrow = AForms::new(&a, (240, 100)).expect("fits");
         let mut table = AColumns::default();
         assert_eq!(table.get(0, 1), None);
-        table.make(&forms, 320, 700);
-        assert_eq!(table.get(320, 320).map(<[i32]>::len), Some(320));
-        assert_eq!(table.get(330, 10), Some(&table.values[10..20]));
-        assert_eq!(table.get(319, 2), None);
-        assert_eq!(table.get(630, 11), None);
-        table.make(&forms, 640, 700);
-        assert_eq!(table.get(640, 60).map(<[i32]>::len), Some(60));
-        assert_eq!(table.get(640, 61), None);
-        assert_eq!(table.get(330, 10), None);
+        table.cover(&narrow, (100, 10), 240);
+        assert_eq!((table.start, table.len), (0, 240));
+        let wide = AForms::new(&a, (1000, 100)).expect("fits");
+        let mut table = AColumns::default();
+        for (run, window) in [
+            ((330, 10), (250, 320)),
+            ((300, 200), (250, 320)), // inside: not remade
+            ((600, 10), (520, 320)),
+            ((100, 300), (100, 320)), // long: from the run
+            ((950, 50), (680, 320)),  // at the end
+            ((0, 5), (0, 320)),
+        ] {
+            table.cover(&wide, run, 1000);
+            assert_eq!((table.start, table.len), window, "{run:?}");
+            let values = table.get(run.0, run.1).expect("covered");
+            assert_eq!(values.len(), run.1);
+        }
+        assert_eq!(table.get(320, 1), None);
+        // The values are the walk's from wherever the window starts.
+        let mut other = AColumns::default();
+        other.cover(&wide, (5, 1), 1000);
+        table.cover(&wide, (330, 10), 1000);
+        assert_eq!(other.get(250, 10), table.get(250, 10));
     }
 }

@@ -175,11 +175,6 @@ impl<const N: usize> Renderer<N> {
         // One walk for all rows, refilled in place: it is a few hundred
         // bytes, and a copy per row cost more than its set-up.
         let mut walk = RowWalk::empty(size.width);
-        if let Some(fast) = self.fast.as_ref() {
-            // `A`'s column parts, for the draw where a row fits the line
-            // buffer, else for its first chunk (the walk makes the others).
-            walk.a_cols.make(&fast.a_parts, 0, size.width);
-        }
         if let Some(fast) = self
             .fast
             .as_ref()

@@ -3,14 +3,13 @@
 
 use super::pixel_loop::{shade_run, shade_run_rgb565, shades_rgb565};
 use super::{Fast, Renderer};
-use crate::column_a::AColumns;
+use crate::column_a::{AColumns, AForms};
 use crate::conic::Overflow;
 use crate::exact::ExactRenderer;
 use crate::ramp::Ramp565;
 use crate::scanline::{coverage, fill_run};
 use crate::sphere_row::SphereStep;
 use crate::table_row::TableRow;
-use crate::LINE_PIXELS;
 use core::ops::Range;
 use core::slice;
 use embedded_graphics_core::pixelcolor::Rgb888;
@@ -121,12 +120,6 @@ impl<const N: usize> RowWalk<N> {
         F: Fn(Rgb888, u32, u32) -> C,
     {
         let plain = paint.plain;
-        if let (true, Some(fast)) = (self.width > LINE_PIXELS as u32, renderer.fast.as_ref()) {
-            // Each chunk of a row wider than the line buffer (narrower
-            // rows have theirs made once a draw). Should a value not fit,
-            // no sphere pixel finds its part, and each is traced exactly.
-            self.a_cols.make(&fast.a_parts, cols.start, self.width);
-        }
         let sky = colour(self.sky, cols.start, row);
         let mut col = cols.start;
         // The pixels from `col` on.
@@ -149,8 +142,8 @@ impl<const N: usize> RowWalk<N> {
                 rest = tail;
                 // The common case, straight to the pixel loop: one sphere,
                 // in the fast formats, shaded to Rgb565 bits.
-                if let (Cover::One(slot), true) = (covered, rgb565) {
-                    if self.shade_rgb565(slot, col, pixels) {
+                if let (Cover::One(slot), true, Some(fast)) = (covered, rgb565, &renderer.fast) {
+                    if self.shade_rgb565(&fast.a_parts, slot, col, pixels) {
                         col = end;
                         continue;
                     }
@@ -264,10 +257,17 @@ impl<const N: usize> RowWalk<N> {
             }
         }
         // The common case: one sphere, its state in locals.
-        if count == 1 && shades_rgb565::<C>(plain) && self.shade_rgb565(active[0], col, pixels) {
+        let a_parts = &fast.a_parts;
+        if count == 1
+            && shades_rgb565::<C>(plain)
+            && self.shade_rgb565(a_parts, active[0], col, pixels)
+        {
             return;
         }
         let cols = col..col + pixels.len() as u32;
+        // (Should a value not fit, no sphere pixel finds its part of `A`,
+        // and these are traced exactly.)
+        self.a_cols.cover(a_parts, (col, pixels.len()), self.width);
         let Some(a_cols) = self.a_cols.get(col, pixels.len()) else {
             trace_cols(&renderer.exact, cols, row, pixels, colour);
             self.skip_spheres(col, pixels.len() as u32);
@@ -325,6 +325,7 @@ impl<const N: usize> RowWalk<N> {
     /// written, if not.
     pub(super) fn shade_rgb565<C: 'static>(
         &mut self,
+        a_parts: &AForms,
         slot: usize,
         col: u32,
         pixels: &mut [C],
@@ -337,6 +338,7 @@ impl<const N: usize> RowWalk<N> {
         else {
             return false;
         };
+        self.a_cols.cover(a_parts, (col, pixels.len()), self.width);
         let a_cols = self.a_cols.get(col, pixels.len());
         match (self.ramps.get(*index), self.ramp_at.get_mut(*index), a_cols) {
             (Some(ramp), Some(at), Some(a_cols)) => {
