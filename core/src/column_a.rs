@@ -134,14 +134,15 @@ fn to_q15(x: i32) -> i32 {
     (x + (1 << 14)) >> 15
 }
 
-/// `P(u)` of one chunk of columns, Q15.
+/// `P(u)` of one window of columns, Q15.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct AColumns {
     values: [i32; LINE_PIXELS],
-    /// The chunk's first column (`u32::MAX`: none made) and its length.
+    /// The window's first column and its length (none made: `u32::MAX`
+    /// and 0, so that no column is in it).
     start: u32,
     len: u32,
-    /// The least and the largest of the chunk's values (for the pixel
+    /// The least and the largest of the window's values (for the pixel
     /// loop's clamp test).
     least: i32,
     most: i32,
@@ -194,7 +195,8 @@ impl AColumns {
     /// The table's columns' `P(u)` from `start`, walked by its forward
     /// differences in Q57, as [`PolyRows`] walks a row.
     fn make_from(&mut self, forms: &AForms, start: u32, width: u32) {
-        self.start = u32::MAX;
+        // None made until the walk succeeds (`get` then finds nothing).
+        (self.start, self.len) = (u32::MAX, 0);
         let len = width.saturating_sub(start).min(LINE_PIXELS as u32);
         let u0 = (2 * start as i32).wrapping_add(1 - width as i32);
         let (mut value, mut du, duu) = PolyRows::new(&forms.cols, (u0, 0)).along_row();
@@ -225,7 +227,7 @@ impl AColumns {
     }
 
     /// Whether `A = P(u) + q_row` (Q15) is in [1, 2) on every column of
-    /// the chunk, so that the pixel loop's key needs no clamp.
+    /// the window, so that the pixel loop's key needs no clamp.
     #[inline(always)]
     pub fn at_least_one(&self, q_row: i32) -> bool {
         let (least, most) = (
@@ -408,5 +410,12 @@ mod tests {
         other.cover(&wide, (5, 1), 1000);
         table.cover(&wide, (330, 10), 1000);
         assert_eq!(other.get(250, 10), table.get(250, 10));
+        // A window that cannot be made leaves none: no stale values.
+        let mut huge = wide;
+        huge.cols.c = 1 << 69; // 2⁵ in value: no Q30 `i32` holds it
+        table.cover(&huge, (900, 10), 1000);
+        assert_eq!(table.get(900, 10), None);
+        assert_eq!(table.get(0, 1), None);
+        assert_eq!(table.get(330, 10), None);
     }
 }

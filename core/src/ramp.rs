@@ -212,11 +212,11 @@ fn clamp_a15(a15: i32) -> u32 {
 }
 
 /// `n·L = num/A` (`num` in Q30, `A` in Q15) as the fast path keys it,
-/// `⌊max(num, 0)/a15⌋` with `a15` clamped ([`clamp_a15`]): `n·L` in Q15, clamped below at 0,
-/// under 2¹⁶. Every colour of a sphere pixel is that of this key, through a
-/// [`Ramp565`] (which compares products and never divides) or through this
-/// quotient itself (for other colour types), so that both give the same
-/// picture.
+/// `⌊max(num, 0)/a15⌋` with `a15` clamped ([`clamp_a15`]): `n·L` in Q15,
+/// clamped below at 0, under 2¹⁶. Every colour of a sphere pixel is that
+/// of this key, through a [`Ramp565`] (which compares products and never
+/// divides) or through this quotient itself (for other colour types), so
+/// that both give the same picture.
 ///
 /// The quotient from `1/A` ([`recip_near`]: within a few units of it),
 /// then made exact by a step or two each way (32-bit products: `key·a15`

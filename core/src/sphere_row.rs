@@ -17,9 +17,11 @@
 //! Per pixel, `ξ` and `k` step by constant differences, `g` by second
 //! differences (exact integer additions: the only error is the rounding of
 //! the row's start values and differences, stated at each field); `A` is
-//! its column's part plus its row's ([`column_a`](crate::column_a)); `√(1 − ξ²)` comes from [`lut`](crate::lut), and `n·L` is taken
-//! as the key `⌊max(num, 0)/⌊A·2¹⁵⌋⌋` ([`ramp::key`](crate::ramp)), which an
-//! `Rgb565` draw finds by comparisons alone.
+//! its column's part plus its row's, each in Q15
+//! ([`column_a`](crate::column_a)); `√(1 − ξ²)` comes from
+//! [`lut`](crate::lut), and `n·L` is taken as the key `⌊max(num, 0)/A₁₅⌋`
+//! (`A₁₅`: `A` in Q15; [`ramp::key`](crate::ramp)), which an `Rgb565` draw
+//! finds by comparisons alone.
 //!
 //! # Error budget of a pixel's `n·L`
 //! For a pixel `n` steps into its row (`n < 240` on a 240-pixel row),
@@ -577,8 +579,7 @@ impl SphereStep {
 
     /// [`next_inside`](Self::next_inside) before its division: `n·L` as
     /// `num/A`, `num` in Q30 (`|num| < 2`) and `A` in Q15 (in [1, 2)), for
-    /// a caller that
-    /// only compares `n·L` with given values
+    /// a caller that only compares `n·L` with given values
     /// ([`Ramp565::bits`](crate::ramp::Ramp565::bits)).
     #[inline(always)]
     pub fn next_ratio(&mut self, a_col: i32) -> (i32, i32) {

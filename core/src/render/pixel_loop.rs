@@ -19,7 +19,7 @@ pub(super) fn shades_rgb565<C: 'static>(plain: bool) -> bool {
 /// pixel), without the trip through `Rgb888`. (`C` is `Rgb565` here: the
 /// cast below only names the type, for the compiler, which removes it.)
 /// `a_cols` holds `A`'s part for each pixel's column
-/// ([`column_a`](crate::column_a)), `at_least_one` whether `A` is at least 1
+/// ([`column_a`](crate::column_a)), `at_least_one` whether `A` is in [1, 2)
 /// on all of them.
 ///
 /// A loop of its own: one `shade_run` taking the pixel's colouring as a

@@ -145,8 +145,9 @@ impl<const N: usize> Fast<N> {
 
 /// A sphere's state on row `v` from its span there, into `slot` (left
 /// `None` where no pixel of the row is inside); steps `polys` to the next
-/// row. `q` is `A`'s part for the row. Out of line: inlined, its state crowded the registers of the row's
-/// other set-up. (Written in place: a returned `SphereRow` was copied.)
+/// row. `q` is `A`'s part for the row. Out of line: inlined, its state
+/// crowded the registers of the row's other set-up. (Written in place: a
+/// returned `SphereRow` was copied.)
 #[inline(never)]
 pub(super) fn sphere_row(
     slot: &mut Option<SphereRow>,
