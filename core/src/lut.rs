@@ -158,14 +158,14 @@ pub(crate) const SIGNED_LIMIT_Q30: u32 = 2 * CIRCLE_LIMIT_Q30;
 
 /// `√(1 − ξ²)` for `ξ` of either sign with `|ξ| ≤` [`CIRCLE_LIMIT_Q30`],
 /// in Q15 (at most 2¹⁵), from `x = ξ + `[`SIGNED_BIAS_Q30`] (Q30, at most
-/// [`SIGNED_LIMIT_Q30`]): within `1.24·10⁻⁵ + 1.002·2⁻¹⁵` (4.3·10⁻⁵).
+/// [`SIGNED_LIMIT_Q30`]): within `5.8·10⁻⁶ + 1.002·2⁻¹⁵` (3.7·10⁻⁵).
 ///
 /// Linear interpolation between knots `h = 1/1024` apart is within
 /// `h²/8 · max|f''| = h²/8 · (1 − 0.9610²)^(−3/2) < 5.7·10⁻⁶` of the
 /// curve (the last intervals used end at ±984/1024 = ±0.9610); the
-/// position within the interval is cut to 9 bits (`ξ` to 2⁻¹⁹), which adds
-/// at most the slope, `0.9610/√(1 − 0.9610²) < 3.5`, times 2⁻¹⁹: under
-/// 6.7·10⁻⁶. In Q15, the knot is raised by up to one unit, the slope's
+/// position within the interval is cut to 16 bits (`ξ` to 2⁻²⁶), which
+/// adds at most the slope, `0.9610/√(1 − 0.9610²) < 3.5`, times 2⁻²⁶: under
+/// 5.3·10⁻⁸. In Q15, the knot is raised by up to one unit, the slope's
 /// rounding moves the sum by under 0.002 of one, and the floor of the
 /// interpolated part takes under one off: together under 1.002 units
 /// either way (plus a Q30 unit, the knots' own rounding).
@@ -180,12 +180,16 @@ pub(crate) const SIGNED_LIMIT_Q30: u32 = 2 * CIRCLE_LIMIT_Q30;
 #[inline(always)]
 pub(crate) fn signed_circle(x_q30: u32) -> u32 {
     let index = (x_q30 >> 20) as usize;
-    let frac = ((x_q30 >> 11) & 0x1ff) as i32;
+    // The position within the interval to 16 bits, a shift and a `uxth` on
+    // a M0 (9 bits took a mask from the literal pool: 10.7 k instructions
+    // a frame more, and coarser).
+    let frac = (x_q30 >> 4) as u16 as i32;
     match SIGNED_CIRCLE.get(index) {
         Some(&packed) => {
-            // |slope·frac| < 2¹⁵·2⁹; Q23 times a 9-bit fraction to Q15 is 2⁻¹⁷.
+            // |slope·frac| < 2¹⁵·2¹⁶; Q23 times a 16-bit fraction to Q15 is
+            // 2⁻²⁴.
             let slope = packed as u16 as i16 as i32;
-            ((packed >> 16) as i32).wrapping_add((slope * frac) >> 17) as u32
+            ((packed >> 16) as i32).wrapping_add((slope * frac) >> 24) as u32
         }
         _ => 0,
     }
@@ -331,12 +335,16 @@ mod tests {
 
     #[test]
     fn signed_circle_is_within_its_bound_on_both_sides() {
-        // Every input it tells apart (it reads bits 11 and up), both ends
-        // included: within 1.24·10⁻⁵ plus 1.002 Q15 units and one Q30 unit
+        // Inputs it tells apart (it reads bits 4 and up), one in 61 of
+        // them (a stride prime to every interval's 2¹⁶ positions), both ends
+        // included: within 5.8·10⁻⁶ plus 1.002 Q15 units and one Q30 unit
         // of the curve, and never above 1.
-        let bound = 1.24e-5 + 1.002 / Q15 + 1.0 / Q30;
+        let bound = 5.8e-6 + 1.002 / Q15 + 1.0 / Q30;
         let mut worst: f64 = 0.0;
-        for x in (0..=SIGNED_LIMIT_Q30 >> 11).map(|x| x << 11) {
+        let inputs = (0..=SIGNED_LIMIT_Q30 >> 4)
+            .step_by(61)
+            .chain([SIGNED_LIMIT_Q30 >> 4]);
+        for x in inputs.map(|x| x << 4) {
             let xi = (x as f64 - SIGNED_BIAS_Q30 as f64) / Q30;
             let exact = (1.0 - xi * xi).sqrt();
             let got = signed_circle(x);

@@ -30,7 +30,7 @@
 //!   `n = 240`); in `n·L` as much, as `A ≥ 1`.
 //! - `ξ` within `(n + 2)·2⁻²⁸` (9·10⁻⁷ at `n = 240`). Where `|ξ| ≤ 0.96` the
 //!   root's slope is at most 3.5, so `√(1 − ξ²)` is within 3.2·10⁻⁶ of its
-//!   value plus the table's 1.24·10⁻⁵ (the table gives it in Q15, within
+//!   value plus the table's 5.8·10⁻⁶ (the table gives it in Q15, within
 //!   1.002·2⁻¹⁵ more either way); from there to 0.995 the rim table is
 //!   within 3.3·10⁻⁶, past that the rim's root within 1.6·10⁻⁵ relative,
 //!   but a root near 0 moves by up to `√(2·e_ξ)` (the
@@ -40,19 +40,19 @@
 //!   to it, the root so, or cut to it past the table):
 //!   `|k| ≤ √(A_m·A) < 2` (`A_m`: `A` at `u = m`; at `u = m`, `k/A` is half
 //!   the central chord's component along `L`, over `r`), so within
-//!   `2·e_root + 2⁻¹⁵ + 2·1.002·2⁻¹⁵ + (n + 2)·2⁻²⁹`, about 1.2·10⁻⁴.
+//!   `2·e_root + 2⁻¹⁵ + 2·1.002·2⁻¹⁵ + (n + 2)·2⁻²⁹`, about 1.1·10⁻⁴.
 //! - The key: `A` in Q15, within `(1 + 2⁻¹⁴)·2⁻¹⁵` plus the frame's cross
 //!   term `δ` (at most 2⁻¹⁴, 0 for `table`; [`column_a`](crate::column_a)),
 //!   moves `num/A` by at most `|n·L|` times that, and the floor to Q15 by
 //!   under 2⁻¹⁵: so within `2·2⁻¹⁵ + δ`, about 6.1·10⁻⁵ without `δ` (a
 //!   negative `n·L` becomes 0, which the shading's clamp does anyway).
 //!
-//! Away from the rim that is `2.0·10⁻⁴ + δ` in `n·L` (at most 2.6·10⁻⁴).
+//! Away from the rim that is `1.9·10⁻⁴ + δ` in `n·L` (at most 2.5·10⁻⁴).
 //! The shading scales it by at most 255, and [`QuickShade`](crate::color)
-//! adds its own 0.01: each channel is within 0.07 of a step of the exact
+//! adds its own 0.01: each channel is within 0.06 of a step of the exact
 //! value before rounding (0.08 with the largest `δ`), so no sphere pixel
 //! away from the rim can be more than one step off, and one rounds
-//! differently only where the exact channel is within 0.07 of a half
+//! differently only where the exact channel is within 0.06 of a half
 //! (and then, in Rgb565, only where that moves it across a 5- or 6-bit
 //! step). The accuracy tests measure the outcome (`tests/tests/accuracy.rs`:
 //! 99.99 % of the 240×240 frame exact in Rgb565, none more than one step
