@@ -10,26 +10,29 @@
 
 use crate::isqrt::isqrt_u64;
 
-/// Intervals of the circle table on `ξ ∈ [0, 1]`.
-const CIRCLE_STEPS: usize = 1024;
-/// The circle table's last knot used on either side of 0: `ξ` up to
-/// `983/1024` takes it, past that the rim table.
-const CIRCLE_KNOT: usize = 983;
-/// Intervals of the rim table, `2⁻¹³` apart from [`CIRCLE_LIMIT_Q30`] on,
-/// to `8152/8192 = 0.99512`.
-const RIM_STEPS: usize = 8152 - 8 * CIRCLE_KNOT;
+/// `1/1024` of the scaled `s = ξ·33/32` ([`signed_circle`]) is `1/1056`
+/// of `ξ`: the circle table's knots are `ξ = j/1056`.
+const CIRCLE_UNIT: u64 = 1056;
+/// Intervals of the circle table on either side of 0: it reaches
+/// `ξ = ±1024/1056 = ±32/33` (0.9697), past that the rim table.
+const CIRCLE_KNOT: usize = 1024;
+/// The rim table's knots are `ξ = (8192 + i)/8448`, `2⁻¹³` of `s` apart.
+const RIM_UNIT: u64 = 8 * CIRCLE_UNIT;
+/// Intervals of the rim table, from [`CIRCLE_LIMIT_Q30`] on, to
+/// `ξ = 8406/8448 = 0.99503`.
+const RIM_STEPS: usize = 8406 - 8192;
 /// Intervals of the root table on `p ∈ [1/4, 1]` (of 256 on `[0, 1]`).
 const ROOT_STEPS: usize = 192;
 /// Intervals of the reciprocal table on `a ∈ [1, 2)`.
 const RECIP_STEPS: usize = 1024;
 
-/// `√(1 − ξ²)` at `ξ = (983·8 + i)/8192` in Q30, rounded down; one knot
+/// `√(1 − ξ²)` at `ξ = (8192 + i)/8448` in Q30, rounded down; one knot
 /// past the last interval, so that `ξ` at the limit itself (the left end of
 /// an interval, position 0) finds its right neighbour.
 static RIM_CIRCLE: [u32; RIM_STEPS + 2] = rim_circle_table();
-/// `√(1 − ξ²)` at `ξ = (j − 983)/1024` for knot `j`, from `−983/1024` to
-/// `983/1024`, both sides of 0 (so that a `ξ` of either sign up to the
-/// limit needs no `|ξ|`: [`signed_circle`]), packed one entry an interval:
+/// `√(1 − ξ²)` at `ξ = (j − 1024)/1056` for knot `j`, from `−32/33` to
+/// `32/33`, both sides of 0 (so that a `ξ` of either sign up to the limit
+/// needs no `|ξ|`: [`signed_circle`]), packed one entry an interval:
 /// the knot in Q15 in the high half, raised by one unit, rounded down and
 /// at most 2¹⁵; the difference to the next knot in Q23, rounded, as an
 /// `i16`, in the low half. (The knots are the Q30 ones of
@@ -40,29 +43,22 @@ static ROOT: [u32; ROOT_STEPS + 1] = root_table();
 /// `1/(1 + i/1024)` in Q31, rounded down.
 static RECIP: [u32; RECIP_STEPS + 1] = recip_table();
 
-/// `√(1 − (i/1024)²)` in Q30, rounded down.
-const fn circle_table() -> [u32; CIRCLE_STEPS + 1] {
-    let mut table = [0; CIRCLE_STEPS + 1];
-    let mut i = 0;
-    while i <= CIRCLE_STEPS {
-        // ξ = i/1024 in Q30 is i·2²⁰; 1 − ξ² in Q60.
-        let xi = (i as u64) << 20;
-        table[i] = isqrt_u64((1 << 60) - xi * xi);
-        i += 1;
-    }
-    table
+/// `√(1 − (n/unit)²)` in Q30, rounded down (`n ≤ unit`): the root of
+/// `(unit² − n²)·2⁶⁰/unit²`, whose quotient is rounded down first.
+const fn circle_at(n: u64, unit: u64) -> u32 {
+    let square = (((unit * unit - n * n) as u128) << 60) / (unit * unit) as u128;
+    isqrt_u64(square as u64)
 }
 
-/// Knots of [`SIGNED_CIRCLE`]: 983 intervals left of 0 and 984 right.
-const SIGNED_KNOTS: usize = 2 * CIRCLE_KNOT + 2;
+/// Knots of [`SIGNED_CIRCLE`]: 1024 intervals either side of 0.
+const SIGNED_KNOTS: usize = 2 * CIRCLE_KNOT + 1;
 
-/// `√(1 − ξ²)` in Q30, rounded down, at `ξ = (j − 983)/1024` for knot `j`.
+/// `√(1 − ξ²)` in Q30, rounded down, at `ξ = (j − 1024)/1056` for knot `j`.
 const fn signed_circle_knots() -> [u32; SIGNED_KNOTS] {
-    let circle = circle_table();
     let mut table = [0; SIGNED_KNOTS];
     let mut j = 0;
     while j < SIGNED_KNOTS {
-        table[j] = circle[j.abs_diff(CIRCLE_KNOT)];
+        table[j] = circle_at(j.abs_diff(CIRCLE_KNOT) as u64, CIRCLE_UNIT);
         j += 1;
     }
     table
@@ -81,7 +77,7 @@ const fn signed_circle_table() -> [u32; SIGNED_KNOTS - 1] {
         if base > 1 << 15 {
             base = 1 << 15;
         }
-        // Q30 → Q23, to the nearest: |slope| ≤ 3.5·2⁻¹⁰ is under 2¹⁵ there.
+        // Q30 → Q23, to the nearest: |slope| < 3.97·2⁻¹⁰ is under 2¹⁵ there.
         let slope = (right - left + (1 << 6)) >> 7;
         assert!(-(1 << 15) <= slope && slope < 1 << 15);
         table[j] = ((base as u32) << 16) | (slope as u16 as u32);
@@ -94,9 +90,7 @@ const fn rim_circle_table() -> [u32; RIM_STEPS + 2] {
     let mut table = [0; RIM_STEPS + 2];
     let mut i = 0;
     while i <= RIM_STEPS + 1 {
-        // ξ = (983·8 + i)/8192 in Q30 is (7864 + i)·2¹⁷; 1 − ξ² in Q60.
-        let xi = ((CIRCLE_KNOT * 8 + i) as u64) << 17;
-        table[i] = isqrt_u64((1 << 60) - xi * xi);
+        table[i] = circle_at((8 * CIRCLE_KNOT + i) as u64, RIM_UNIT);
         i += 1;
     }
     table
@@ -130,10 +124,11 @@ const fn recip_table() -> [u32; RECIP_STEPS + 1] {
     table
 }
 
-/// `|ξ|` up to which [`signed_circle`] is within its bound: beyond it the curve
-/// bends too fast for linear interpolation (its second derivative is
-/// `(1 − ξ²)^(−3/2)`), and the caller takes the exact root.
-pub(crate) const CIRCLE_LIMIT_Q30: u32 = (CIRCLE_KNOT as u32) << 20; // ξ ≤ 0.9600
+/// `|s|` (`s = ξ·33/32`, Q30) up to which [`signed_circle`] is within its
+/// bound, `s = 1` (`ξ = 32/33 = 0.9697`): beyond it the curve bends too
+/// fast for linear interpolation (its second derivative is
+/// `(1 − ξ²)^(−3/2)`), and the caller takes the rim's root.
+pub(crate) const CIRCLE_LIMIT_Q30: u32 = 1 << 30;
 
 /// The falling curve `table` holds, at `offset` (knots `2^interval_bits`
 /// units of it apart): linear interpolation between the two knots around
@@ -148,24 +143,24 @@ fn falling(table: &[u32], offset: u32, interval_bits: u32) -> Option<u32> {
     Some(left - (((left - right) * frac) >> 10))
 }
 
-/// What [`signed_circle`] adds to `ξ` (Q30): `ξ = −983/1024` is 0.
+/// What [`signed_circle`] adds to `s` (Q30): `s = −1` (`ξ = −32/33`) is 0.
 pub(crate) const SIGNED_BIAS_Q30: u32 = CIRCLE_LIMIT_Q30;
 
-/// `ξ + `[`SIGNED_BIAS_Q30`] up to which [`signed_circle`] holds: `|ξ| ≤`
-/// [`CIRCLE_LIMIT_Q30`] is `ξ + bias` in `[0, 2·limit]`, one unsigned
-/// comparison.
-pub(crate) const SIGNED_LIMIT_Q30: u32 = 2 * CIRCLE_LIMIT_Q30;
-
-/// `√(1 − ξ²)` for `ξ` of either sign with `|ξ| ≤` [`CIRCLE_LIMIT_Q30`],
-/// in Q15 (at most 2¹⁵), from `x = ξ + `[`SIGNED_BIAS_Q30`] (Q30, at most
-/// [`SIGNED_LIMIT_Q30`]): within `5.8·10⁻⁶ + 1.002·2⁻¹⁵` (3.7·10⁻⁵).
+/// `√(1 − ξ²)` for `ξ` of either sign with `|ξ| < 32/33`, in Q15 (at most
+/// 2¹⁵), from `x = s + `[`SIGNED_BIAS_Q30`] with `s = ξ·33/32` (Q30,
+/// under 2³¹): within `7.8·10⁻⁶ + 1.002·2⁻¹⁵` (3.9·10⁻⁵).
 ///
-/// Linear interpolation between knots `h = 1/1024` apart is within
-/// `h²/8 · max|f''| = h²/8 · (1 − 0.9610²)^(−3/2) < 5.7·10⁻⁶` of the
-/// curve (the last intervals used end at ±984/1024 = ±0.9610); the
-/// position within the interval is cut to 16 bits (`ξ` to 2⁻²⁶), which
-/// adds at most the slope, `0.9610/√(1 − 0.9610²) < 3.5`, times 2⁻²⁶: under
-/// 5.3·10⁻⁸. In Q15, the knot is raised by up to one unit, the slope's
+/// `ξ` comes scaled so that the table's whole range is `x < 2³¹`: the
+/// pixel loop's test for it is the sign of `x` as an `i32` (where the
+/// unscaled `ξ` took a comparison with a constant from the literal pool,
+/// 2 instructions a sphere pixel more on a M0).
+///
+/// Linear interpolation between knots `h = 1/1056` of `ξ` apart (1/1024
+/// of `s`) is within `h²/8 · max|f''| = h²/8 · (1 − (32/33)²)^(−3/2) <
+/// 7.7·10⁻⁶` of the curve; the position within the interval is cut to 16
+/// bits (`ξ` to `h·2⁻¹⁶`), which adds at most the slope,
+/// `(32/33)/√(1 − (32/33)²) < 3.97`, times that: under 5.8·10⁻⁸. In Q15,
+/// the knot is raised by up to one unit, the slope's
 /// rounding moves the sum by under 0.002 of one, and the floor of the
 /// interpolated part takes under one off: together under 1.002 units
 /// either way (plus a Q30 unit, the knots' own rounding).
@@ -175,8 +170,8 @@ pub(crate) const SIGNED_LIMIT_Q30: u32 = 2 * CIRCLE_LIMIT_Q30;
 /// 20 k instructions more a frame on a M0. The interpolation is signed
 /// (the curve rises left of 0). Taking `ξ` biased, rather than `|ξ|`,
 /// saved about 4 instructions a sphere pixel on a M0; the limit at 0.96
-/// rather than 0.92 sends three in four fewer pixels to the rim's
-/// out-of-line root.
+/// rather than 0.92 sent three in four fewer pixels to the rim's
+/// out-of-line root (it is 0.97 now).
 #[inline(always)]
 pub(crate) fn signed_circle(x_q30: u32) -> u32 {
     let index = (x_q30 >> 20) as usize;
@@ -195,21 +190,23 @@ pub(crate) fn signed_circle(x_q30: u32) -> u32 {
     }
 }
 
-/// `|ξ|` up to which [`rim_circle`] is within its bound (ξ ≤ 0.99512).
+/// `|s|` (`s = ξ·33/32`, Q30) up to which [`rim_circle`] is within its
+/// bound (`ξ ≤ 8406/8448 = 0.99503`).
 pub(crate) const RIM_LIMIT_Q30: u32 = CIRCLE_LIMIT_Q30 + ((RIM_STEPS as u32) << 17);
 
-/// `√(1 − ξ²)` for `ξ` in Q30 from [`CIRCLE_LIMIT_Q30`] to
-/// [`RIM_LIMIT_Q30`], in Q30: [`signed_circle`] on the rim, from knots eight times
-/// closer.
+/// `√(1 − ξ²)` for `|s|` (`s = ξ·33/32`, Q30) from [`CIRCLE_LIMIT_Q30`]
+/// to [`RIM_LIMIT_Q30`], in Q30: [`signed_circle`] on the rim, from knots
+/// eight times closer.
 ///
-/// Linear interpolation between knots `h = 2⁻¹³` apart is within
-/// `h²/8 · (1 − 0.99512²)^(−3/2) < 2.0·10⁻⁶` of the curve; the position
-/// within the interval is cut to 10 bits (`ξ` to 2⁻²³), which adds at most
-/// the slope, `0.99512/√(1 − 0.99512²) < 10.1`, times 2⁻²³: under
-/// 1.3·10⁻⁶. So within 3.3·10⁻⁶, plus two Q30 units of rounding.
-pub(crate) fn rim_circle(xi_q30: u32) -> u32 {
-    let offset = xi_q30.saturating_sub(CIRCLE_LIMIT_Q30);
-    // The curve falls, and left − right < 2²¹ (slope · h < 10.1·2⁻¹³).
+/// Linear interpolation between knots `h = 1/8448` of `ξ` apart (2⁻¹³ of
+/// `s`) is within `h²/8 · (1 − 0.99503²)^(−3/2) < 1.8·10⁻⁶` of the curve;
+/// the position within the interval is cut to 10 bits (`ξ` to `h·2⁻¹⁰`),
+/// which adds at most the slope, `0.99503/√(1 − 0.99503²) < 10`, times
+/// that: under 1.2·10⁻⁶. So within 3.0·10⁻⁶, plus two Q30 units of
+/// rounding.
+pub(crate) fn rim_circle(s_q30: u32) -> u32 {
+    let offset = s_q30.saturating_sub(CIRCLE_LIMIT_Q30);
+    // The curve falls, and left − right < 2²¹ (slope · h < 10·2⁻¹³).
     falling(&RIM_CIRCLE, offset, 17).unwrap_or(0)
 }
 
@@ -301,8 +298,8 @@ pub(crate) fn mul_hi_pieces(a: i32, b: u32) -> i32 {
 #[cfg(test)]
 mod tests {
     use super::{
-        circle_table, mul_hi_pieces, recip, recip_near, rim, rim_circle, signed_circle,
-        CIRCLE_KNOT, CIRCLE_LIMIT_Q30, RIM_LIMIT_Q30, SIGNED_BIAS_Q30, SIGNED_LIMIT_Q30,
+        mul_hi_pieces, recip, recip_near, rim, rim_circle, signed_circle, signed_circle_knots,
+        CIRCLE_KNOT, CIRCLE_LIMIT_Q30, RIM_LIMIT_Q30, SIGNED_BIAS_Q30,
     };
     use crate::xorshift::{xorshift32, xorshift64};
 
@@ -319,13 +316,19 @@ mod tests {
         knots.chain(random).chain([end])
     }
 
-    /// Checks a table of `√(1 − ξ²)` against `f64` over `[start, end]`
-    /// (knots `step` apart) to within `bound` plus two Q30 units.
+    /// `ξ` of `s = ξ·33/32` in Q30.
+    fn xi_of(s_q30: f64) -> f64 {
+        s_q30 / Q30 * 32.0 / 33.0
+    }
+
+    /// Checks a table of `√(1 − ξ²)`, of `s = ξ·33/32` in Q30, against
+    /// `f64` over `[start, end]` (knots `step` apart) to within `bound`
+    /// plus two Q30 units.
     fn check_circle(table: fn(u32) -> u32, (start, end, step): (u32, u32, u32), bound: f64) {
-        for xi in points(start, end, step) {
-            let x = xi as f64 / Q30;
+        for s in points(start, end, step) {
+            let x = xi_of(s as f64);
             let exact = (1.0 - x * x).sqrt();
-            let got = table(xi) as f64 / Q30;
+            let got = table(s) as f64 / Q30;
             assert!(
                 (got - exact).abs() <= bound + 2.0 / Q30,
                 "ξ = {x}: {got} vs {exact}"
@@ -335,17 +338,16 @@ mod tests {
 
     #[test]
     fn signed_circle_is_within_its_bound_on_both_sides() {
-        // Inputs it tells apart (it reads bits 4 and up), one in 61 of
-        // them (a stride prime to every interval's 2¹⁶ positions), both ends
-        // included: within 5.8·10⁻⁶ plus 1.002 Q15 units and one Q30 unit
-        // of the curve, and never above 1.
-        let bound = 5.8e-6 + 1.002 / Q15 + 1.0 / Q30;
+        // Inputs it tells apart (it reads bits 4 and up, under 2³¹), one
+        // in 61 of them (a stride prime to every interval's 2¹⁶ positions),
+        // both ends included: within 7.8·10⁻⁶ plus 1.002 Q15 units and one
+        // Q30 unit of the curve, and never above 1.
+        let bound = 7.8e-6 + 1.002 / Q15 + 1.0 / Q30;
         let mut worst: f64 = 0.0;
-        let inputs = (0..=SIGNED_LIMIT_Q30 >> 4)
-            .step_by(61)
-            .chain([SIGNED_LIMIT_Q30 >> 4]);
-        for x in inputs.map(|x| x << 4) {
-            let xi = (x as f64 - SIGNED_BIAS_Q30 as f64) / Q30;
+        let last = (1 << 27) - 1;
+        let inputs = (0..=last).step_by(61).chain([last]);
+        for x in inputs.map(|x: u32| x << 4) {
+            let xi = xi_of(x as f64 - SIGNED_BIAS_Q30 as f64);
             let exact = (1.0 - xi * xi).sqrt();
             let got = signed_circle(x);
             assert!(got <= 1 << 15, "ξ = {xi}: {got}");
@@ -355,17 +357,18 @@ mod tests {
         }
         // The bound is near what the table reaches, not loose.
         assert!(worst > 0.8 * bound, "{worst} against {bound}");
-        // The ends of its range are knots, and ξ = 0 is 1.
-        let knots = circle_table();
-        assert_eq!(signed_circle(0), (knots[CIRCLE_KNOT] + (1 << 15)) >> 15);
-        assert_eq!(signed_circle(SIGNED_LIMIT_Q30), signed_circle(0));
+        // The ends of its range are knots (the same on both sides), and
+        // ξ = 0 is 1.
+        let knots = signed_circle_knots();
+        assert_eq!(signed_circle(0), (knots[0] + (1 << 15)) >> 15);
+        assert_eq!(knots[0], knots[2 * CIRCLE_KNOT]);
         assert_eq!(signed_circle(SIGNED_BIAS_Q30), 1 << 15);
     }
 
     #[test]
     fn rim_circle_is_within_its_bound() {
         let range = (CIRCLE_LIMIT_Q30, RIM_LIMIT_Q30, 1 << 17);
-        check_circle(rim_circle, range, 3.3e-6);
+        check_circle(rim_circle, range, 3.0e-6);
     }
 
     #[test]

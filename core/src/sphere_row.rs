@@ -28,11 +28,12 @@
 //! against `n·L` of the exact forms at that pixel:
 //! - `g` within `(1 + n + n²/2)/2·2⁻³⁰` ([`Quad`]; 1.4·10⁻⁵ at
 //!   `n = 240`); in `n·L` as much, as `A ≥ 1`.
-//! - `ξ` within `(n + 2)·2⁻²⁸` (9·10⁻⁷ at `n = 240`). Where `|ξ| ≤ 0.96` the
-//!   root's slope is at most 3.5, so `√(1 − ξ²)` is within 3.2·10⁻⁶ of its
-//!   value plus the table's 5.8·10⁻⁶ (the table gives it in Q15, within
-//!   1.002·2⁻¹⁵ more either way); from there to 0.995 the rim table is
-//!   within 3.3·10⁻⁶, past that the rim's root within 1.6·10⁻⁵ relative,
+//! - `ξ`, stepped as `s = ξ·33/32` in Q28, within `(1.5·n + 1)·2⁻²⁸` and
+//!   10⁻⁶ of `|s|` (see [`SphereStep`]; 2.3·10⁻⁶ at `n = 240`). Where
+//!   `|ξ| < 32/33` the root's slope is under 3.97, so `√(1 − ξ²)` is within
+//!   9.1·10⁻⁶ of its value plus the table's 7.8·10⁻⁶ (the table gives it in Q15, within 1.002·2⁻¹⁵ more
+//!   either way); from there to 0.995 the rim table is within 3.0·10⁻⁶,
+//!   past that the rim's root within 1.6·10⁻⁵ relative,
 //!   but a root near 0 moves by up to `√(2·e_ξ)` (the
 //!   slope is unbounded at the silhouette): that is the pixels within about
 //!   `e_ξ·ρ` of the edge.
@@ -40,19 +41,19 @@
 //!   to it, the root so, or cut to it past the table):
 //!   `|k| ≤ √(A_m·A) < 2` (`A_m`: `A` at `u = m`; at `u = m`, `k/A` is half
 //!   the central chord's component along `L`, over `r`), so within
-//!   `2·e_root + 2⁻¹⁵ + 2·1.002·2⁻¹⁵ + (n + 2)·2⁻²⁹`, about 1.1·10⁻⁴.
+//!   `2·e_root + 2⁻¹⁵ + 2·1.002·2⁻¹⁵ + (n + 2)·2⁻²⁹`, about 1.3·10⁻⁴.
 //! - The key: `A` in Q15, within `(1 + 2⁻¹⁴)·2⁻¹⁵` plus the frame's cross
 //!   term `δ` (at most 2⁻¹⁴, 0 for `table`; [`column_a`](crate::column_a)),
 //!   moves `num/A` by at most `|n·L|` times that, and the floor to Q15 by
 //!   under 2⁻¹⁵: so within `2·2⁻¹⁵ + δ`, about 6.1·10⁻⁵ without `δ` (a
 //!   negative `n·L` becomes 0, which the shading's clamp does anyway).
 //!
-//! Away from the rim that is `1.9·10⁻⁴ + δ` in `n·L` (at most 2.5·10⁻⁴).
+//! Away from the rim that is `2.0·10⁻⁴ + δ` in `n·L` (at most 2.6·10⁻⁴).
 //! The shading scales it by at most 255, and [`QuickShade`](crate::color)
-//! adds its own 0.01: each channel is within 0.06 of a step of the exact
+//! adds its own 0.01: each channel is within 0.07 of a step of the exact
 //! value before rounding (0.08 with the largest `δ`), so no sphere pixel
 //! away from the rim can be more than one step off, and one rounds
-//! differently only where the exact channel is within 0.06 of a half
+//! differently only where the exact channel is within 0.07 of a half
 //! (and then, in Rgb565, only where that moves it across a 5- or 6-bit
 //! step). The accuracy tests measure the outcome (`tests/tests/accuracy.rs`:
 //! 99.99 % of the 240×240 frame exact in Rgb565, none more than one step
@@ -61,9 +62,7 @@
 //! the frame that changed one pixel.
 
 use crate::conic::{Conic, Lin, Overflow, RowSpan};
-use crate::lut::{
-    mul_hi, rim, rim_circle, signed_circle, RIM_LIMIT_Q30, SIGNED_BIAS_Q30, SIGNED_LIMIT_Q30,
-};
+use crate::lut::{mul_hi, rim, rim_circle, signed_circle, RIM_LIMIT_Q30, SIGNED_BIAS_Q30};
 use crate::ramp::key;
 use crate::wide::{mul_i128_i32_wrapping, mul_i64_i32, mul_q32, mul_wrapping};
 
@@ -81,16 +80,27 @@ pub(crate) struct SphereForms {
     pub second: Option<i32>,
 }
 
-/// [`SIGNED_BIAS_Q30`] in Q28: what [`SphereStep`] keeps added to `ξ`.
+/// [`SIGNED_BIAS_Q30`] in Q28: what [`SphereStep`] keeps added to `s`.
 const XI_BIAS: i32 = (SIGNED_BIAS_Q30 >> 2) as i32;
+
+/// `|ξ| = 1`, the silhouette's edge, as `s = ξ·33/32` in Q28: exact.
+const XI_ONE: u32 = (1 << 28) + (1 << 23);
+
+/// `(32/33)²` in Q32, rounded down: `ξ² = s²·(32/33)²`.
+const XI_SQ_PER_S_SQ: u32 = ((1u64 << 42) / 1089) as u32;
 
 /// The stepped state of one sphere on one row.
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct SphereStep {
-    /// `ξ`, Q28, plus [`XI_BIAS`] (modulo 2³², as it steps): so `ξ` in
-    /// Q30 is already biased as [`signed_circle`] takes it. Its difference
-    /// is rounded down by under one unit, so after `n` pixels `ξ` is within
-    /// `n + 1` units (`n·3.7·10⁻⁹`).
+    /// `ξ` scaled, `s = ξ·33/32` (so that the circle table's range is
+    /// `|s| < 1`), Q28, plus [`XI_BIAS`] (modulo 2³², as it steps): so `s`
+    /// in Q30 is already biased as [`signed_circle`] takes it. Its start
+    /// and its difference are `(u − m)` and 2 times `inv·33/32`
+    /// ([`RowSpan::inv`], within `2⁻³⁰` relative and two units, so
+    /// 10⁻⁶ relative for `ρ` up to 240 pixels) over 4, rounded down (the
+    /// difference by under 1.5 units: the `33/32`'s floor and the
+    /// halving's): after `n` pixels `s` is within `1.5·n + 1` units and
+    /// 10⁻⁶ of `|s|` (`ξ` within `n·5.4·10⁻⁹ + 10⁻⁶`).
     xi: i32,
     d_xi: i32,
     /// `k`, Q29: within `n + 1` units after `n` pixels (`n·1.9·10⁻⁹`).
@@ -460,19 +470,21 @@ impl SphereStep {
         step.map(|step| (step, lo, hi)).map(Some).ok_or(Overflow)
     }
 
-    /// `ξ` at pixel coordinate `u` (biased) and its step, alone.
+    /// `s = ξ·33/32` at pixel coordinate `u` (biased) and its step, alone.
     fn xi_at(span: &RowSpan, u: i32) -> Option<Self> {
         if span.rho < 1 << 31 {
-            // ρ under half a `u` unit (a quarter pixel): ξ would leave Q28's
+            // ρ under half a `u` unit (a quarter pixel): s would leave Q28's
             // range within the padded span. The exact path takes it.
             return None;
         }
-        // 2³⁰/ρ (ρ ≥ 2⁻¹ so it is at most 2³¹), within 2⁻³⁰ relative:
-        // then dξ = 2/ρ is 2²⁹/ρ in Q28, and ξ = (u − m)/ρ.
+        // 2³⁰/ρ (ρ ≥ 2⁻¹ so it is at most 2³¹), within 2⁻³⁰ relative, then
+        // times 33/32 (one unit more off): ds = (33/32)·2/ρ is half of it
+        // in Q28, and s = (33/32)·(u − m)/ρ.
         let inv = span.inv()?;
+        let inv = inv + (inv >> 5);
         let d_xi = i32::try_from(inv >> 1).ok()?;
         let offset = ((u as i64) << 32).checked_sub(span.m)?;
-        // inv ≤ 2³¹ (ρ ≥ 2³¹ in Q32), so it is an i64; ⌊⌊x/2³²⌋/4⌋ = ⌊x/2³⁴⌋.
+        // inv < 2³² (ρ ≥ 2³¹ in Q32), so it is an i64; ⌊⌊x/2³²⌋/4⌋ = ⌊x/2³⁴⌋.
         let xi = i32::try_from(mul_q32(offset, inv as i64)? >> 2).ok()?;
         Some(Self {
             xi: xi.wrapping_add(XI_BIAS),
@@ -512,8 +524,9 @@ impl SphereStep {
     /// [`next`](Self::next) gives a value for), `[lo, hi)` as offsets from
     /// the current pixel; `None` if ξ would leave `i32` on the way.
     ///
-    /// `ξ` is stepped by `d_ξ ≥ 0`, so it never falls and, without a wrap,
-    /// the pixels with `|ξ| ≤ 1` are one range: its ends are found by
+    /// `s = ξ·33/32` is stepped by `d_ξ ≥ 0`, so it never falls and,
+    /// without a wrap, the pixels with `|ξ| ≤ 1` (`|s| ≤ 33/32`,
+    /// [`XI_ONE`]) are one range: its ends are found by
     /// stepping in from both ends of the span (the padding, a pixel or
     /// two). The values are those `next` would test, so the range is exact.
     pub fn inside(&self, pixels: u32) -> Option<(u32, u32)> {
@@ -523,7 +536,7 @@ impl SphereStep {
         let last =
             (self.xi() as i64).checked_add(mul_i64_i32(self.d_xi as i64, pixels as i32 - 1)?)?;
         let last = i32::try_from(last).ok()?;
-        let limit = 1 << 28;
+        let limit = XI_ONE as i32;
         let (mut lo, mut xi) = (0, self.xi());
         while lo < pixels && xi < -limit {
             xi = xi.wrapping_add(self.d_xi);
@@ -542,7 +555,7 @@ impl SphereStep {
         self.q_row
     }
 
-    /// `ξ` (Q28), without the bias.
+    /// `s = ξ·33/32` (Q28), without the bias.
     fn xi(&self) -> i32 {
         self.xi.wrapping_sub(XI_BIAS)
     }
@@ -561,7 +574,7 @@ impl SphereStep {
     /// column ([`column_a`](crate::column_a)).
     #[inline(always)]
     pub fn next(&mut self, a_col: i32) -> Option<i32> {
-        if self.xi().unsigned_abs() > 1 << 28 {
+        if self.xi().unsigned_abs() > XI_ONE {
             self.skip(1);
             return None;
         }
@@ -589,14 +602,14 @@ impl SphereStep {
         self.xi = biased.wrapping_add(self.d_xi);
         let xi = biased.wrapping_sub(XI_BIAS);
         debug_assert!(
-            xi.unsigned_abs() <= 1 << 28,
+            xi.unsigned_abs() <= XI_ONE,
             "next_inside outside the silhouette"
         );
-        // ξ in Q30 plus its bias (|ξ| ≤ 1, so ξ fits Q30): under the
-        // limit, the signed table's position.
-        let biased = (biased << 2) as u32;
-        let root = if biased <= SIGNED_LIMIT_Q30 {
-            signed_circle(biased)
+        // s in Q30 plus its bias (|s| ≤ 33/32, so s fits Q30): under 2³¹
+        // (|s| < 1), the signed table's position.
+        let biased = biased << 2;
+        let root = if biased >= 0 {
+            signed_circle(biased as u32)
         } else {
             rim_root(xi.unsigned_abs() << 2) >> 15
         };
@@ -611,31 +624,33 @@ impl SphereStep {
     }
 }
 
-/// `√(1 − ξ²)` (Q30) for `ξ` (Q30) past
-/// [`CIRCLE_LIMIT_Q30`](crate::lut::CIRCLE_LIMIT_Q30), where the curve is
-/// too steep for the circle table: the finer rim table up to
+/// `√(1 − ξ²)` (Q30) for `|s|` (`s = ξ·33/32`, Q30, at most 33/32) from
+/// [`CIRCLE_LIMIT_Q30`](crate::lut::CIRCLE_LIMIT_Q30) on, where the curve
+/// is too steep for the circle table: the finer rim table up to
 /// [`RIM_LIMIT_Q30`], past that the root of `1 − ξ²`. Out of line and
 /// cold: a few pixels a row at most, and inlined it took registers from
 /// the pixel loop.
 #[cold]
 #[inline(never)]
-fn rim_root(xi: u32) -> u32 {
-    if xi <= RIM_LIMIT_Q30 {
-        return rim_circle(xi);
+fn rim_root(s: u32) -> u32 {
+    if s <= RIM_LIMIT_Q30 {
+        return rim_circle(s);
     }
-    let xi_sq = (mul_hi(xi as i32, xi << 1) as u32) << 1; // Q29 · Q31 → Q30
+    let s_sq = (mul_hi(s as i32, s << 1) as u32) << 1; // Q30 · Q31 → Q30
+                                                       // ξ² = s²·(32/33)², at most 1: |s| ≤ 33/32 exactly, and both round down.
+    let xi_sq = mul_hi(s_sq as i32, XI_SQ_PER_S_SQ) as u32;
     rim((1 << 30) - xi_sq)
 }
 
 #[cfg(test)]
 mod tests {
-    use super::{narrow, PolyRows, Quad, SphereStep, XI_BIAS};
+    use super::{narrow, PolyRows, Quad, SphereStep, XI_BIAS, XI_ONE};
     use crate::conic::Conic;
     use crate::xorshift::{xorshift32, xorshift64};
 
     /// Whether `next` would give a value at the current pixel: its test.
     fn is_inside(step: &SphereStep) -> bool {
-        step.xi().unsigned_abs() <= 1 << 28
+        step.xi().unsigned_abs() <= XI_ONE
     }
 
     #[test]
@@ -751,7 +766,7 @@ mod tests {
             let d_xi = (random() >> (2 + random() % 20)) as i32;
             let pixels = random() % 300;
             let step = SphereStep {
-                xi: (if cases % 7 == 0 { -(1 << 28) } else { xi }).wrapping_add(XI_BIAS),
+                xi: (if cases % 7 == 0 { -(XI_ONE as i32) } else { xi }).wrapping_add(XI_BIAS),
                 d_xi,
                 ..SphereStep::default()
             };
