@@ -137,7 +137,9 @@ fn to_q15(x: i32) -> i32 {
 /// `P(u)` of one window of columns, Q15.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct AColumns {
-    values: [i32; LINE_PIXELS],
+    /// Each column's `P(u)`: a `u16` (`0 ≤ P(u) ≤ A < 2` on a frame the
+    /// pixel loop takes), half the stack of an `i32`'s 1,280 bytes.
+    values: [u16; LINE_PIXELS],
     /// The window's first column and its length (none made: `u32::MAX`
     /// and 0, so that no column is in it).
     start: u32,
@@ -193,7 +195,8 @@ impl AColumns {
     }
 
     /// The table's columns' `P(u)` from `start`, walked by its forward
-    /// differences in Q57, as [`PolyRows`] walks a row.
+    /// differences in Q57, as [`PolyRows`] walks a row; none if a value
+    /// leaves `u16` in Q15 (the pixels then take the exact path).
     fn make_from(&mut self, forms: &AForms, start: u32, width: u32) {
         // None made until the walk succeeds (`get` then finds nothing).
         (self.start, self.len) = (u32::MAX, 0);
@@ -205,8 +208,11 @@ impl AColumns {
             let Some(at) = narrow(value) else {
                 return;
             };
-            let at = to_q15(at);
+            let Ok(at) = u16::try_from(to_q15(at)) else {
+                return;
+            };
             *slot = at;
+            let at = i32::from(at);
             (least, most) = (least.min(at), most.max(at));
             value = value.wrapping_add(du);
             du = du.wrapping_add(duu);
@@ -217,7 +223,7 @@ impl AColumns {
     /// `P(u)` for the `len` columns from `col` (inside the window made),
     /// Q15.
     #[inline(always)]
-    pub fn get(&self, col: u32, len: usize) -> Option<&[i32]> {
+    pub fn get(&self, col: u32, len: usize) -> Option<&[u16]> {
         let offset = col.wrapping_sub(self.start) as usize;
         let end = offset.checked_add(len)?;
         if end > self.len as usize {
@@ -289,7 +295,10 @@ mod tests {
                     let count = (width - start).min(LINE_PIXELS as u32) as usize;
                     table.cover(&forms, (start, count), width);
                     let values = table.get(start, count).expect("made");
-                    assert_eq!(Some(&table.least), values.iter().min());
+                    assert_eq!(
+                        Some(table.least),
+                        values.iter().min().map(|&x| i32::from(x))
+                    );
                     let all = values.iter().all(|&x| {
                         let a15 = x as i64 + q_row as i64;
                         (1 << 15..1 << 16).contains(&a15)
@@ -416,6 +425,14 @@ mod tests {
         table.cover(&huge, (900, 10), 1000);
         assert_eq!(table.get(900, 10), None);
         assert_eq!(table.get(0, 1), None);
+        assert_eq!(table.get(330, 10), None);
+        // Nor does one with a value outside `u16` in Q15 (here below 0).
+        let mut negative = wide;
+        negative.cols.c = -(1 << 64);
+        table.cover(&wide, (330, 10), 1000);
+        assert!(table.get(330, 10).is_some());
+        table.cover(&negative, (900, 10), 1000);
+        assert_eq!(table.get(900, 10), None);
         assert_eq!(table.get(330, 10), None);
     }
 }

@@ -33,7 +33,7 @@ pub(super) fn shade_run_rgb565<C: 'static>(
     step: &mut SphereStep,
     ramp: &Ramp565,
     at: &mut usize,
-    (pixels, a_cols): (&mut [C], &[i32]),
+    (pixels, a_cols): (&mut [C], &[u16]),
     at_least_one: bool,
 ) {
     // Where A stays in [1, 2) (away from the frame's centre, where it is
@@ -57,7 +57,7 @@ pub(super) fn shade_run_rgb565<C: 'static>(
 pub(super) fn shade_loop<C: 'static, B>(
     step: &mut SphereStep,
     at: &mut usize,
-    (pixels, a_cols): (&mut [C], &[i32]),
+    (pixels, a_cols): (&mut [C], &[u16]),
     bits: B,
 ) where
     B: Fn((i32, i32), &mut usize) -> u16,
@@ -73,18 +73,18 @@ pub(super) fn shade_loop<C: 'static, B>(
         return;
     };
     for (four, a_four) in pixels.chunks_exact_mut(4).zip(a_cols.chunks_exact(4)) {
-        let (Ok(four), Ok(a_four)) = (<&mut [C; 4]>::try_from(four), <&[i32; 4]>::try_from(a_four))
+        let (Ok(four), Ok(a_four)) = (<&mut [C; 4]>::try_from(four), <&[u16; 4]>::try_from(a_four))
         else {
             continue;
         };
         let [p0, p1, p2, p3] = four;
-        shade_one(&mut state, &mut step_at, p0, a_four[0], &bits);
-        shade_one(&mut state, &mut step_at, p1, a_four[1], &bits);
-        shade_one(&mut state, &mut step_at, p2, a_four[2], &bits);
-        shade_one(&mut state, &mut step_at, p3, a_four[3], &bits);
+        shade_one(&mut state, &mut step_at, p0, a_four[0].into(), &bits);
+        shade_one(&mut state, &mut step_at, p1, a_four[1].into(), &bits);
+        shade_one(&mut state, &mut step_at, p2, a_four[2].into(), &bits);
+        shade_one(&mut state, &mut step_at, p3, a_four[3].into(), &bits);
     }
     for (pixel, &a_col) in pixels_tail.iter_mut().zip(a_tail) {
-        shade_one(&mut state, &mut step_at, pixel, a_col, &bits);
+        shade_one(&mut state, &mut step_at, pixel, a_col.into(), &bits);
     }
     (*step, *at) = (state, step_at);
 }
@@ -113,7 +113,7 @@ fn shade_one<C: 'static, B>(
 pub(super) fn shade_run<C, F>(
     step: &mut SphereStep,
     shade: &QuickShade,
-    (pixels, a_cols): (&mut [C], &[i32]),
+    (pixels, a_cols): (&mut [C], &[u16]),
     (col, row): (u32, u32),
     colour: &F,
 ) where
@@ -121,7 +121,7 @@ pub(super) fn shade_run<C, F>(
 {
     let (mut state, shade) = (*step, *shade);
     for ((pixel, c), &a_col) in pixels.iter_mut().zip(col..).zip(a_cols) {
-        *pixel = colour(shade.rgb(state.next_inside(a_col)), c, row);
+        *pixel = colour(shade.rgb(state.next_inside(a_col.into())), c, row);
     }
     *step = state;
 }

@@ -300,7 +300,7 @@ impl<const N: usize> RowWalk<N> {
                 let (Ok(step), Some(Some(silhouette))) = (&mut sphere.step, silhouette) else {
                     continue;
                 };
-                if let Some(n_dot_l) = step.next(a_col) {
+                if let Some(n_dot_l) = step.next(a_col.into()) {
                     rgb = rgb.or_else(|| Some(silhouette.colour.rgb(n_dot_l)));
                 }
             }
