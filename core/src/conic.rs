@@ -440,6 +440,44 @@ mod tests {
     use super::{root_q64, RowSpan, SpanRows, Spans};
     use crate::xorshift::xorshift64;
 
+    #[test]
+    fn cols_are_the_exact_ones_clipped() {
+        // Against i128 arithmetic: m and ρ of every size, around the 2⁶¹
+        // where the wrapping sums give way to saturating ones and at the
+        // ends of i64, on rows near them and far.
+        let mut random = xorshift64(0x5851_F42D_4C95_7F2D);
+        let edges = [0, 1, (1 << 61) - 1, 1 << 61, i64::MAX - 1, i64::MAX];
+        for case in 0..200_000u32 {
+            let value = |random: &mut dyn FnMut() -> u64| match random() % 4 {
+                0 => edges[(random() % 6) as usize],
+                1 => (random() >> (random() % 64)) as i64,
+                _ => (random() % (1 << 48)) as i64,
+            };
+            let m = value(&mut random) * if case % 2 == 0 { 1 } else { -1 };
+            let rho = value(&mut random);
+            let span = RowSpan {
+                m,
+                rho,
+                root: (0, 0, 0),
+            };
+            let (width, pad) = (1 + (random() % 4096) as u32, (case % 3) as i64);
+            let margin = (2 * pad as i128) << 32;
+            let offset = (width as i128 - 1) << 32;
+            let (lo, hi) = (
+                m as i128 - rho as i128 - margin,
+                m as i128 + rho as i128 + margin,
+            );
+            let clip = |col: i128| col.clamp(0, width as i128) as u32;
+            let first = clip(-(-(lo + offset) >> 33));
+            let end = clip(((hi + offset) >> 33) + 1);
+            assert_eq!(
+                span.cols(width, pad),
+                (first, end),
+                "{span:?} {width} {pad}"
+            );
+        }
+    }
+
     /// Rows passed over as quiet and caught up give what stepping every
     /// row gives, row after row: ρ² from parabolas whose top is above,
     /// on or below the rows, far away or near.
@@ -617,12 +655,25 @@ impl RowSpan {
     }
 
     /// The columns whose `u = 2·col + 1 − width` lies in `[m − ρ − 2·pad,
-    /// m + ρ + 2·pad]`, clipped to the row: `pad` pixels of margin each side.
+    /// m + ρ + 2·pad]`, clipped to the row: `pad` pixels of margin each side
+    /// (`pad` from 0 to 2²⁰).
     pub fn cols(&self, width: u32, pad: i64) -> (u32, u32) {
-        let margin = (pad * 2) << 32;
+        let margin = pad.clamp(0, 1 << 20) << 33;
+        let clip = |col: i64| col.clamp(0, width as i64) as u32;
+        // Where m and ρ are under 2⁶¹ in size (every row a draw reaches:
+        // its `u` is under 2⁴⁶), no sum below can wrap, and the saturating
+        // ones (some 60 instructions a call on a M0) are not needed.
+        const SMALL: u64 = 1 << 61;
+        if self.m.unsigned_abs() < SMALL && self.rho.unsigned_abs() < SMALL {
+            let offset = ((width as i64) - 1) << 32;
+            let (lo, hi) = (self.m - self.rho - margin, self.m + self.rho + margin);
+            return (
+                clip(-(-(lo + offset) >> 33)),
+                clip(((hi + offset) >> 33) + 1),
+            );
+        }
         let lo = self.m.saturating_sub(self.rho).saturating_sub(margin);
         let hi = self.m.saturating_add(self.rho).saturating_add(margin);
-        let clip = |col: i64| col.clamp(0, width as i64) as u32;
         (
             clip(first_col_at(lo, width)),
             clip(last_col_at(hi, width) + 1),
