@@ -4,17 +4,22 @@
 //! library call and its `u128` division, inlined, costs about 96
 //! instructions per quotient bit. The per-frame set-up divides a few dozen
 //! times (normalising the camera and the light, `1/r` per sphere, the
-//! tangent's quotient); these give the same quotients for less: one step per
-//! quotient bit ([`div_u128_to_u64`]). Each is tested against Rust's own
-//! division below.
+//! tangent's quotient); these give the same quotients for less: a 16-bit
+//! quotient digit per step, or one bit for the widest divisors
+//! ([`div_u128_to_u64`]). Each is tested against Rust's own division
+//! below.
 
-use crate::wide::bit_length_u128;
+use crate::lut::recip;
+use crate::wide::{bit_length_u128, mul_u32_wide};
 
-/// `⌊x/d⌋` if it is under 2⁶⁴ (`None` if not, or if `d = 0`), by shift
-/// and subtract, one quotient bit per step. The per-frame ratios of
-/// [`conic`](crate::conic) have quotients of some 40 bits, where this is
-/// about three times cheaper on a Cortex-M0 than the library's `u128`
-/// division (one 96-instruction step per bit, inlined).
+/// `⌊x/d⌋` if it is under 2⁶⁴ (`None` if not, or if `d = 0`): for a
+/// divisor under 2⁶³ by long division in base 2¹⁶ ([`div_by_u63`]),
+/// otherwise by shift and subtract, one quotient bit per step. The
+/// per-frame ratios of [`conic`](crate::conic) have quotients of some 40
+/// bits, where shift and subtract was already three times cheaper on a
+/// Cortex-M0 than the library's `u128` division (one 96-instruction step
+/// per bit, inlined), and base 2¹⁶ takes that from some 1,000
+/// instructions to 630 (the `table` frame's 50 divisions, 51 k to 31 k).
 pub(crate) fn div_u128_to_u64(x: u128, d: u128) -> Option<u64> {
     if d == 0 {
         return None;
@@ -23,14 +28,13 @@ pub(crate) fn div_u128_to_u64(x: u128, d: u128) -> Option<u64> {
         return Some(0);
     }
     // x/d lies in [2^(shift − 1), 2^(shift + 1)).
-    let shift = bit_length_u128(x) - bit_length_u128(d);
+    let d_bits = bit_length_u128(d);
+    let shift = bit_length_u128(x) - d_bits;
     if shift >= 64 {
         return u64::try_from(x / d).ok();
     }
-    if let Ok(d) = u64::try_from(d) {
-        if d < 1 << 63 {
-            return Some(div_by_u63(x, d, shift));
-        }
+    if d_bits < 64 {
+        return Some(div_by_u63(x, d as u64, d_bits));
     }
     // `d << shift` has the bit length of x: no overflow.
     let mut divisor = d << shift;
@@ -46,30 +50,61 @@ pub(crate) fn div_u128_to_u64(x: u128, d: u128) -> Option<u64> {
     Some(quotient)
 }
 
-/// [`div_u128_to_u64`] for a divisor under 2⁶³, `shift` as computed
-/// there (`x ≥ d`, `shift < 64`): the same steps on a 64-bit remainder.
-/// The remainder starts as the top bits of `x` above the quotient's, which
-/// are under `d` (their bit length is that of `d` less one), and takes
-/// one more bit of `x` per step, so it stays under `2d < 2⁶⁴`; each step is
-/// a few 32-bit instructions where the `u128` one is some thirty.
-fn div_by_u63(x: u128, d: u64, shift: u32) -> u64 {
-    let steps = shift + 1; // 1 to 64
-    let mut rest = (x >> steps) as u64;
-    // The low `steps` bits of x, left-aligned: the next bit is the top one.
-    let mut low = (x as u64) << ((64 - steps) % 64);
-    // `low` shifts out the dividend's bits at the top as the quotient's
-    // come in at the bottom: after `steps` steps it is the quotient, which
-    // so needs no register of its own (that, not the form of the shifts,
-    // is what it saved on a M0), and the compare is the subtraction.
-    for _ in 0..steps {
-        rest = rest.wrapping_add(rest) | low >> 63;
-        low = low.wrapping_add(low);
-        if let Some(less) = rest.checked_sub(d) {
-            rest = less;
-            low |= 1;
+/// [`div_u128_to_u64`] for a divisor under 2⁶³ of `d_bits` significant
+/// bits (`x ≥ d`, and the quotient under 2⁶⁴): long division in base 2¹⁶, Knuth's Algorithm D
+/// (*The Art of Computer Programming*, vol. 2, 4.3.1), whose every
+/// partial product is one 16×16-bit multiply on a Cortex-M0.
+///
+/// Normalised (shifted until its top bit is set, `x` as far, which keeps
+/// the quotient), the divisor's top digit `top` is in [2¹⁵, 2¹⁶), and
+/// then each quotient digit `q` is within `[t/top − 2, t/top]` for `t`
+/// the top two digits of the remainder so far (Knuth's theorem B). The
+/// estimate `t/top` is taken by [`recip`]'s `1/top` (within 1.2·10⁻⁶, so
+/// the product is within one of it), and made exact by steps down and up
+/// (at most three and one), which test the remainder itself: exact
+/// whatever the estimate. About 350 instructions on a M0, against some
+/// 1,000 of one shift-and-subtract step per quotient bit.
+fn div_by_u63(x: u128, d: u64, d_bits: u32) -> u64 {
+    let s = 64 - d_bits; // 1 to 63: 0 < d < 2⁶³
+                         // x < d·2⁶⁴ (the quotient fits a u64), so x·2ˢ < 2¹²⁸: nothing lost.
+    let (d, x) = (d << s, x << s);
+    let top = (d >> 48) as u32;
+    // 2⁴⁶/top (Q31 of 2¹⁵/top), under 2³¹.
+    let per_top = recip(top << 15);
+    // The remainder, under d, starts as x's top half (x < d·2⁶⁴).
+    let (mut rest, mut low) = ((x >> 64) as u64, x as u64);
+    let mut quotient = 0;
+    for _ in 0..4 {
+        // The remainder with the next digit of x: under d·2¹⁶. (Shifted
+        // out of `low` at the top: a variable shift is a library call.)
+        let window = ((rest as u128) << 16) | (low >> 48) as u128;
+        low <<= 16;
+        let t = (rest >> 32) as u32; // window's top two digits
+        let mut digit = ((mul_u32_wide(t, per_top) >> 46) as u32).min(0xFFFF);
+        let mut product = times_digit(d, digit);
+        while product > window {
+            digit -= 1;
+            product -= d as u128;
         }
+        let mut left = window - product;
+        while left >= d as u128 {
+            digit += 1;
+            left -= d as u128;
+        }
+        // left < d: the next remainder.
+        rest = left as u64;
+        quotient = (quotient << 16) | digit as u64;
     }
-    low
+    quotient
+}
+
+/// `d·digit` for a 16-bit `digit`, from four 16×16-bit products.
+#[inline(always)]
+fn times_digit(d: u64, digit: u32) -> u128 {
+    let piece = |shift: u32| ((d >> shift) & 0xFFFF) as u32 * digit; // < 2³²
+    let low = piece(0) as u64 + ((piece(16) as u64) << 16); // < 2⁴⁸
+    let high = piece(32) as u64 + ((piece(48) as u64) << 16);
+    low as u128 + ((high as u128) << 32)
 }
 
 /// `num/den` rounded toward zero: what Rust's `i128` division gives,
@@ -132,6 +167,41 @@ mod tests {
             let (x, d) = (wide(&mut random), wide(&mut random));
             let expected = x.checked_div(d).and_then(|q| u64::try_from(q).ok());
             assert_eq!(div_u128_to_u64(x, d), expected, "{x} / {d}");
+        }
+    }
+
+    #[test]
+    fn base_two_to_sixteen_digits_meet_their_hardest_cases() {
+        // Divisors whose normalised top digit is smallest (2¹⁵) or largest
+        // (2¹⁶ − 1), with low digits all 0 or all 1 (where the digit
+        // estimate is furthest off), and quotients and remainders at
+        // their ends, digits of 0 and 2¹⁶ − 1 among them.
+        let mut random = xorshift64(0x8CB9_2BA7_2F3D_8DD7);
+        for bits in 1..=63u32 {
+            let (one, top) = (1u64 << (bits - 1), u64::MAX >> (64 - bits));
+            let low = one.saturating_sub(1) >> 16;
+            for d in [one, one | low, top, top & !low, top ^ (one >> 1).max(1)] {
+                if d == 0 {
+                    continue;
+                }
+                let quotients = [
+                    1,
+                    0xFFFF,
+                    1 << 16,
+                    0xFFFF_0000_FFFF,
+                    u64::MAX,
+                    random(),
+                    random() >> (random() % 64),
+                ];
+                for q in quotients {
+                    for r in [0, 1, d / 2, d - 1].into_iter().filter(|&r| r < d) {
+                        let Some(x) = (q as u128 * d as u128).checked_add(r as u128) else {
+                            continue;
+                        };
+                        assert_eq!(div_u128_to_u64(x, d as u128), Some(q), "{x} / {d}");
+                    }
+                }
+            }
         }
     }
 
