@@ -58,9 +58,9 @@ pub(crate) fn directions(basis: &Basis<I32F32>) -> [Lin; 3] {
 
 /// `A = D·D` as a form (Q64), exact.
 pub(crate) fn a_form(d: &[Lin; 3]) -> Option<Conic> {
-    Conic::product(&d[0], &d[0])?
-        .add(&Conic::product(&d[1], &d[1])?)?
-        .add(&Conic::product(&d[2], &d[2])?)
+    Conic::square(&d[0])?
+        .add(&Conic::square(&d[1])?)?
+        .add(&Conic::square(&d[2])?)
 }
 
 /// The largest cross term `|uv·u·v|` a frame may leave out, Q64: 2⁻¹⁴.

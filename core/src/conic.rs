@@ -98,6 +98,24 @@ impl Conic {
         })
     }
 
+    /// `a·a`, exact: [`product`](Self::product) with each cross term one
+    /// product doubled (six products instead of nine; 21 of a `table`
+    /// frame's 24 forms are squares).
+    // (Out of line, as `product`.)
+    #[inline(never)]
+    pub fn square(a: &Lin) -> Option<Self> {
+        let m = mul_i64_wide;
+        let twice = |x: i128| x.checked_add(x);
+        Some(Self {
+            uu: m(a.u, a.u),
+            uv: twice(m(a.u, a.v))?,
+            vv: m(a.v, a.v),
+            u: twice(m(a.c, a.u))?,
+            v: twice(m(a.c, a.v))?,
+            c: m(a.c, a.c),
+        })
+    }
+
     fn zip(&self, rhs: &Self, op: impl Fn(i128, i128) -> Option<i128>) -> Option<Self> {
         Some(Self {
             uu: op(self.uu, rhs.uu)?,
@@ -437,8 +455,26 @@ fn root_q64(x: u128) -> Option<(i64, (u32, u32, i32))> {
 
 #[cfg(test)]
 mod tests {
-    use super::{root_q64, RowSpan, SpanRows, Spans};
+    use super::{root_q64, Conic, Lin, RowSpan, SpanRows, Spans};
     use crate::xorshift::xorshift64;
+
+    #[test]
+    fn square_is_the_product_with_itself() {
+        let mut random = xorshift64(0x3C6E_F372_FE94_F82B);
+        let edges = [0, 1, -1, i64::MAX, i64::MIN, i64::MIN + 1];
+        for case in 0..20_000u32 {
+            let mut part = || match random() % 5 {
+                0 => edges[(random() % 6) as usize],
+                _ => (random() as i64) >> (random() % 64),
+            };
+            let a = Lin {
+                c: part(),
+                u: part(),
+                v: part(),
+            };
+            assert_eq!(Conic::square(&a), Conic::product(&a, &a), "{case}: {a:?}");
+        }
+    }
 
     #[test]
     fn cols_are_the_exact_ones_clipped() {

@@ -287,7 +287,7 @@ impl<const N: usize> Fast<N> {
             }
             let b = dot_lin(sphere.oc)?;
             let d_l = dot_lin(light)?;
-            let disc = Conic::product(&b, &b)?.sub(&a.scale(bits(sphere.c))?)?;
+            let disc = Conic::square(&b)?.sub(&a.scale(bits(sphere.c))?)?;
             let spans = disc.spans()?;
             let (sigma, _) = isqrt_u128_top(spans.scale as u128);
             // g = G/r, G = A·(oc·L) − B·(D·L).
@@ -359,11 +359,11 @@ impl<const N: usize> Fast<N> {
                             .scale(bits(light.x))?
                             .add(&q[1].scale(bits(light.y))?)?
                             .add(&q[2].scale(bits(light.z))?)?;
-                        let q_sq = Conic::product(&q[0], &q[0])?
-                            .add(&Conic::product(&q[1], &q[1])?)?
-                            .add(&Conic::product(&q[2], &q[2])?)?;
-                        let w_r = Conic::product(&w, &w)?.scale(bits(sphere.radius_sq))?;
-                        let shadow = Conic::product(&l_q, &l_q)?
+                        let q_sq = Conic::square(&q[0])?
+                            .add(&Conic::square(&q[1])?)?
+                            .add(&Conic::square(&q[2])?)?;
+                        let w_r = Conic::square(&w)?.scale(bits(sphere.radius_sq))?;
+                        let shadow = Conic::square(&l_q)?
                             .sub(&q_sq.sub(&w_r)?.scale(bits(exact.light_sq))?)?;
                         *slot = Some(shadow.spans()?);
                     }
