@@ -231,19 +231,36 @@ pub(crate) fn mul_i128_i32_wrapping(x: i128, k: i32) -> i128 {
     }
 }
 
-/// The number of significant bits of `x` (0 for 0), by five compares:
-/// `leading_zeros` is a library call on a Cortex-M0 (no `CLZ`).
+/// The number of significant bits of `x` (0 for 0), by two compares and
+/// a byte's from [`BYTE_BITS`]: `leading_zeros` is a library call on a
+/// Cortex-M0 (no `CLZ`), and five compare-and-shift steps cost about 10
+/// instructions more there (some 10 k a `table` frame).
 #[inline(always)]
 pub(crate) fn bit_length_u32(x: u32) -> u32 {
-    let (mut x, mut bits) = (x, 0);
-    for step in [16, 8, 4, 2, 1] {
-        if x >> step != 0 {
-            x >>= step;
-            bits += step;
+    let (byte, bits) = if x >> 16 != 0 {
+        if x >> 24 != 0 {
+            (x >> 24, 24)
+        } else {
+            (x >> 16, 16)
         }
-    }
-    bits + x
+    } else if x >> 8 != 0 {
+        (x >> 8, 8)
+    } else {
+        (x, 0)
+    };
+    bits + BYTE_BITS.get(byte as usize).map_or(8, |&b| u32::from(b))
 }
+
+/// The bit length of each byte.
+static BYTE_BITS: [u8; 256] = {
+    let mut table = [0; 256];
+    let mut i = 1;
+    while i < 256 {
+        table[i] = table[i / 2] + 1;
+        i += 1;
+    }
+    table
+};
 
 /// [`bit_length_u32`] for a `u64`.
 #[inline(always)]
@@ -410,6 +427,15 @@ mod tests {
             }
         }
         assert_eq!(bit_length_u128(u128::MAX), 128);
+        // Every byte at each of the four places, with the bits below it
+        // clear and set (the table's every entry, each compare's both ways).
+        for byte in 0..256u32 {
+            for place in [0, 8, 16, 24] {
+                for x in [byte << place, (byte << place) | ((1 << place) - 1)] {
+                    assert_eq!(bit_length_u32(x), 32 - x.leading_zeros(), "{x}");
+                }
+            }
+        }
     }
 
     #[test]
