@@ -17,7 +17,7 @@ use crate::div::div_u128_to_u64;
 use crate::lut::{mul_hi, recip, rim};
 use crate::wide::{
     bit_length_u128, bit_length_u64, mul_i128_i32, mul_i128_i64_q32, mul_i128_u32, mul_i64_i32,
-    mul_i64_wide, mul_q32, mul_u32_wide,
+    mul_i64_wide, mul_q32, mul_u32_wide, shl_u64, shr_u64,
 };
 
 /// A linear form `c + u·du + v·dv` over the pixel grid, Q32.
@@ -417,7 +417,7 @@ fn root_q64(x: u128) -> Option<(i64, (u32, u32, i32))> {
         (
             t,
             if t <= 62 {
-                low << (62 - t)
+                shl_u64(low, 62 - t)
             } else {
                 low >> (t - 62)
             },
@@ -427,7 +427,7 @@ fn root_q64(x: u128) -> Option<(i64, (u32, u32, i32))> {
         let t = bits + (bits & 1); // 66 to 128
         let shift = t - 62; // 4 to 66
         let m = if shift < 64 {
-            (high << (64 - shift)) | (low >> shift)
+            shl_u64(high, 64 - shift) | shr_u64(low, shift)
         } else {
             high >> (shift - 64)
         };
@@ -446,7 +446,7 @@ fn root_q64(x: u128) -> Option<(i64, (u32, u32, i32))> {
     let exponent = (t as i32 - 62) / 2 + 1; // −30 to 34
     let root = match exponent {
         // r1·2³¹ is under 2⁶²: no check.
-        0..=31 => (r1 << exponent) as i64,
+        0..=31 => shl_u64(r1, exponent as u32) as i64,
         32.. => i64::try_from((r1 as u128) << exponent).ok()?,
         _ => (r1 >> (-exponent) as u32) as i64,
     };
@@ -687,7 +687,7 @@ impl RowSpan {
         let magnitude = mul_u32_wide(small.unsigned_abs() as u32, y0) as i64;
         let step = if small < 0 { -magnitude } else { magnitude };
         let y1 = (y0 as i64 + (step >> 41)) as u64; // 2⁶⁰/r1, about 2³¹ at most
-        Some(y1 >> (exponent - 2) as u32) // a shift of 0 to 32
+        Some(shr_u64(y1, (exponent - 2) as u32)) // a shift of 0 to 32
     }
 
     /// The columns whose `u = 2·col + 1 − width` lies in `[m − ρ − 2·pad,

@@ -10,7 +10,7 @@
 //! below.
 
 use crate::lut::recip;
-use crate::wide::{bit_length_u128, mul_u32_wide};
+use crate::wide::{bit_length_u128, mul_u32_wide, shl_u64};
 
 /// `⌊x/d⌋` if it is under 2⁶⁴ (`None` if not, or if `d = 0`): for a
 /// divisor under 2⁶³ by long division in base 2¹⁶ ([`div_by_u63`]),
@@ -62,12 +62,14 @@ pub(crate) fn div_u128_to_u64(x: u128, d: u128) -> Option<u64> {
 /// estimate `t/top` is taken by [`recip`]'s `1/top` (within 1.2·10⁻⁶, so
 /// the product is within one of it), and made exact by steps down and up
 /// (at most three and one), which test the remainder itself: exact
-/// whatever the estimate. About 350 instructions on a M0, against some
-/// 1,000 of one shift-and-subtract step per quotient bit.
+/// whatever the estimate. About 630 instructions a division on a M0
+/// (`table`'s), against some 1,000 of one shift-and-subtract step per
+/// quotient bit.
 fn div_by_u63(x: u128, d: u64, d_bits: u32) -> u64 {
-    let s = 64 - d_bits; // 1 to 63: 0 < d < 2⁶³
-                         // x < d·2⁶⁴ (the quotient fits a u64), so x·2ˢ < 2¹²⁸: nothing lost.
-    let (d, x) = (d << s, x << s);
+    // 1 to 63 (0 < d < 2⁶³); x < d·2⁶⁴ (the quotient fits a u64), so
+    // x·2ˢ < 2¹²⁸: nothing is lost.
+    let s = 64 - d_bits;
+    let (d, x) = (shl_u64(d, s), x << s);
     let top = (d >> 48) as u32;
     // 2⁴⁶/top (Q31 of 2¹⁵/top), under 2³¹.
     let per_top = recip(top << 15);

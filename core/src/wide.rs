@@ -231,6 +231,30 @@ pub(crate) fn mul_i128_i32_wrapping(x: i128, k: i32) -> i128 {
     }
 }
 
+/// `x >> s` for `s < 64`, from 32-bit shifts: a `u64` shift by a variable
+/// is a library call on a Cortex-M0 (`__aeabi_llsr`, about 20
+/// instructions with the call).
+#[inline(always)]
+pub(crate) fn shr_u64(x: u64, s: u32) -> u64 {
+    let (high, low) = ((x >> 32) as u32, x as u32);
+    match s {
+        0 => x,
+        1..=31 => (((high >> s) as u64) << 32) | ((low >> s) | (high << (32 - s))) as u64,
+        _ => high.checked_shr(s - 32).unwrap_or(0) as u64,
+    }
+}
+
+/// `x << s` for `s < 64`, from 32-bit shifts ([`shr_u64`]'s mirror).
+#[inline(always)]
+pub(crate) fn shl_u64(x: u64, s: u32) -> u64 {
+    let (high, low) = ((x >> 32) as u32, x as u32);
+    match s {
+        0 => x,
+        1..=31 => ((((high << s) | (low >> (32 - s))) as u64) << 32) | (low << s) as u64,
+        _ => (low.checked_shl(s - 32).unwrap_or(0) as u64) << 32,
+    }
+}
+
 /// The number of significant bits of `x` (0 for 0), by two compares and
 /// a byte's from [`BYTE_BITS`]: `leading_zeros` is a library call on a
 /// Cortex-M0 (no `CLZ`), and five compare-and-shift steps cost about 10
@@ -285,7 +309,7 @@ mod tests {
     use super::{
         bit_length_u128, bit_length_u32, bit_length_u64, mul_i128_i32, mul_i128_i32_wrapping,
         mul_i128_i64_q32, mul_i128_u32, mul_i64_i32, mul_i64_wide, mul_q32, mul_u32_pieces,
-        mul_u32_wide, mul_wrapping, I32F32, I64F64,
+        mul_u32_wide, mul_wrapping, shl_u64, shr_u64, I32F32, I64F64,
     };
     use crate::xorshift::xorshift64;
 
@@ -412,6 +436,21 @@ mod tests {
             for k in [0, 1, -1, i32::MAX, i32::MIN] {
                 assert_eq!(mul_wrapping(x, k), x.wrapping_mul(k as i64), "{x} · {k}");
             }
+        }
+    }
+
+    #[test]
+    fn shifts_by_halves_are_the_shifts() {
+        let mut random = xorshift64(0x1234_5678_9ABC_DEF1);
+        for case in 0..100_000u32 {
+            let x = match case % 4 {
+                0 => u64::MAX,
+                1 => 1 << (random() % 64),
+                _ => random() >> (random() % 64),
+            };
+            let s = case % 64;
+            assert_eq!(shr_u64(x, s), x >> s, "{x} >> {s}");
+            assert_eq!(shl_u64(x, s), x << s, "{x} << {s}");
         }
     }
 
