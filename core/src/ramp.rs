@@ -150,22 +150,34 @@ impl Ramp565 {
         let mut current = changes.each_ref().map(|change| change.start);
         self.steps
             .reset(0, END, current[0] | current[1] | current[2]);
-        let mut heads = [0; 3];
+        // Each channel's next change (the end marker once none is left:
+        // a head stops there, as no change equals it). Written out for the
+        // three channels: as loops over them, about 60 instructions a step
+        // on a M0.
+        let [red, green, blue] = &changes;
+        let next =
+            |change: &Changes, head: usize| change.at.get(head).copied().unwrap_or(END_OF_CHANGES);
+        let (mut heads, mut ats) = ([0; 3], [red.at[0], green.at[0], blue.at[0]]);
         for len in 1..RAMP_LEN {
             // The smallest change not yet taken, from any channel.
-            let next = |(change, &head): (&Changes, &usize)| change.at.get(head).copied();
-            let at = changes.iter().zip(&heads).filter_map(next).min();
-            let Some(at) = at.filter(|&at| at != END_OF_CHANGES) else {
+            let at = ats[0].min(ats[1]).min(ats[2]);
+            if at == END_OF_CHANGES {
                 break;
-            };
-            for ((change, head), bits) in changes.iter().zip(&mut heads).zip(&mut current) {
-                if change.at.get(*head) == Some(&at) {
+            }
+            for (((change, head), next_at), bits) in [red, green, blue]
+                .into_iter()
+                .zip(&mut heads)
+                .zip(&mut ats)
+                .zip(&mut current)
+            {
+                if *next_at == at {
                     *bits = change.bits.get(*head).copied().unwrap_or(*bits);
                     *head += 1;
+                    *next_at = next(change, *head);
                 }
             }
-            let bits = current[0] | current[1] | current[2];
-            self.steps.set(len, u32::from(at), bits);
+            self.steps
+                .set(len, u32::from(at), current[0] | current[1] | current[2]);
         }
     }
 
