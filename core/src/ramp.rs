@@ -11,6 +11,15 @@ use embedded_graphics_core::pixelcolor::Rgb565;
 /// Room for every step: each of red, blue (5 bits) and green (6 bits)
 /// changes level at most 31, 31 and 63 times as `n·L` goes from 0 to 1, so
 /// there are at most 126 steps, and one more entry holds the end marker.
+/// On a M0 (no long multiply, `fixray_mul32`) twice that: the search's
+/// index mask is then a `uxtb`, where 127 took a register or a stack slot
+/// in the crowded pixel loop (3.7 instructions a sphere pixel fewer, 24 k
+/// a `table` frame, for 2.3 KB more stack in the three ramps). A M4F's
+/// masks are immediates, and there the larger ramps cost 38 k more.
+#[cfg(fixray_mul32)]
+pub(crate) const RAMP_LEN: usize = 256;
+/// (See above: the size where masks are immediates.)
+#[cfg(not(fixray_mul32))]
 pub(crate) const RAMP_LEN: usize = 128;
 
 /// Whether `C` is `Rgb565`, the colour type the ramps are for (both
@@ -42,7 +51,8 @@ impl<T: Copy> Steps<T> {
         steps
     }
 
-    /// Makes this [`flat`](Self::flat), in place (a ramp is 772 bytes).
+    /// Makes this [`flat`](Self::flat), in place (a ramp is 772 bytes, or
+    /// 1,540 on a M0: [`RAMP_LEN`]).
     pub fn reset(&mut self, first: T, end: T, bits: u16) {
         self.from = [end; RAMP_LEN + 1];
         self.from[0] = first;
@@ -115,7 +125,8 @@ const END: u32 = 1 << 16;
 /// bits:  c(0)  c(T₁) c(T₂) …  c(T_last)
 /// ```
 ///
-/// 772 bytes (starts of 32 bits: they are multiplied by `A` in place).
+/// 772 bytes, 1,540 on a M0 ([`RAMP_LEN`]; starts of 32 bits: they are
+/// multiplied by `A` in place).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Ramp565 {
     /// Starts from 0, then [`END`].

@@ -317,7 +317,7 @@ impl<const N: usize> Ramps<N> {
     }
 
     /// Makes each visible sphere's ramp, in place (moved about, 772 bytes
-    /// each cost as much stack again).
+    /// each, or 1,540 on a M0, cost as much stack again).
     fn fill(&mut self, frame: &Frame<N>) {
         for (ramp, forms) in self.steps.iter_mut().zip(&frame.spheres) {
             if let Some(forms) = forms {

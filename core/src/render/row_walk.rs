@@ -64,7 +64,8 @@ pub(super) struct RowWalk<const N: usize> {
     pub(super) width: u32,
     /// Each sphere's (by index) colours as `Rgb565` steps, made for a draw
     /// that shades straight to `Rgb565` ([`shades_rgb565`]); 772 bytes
-    /// each, so they live here, for the draw, not in the [`Renderer`].
+    /// each (1,540 on a M0), so they live here, for the draw, not in the
+    /// [`Renderer`].
     pub(super) ramps: [Ramp565; N],
     /// Each sphere's step of its ramp at the last pixel shaded through it,
     /// where the next search starts.
