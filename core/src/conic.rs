@@ -116,29 +116,52 @@ impl Conic {
         })
     }
 
-    fn zip(&self, rhs: &Self, op: impl Fn(i128, i128) -> Option<i128>) -> Option<Self> {
-        Some(Self {
-            uu: op(self.uu, rhs.uu)?,
-            uv: op(self.uv, rhs.uv)?,
-            vv: op(self.vv, rhs.vv)?,
-            u: op(self.u, rhs.u)?,
-            v: op(self.v, rhs.v)?,
-            c: op(self.c, rhs.c)?,
-        })
+    /// Each part of the form, in place, with its part of `rhs` by `op`
+    /// (`None`, and the form left part-way, where one fails).
+    fn zip_assign(&mut self, rhs: &Self, op: impl Fn(i128, i128) -> Option<i128>) -> Option<()> {
+        for (part, &other) in self.parts_mut().into_iter().zip(&rhs.parts()) {
+            *part = op(*part, other)?;
+        }
+        Some(())
     }
 
-    /// `self + rhs`.
-    // (Out of line, as `product`.)
-    #[inline(never)]
-    pub fn add(&self, rhs: &Self) -> Option<Self> {
-        self.zip(rhs, i128::checked_add)
+    fn parts(&self) -> [i128; 6] {
+        [self.uu, self.uv, self.vv, self.u, self.v, self.c]
     }
 
-    /// `self − rhs`.
-    // (Out of line, as `product`.)
+    fn parts_mut(&mut self) -> [&mut i128; 6] {
+        let Self {
+            uu,
+            uv,
+            vv,
+            u,
+            v,
+            c,
+        } = self;
+        [uu, uv, vv, u, v, c]
+    }
+
+    /// `self += rhs` (`None` where a part overflows), in place: a returned
+    /// form is copied (a `memcpy` of 97 bytes on a M0).
     #[inline(never)]
-    pub fn sub(&self, rhs: &Self) -> Option<Self> {
-        self.zip(rhs, i128::checked_sub)
+    pub fn add_assign(&mut self, rhs: &Self) -> Option<()> {
+        self.zip_assign(rhs, i128::checked_add)
+    }
+
+    /// `self −= rhs`, as [`add_assign`](Self::add_assign).
+    #[inline(never)]
+    pub fn sub_assign(&mut self, rhs: &Self) -> Option<()> {
+        self.zip_assign(rhs, i128::checked_sub)
+    }
+
+    /// `self = self·k` (Q32, rounded toward −∞), as
+    /// [`add_assign`](Self::add_assign).
+    #[inline(never)]
+    pub fn scale_assign(&mut self, k: i64) -> Option<()> {
+        for part in self.parts_mut() {
+            *part = mul_i128_i64_q32(*part, k)?;
+        }
+        Some(())
     }
 
     /// The form times `k` (Q32), rounded toward −∞.

@@ -287,14 +287,14 @@ impl<const N: usize> Fast<N> {
             }
             let b = dot_lin(sphere.oc)?;
             let d_l = dot_lin(light)?;
-            let disc = Conic::square(&b)?.sub(&a.scale(bits(sphere.c))?)?;
+            let mut disc = Conic::square(&b)?;
+            disc.sub_assign(&a.scale(bits(sphere.c))?)?;
             let spans = disc.spans()?;
             let (sigma, _) = isqrt_u128_top(spans.scale as u128);
             // g = G/r, G = A·(oc·L) − B·(D·L).
-            let g = a
-                .scale(bits(sphere.oc.dot(light)))?
-                .sub(&Conic::product(&b, &d_l)?)?
-                .scale(bits(sphere.inv_radius))?;
+            let mut g = a.scale(bits(sphere.oc.dot(light)))?;
+            g.sub_assign(&Conic::product(&b, &d_l)?)?;
+            g.scale_assign(bits(sphere.inv_radius))?;
             if !PolyRows::fits(&g) {
                 return None;
             }
@@ -359,12 +359,17 @@ impl<const N: usize> Fast<N> {
                             .scale(bits(light.x))?
                             .add(&q[1].scale(bits(light.y))?)?
                             .add(&q[2].scale(bits(light.z))?)?;
-                        let q_sq = Conic::square(&q[0])?
-                            .add(&Conic::square(&q[1])?)?
-                            .add(&Conic::square(&q[2])?)?;
-                        let w_r = Conic::square(&w)?.scale(bits(sphere.radius_sq))?;
-                        let shadow = Conic::square(&l_q)?
-                            .sub(&q_sq.sub(&w_r)?.scale(bits(exact.light_sq))?)?;
+                        // |q|² − w²·r², times |L|², from (L·q)²; in place,
+                        // as returned forms are copied.
+                        let mut far = Conic::square(&q[0])?;
+                        far.add_assign(&Conic::square(&q[1])?)?;
+                        far.add_assign(&Conic::square(&q[2])?)?;
+                        let mut w_r = Conic::square(&w)?;
+                        w_r.scale_assign(bits(sphere.radius_sq))?;
+                        far.sub_assign(&w_r)?;
+                        far.scale_assign(bits(exact.light_sq))?;
+                        let mut shadow = Conic::square(&l_q)?;
+                        shadow.sub_assign(&far)?;
                         *slot = Some(shadow.spans()?);
                     }
                 }
