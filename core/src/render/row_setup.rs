@@ -101,11 +101,6 @@ impl<const N: usize> Fast<N> {
         if q_row.is_none() {
             steppers.a_rows.skip();
         }
-        for (cols, sphere) in walk.cols.iter_mut().zip(&walk.spheres) {
-            *cols = sphere
-                .as_ref()
-                .map_or((0, 0), |sphere| (sphere.first, sphere.end));
-        }
         // The row's shadow spans, the empty ones left out.
         walk.shadow_count = 0;
         for (shadow, stepper) in self.shadows.iter().zip(&mut steppers.shadows) {

@@ -53,9 +53,6 @@ pub(super) struct RowWalk<const N: usize> {
     pub(super) sky: Rgb888,
     /// In power order (`None`: not on this row).
     pub(super) spheres: [Option<SphereRow>; N],
-    /// Each slot's columns `[first, end)`, `(0, 0)` for `None`: apart, for
-    /// [`RowWalk::coverage`], which reads nothing else of them.
-    pub(super) cols: [(u32, u32); N],
     /// The shadow columns `[first, end)` on this row, the first
     /// `shadow_count` of them (each a sphere's, none empty).
     pub(super) shadows: [(u32, u32); N],
@@ -80,7 +77,6 @@ impl<const N: usize> RowWalk<N> {
         Self {
             sky: Rgb888::BLACK,
             spheres: [None; N],
-            cols: [(0, 0); N],
             shadows: [(0, 0); N],
             shadow_count: 0,
             table: None,
@@ -205,7 +201,13 @@ impl<const N: usize> RowWalk<N> {
     /// it where that may change.
     pub(super) fn coverage(&self, col: u32) -> (Cover, u32) {
         let (mut cover, mut end) = (Cover::Open, self.width);
-        for (slot, &(first, stop)) in self.cols.iter().enumerate() {
+        for (slot, sphere) in self.spheres.iter().enumerate() {
+            let Some(SphereRow {
+                first, end: stop, ..
+            }) = *sphere
+            else {
+                continue;
+            };
             if col < first {
                 end = end.min(first);
             } else if col < stop {
