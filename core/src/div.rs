@@ -9,7 +9,6 @@
 //! ([`div_u128_to_u64`]). Each is tested against Rust's own division
 //! below.
 
-use crate::lut::recip;
 use crate::wide::{bit_length_u128, mul_u32_wide, shl_u64};
 
 /// `⌊x/d⌋` if it is under 2⁶⁴ (`None` if not, or if `d = 0`): for a
@@ -59,9 +58,9 @@ pub(crate) fn div_u128_to_u64(x: u128, d: u128) -> Option<u64> {
 /// the quotient), the divisor's top digit `top` is in [2¹⁵, 2¹⁶), and
 /// then each quotient digit `q` is within `[t/top − 2, t/top]` for `t`
 /// the top two digits of the remainder so far (Knuth's theorem B). The
-/// estimate `t/top` is taken by [`recip`]'s `1/top` (within 1.2·10⁻⁶, so
-/// the product is within one of it), and made exact by steps down and up
-/// (at most three and one), which test the remainder itself: exact
+/// estimate `t/top` is taken as `t·y/2³²` with `y` about `2³²/top`
+/// ([`per_digit`]), and made exact by steps down and up
+/// (a few), which test the remainder itself: exact
 /// whatever the estimate. About 630 instructions a division on a M0
 /// (`table`'s), against some 1,000 of one shift-and-subtract step per
 /// quotient bit.
@@ -71,8 +70,7 @@ fn div_by_u63(x: u128, d: u64, d_bits: u32) -> u64 {
     let s = 64 - d_bits;
     let (d, x) = (shl_u64(d, s), x << s);
     let top = (d >> 48) as u32;
-    // 2⁴⁶/top (Q31 of 2¹⁵/top), under 2³¹.
-    let per_top = recip(top << 15);
+    let per_top = per_digit(top);
     // The remainder, under d, starts as x's top half (x < d·2⁶⁴).
     let (mut rest, mut low) = ((x >> 64) as u64, x as u64);
     let mut quotient = 0;
@@ -82,7 +80,7 @@ fn div_by_u63(x: u128, d: u64, d_bits: u32) -> u64 {
         let window = ((rest as u128) << 16) | (low >> 48) as u128;
         low <<= 16;
         let t = (rest >> 32) as u32; // window's top two digits
-        let mut digit = ((mul_u32_wide(t, per_top) >> 46) as u32).min(0xFFFF);
+        let mut digit = ((mul_u32_wide(t, per_top) >> 32) as u32).min(0xFFFF);
         let mut product = times_digit(d, digit);
         while product > window {
             digit -= 1;
@@ -99,6 +97,39 @@ fn div_by_u63(x: u128, d: u64, d_bits: u32) -> u64 {
     }
     quotient
 }
+
+/// About `2³²/top` for `top` in [2¹⁵, 2¹⁶): from [`PER_DIGIT`]'s 8 bits,
+/// one Newton step `y + y·(2³² − top·y)/2³²` (the error squared, to some
+/// 2⁻¹⁴ relative, so that a digit's estimate is within a few units; the
+/// steps after it make the digit exact whatever it is). A `u32` division
+/// cost some 90 instructions more a call on a M0, and the pixel loop's
+/// `1/a` table would add its 4 KB to every exact variant's flash.
+#[inline(always)]
+fn per_digit(top: u32) -> u32 {
+    let seed = PER_DIGIT
+        .get(((top >> 8) & 0x7F) as usize)
+        .copied()
+        .unwrap_or(0);
+    let y = u32::from(seed) << 1; // in (2¹⁶, 2¹⁷]
+                                  // 2³² − top·y, modulo 2³²: under 2²⁵ in size, so an i32.
+    let error = top.wrapping_mul(y).wrapping_neg() as i32;
+    // y·error/2³² by 15- and 16-bit pieces (a 32-bit product).
+    y.wrapping_add((((y >> 2) as i32).wrapping_mul(error >> 9) >> 21) as u32)
+}
+
+/// `2³¹/top` for `top` at the middle of each of the 128 ranges `[2¹⁵ +
+/// j·2⁸, 2¹⁵ + (j + 1)·2⁸)`, rounded down: [`per_digit`]'s seeds, half of
+/// `2³²/top`.
+static PER_DIGIT: [u16; 128] = {
+    let mut table = [0; 128];
+    let mut j = 0;
+    while j < 128 {
+        let middle = (1u64 << 15) + ((j as u64) << 8) + (1 << 7);
+        table[j] = ((1u64 << 31) / middle) as u16;
+        j += 1;
+    }
+    table
+};
 
 /// `d·digit` for a 16-bit `digit`, from four 16×16-bit products.
 #[inline(always)]
@@ -132,7 +163,7 @@ pub(crate) fn div_q32(a: i64, b: i64) -> i64 {
 
 #[cfg(test)]
 mod tests {
-    use super::{div_i128, div_q32, div_u128_to_u64};
+    use super::{div_i128, div_q32, div_u128_to_u64, per_digit};
     use crate::xorshift::xorshift64;
 
     #[test]
@@ -170,6 +201,20 @@ mod tests {
             let expected = x.checked_div(d).and_then(|q| u64::try_from(q).ok());
             assert_eq!(div_u128_to_u64(x, d), expected, "{x} / {d}");
         }
+    }
+
+    #[test]
+    fn per_digit_is_near_the_reciprocal() {
+        // Every normalised top digit: within 2⁻¹⁴ of 2³²/top, relative.
+        let mut worst: f64 = 0.0;
+        for top in 1 << 15..1 << 16 {
+            let exact = (1u64 << 32) as f64 / top as f64;
+            let error = (per_digit(top) as f64 - exact).abs() / exact;
+            worst = worst.max(error);
+        }
+        assert!(worst < 1.0 / (1 << 14) as f64, "{worst}");
+        // Not loose: the seeds' 8 bits squared.
+        assert!(worst > 1.0 / (1 << 17) as f64, "{worst}");
     }
 
     #[test]
