@@ -61,7 +61,12 @@ impl AxisRun {
     /// Its lines are the integers strictly inside `(−half, half)`, from
     /// `−n` to `n`; the cell at the entering edge is `⌊−half⌋ = −n − 1`
     /// (rising) or `⌊half − ε⌋ = n` (falling).
-    pub fn lines(row: &LinesRow, width: u32) -> Option<Self> {
+    ///
+    /// Written into `self` (left as it was for `None`), in place: the row
+    /// set-up's returned runs were copied (some 30 instructions a run on a
+    /// M0).
+    #[inline(always)]
+    pub fn set_lines(&mut self, row: &LinesRow, width: u32) -> Option<()> {
         let LinesRow {
             u_step,
             origin,
@@ -89,7 +94,7 @@ impl AxisRun {
         } else {
             (high_edge, low_edge, high_line, n & 1)
         };
-        Some(Self {
+        *self = Self {
             enter: col(enter),
             exit: col(exit),
             parity,
@@ -97,7 +102,8 @@ impl AxisRun {
             pos,
             step: u_step.unsigned_abs() as i64,
             left: 2 * n + 1,
-        })
+        };
+        Some(())
     }
 
     /// Walks over every line whose column is at most `at`.
@@ -173,6 +179,15 @@ fn col(pos: i64) -> u32 {
 #[cfg(test)]
 mod tests {
     use super::AxisRun;
+
+    impl AxisRun {
+        /// [`set_lines`](AxisRun::set_lines) into a new run.
+        fn lines(row: &LinesRow, width: u32) -> Option<Self> {
+            let mut run = Self::default();
+            run.set_lines(row, width)?;
+            Some(run)
+        }
+    }
     use crate::table_row::LinesRow;
     use crate::xorshift::xorshift64;
 

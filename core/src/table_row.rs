@@ -18,7 +18,7 @@ use embedded_graphics_core::pixelcolor::Rgb888;
 
 /// One table axis without roll, where its coordinate varies along the
 /// rows: on row `v` it crosses `x = X` at `u* = X·S(v) − O(v)` (Q32 of
-/// `u`, walked by [`AxisRun::lines`]), with `S = 2⁶⁴·w/(offset·D_u)` and
+/// `u`, walked by [`AxisRun::set_lines`]), with `S = 2⁶⁴·w/(offset·D_u)` and
 /// `O = e·S + 2³²·D_row/D_u` in Q32 bits, both linear in `v` as `w` and
 /// `D_row` are; and at the edges `±half` at `±H(v) − O(v)`, `H = half·S`.
 /// (Since `t·w = offset`, `(X − x(0))·S` is `X·S − O`: no depth needed.)
@@ -68,7 +68,7 @@ impl LinesForm {
         // Each value is linear in the row's |v| < height: under 2⁶⁰ at
         // both ends, under 2⁶⁰ on every row. Then the rows' values, their
         // steps and the walk's sums of two of them and a column bias fit
-        // an i64 without a check ([`LinesForm::at`], `AxisRun::lines`).
+        // an i64 without a check ([`LinesForm::at`], `AxisRun::set_lines`).
         for (c, per_v) in [form.step, form.origin, form.half, form.line] {
             let reach = c.unsigned_abs() as u128 + per_v.unsigned_abs() as u128 * height as u128;
             if reach >= 1 << 60 {
@@ -239,23 +239,26 @@ impl TableRow {
             // crossings come from the per-frame lines form, or, where it
             // does not vary along the row, its cell from the cell walk
             // down the rows.
+            // Each axis's run is written in place (returned, it was copied).
             let run = |lines: &Option<LinesForm>,
                        cells: &Option<CellForm>,
                        last: &mut Option<LinesRow>,
-                       last_cell: &mut Option<CellRow>| {
+                       last_cell: &mut Option<CellRow>,
+                       slot: &mut AxisRun| {
                 if let Some(lines) = lines {
                     let row = lines.at(v, *last);
                     *last = Some(row);
-                    return AxisRun::lines(&row, width);
+                    return slot.set_lines(&row, width);
                 }
                 cells.as_ref()?.step(v, last_cell)?;
                 let row = last_cell.as_ref()?;
-                Some(AxisRun::constant(row.parity(), row.inside(), width))
+                *slot = AxisRun::constant(row.parity(), row.inside(), width);
+                Some(())
             };
             let ([last_x, last_z], [cell_x, cell_z]) = (&mut self.lines, &mut self.cells);
             let runs = &mut self.runs;
-            runs.x = run(&table.lines.0, &table.cells.0, last_x, cell_x)?;
-            runs.z = run(&table.lines.1, &table.cells.1, last_z, cell_z)?;
+            run(&table.lines.0, &table.cells.0, last_x, cell_x, &mut runs.x)?;
+            run(&table.lines.1, &table.cells.1, last_z, cell_z, &mut runs.z)?;
             let lo = first.max(runs.x.enter).max(runs.z.enter);
             let hi = end.min(runs.x.exit).min(runs.z.exit);
             if lo < hi {
