@@ -50,9 +50,10 @@ pub(crate) fn div_u128_to_u64(x: u128, d: u128) -> Option<u64> {
 }
 
 /// [`div_u128_to_u64`] for a divisor under 2⁶³ of `d_bits` significant
-/// bits (`x ≥ d`, and the quotient under 2⁶⁴): long division in base 2¹⁶, Knuth's Algorithm D
-/// (*The Art of Computer Programming*, vol. 2, 4.3.1), whose every
-/// partial product is one 16×16-bit multiply on a Cortex-M0.
+/// bits (`x ≥ d`, and the quotient under 2⁶⁴): long division in base
+/// 2¹⁶, Knuth's Algorithm D (*The Art of Computer Programming*, vol. 2,
+/// 4.3.1), whose every partial product is one 16×16-bit multiply on a
+/// Cortex-M0.
 ///
 /// Normalised (shifted until its top bit is set, `x` as far, which keeps
 /// the quotient), the divisor's top digit `top` is in [2¹⁵, 2¹⁶), and
@@ -110,8 +111,9 @@ fn per_digit(top: u32) -> u32 {
         .get(((top >> 8) & 0x7F) as usize)
         .copied()
         .unwrap_or(0);
-    let y = u32::from(seed) << 1; // in (2¹⁶, 2¹⁷]
-                                  // 2³² − top·y, modulo 2³²: under 2²⁵ in size, so an i32.
+    // In (2¹⁶, 2¹⁷].
+    let y = u32::from(seed) << 1;
+    // 2³² − top·y, modulo 2³²: under 2²⁵ in size, so an i32.
     let error = top.wrapping_mul(y).wrapping_neg() as i32;
     // y·error/2³² by 15- and 16-bit pieces (a 32-bit product).
     y.wrapping_add((((y >> 2) as i32).wrapping_mul(error >> 9) >> 21) as u32)

@@ -31,10 +31,10 @@
 //! - `ξ`, stepped as `s = ξ·33/32` in Q28, within `(1.5·n + 1)·2⁻²⁸` and
 //!   10⁻⁶ of `|s|` (see [`SphereStep`]; 2.3·10⁻⁶ at `n = 240`). Where
 //!   `|ξ| < 32/33` the root's slope is under 3.97, so `√(1 − ξ²)` is within
-//!   9.1·10⁻⁶ of its value plus the table's 7.8·10⁻⁶ (the table gives it in Q15, within 1.002·2⁻¹⁵ more
-//!   either way); from there to 0.995 the rim table is within 3.0·10⁻⁶,
-//!   past that the rim's root within 1.6·10⁻⁵ relative,
-//!   but a root near 0 moves by up to `√(2·e_ξ)` (the
+//!   9.1·10⁻⁶ of its value plus the table's 7.8·10⁻⁶ (the table gives it
+//!   in Q15, within 1.002·2⁻¹⁵ more either way); from there to 0.995 the
+//!   rim table is within 3.0·10⁻⁶, past that the rim's root within
+//!   1.6·10⁻⁵ relative, but a root near 0 moves by up to `√(2·e_ξ)` (the
 //!   slope is unbounded at the silhouette): that is the pixels within about
 //!   `e_ξ·ρ` of the edge.
 //! - The chord `k·√(1 − ξ²)`, one 32-bit product of both in Q15 (`k` cut
@@ -636,8 +636,9 @@ fn rim_root(s: u32) -> u32 {
     if s <= RIM_LIMIT_Q30 {
         return rim_circle(s);
     }
-    let s_sq = (mul_hi(s as i32, s << 1) as u32) << 1; // Q30 · Q31 → Q30
-                                                       // ξ² = s²·(32/33)², at most 1: |s| ≤ 33/32 exactly, and both round down.
+    // s² (Q30 · Q31 → Q30), then ξ² = s²·(32/33)², at most 1: |s| ≤ 33/32
+    // exactly, and both products round down.
+    let s_sq = (mul_hi(s as i32, s << 1) as u32) << 1;
     let xi_sq = mul_hi(s_sq as i32, XI_SQ_PER_S_SQ) as u32;
     rim((1 << 30) - xi_sq)
 }
