@@ -58,10 +58,7 @@ pub(crate) fn directions(basis: &Basis<I32F32>) -> [Lin; 3] {
 
 /// `A = D·D` as a form (Q64), exact.
 pub(crate) fn a_form(d: &[Lin; 3]) -> Option<Conic> {
-    let mut a = Conic::square(&d[0])?;
-    a.add_assign(&Conic::square(&d[1])?)?;
-    a.add_assign(&Conic::square(&d[2])?)?;
-    Some(a)
+    Conic::sum_of_squares(d)
 }
 
 /// The largest cross term `|uv·u·v|` a frame may leave out, Q64: 2⁻¹⁴.

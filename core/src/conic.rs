@@ -116,6 +116,15 @@ impl Conic {
         })
     }
 
+    /// `x·x + y·y + z·z` of three forms, exact: `D·D` of a direction, or
+    /// `|q|²` of a vector, by components.
+    pub fn sum_of_squares([x, y, z]: &[Lin; 3]) -> Option<Self> {
+        let mut sum = Self::square(x)?;
+        sum.add_assign(&Self::square(y)?)?;
+        sum.add_assign(&Self::square(z)?)?;
+        Some(sum)
+    }
+
     /// Each part of the form, in place, with its part of `rhs` by `op`
     /// (`None`, and the form left part-way, where one fails).
     fn zip_assign(&mut self, rhs: &Self, op: impl Fn(i128, i128) -> Option<i128>) -> Option<()> {
@@ -168,15 +177,9 @@ impl Conic {
     // (Out of line, as `product`.)
     #[inline(never)]
     pub fn scale(&self, k: i64) -> Option<Self> {
-        let mul = |x: i128| mul_i128_i64_q32(x, k);
-        Some(Self {
-            uu: mul(self.uu)?,
-            uv: mul(self.uv)?,
-            vv: mul(self.vv)?,
-            u: mul(self.u)?,
-            v: mul(self.v)?,
-            c: mul(self.c)?,
-        })
+        let mut scaled = *self;
+        scaled.scale_assign(k)?;
+        Some(scaled)
     }
 
     /// The form divided by `|uu|`, if `uu < 0`: then on every row

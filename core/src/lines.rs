@@ -179,6 +179,8 @@ fn col(pos: i64) -> u32 {
 #[cfg(test)]
 mod tests {
     use super::AxisRun;
+    use crate::table_row::LinesRow;
+    use crate::xorshift::xorshift64;
 
     impl AxisRun {
         /// [`set_lines`](AxisRun::set_lines) into a new run.
@@ -188,8 +190,6 @@ mod tests {
             Some(run)
         }
     }
-    use crate::table_row::LinesRow;
-    use crate::xorshift::xorshift64;
 
     /// A random row of one axis: `u_step` (Q32: `2⁶⁴/slope`, the slope
     /// under 2^(bits − 3) in size, rising or falling as `case` is even or

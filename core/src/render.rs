@@ -361,9 +361,7 @@ impl<const N: usize> Fast<N> {
                             .add(&q[2].scale(bits(light.z))?)?;
                         // |q|² − w²·r², times |L|², from (L·q)²; in place,
                         // as returned forms are copied.
-                        let mut far = Conic::square(&q[0])?;
-                        far.add_assign(&Conic::square(&q[1])?)?;
-                        far.add_assign(&Conic::square(&q[2])?)?;
+                        let mut far = Conic::sum_of_squares(&q)?;
                         let mut w_r = Conic::square(&w)?;
                         w_r.scale_assign(bits(sphere.radius_sq))?;
                         far.sub_assign(&w_r)?;
