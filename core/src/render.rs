@@ -28,7 +28,7 @@ use crate::scanline::send_row;
 use crate::sphere_row::{PolyRows, SphereForms};
 use crate::table_row::{LinesForm, TableForms};
 use crate::vec3::V3;
-use crate::wide::{mul_i128_i32, mul_i64_wide, wide_mul_q32};
+use crate::wide::{mul_i128_i32, mul_i64_i32, mul_i64_wide, wide_mul_q32};
 use crate::{Scene, SceneError, LINE_PIXELS};
 use core::ops::Range;
 use embedded_graphics_core::pixelcolor::{BinaryColor, Rgb888};
@@ -305,7 +305,11 @@ impl<const N: usize> Fast<N> {
                 spans,
                 forms: SphereForms {
                     g,
-                    d_l,
+                    // D·L's constant part taken at column 0 (u = 1 − W).
+                    d_l: Lin {
+                        c: d_l.c.checked_add(mul_i64_i32(d_l.u, 1 - w)?)?,
+                        ..d_l
+                    },
                     sigma_over_r,
                     second: PolyRows::second_q30(&g),
                 },

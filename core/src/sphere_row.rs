@@ -71,7 +71,9 @@ use crate::wide::{mul_i128_i32_wrapping, mul_i64_i32, mul_q32, mul_wrapping};
 pub(crate) struct SphereForms {
     /// `g = G/r = (A·(oc·L) − B·(D·L))/r`, Q64.
     pub g: Conic,
-    /// `D·L`, Q32.
+    /// `D·L`, Q32, its constant part at column 0 (`u = 1 − W`, not
+    /// `u = 0`): each row's `k` is taken there and stepped to its first
+    /// pixel ([`SphereStep::new`]).
     pub d_l: Lin,
     /// `σ/r`, with `σ = √|uu|` of the discriminant, Q32.
     pub sigma_over_r: i64,
@@ -103,7 +105,8 @@ pub(crate) struct SphereStep {
     /// 10⁻⁶ of `|s|` (`ξ` within `n·5.4·10⁻⁹ + 10⁻⁶`).
     xi: i32,
     d_xi: i32,
-    /// `k`, Q29: within `n + 1` units after `n` pixels (`n·1.9·10⁻⁹`).
+    /// `k`, Q29: taken at column 0 (rounded down) and stepped from there,
+    /// so within `n + 1` units at column `n` (`n·1.9·10⁻⁹`).
     k: i32,
     d_k: i32,
     /// `g`, stepped by a [`Quad`].
@@ -424,10 +427,11 @@ fn jump((value, along, across): (&mut i64, &mut i64, &mut i64), (dd, de): (i64, 
 
 impl SphereStep {
     /// The state at the first pixel inside the silhouette among the
-    /// `pixels` from pixel coordinate `u0` of row `v` (the padded span),
-    /// with the offsets `[lo, hi)` of those inside ([`inside`]); `None` if
-    /// none is. Steps `rows` (the form `g`) to the next row; `q_row` is
-    /// `A`'s part for the row ([`column_a`](crate::column_a)).
+    /// `pixels` from pixel coordinate `u0` (column `col0`) of row `v` (the
+    /// padded span), with the offsets `[lo, hi)` of those inside
+    /// ([`inside`]); `None` if none is. Steps `rows` (the form `g`) to the
+    /// next row; `q_row` is `A`'s part for the row
+    /// ([`column_a`](crate::column_a)).
     ///
     /// `ξ` comes first, at `u0`, to find `[lo, hi)`; then `g`, `A` and `k`
     /// are taken at the first pixel inside, so nothing is stepped over the
@@ -438,7 +442,7 @@ impl SphereStep {
         forms: &SphereForms,
         rows: &mut SphereRows,
         span: &RowSpan,
-        (v, u0, pixels): (i32, i32, u32),
+        (v, u0, col0, pixels): (i32, i32, u32, u32),
         q_row: i32,
     ) -> Result<Option<(Self, u32, u32)>, Overflow> {
         let Some(probe) = Self::xi_at(span, u0) else {
@@ -464,7 +468,7 @@ impl SphereStep {
         // |p|/r ≤ 7 and |g| < 14.
         let g = rows.g.next(u1);
         let xi = probe.xi.wrapping_add(probe.d_xi.wrapping_mul(lo as i32));
-        let at = (u1, hi - lo);
+        let at = (col0 + lo, hi - lo);
         let d_l = forms.d_l.row_after(v, &mut rows.d_l).ok_or(Overflow)?;
         let step = Self::try_new(forms, (g, d_l), (xi, probe.d_xi), span, at, q_row);
         step.map(|step| (step, lo, hi)).map(Some).ok_or(Overflow)
@@ -493,23 +497,27 @@ impl SphereStep {
         })
     }
 
-    /// The rest of the state at pixel coordinate `u0`, for `pixels` steps,
-    /// from `g` there, `D·L` at `u = 0` on the row, `ξ` (biased) with its
-    /// step, and `A`'s part for the row.
+    /// The rest of the state at pixel coordinate `u0` (column `col`), for
+    /// `pixels` steps, from `g` there, `D·L` at column 0 on the row, `ξ`
+    /// (biased) with its step, and `A`'s part for the row.
     fn try_new(
         forms: &SphereForms,
         ((g, d_g), d_l): ((i64, i64), i64),
         (xi, d_xi): (i32, i32),
         span: &RowSpan,
-        (u0, pixels): (i32, u32),
+        (col, pixels): (u32, u32),
         q_row: i32,
     ) -> Option<Self> {
         // k = ρ·(σ/r)·(D·L): Q32 · Q32 → Q32, times D·L (Q32) → Q64, to Q29.
+        // Taken at column 0 and stepped to `col` by `col` products' worth
+        // of `d_k` (one 32-bit product, where D·L there was a 64-bit one):
+        // |k| < 2·|L| on the whole frame, not only inside the silhouette
+        // (`ρσ/r ≤ √A_m` and `|D·L| ≤ |D| < √2`), so k there fits Q29, and
+        // the wrapping steps reach the integer the single steps would.
         let factor = mul_q32(span.rho, forms.sigma_over_r)?;
-        let d_l_u = forms.d_l.u;
-        let d_l_at = d_l.checked_add(mul_i64_i32(d_l_u, u0)?)?;
-        let k = i32::try_from(mul_q32(factor, d_l_at)? >> 3).ok()?;
-        let d_k = i32::try_from(mul_q32(factor, d_l_u)? >> 2).ok()?;
+        let k0 = i32::try_from(mul_q32(factor, d_l)? >> 3).ok()?;
+        let d_k = i32::try_from(mul_q32(factor, forms.d_l.u)? >> 2).ok()?;
+        let k = k0.wrapping_add(d_k.wrapping_mul(col as i32));
         Some(Self {
             xi,
             d_xi,

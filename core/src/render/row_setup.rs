@@ -170,7 +170,7 @@ pub(super) fn sphere_row_state(
         return None;
     }
     let u0 = 2 * first as i32 + 1 - width as i32;
-    let at = (v, u0, end - first);
+    let at = (v, u0, first, end - first);
     // The sphere's columns are those inside the silhouette, so that the
     // walk never needs the background under it; a state outside the fast
     // formats keeps the padded span, which the exact path traces.
