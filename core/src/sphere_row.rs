@@ -64,7 +64,7 @@
 use crate::conic::{Conic, Lin, Overflow, RowSpan};
 use crate::lut::{mul_hi, rim, rim_circle, signed_circle, RIM_LIMIT_Q30, SIGNED_BIAS_Q30};
 use crate::ramp::key;
-use crate::wide::{mul_i128_i32_wrapping, mul_i64_i32, mul_q32, mul_wrapping};
+use crate::wide::{mul_i128_i32_wrapping, mul_i64_i32, mul_q32, mul_q32_u32, mul_wrapping};
 
 /// The per-frame forms of one sphere that the row set-up needs.
 #[derive(Clone, Copy, Debug)]
@@ -488,8 +488,8 @@ impl SphereStep {
         let inv = inv + (inv >> 5);
         let d_xi = i32::try_from(inv >> 1).ok()?;
         let offset = ((u as i64) << 32).checked_sub(span.m)?;
-        // inv < 2³² (ρ ≥ 2³¹ in Q32), so it is an i64; ⌊⌊x/2³²⌋/4⌋ = ⌊x/2³⁴⌋.
-        let xi = i32::try_from(mul_q32(offset, inv as i64)? >> 2).ok()?;
+        // inv < 2³² (ρ ≥ 2³¹ in Q32); ⌊⌊x/2³²⌋/4⌋ = ⌊x/2³⁴⌋.
+        let xi = i32::try_from(mul_q32_u32(offset, u32::try_from(inv).ok()?)? >> 2).ok()?;
         Some(Self {
             xi: xi.wrapping_add(XI_BIAS),
             d_xi,
@@ -514,7 +514,12 @@ impl SphereStep {
         // |k| < 2·|L| on the whole frame, not only inside the silhouette
         // (`ρσ/r ≤ √A_m` and `|D·L| ≤ |D| < √2`), so k there fits Q29, and
         // the wrapping steps reach the integer the single steps would.
-        let factor = mul_q32(span.rho, forms.sigma_over_r)?;
+        // (σ/r under 2³² is the common case, by two 32-bit pieces: see
+        // `mul_q32_u32`.)
+        let factor = match u32::try_from(forms.sigma_over_r) {
+            Ok(sigma_over_r) => mul_q32_u32(span.rho, sigma_over_r)?,
+            Err(_) => mul_q32(span.rho, forms.sigma_over_r)?,
+        };
         let k0 = i32::try_from(mul_q32(factor, d_l)? >> 3).ok()?;
         let d_k = i32::try_from(mul_q32(factor, forms.d_l.u)? >> 2).ok()?;
         let k = k0.wrapping_add(d_k.wrapping_mul(col as i32));

@@ -72,6 +72,21 @@ pub(crate) fn mul_q32(a: i64, b: i64) -> Option<i64> {
     }
 }
 
+/// [`mul_q32`] for a `b` under 2³²: `⌊a·b/2³²⌋`, or `None` if it does not
+/// fit an `i64`. With `a = hi·2³² + lo` (`hi` signed, `lo` unsigned) that
+/// is `hi·b + ⌊lo·b/2³²⌋` exactly: two [`mul_u32_wide`] products, and no
+/// 64-bit signs or rounding to fix (about 20 instructions fewer than
+/// `mul_q32` on a M0, where `mul_q32` takes two pieces too).
+#[inline(always)]
+pub(crate) fn mul_q32_u32(a: i64, b: u32) -> Option<i64> {
+    let hi = (a >> 32) as i32;
+    let low = (mul_u32_wide(a as u32, b) >> 32) as i64;
+    // |hi| ≤ 2³¹ and b < 2³²: the magnitude is under 2⁶³.
+    let high = mul_u32_wide(hi.unsigned_abs(), b) as i64;
+    let high = if hi < 0 { high.wrapping_neg() } else { high };
+    high.checked_add(low)
+}
+
 /// `x·k`, or `None` if it does not fit an `i64`: a Q32 value times a
 /// pixel coordinate. One or two [`mul_u32_wide`] products.
 #[inline]
@@ -308,8 +323,8 @@ pub(crate) fn bit_length_u128(x: u128) -> u32 {
 mod tests {
     use super::{
         bit_length_u128, bit_length_u32, bit_length_u64, mul_i128_i32, mul_i128_i32_wrapping,
-        mul_i128_i64_q32, mul_i128_u32, mul_i64_i32, mul_i64_wide, mul_q32, mul_u32_pieces,
-        mul_u32_wide, mul_wrapping, shl_u64, shr_u64, I32F32, I64F64,
+        mul_i128_i64_q32, mul_i128_u32, mul_i64_i32, mul_i64_wide, mul_q32, mul_q32_u32,
+        mul_u32_pieces, mul_u32_wide, mul_wrapping, shl_u64, shr_u64, I32F32, I64F64,
     };
     use crate::xorshift::xorshift64;
 
@@ -473,6 +488,29 @@ mod tests {
                 for x in [byte << place, (byte << place) | ((1 << place) - 1)] {
                     assert_eq!(bit_length_u32(x), 32 - x.leading_zeros(), "{x}");
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn mul_q32_u32_is_the_floor_of_the_product() {
+        let mut random = xorshift64(0xA076_1D64_78BD_642F);
+        let exact = |a: i64, b: i64| i64::try_from((a as i128 * b as i128) >> 32).ok();
+        let ends = [i64::MIN, i64::MIN + 1, -1, 0, 1, i64::MAX];
+        for case in 0..200_000 {
+            let a = match ends.get(case) {
+                Some(&end) => end,
+                None => (random() as i64) >> (random() % 64),
+            };
+            let b32 = match case % 7 {
+                0 => u32::MAX,
+                1 => 0,
+                _ => (random() as u32) >> (random() % 32),
+            };
+            assert_eq!(mul_q32_u32(a, b32), exact(a, b32 as i64), "{a} · {b32}");
+            // Where it fits, the same as the general product.
+            if let Some(q) = exact(a, b32 as i64) {
+                assert_eq!(mul_q32(a, b32 as i64), Some(q));
             }
         }
     }
