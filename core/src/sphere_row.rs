@@ -41,7 +41,7 @@
 //!   to it, the root so, or cut to it past the table):
 //!   `|k| ≤ √(A_m·A) < 2` (`A_m`: `A` at `u = m`; at `u = m`, `k/A` is half
 //!   the central chord's component along `L`, over `r`), so within
-//!   `2·e_root + 2⁻¹⁵ + 2·1.002·2⁻¹⁵ + (n + 2)·2⁻²⁹`, about 1.3·10⁻⁴.
+//!   `2·e_root + 2⁻¹⁵ + 2·1.002·2⁻¹⁵ + (n + 4)·2⁻²⁹`, about 1.3·10⁻⁴.
 //! - The key: `A` in Q15, within `(1 + 2⁻¹⁴)·2⁻¹⁵` plus the frame's cross
 //!   term `δ` (at most 2⁻¹⁴, 0 for `table`; [`column_a`](crate::column_a)),
 //!   moves `num/A` by at most `|n·L|` times that, and the floor to Q15 by
@@ -64,7 +64,9 @@
 use crate::conic::{Conic, Lin, Overflow, RowSpan};
 use crate::lut::{mul_hi, rim, rim_circle, signed_circle, RIM_LIMIT_Q30, SIGNED_BIAS_Q30};
 use crate::ramp::key;
-use crate::wide::{mul_i128_i32_wrapping, mul_i64_i32, mul_q32, mul_q32_u32, mul_wrapping};
+use crate::wide::{
+    mul_i128_i32_wrapping, mul_i32_wide, mul_i64_i32, mul_q32, mul_q32_u32, mul_wrapping,
+};
 
 /// The per-frame forms of one sphere that the row set-up needs.
 #[derive(Clone, Copy, Debug)]
@@ -105,8 +107,9 @@ pub(crate) struct SphereStep {
     /// 10⁻⁶ of `|s|` (`ξ` within `n·5.4·10⁻⁹ + 10⁻⁶`).
     xi: i32,
     d_xi: i32,
-    /// `k`, Q29: taken at column 0 (rounded down) and stepped from there,
-    /// so within `n + 1` units at column `n` (`n·1.9·10⁻⁹`).
+    /// `k`, Q29: taken at column 0 (within 2.5 units: rounded down, and
+    /// from its factors cut to 32 bits) and stepped from there, so within
+    /// `n + 3` units at column `n` (`n·1.9·10⁻⁹`).
     k: i32,
     d_k: i32,
     /// `g`, stepped by a [`Quad`].
@@ -508,20 +511,31 @@ impl SphereStep {
         (col, pixels): (u32, u32),
         q_row: i32,
     ) -> Option<Self> {
-        // k = ρ·(σ/r)·(D·L): Q32 · Q32 → Q32, times D·L (Q32) → Q64, to Q29.
-        // Taken at column 0 and stepped to `col` by `col` products' worth
-        // of `d_k` (one 32-bit product, where D·L there was a 64-bit one):
-        // |k| < 2·|L| on the whole frame, not only inside the silhouette
-        // (`ρσ/r ≤ √A_m` and `|D·L| ≤ |D| < √2`), so k there fits Q29, and
-        // the wrapping steps reach the integer the single steps would.
-        // (σ/r under 2³² is the common case, by two 32-bit pieces: see
-        // `mul_q32_u32`.)
+        // k = ρ·(σ/r)·(D·L), taken at column 0 and stepped to `col` by `col`
+        // products' worth of `d_k` (one 32-bit product, where D·L there was
+        // a 64-bit one). |k| < 2·|L| on the whole frame, not only inside
+        // the silhouette (`ρσ/r ≤ √A_m < √2` and `|D·L| ≤ |D| < √2`), so k
+        // there fits Q29, and the wrapping steps reach the integer the
+        // single steps would.
+        // The factor ρσ/r in Q32 (σ/r under 2³² is the common case, by two
+        // 32-bit pieces: see `mul_q32_u32`), then cut to Q30 (under 2³¹, as
+        // it is under √2), and D·L (under 2 in size) to Q30, its change
+        // per unit of `u` (under 2⁻¹ in size) to Q32, each an `i32`: each
+        // product is then one 32-bit one (some 100 instructions a row
+        // fewer on a M0 than two 64-bit ones). The cuts move k by under
+        // `2⁻³⁰·(|D·L| + ρσ/r) < 1.5` Q29 units, and `d_k` by under
+        // `2⁻²⁹·|d(D·L)/du|`, a small fraction of one.
         let factor = match u32::try_from(forms.sigma_over_r) {
             Ok(sigma_over_r) => mul_q32_u32(span.rho, sigma_over_r)?,
             Err(_) => mul_q32(span.rho, forms.sigma_over_r)?,
         };
-        let k0 = i32::try_from(mul_q32(factor, d_l)? >> 3).ok()?;
-        let d_k = i32::try_from(mul_q32(factor, forms.d_l.u)? >> 2).ok()?;
+        let factor = i32::try_from(factor >> 2).ok()?;
+        let d_l = i32::try_from(d_l >> 2).ok()?;
+        let d_l_u = i32::try_from(forms.d_l.u).ok()?;
+        // Q30 · Q30 → Q60, to Q29; Q30 · Q32 per unit of u → Q62, per pixel
+        // (2 in u) to Q29.
+        let k0 = i32::try_from(mul_i32_wide(factor, d_l) >> 31).ok()?;
+        let d_k = i32::try_from(mul_i32_wide(factor, d_l_u) >> 32).ok()?;
         let k = k0.wrapping_add(d_k.wrapping_mul(col as i32));
         Some(Self {
             xi,

@@ -72,6 +72,19 @@ pub(crate) fn mul_q32(a: i64, b: i64) -> Option<i64> {
     }
 }
 
+/// `a·b` for two `i32`, exactly: [`mul_u32_wide`] of the magnitudes, the
+/// sign put back (on a M0, where Rust's `i64` product is a library call).
+#[inline(always)]
+pub(crate) fn mul_i32_wide(a: i32, b: i32) -> i64 {
+    // |a·b| ≤ 2⁶², an i64.
+    let magnitude = mul_u32_wide(a.unsigned_abs(), b.unsigned_abs()) as i64;
+    if (a < 0) != (b < 0) {
+        magnitude.wrapping_neg()
+    } else {
+        magnitude
+    }
+}
+
 /// [`mul_q32`] for a `b` under 2³²: `⌊a·b/2³²⌋`, or `None` if it does not
 /// fit an `i64`. With `a = hi·2³² + lo` (`hi` signed, `lo` unsigned) that
 /// is `hi·b + ⌊lo·b/2³²⌋` exactly: two [`mul_u32_wide`] products, and no
@@ -323,8 +336,8 @@ pub(crate) fn bit_length_u128(x: u128) -> u32 {
 mod tests {
     use super::{
         bit_length_u128, bit_length_u32, bit_length_u64, mul_i128_i32, mul_i128_i32_wrapping,
-        mul_i128_i64_q32, mul_i128_u32, mul_i64_i32, mul_i64_wide, mul_q32, mul_q32_u32,
-        mul_u32_pieces, mul_u32_wide, mul_wrapping, shl_u64, shr_u64, I32F32, I64F64,
+        mul_i128_i64_q32, mul_i128_u32, mul_i32_wide, mul_i64_i32, mul_i64_wide, mul_q32,
+        mul_q32_u32, mul_u32_pieces, mul_u32_wide, mul_wrapping, shl_u64, shr_u64, I32F32, I64F64,
     };
     use crate::xorshift::xorshift64;
 
@@ -489,6 +502,22 @@ mod tests {
                     assert_eq!(bit_length_u32(x), 32 - x.leading_zeros(), "{x}");
                 }
             }
+        }
+    }
+
+    #[test]
+    fn mul_i32_wide_is_the_product() {
+        let mut random = xorshift64(0x2545_F491_4F6C_DD1D);
+        let ends = [i32::MIN, i32::MIN + 1, -1, 0, 1, i32::MAX];
+        for &a in &ends {
+            for &b in &ends {
+                assert_eq!(mul_i32_wide(a, b), a as i64 * b as i64, "{a} · {b}");
+            }
+        }
+        for _ in 0..100_000 {
+            let a = (random() as i32) >> (random() % 32);
+            let b = (random() as i32) >> (random() % 32);
+            assert_eq!(mul_i32_wide(a, b), a as i64 * b as i64, "{a} · {b}");
         }
     }
 
