@@ -500,7 +500,7 @@ impl SphereStep {
         })
     }
 
-    /// The rest of the state at pixel coordinate `u0` (column `col`), for
+    /// The rest of the state at column `col` (the first pixel inside), for
     /// `pixels` steps, from `g` there, `D·L` at column 0 on the row, `ξ`
     /// (biased) with its step, and `A`'s part for the row.
     fn try_new(

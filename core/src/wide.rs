@@ -72,10 +72,23 @@ pub(crate) fn mul_q32(a: i64, b: i64) -> Option<i64> {
     }
 }
 
-/// `a·b` for two `i32`, exactly: [`mul_u32_wide`] of the magnitudes, the
-/// sign put back (on a M0, where Rust's `i64` product is a library call).
+/// `a·b` for two `i32`, exactly: `mul_i32_pieces` where the core has no
+/// long multiply (`fixray_mul32`: Rust's `i64` product is a library call
+/// there), the hardware's `SMULL` (or `MUL`/`MULH`) everywhere else, as
+/// [`mul_u32_wide`] does.
 #[inline(always)]
 pub(crate) fn mul_i32_wide(a: i32, b: i32) -> i64 {
+    #[cfg(fixray_mul32)]
+    return mul_i32_pieces(a, b);
+    #[cfg(not(fixray_mul32))]
+    return a as i64 * b as i64;
+}
+
+/// `a·b`, exactly: [`mul_u32_wide`] of the magnitudes, the sign put back.
+// (Compiled where used, and for its test on the host.)
+#[cfg(any(fixray_mul32, test))]
+#[inline(always)]
+pub(crate) fn mul_i32_pieces(a: i32, b: i32) -> i64 {
     // |a·b| ≤ 2⁶², an i64.
     let magnitude = mul_u32_wide(a.unsigned_abs(), b.unsigned_abs()) as i64;
     if (a < 0) != (b < 0) {
@@ -336,8 +349,9 @@ pub(crate) fn bit_length_u128(x: u128) -> u32 {
 mod tests {
     use super::{
         bit_length_u128, bit_length_u32, bit_length_u64, mul_i128_i32, mul_i128_i32_wrapping,
-        mul_i128_i64_q32, mul_i128_u32, mul_i32_wide, mul_i64_i32, mul_i64_wide, mul_q32,
-        mul_q32_u32, mul_u32_pieces, mul_u32_wide, mul_wrapping, shl_u64, shr_u64, I32F32, I64F64,
+        mul_i128_i64_q32, mul_i128_u32, mul_i32_pieces, mul_i32_wide, mul_i64_i32, mul_i64_wide,
+        mul_q32, mul_q32_u32, mul_u32_pieces, mul_u32_wide, mul_wrapping, shl_u64, shr_u64, I32F32,
+        I64F64,
     };
     use crate::xorshift::xorshift64;
 
@@ -506,18 +520,23 @@ mod tests {
     }
 
     #[test]
-    fn mul_i32_wide_is_the_product() {
+    fn mul_i32_pieces_and_wide_are_the_product() {
         let mut random = xorshift64(0x2545_F491_4F6C_DD1D);
         let ends = [i32::MIN, i32::MIN + 1, -1, 0, 1, i32::MAX];
+        let check = |a: i32, b: i32| {
+            assert_eq!(mul_i32_pieces(a, b), a as i64 * b as i64, "{a} · {b}");
+            assert_eq!(mul_i32_wide(a, b), a as i64 * b as i64, "{a} · {b}");
+        };
         for &a in &ends {
             for &b in &ends {
-                assert_eq!(mul_i32_wide(a, b), a as i64 * b as i64, "{a} · {b}");
+                check(a, b);
             }
         }
         for _ in 0..100_000 {
-            let a = (random() as i32) >> (random() % 32);
-            let b = (random() as i32) >> (random() % 32);
-            assert_eq!(mul_i32_wide(a, b), a as i64 * b as i64, "{a} · {b}");
+            check(
+                (random() as i32) >> (random() % 32),
+                (random() as i32) >> (random() % 32),
+            );
         }
     }
 
