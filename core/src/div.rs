@@ -74,8 +74,20 @@ fn div_by_u63(x: u128, d: u64, d_bits: u32) -> u64 {
     let per_top = per_digit(top);
     // The remainder, under d, starts as x's top half (x < d·2⁶⁴).
     let (mut rest, mut low) = ((x >> 64) as u64, x as u64);
+    // Leading quotient digits that are 0 (the window is under d): taken
+    // into the remainder without a step (`table`'s quotients have some 40
+    // bits of 64, so one or two of the four steps go).
+    let mut digits = 4;
+    while digits > 1 {
+        let window = ((rest as u128) << 16) | (low >> 48) as u128;
+        if window >= d as u128 {
+            break;
+        }
+        (rest, low) = (window as u64, low << 16);
+        digits -= 1;
+    }
     let mut quotient = 0;
-    for _ in 0..4 {
+    for _ in 0..digits {
         // The remainder with the next digit of x: under d·2¹⁶. (Shifted
         // out of `low` at the top: a variable shift is a library call.)
         let window = ((rest as u128) << 16) | (low >> 48) as u128;

@@ -40,6 +40,9 @@ pub(crate) struct LinesForm {
     origin: (i64, i64),
     half: (i64, i64),
     line: (i64, i64),
+    /// Each of the four's change from a row to the next (`v − 2`): minus
+    /// twice its change per unit of `v`, made once (under 2⁶¹ in size).
+    down: [i64; 4],
     /// The outermost line, the largest integer under `half`.
     n: u32,
 }
@@ -58,11 +61,12 @@ impl LinesForm {
             |s: i64, d: i64| mul_q32(eye, s)?.checked_add(ratio_q32(d as i128, dir.u as i128)?);
         let n = u32::try_from((half - 1) >> 32).ok()?;
         let line = |s: i64| mul_i64_i32(s, i32::try_from(n).ok()?);
-        let form = Self {
+        let mut form = Self {
             step,
             origin: (origin_of(step.0, dir.c)?, origin_of(step.1, dir.v)?),
             half: (mul_q32(half, step.0)?, mul_q32(half, step.1)?),
             line: (line(step.0)?, line(step.1)?),
+            down: [0; 4],
             n,
         };
         // Each value is linear in the row's |v| < height: under 2⁶⁰ at
@@ -75,23 +79,26 @@ impl LinesForm {
                 return None;
             }
         }
+        // Each per-v change is under 2⁶⁰ in size: its double fits.
+        let per_v = [form.step.1, form.origin.1, form.half.1, form.line.1];
+        form.down = per_v.map(|per_v| -(per_v << 1));
         Some(form)
     }
 
     /// Row `v`'s values (`|v| <` the frame's height): from `last`, the row
-    /// above (`v + 2`), by one subtraction each, else by products. (The
+    /// above (`v + 2`), by one addition each (of `down`), else by products. (The
     /// same integers either way: the form is exact in `v` once its
     /// coefficients are rounded, and every value is under 2⁶⁰, as
     /// [`LinesForm::new`] checked.)
     fn at(&self, v: i32, last: Option<LinesRow>) -> LinesRow {
         if let Some(last) = last.filter(|last| last.v.wrapping_sub(2) == v) {
-            let down = |value: i64, (_, per_v): (i64, i64)| value.wrapping_sub(per_v << 1);
+            let [step, origin, half, line] = self.down;
             return LinesRow {
                 v,
-                u_step: down(last.u_step, self.step),
-                origin: down(last.origin, self.origin),
-                half_u: down(last.half_u, self.half),
-                line_u: down(last.line_u, self.line),
+                u_step: last.u_step.wrapping_add(step),
+                origin: last.origin.wrapping_add(origin),
+                half_u: last.half_u.wrapping_add(half),
+                line_u: last.line_u.wrapping_add(line),
                 n: self.n,
             };
         }

@@ -117,7 +117,6 @@ impl<const N: usize> RowWalk<N> {
         F: Fn(Rgb888, u32, u32) -> C,
     {
         let plain = paint.plain;
-        let sky = colour(self.sky, cols.start, row);
         let mut col = cols.start;
         // The pixels from `col` on.
         let mut rest = buffer;
@@ -161,7 +160,10 @@ impl<const N: usize> RowWalk<N> {
                 let table = background.and_then(|(parity, lit): (usize, usize)| {
                     paint.table.get(parity).and_then(|pair| pair.get(lit))
                 });
-                fill_run(pixels, table.copied().unwrap_or(sky));
+                // The sky's colour made where it shows (`plain`: the same
+                // at any column), not once a row: most rows show none.
+                let run = table.copied().unwrap_or_else(|| colour(self.sky, col, row));
+                fill_run(pixels, run);
             } else {
                 let rgb = self.background_rgb(background);
                 for (pixel, c) in pixels.iter_mut().zip(col..end) {
