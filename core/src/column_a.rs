@@ -132,6 +132,16 @@ fn to_q15(x: i32) -> i32 {
     (x + (1 << 14)) >> 15
 }
 
+/// `to_q15(narrow(x))` (Q57 to the nearest Q30, that to the nearest Q15)
+/// in one step, where it is a `u16`: `⌊(⌊(x + 2²⁶)/2²⁷⌋ + 2¹⁴)/2¹⁵⌋ =
+/// ⌊(x + 2²⁶ + 2⁴¹)/2⁴²⌋`, as nested floors of integer quotients are one
+/// floor. A `u16` there is a Q30 value `narrow` gives and `to_q15` takes
+/// without a wrap; where the sum wraps (within 2⁴² of `i64::MAX`) it is
+/// negative, and refused, as `narrow` refuses that `x`.
+fn q57_to_q15(x: i64) -> Option<u16> {
+    u16::try_from(x.wrapping_add((1 << 26) + (1 << 41)) >> 42).ok()
+}
+
 /// `P(u)` of one window of columns, Q15.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct AColumns {
@@ -203,10 +213,7 @@ impl AColumns {
         let (mut value, mut du, duu) = PolyRows::new(&forms.cols, (u0, 0)).along_row();
         let (mut least, mut most) = (i32::MAX, i32::MIN);
         for slot in self.values.iter_mut().take(len as usize) {
-            let Some(at) = narrow(value) else {
-                return;
-            };
-            let Ok(at) = u16::try_from(to_q15(at)) else {
+            let Some(at) = q57_to_q15(value) else {
                 return;
             };
             *slot = at;
@@ -244,9 +251,12 @@ impl AColumns {
 
 #[cfg(test)]
 mod tests {
-    use super::{a_form, directions, row_part, AColumns, AForms, CROSS_LIMIT_Q64};
+    use super::{
+        a_form, directions, q57_to_q15, row_part, to_q15, AColumns, AForms, CROSS_LIMIT_Q64,
+    };
     use crate::camera::Basis;
     use crate::conic::Conic;
+    use crate::sphere_row::narrow;
     use crate::xorshift::xorshift64;
     use crate::LINE_PIXELS;
     use crate::{Camera, Vec3, I16F16};
@@ -276,6 +286,40 @@ mod tests {
     /// steps, and the cross term, which is under its limit), checked at
     /// every pixel of random frames; each chunk's least value is its
     /// least.
+    #[test]
+    fn q57_to_q15_is_both_roundings() {
+        // The two steps, the second in i64 (no wrap), where both give a u16.
+        let two_steps = |x: i64| {
+            let q30 = narrow(x)?;
+            u16::try_from((i64::from(q30) + (1 << 14)) >> 15).ok()
+        };
+        let mut random = xorshift64(0x2545_F491_4F6C_DD1D);
+        for _ in 0..200_000 {
+            // Around the values a frame has (Q57 of 0 to 2) and beyond.
+            let x = (random() as i64) >> (random() % 64);
+            assert_eq!(q57_to_q15(x), two_steps(x), "{x}");
+        }
+        // Each rounding's edges, both ends of u16 and of i64.
+        let edges = [
+            0,
+            1 << 26,
+            1 << 41,
+            (1 << 41) + (1 << 26),
+            65_535 << 42,
+            65_536 << 42,
+        ];
+        for edge in edges {
+            for x in [edge - 1, edge, edge + 1, -edge - 1, -edge, -edge + 1] {
+                assert_eq!(q57_to_q15(x), two_steps(x), "{x}");
+            }
+        }
+        for x in [i64::MAX, i64::MAX - (1 << 41), i64::MIN, i64::MIN + 1] {
+            assert_eq!(q57_to_q15(x), two_steps(x), "{x}");
+        }
+        // Where to_q15 applies, the same as it.
+        assert_eq!(q57_to_q15(3 << 56), Some(to_q15(3 << 29) as u16));
+    }
+
     #[test]
     fn parts_are_a_within_their_bound() {
         let mut random = xorshift64(0x2545_F491_4F6C_DD1D);

@@ -52,7 +52,9 @@ impl Lin {
 
     /// The form times `k` (Q32), rounded toward −∞.
     pub fn scale(&self, k: i64) -> Option<Self> {
-        let mul = |x: i64| mul_q32(x, k);
+        // A zero part costs no product: a level camera's ray steps have
+        // several (`table`'s: four of nine).
+        let mul = |x: i64| if x == 0 { Some(0) } else { mul_q32(x, k) };
         Some(Self {
             c: mul(self.c)?,
             u: mul(self.u)?,

@@ -192,6 +192,11 @@ pub(crate) fn wide_mul_q32(a: I32F32, b: I32F32) -> I64F64 {
 /// checked product decides.
 #[inline(never)]
 pub(crate) fn mul_i128_i64_q32(x: i128, k: i64) -> Option<i128> {
+    // A zero part (the forms of a frame without roll have several) costs
+    // no product.
+    if x == 0 {
+        return Some(0);
+    }
     let (magnitude_x, magnitude_k) = (x.unsigned_abs(), k.unsigned_abs());
     if bit_length_u128(magnitude_x) + bit_length_u64(magnitude_k) > 127 {
         return Some(x.checked_mul(k as i128)? >> 32);
