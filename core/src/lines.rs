@@ -107,19 +107,34 @@ impl AxisRun {
     }
 
     /// Walks over every line whose column is at most `at`.
+    ///
+    /// A line's column `col(pos)` is at most `at` exactly where `pos` is
+    /// under `(at + 1)·2³³` (below 0 too: its column is 0): the walk
+    /// compares positions, and takes a column only where it stops (on a
+    /// M0 about half the instructions a line of taking each line's).
     #[inline(always)]
     pub fn advance_to(&mut self, at: u32) {
-        while self.next_col <= at {
-            self.parity ^= 1;
-            self.left -= 1;
-            if self.left == 0 {
-                self.next_col = u32::MAX;
-            } else {
-                // Between the first line's and the last's, which fit.
-                self.pos = self.pos.wrapping_add(self.step);
-                self.next_col = col(self.pos);
+        if self.next_col > at {
+            return;
+        }
+        // Here `left ≥ 1` (else `next_col` is u32::MAX, above any column
+        // of a row: `at` is under 4096) and `next_col` is `col(pos)`.
+        let limit = (i64::from(at) + 1) << 33;
+        let (mut pos, mut left) = (self.pos, self.left);
+        loop {
+            left -= 1;
+            if left == 0 {
+                break;
+            }
+            // Between the first line's and the last's, which fit.
+            pos = pos.wrapping_add(self.step);
+            if pos >= limit {
+                break;
             }
         }
+        self.parity ^= (self.left - left) & 1;
+        (self.pos, self.left) = (pos, left);
+        self.next_col = if left == 0 { u32::MAX } else { col(pos) };
     }
 
     /// [`advance_to`](Self::advance_to) for a start column `at` far along
