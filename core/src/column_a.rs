@@ -241,10 +241,10 @@ impl AColumns {
     /// the window, so that the pixel loop's key needs no clamp.
     #[inline(always)]
     pub fn at_least_one(&self, q_row: i32) -> bool {
-        let (least, most) = (
-            self.least as i64 + q_row as i64,
-            self.most as i64 + q_row as i64,
-        );
+        // The parts are `u16`s and `|q_row| < 2¹⁶` (Q30 in an i32, to
+        // Q15): the sums fit an `i32`. (Wrapping only so that no check is
+        // compiled in.)
+        let (least, most) = (self.least.wrapping_add(q_row), self.most.wrapping_add(q_row));
         least >= 1 << 15 && most < 1 << 16
     }
 }

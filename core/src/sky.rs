@@ -81,7 +81,8 @@ impl SkyRows {
     /// stepped when a colour is next asked for. Below the horizon, where the
     /// table fills the rows, none is (about 120 instructions a row on a M0).
     pub fn skip(&mut self) {
-        self.pending = self.pending.saturating_add(1);
+        // Once a row, and at most 4096 rows: no wrap.
+        self.pending = self.pending.wrapping_add(1);
     }
 
     /// The colour of the last row passed over (as if it had not been), once
