@@ -244,7 +244,10 @@ impl AColumns {
         // The parts are `u16`s and `|q_row| < 2¹⁶` (Q30 in an i32, to
         // Q15): the sums fit an `i32`. (Wrapping only so that no check is
         // compiled in.)
-        let (least, most) = (self.least.wrapping_add(q_row), self.most.wrapping_add(q_row));
+        let (least, most) = (
+            self.least.wrapping_add(q_row),
+            self.most.wrapping_add(q_row),
+        );
         least >= 1 << 15 && most < 1 << 16
     }
 }

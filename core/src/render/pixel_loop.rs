@@ -49,6 +49,31 @@ pub(super) fn shade_run_rgb565<C: 'static>(
     }
 }
 
+/// [`shade_run_rgb565`] for one pixel, a row's first of a sphere (`*at`
+/// the step its search starts from, and then the step found). Apart, so
+/// that the step found there is known (a pixel loop that left it in a
+/// second place, or that took the first pixel apart itself, made its other
+/// pixels dearer); out of line, so that the row walk's registers are not
+/// taken.
+#[inline(never)]
+pub(super) fn shade_first_rgb565<C: 'static>(
+    step: &mut SphereStep,
+    ramp: &Ramp565,
+    at: &mut usize,
+    (pixel, a_col): (&mut C, u16),
+    at_least_one: bool,
+) {
+    let ratio = step.next_ratio(a_col.into());
+    let bits = if at_least_one {
+        ramp.bits_at_least_one(ratio, at)
+    } else {
+        ramp.bits(ratio, at)
+    };
+    if let Some(pixel) = (pixel as &mut dyn Any).downcast_mut::<Rgb565>() {
+        *pixel = Rgb565::from(RawU16::new(bits));
+    }
+}
+
 /// [`shade_run_rgb565`]'s loop, with the ramp's search `bits`. (Each four
 /// pixels are an array and their body a function called four times: as a
 /// zipped iterator LLVM did not unroll it, and as a closure did not inline

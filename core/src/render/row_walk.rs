@@ -1,7 +1,7 @@
 //! One row walked left to right: runs of sky and table filled, sphere
 //! pixels handed to the pixel loops.
 
-use super::pixel_loop::{shade_run, shade_run_rgb565, shades_rgb565};
+use super::pixel_loop::{shade_first_rgb565, shade_run, shade_run_rgb565, shades_rgb565};
 use super::{Fast, Renderer};
 use crate::column_a::{AColumns, AForms};
 use crate::conic::Overflow;
@@ -67,6 +67,11 @@ pub(super) struct RowWalk<const N: usize> {
     /// Each sphere's step of its ramp at the last pixel shaded through it,
     /// where the next search starts.
     pub(super) ramp_at: [usize; N],
+    /// Each sphere's step at the first pixel of its row, where the next
+    /// row's first search starts: the last pixel of a row is on the
+    /// other side of the sphere, often dozens of steps away (2,600 steps
+    /// of search a `table` frame, about 18 k instructions on a M0).
+    pub(super) ramp_first: [usize; N],
     /// `A`'s part for each column of the chunk being filled.
     pub(super) a_cols: AColumns,
 }
@@ -83,6 +88,7 @@ impl<const N: usize> RowWalk<N> {
             width,
             ramps: [Ramp565::default(); N],
             ramp_at: [0; N],
+            ramp_first: [0; N],
             a_cols: AColumns::default(),
         }
     }
@@ -337,6 +343,7 @@ impl<const N: usize> RowWalk<N> {
     ) -> bool {
         let Some(Some(SphereRow {
             index,
+            first,
             step: Ok(step),
             ..
         })) = self.spheres.get_mut(slot)
@@ -345,9 +352,26 @@ impl<const N: usize> RowWalk<N> {
         };
         self.a_cols.cover(a_parts, (col, pixels.len()), self.width);
         let a_cols = self.a_cols.get(col, pixels.len());
-        match (self.ramps.get(*index), self.ramp_at.get_mut(*index), a_cols) {
+        let index = *index;
+        match (self.ramps.get(index), self.ramp_at.get_mut(index), a_cols) {
             (Some(ramp), Some(at), Some(a_cols)) => {
                 let at_least_one = self.a_cols.at_least_one(step.q_row());
+                let (mut pixels, mut a_cols) = (pixels, a_cols);
+                // The row's first pixel of the sphere: its search starts
+                // from the last row's first, and leaves its step for the
+                // next row's.
+                if let (true, Some(start), Some((&a_col, a_rest))) = (
+                    col == *first,
+                    self.ramp_first.get_mut(index),
+                    a_cols.split_first(),
+                ) {
+                    // (Taken: an empty run stays empty.)
+                    if let Some((pixel, rest)) = core::mem::take(&mut pixels).split_first_mut() {
+                        shade_first_rgb565(step, ramp, start, (pixel, a_col), at_least_one);
+                        *at = *start;
+                        (pixels, a_cols) = (rest, a_rest);
+                    }
+                }
                 shade_run_rgb565(step, ramp, at, (pixels, a_cols), at_least_one);
                 true
             }
