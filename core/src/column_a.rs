@@ -122,7 +122,9 @@ impl AForms {
 }
 
 /// `Q(v)` in Q15, to the nearest, from the rows' walk at this row (then
-/// stepped to the next row); `None` if it does not fit an `i32`.
+/// stepped to the next row); `None` if it does not fit an `i32`. (Out of
+/// line: inlined into the row walk, it took registers from the rest.)
+#[inline(never)]
 pub(crate) fn row_part(rows: &mut PolyRows) -> Option<i32> {
     narrow(rows.next(0).0).map(to_q15)
 }

@@ -26,7 +26,7 @@ use crate::isqrt::isqrt_u128_top;
 use crate::row_axis::CellForm;
 use crate::scanline::send_row;
 use crate::sphere_row::{PolyRows, SphereForms};
-use crate::table_row::{LinesForm, TableForms};
+use crate::table_row::{LevelRows, LinesForm, TableForms};
 use crate::vec3::V3;
 use crate::wide::{mul_i128_i32, mul_i64_i32, mul_i64_wide, wide_mul_q32};
 use crate::{Scene, SceneError, LINE_PIXELS};
@@ -397,6 +397,7 @@ impl<const N: usize> Fast<N> {
                     half,
                     dir: (d[0], d[2]),
                     w,
+                    level: LevelRows::new(&w, offset, height),
                     lines: (lines(&d[0], eye.0)?, lines(&d[2], eye.1)?),
                     cells: (cells(&d[0], eye.0)?, cells(&d[2], eye.1)?),
                     colours: [

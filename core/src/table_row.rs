@@ -138,6 +138,9 @@ pub(crate) struct TableForms {
     pub dir: (Lin, Lin),
     /// `w = −D_y`: the plane hit is `t = offset/w`.
     pub w: Lin,
+    /// Without roll, the rows the table shows on ([`LevelRows`]); `None`:
+    /// each row's region is found on the row, from its `w`.
+    pub level: Option<LevelRows>,
     /// Per axis, without roll and where the coordinate varies along the
     /// rows, its crossings ([`LinesForm`]).
     pub lines: (Option<LinesForm>, Option<LinesForm>),
@@ -146,6 +149,68 @@ pub(crate) struct TableForms {
     pub cells: (Option<CellForm>, Option<CellForm>),
     /// `[even, odd][shadowed, lit]`.
     pub colours: [[Rgb888; 2]; 2],
+}
+
+/// `⌈|offset|/T_MAX⌉` in Q32 (`T_MAX = 2¹³`), at least one unit: the
+/// table is hit with `0 < t = offset/w ≤ T_MAX` where `sign(offset)·w` is
+/// at least this.
+fn region_floor(offset: i64) -> i64 {
+    ((offset.unsigned_abs() as i64 + 8191) >> 13).max(1)
+}
+
+/// The rows on which a level table (no roll: `w.u = 0`) is hit, each then
+/// on all its columns: `w` does not vary along such a row, so
+/// [`TableRow::update`]'s region test holds on the whole row or on none
+/// of it, and as `w` is linear in `v` it holds on one range of rows, found
+/// once a frame (about 70 instructions a row on a M0 to take `w` and test
+/// it).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct LevelRows {
+    /// The rows `v` in `[low, high]` (none if `low > high`), clamped to
+    /// ±2²⁰ (a frame's rows are within ±4097).
+    low: i32,
+    high: i32,
+}
+
+impl LevelRows {
+    /// For the table's `w` (Q32) and `offset` on a frame `height` rows
+    /// high; `None` if `w` varies along a row, or a row's `w` could reach
+    /// 2⁶² in size (the rows then take `w` one by one, as checked sums).
+    pub fn new(w: &Lin, offset: i64, height: u32) -> Option<Self> {
+        let reach = w.c.unsigned_abs() as u128 + w.v.unsigned_abs() as u128 * (height as u128 + 1);
+        if w.u != 0 || reach >= 1 << 62 {
+            return None;
+        }
+        const FAR: i64 = 1 << 20;
+        let none = Self { low: 1, high: 0 };
+        if offset == 0 {
+            return Some(none);
+        }
+        // sign(offset)·(c + d·v) ≥ floor over the integers v: d·v ≥ gap.
+        let (c, d) = if offset < 0 { (-w.c, -w.v) } else { (w.c, w.v) };
+        let gap = region_floor(offset) - c; // under 2⁶² + 2⁶⁰ in size
+        let (low, high) = match d.signum() {
+            0 if gap <= 0 => (-FAR, FAR),
+            0 => return Some(none),
+            // v ≥ ⌈gap/d⌉ = −⌊−gap/d⌋.
+            1 => (-(gap.checked_neg()?.checked_div_euclid(d)?), FAR),
+            // v ≤ ⌊gap/d⌋ = ⌊−gap/−d⌋.
+            _ => (
+                -FAR,
+                gap.checked_neg()?.checked_div_euclid(d.checked_neg()?)?,
+            ),
+        };
+        let clamp = |v: i64| v.clamp(-FAR, FAR) as i32;
+        Some(Self {
+            low: clamp(low),
+            high: clamp(high),
+        })
+    }
+
+    /// Whether the table is hit on row `v` (`|v|` at most the height + 1).
+    pub fn holds(&self, v: i32) -> bool {
+        self.low <= v && v <= self.high
+    }
 }
 
 /// The table's two axes on a row without roll, each as its columns; the
@@ -208,31 +273,12 @@ impl TableRow {
     /// This row `v`'s region and axes, in place.
     pub fn update(&mut self, table: &TableForms, v: i32) -> Option<()> {
         let width = self.width;
-        let w = (table.w.row_after(v, &mut self.row_w)?, table.w.u);
-        // The plane is hit with 0 < t = offset/w ≤ T_MAX where
-        // sign(offset)·w ≥ |offset|/T_MAX (rounded up).
-        let floor = (table.offset.unsigned_abs() as i64 + 8191) >> 13;
-        let (a, b) = if table.offset < 0 {
-            (w.0.checked_neg()?, w.1.checked_neg()?)
-        } else {
-            w
-        };
-        let u_bound = |threshold: i64| ratio_q32((threshold - a) as i128, b as i128);
-        let (first, end) = if table.offset == 0 {
-            (0, 0)
-        } else if b == 0 {
-            if a >= floor.max(1) {
-                (0, width)
-            } else {
-                (0, 0)
-            }
-        } else {
-            let bound = u_bound(floor.max(1))?;
-            let clip = |col: i64| col.clamp(0, width as i64) as u32;
-            if b > 0 {
-                (clip(first_col_at(bound, width)), width)
-            } else {
-                (0, clip(last_col_at(bound, width) + 1))
+        let (first, end, w) = match &table.level {
+            Some(level) => (0, if level.holds(v) { width } else { 0 }, None),
+            None => {
+                let w = (table.w.row_after(v, &mut self.row_w)?, table.w.u);
+                let (first, end) = Self::region(table, w, width)?;
+                (first, end, Some(w))
             }
         };
         (self.first, self.end) = (first, end);
@@ -241,7 +287,7 @@ impl TableRow {
             return Some(());
         }
         let half = table.half;
-        if w.1 == 0 {
+        if table.w.u == 0 {
             // Without roll (w constant along the row) x(u) is linear: its
             // crossings come from the per-frame lines form, or, where it
             // does not vary along the row, its cell from the cell walk
@@ -276,7 +322,8 @@ impl TableRow {
             }
             return Some(());
         }
-        // With roll, a Möbius function of u.
+        // With roll, a Möbius function of u. (`level` is `None` here.)
+        let w = w?;
         let map = |dir: &Lin, eye: i64| {
             let (d_row, d_u) = dir.row(v)?;
             Some(AxisMap {
@@ -296,6 +343,34 @@ impl TableRow {
         );
         self.mobius = Some((x, z));
         Some(())
+    }
+
+    /// The columns `[first, end)` of a row whose `w` is `(value at u = 0,
+    /// change per unit of u)`: where `0 < t = offset/w ≤ T_MAX`.
+    fn region(table: &TableForms, w: (i64, i64), width: u32) -> Option<(u32, u32)> {
+        let floor = region_floor(table.offset);
+        let (a, b) = if table.offset < 0 {
+            (w.0.checked_neg()?, w.1.checked_neg()?)
+        } else {
+            w
+        };
+        Some(if table.offset == 0 {
+            (0, 0)
+        } else if b == 0 {
+            if a >= floor {
+                (0, width)
+            } else {
+                (0, 0)
+            }
+        } else {
+            let bound = ratio_q32((floor - a) as i128, b as i128)?;
+            let clip = |col: i64| col.clamp(0, width as i64) as u32;
+            if b > 0 {
+                (clip(first_col_at(bound, width)), width)
+            } else {
+                (0, clip(last_col_at(bound, width) + 1))
+            }
+        })
     }
 
     /// Whether the table holds every column of this row: then
@@ -351,5 +426,66 @@ impl TableRow {
             return (None, end);
         }
         (Some(((x.floor as i64 + z.floor as i64) & 1) as usize), end)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{region_floor, LevelRows};
+    use crate::conic::Lin;
+    use crate::xorshift::xorshift64;
+
+    /// The region test a row makes itself ([`super::TableRow::region`]
+    /// for `w.u = 0`), in `i128`: `sign(offset)·w(v) ≥ floor`.
+    fn shows(w: &Lin, offset: i64, v: i32) -> bool {
+        let at = w.c as i128 + w.v as i128 * v as i128;
+        let signed = if offset < 0 { -at } else { at };
+        offset != 0 && signed >= region_floor(offset) as i128
+    }
+
+    #[test]
+    fn level_rows_are_the_rows_the_test_passes() {
+        let mut random = xorshift64(0x9E6C_63D0_676A_9A99);
+        let height = 240;
+        let mut shown = 0;
+        for case in 0..4_000 {
+            // w from a few rows' worth of change per row to none, its
+            // crossing anywhere near the frame; offsets of both signs.
+            let per_v = match case % 4 {
+                0 => 0,
+                _ => ((random() as i64) >> (random() % 40 + 24)) | 1,
+            };
+            let cross = (random() % 800) as i64 - 400;
+            let c = (random() as i64 >> 36) - per_v * cross;
+            let offset = match case % 5 {
+                0 => 0,
+                _ => (random() as i64) >> (random() % 40 + 20),
+            };
+            let w = Lin { c, u: 0, v: per_v };
+            let level = LevelRows::new(&w, offset, height).expect("in range");
+            for v in -(height as i32) - 1..=height as i32 + 1 {
+                assert_eq!(
+                    level.holds(v),
+                    shows(&w, offset, v),
+                    "{w:?} {offset} at {v}"
+                );
+                shown += usize::from(level.holds(v));
+            }
+        }
+        // Both answers are common.
+        assert!(shown > 100_000 && shown < 1_500_000, "{shown}");
+        // With roll, or a w that could leave 2⁶², each row tests itself.
+        let roll = Lin {
+            c: 1 << 32,
+            u: 1,
+            v: 0,
+        };
+        assert!(LevelRows::new(&roll, 1 << 32, height).is_none());
+        let far = Lin {
+            c: 1 << 62,
+            u: 0,
+            v: 0,
+        };
+        assert!(LevelRows::new(&far, 1 << 32, height).is_none());
     }
 }
