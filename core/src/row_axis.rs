@@ -13,13 +13,16 @@
 //!   `(half − eye)·W − N ≥ 0`.
 //!
 //! Each is linear in `v`, so a row down (`v − 2`) is one subtraction each,
-//! and a cell crossed is one more (`E_{Z+1} = E_Z − W`). These are exact
-//! integers (Q64 of the rounded per-frame forms): no division and no
+//! and a cell crossed is one more (`E_{Z+1} = E_Z − W`); and the rows where
+//! the table holds `x` are one range, where both of the last two are at
+//! least 0, found once a frame (a division each). These are exact integers
+//! (Q64 of the rounded per-frame forms): no division a row and no
 //! rounding, where the row's depth `t = offset/w` had taken a reciprocal
 //! and two products (about 300 instructions a row on a M0), and had
 //! rounded `x` twice.
 
 use crate::conic::Lin;
+use crate::div::div_u128_to_u64;
 use crate::wide::{mul_i128_u32, mul_i64_wide};
 
 /// A form in `v` alone, Q64: its value at `v = 0` and its change a row
@@ -38,9 +41,11 @@ pub(crate) struct CellForm {
     n: Form,
     /// `W = s·w`, Q32.
     w: (i64, i64),
-    /// `N + (half + eye)·W` and `(half − eye)·W − N`, Q64.
-    low: Form,
-    high: Form,
+    /// The rows `v` in `[first, last]` where `N + (half + eye)·W` and
+    /// `(half − eye)·W − N` are both at least 0 (the table holds `x`),
+    /// clamped to ±2²⁰: found once a frame, as each is linear in `v`
+    /// (stepping both took some 30 instructions a row on a M0).
+    inside: (i32, i32),
     /// The eye's coordinate, Q32.
     eye: i64,
 }
@@ -53,10 +58,10 @@ pub(crate) struct CellRow {
     cell: i64,
     /// `E` of that cell on this row, and its change a row down.
     e: Form,
-    /// `W`, `N + (half + eye)·W` and `(half − eye)·W − N` on this row.
+    /// `W` on this row.
     w: i64,
-    low: i128,
-    high: i128,
+    /// Whether the table holds `x` on this row ([`CellForm`]'s `inside`).
+    inside: bool,
 }
 
 /// `form` at `v`, or `None` past `i128`: `c − v·down/2`. (This and
@@ -76,6 +81,36 @@ fn at((c, down): Form, v: i32) -> Option<i128> {
 #[inline(never)]
 fn wide(a: i64, b: i64) -> i128 {
     mul_i64_wide(a, b)
+}
+
+/// The rows `v` (within ±2²⁰) where `form` is at least 0, `[first, last]`
+/// (empty if `first > last`): as `form(v) = c − h·v` (`h` half its change
+/// a row down), `v ≤ ⌊c/h⌋` for `h > 0` and `v ≥ −⌊c/|h|⌋` for `h < 0`.
+/// `None` if a quotient does not come.
+fn rows_at_least_zero((c, down): Form) -> Option<(i32, i32)> {
+    const FAR: i64 = 1 << 20;
+    let h = down >> 1;
+    if h == 0 {
+        return Some(if c >= 0 {
+            (-FAR as i32, FAR as i32)
+        } else {
+            (1, 0)
+        });
+    }
+    // ⌊c/|h|⌋, clamped to ±FAR (a quotient past 2⁶⁴ is past it).
+    let magnitude = h.unsigned_abs();
+    let floor = if c >= 0 {
+        div_u128_to_u64(c as u128, magnitude).map_or(FAR, |q| q.min(FAR as u64) as i64)
+    } else {
+        let up = c.unsigned_abs().checked_add(magnitude - 1)?;
+        -div_u128_to_u64(up, magnitude).map_or(FAR, |q| q.min(FAR as u64) as i64)
+    };
+    let floor = floor.clamp(-FAR, FAR) as i32;
+    Some(if h > 0 {
+        (-FAR as i32, floor)
+    } else {
+        (-floor, FAR as i32)
+    })
 }
 
 /// The form `c + v·per_v` (Q64) as a [`Form`].
@@ -113,18 +148,20 @@ impl CellForm {
             scaled(half.checked_add(eye)?),
             scaled(half.checked_sub(eye)?),
         );
+        let low = form(n.0.checked_add(up.0)?, n.1.checked_add(up.1)?)?;
+        let high = form(down.0.checked_sub(n.0)?, down.1.checked_sub(n.1)?)?;
+        let (above, below) = (rows_at_least_zero(low)?, rows_at_least_zero(high)?);
         let cell = Self {
             n: form(n.0, n.1)?,
             w: (w.0, w.1.checked_neg()?.checked_mul(2)?),
-            low: form(n.0.checked_add(up.0)?, n.1.checked_add(up.1)?)?,
-            high: form(down.0.checked_sub(n.0)?, down.1.checked_sub(n.1)?)?,
+            inside: (above.0.max(below.0), above.1.min(below.1)),
             eye,
         };
         // Linear in v: a form under REACH at both ends is under it on every
         // row between.
         let wide_w = (w.0 as i128, cell.w.1 as i128);
         for end in [-(height as i32), height as i32] {
-            for form in [cell.n, cell.low, cell.high] {
+            for form in [cell.n, low, high] {
                 if at(form, end)?.unsigned_abs() >= REACH {
                     return None;
                 }
@@ -150,8 +187,7 @@ impl CellForm {
                 last.v = v;
                 last.e.0 = last.e.0.wrapping_add(last.e.1);
                 last.w = last.w.wrapping_add(self.w.1);
-                last.low = last.low.wrapping_add(self.low.1);
-                last.high = last.high.wrapping_add(self.high.1);
+                last.inside = self.inside_on(v);
                 last
             }
             _ => {
@@ -197,16 +233,20 @@ impl CellForm {
                 self.n.1.checked_sub(wide(offset, self.w.1))?,
             ),
             w,
-            low: at(self.low, v)?,
-            high: at(self.high, v)?,
+            inside: self.inside_on(v),
         })
+    }
+
+    /// Whether the table holds `x` on row `v`.
+    fn inside_on(&self, v: i32) -> bool {
+        self.inside.0 <= v && v <= self.inside.1
     }
 }
 
 impl CellRow {
     /// Whether the table holds the row's coordinate: `|x| ≤ half`.
     pub fn inside(&self) -> bool {
-        self.low >= 0 && self.high >= 0
+        self.inside
     }
 
     /// `⌊x⌋ & 1` where [`inside`](Self::inside).
@@ -217,9 +257,33 @@ impl CellRow {
 
 #[cfg(test)]
 mod tests {
-    use super::{times_minus_two, CellForm};
+    use super::{rows_at_least_zero, times_minus_two, CellForm};
     use crate::conic::Lin;
     use crate::xorshift::xorshift64;
+
+    #[test]
+    fn rows_at_least_zero_are_the_rows_where_the_form_is() {
+        let mut random = xorshift64(0x0DDB_A11C_AFE5_F00D);
+        for case in 0..3_000 {
+            // Slopes of all sizes and both signs (and none), crossings
+            // near the rows tested and far from them; exact multiples too.
+            let per_v = match case % 7 {
+                0 => 0,
+                _ => ((random() as i64) >> (random() % 63)) as i128,
+            };
+            let cross = (random() % 1_000) as i128 - 500;
+            let c = match case % 3 {
+                0 => -per_v * cross,
+                _ => -per_v * cross + ((random() as i64) >> (random() % 63)) as i128,
+            };
+            let form = (c, -2 * per_v);
+            let (first, last) = rows_at_least_zero(form).expect("fits");
+            for v in -600..=600 {
+                let at_least_zero = c + per_v * v as i128 >= 0;
+                assert_eq!(first <= v && v <= last, at_least_zero, "{form:?} at {v}");
+            }
+        }
+    }
 
     #[test]
     fn times_minus_two_is_the_checked_product() {
