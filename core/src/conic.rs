@@ -430,7 +430,8 @@ impl SpanRows {
 /// root in this file). A 64-bit digit-by-digit root costs some 900
 /// instructions on a Cortex-M0; this about 100. With the root, the parts
 /// [`RowSpan::inv`] takes `1/ρ` from: `r1`, `1/(2·r0)` and the exponent.
-fn root_q64(x: u128) -> Option<(i64, (u32, u32, i32))> {
+#[inline(always)]
+pub(crate) fn root_q64(x: u128) -> Option<(i64, (u32, u32, i32))> {
     // An even t with 2^(t−2) ≤ x < 2^t: m = x·2^(62−t) is in [2⁶⁰, 2⁶²).
     // By 64-bit halves: a `u128` shift by a variable is a long library
     // routine on a M0, and ρ² on a frame is in [2⁶⁴, 2⁹⁶) (ρ from 1 to

@@ -1,4 +1,4 @@
-//! Integer square roots, digit by digit.
+//! Integer square roots, digit by digit (and, at run time, from a table).
 //!
 //! The cores fixray runs on (Cortex-M0, RV32IMC) have no divide instruction,
 //! so Newton's method, which divides every step, costs a library call per
@@ -11,6 +11,8 @@
 //! - [`isqrt_u32`] and [`isqrt_u64`] return `r` with `r² ≤ n < (r+1)²`.
 //! - [`isqrt_u128_top`] returns `r` and `ulp` with
 //!   `r ≤ √n < r + ulp` and `ulp ≤ r / 2³⁰` (for `n ≥ 2⁶⁴`; exact below).
+
+use crate::wide::mul_u32_wide;
 
 /// The digit-by-digit loop for one unsigned width (Hacker's Delight,
 /// fig. 11-4): one result bit per iteration, from the highest power of four
@@ -92,6 +94,41 @@ pub const fn isqrt_u128_top(n: u128) -> (u64, u64) {
     (root << half, 1 << half)
 }
 
+/// [`isqrt_u128_top`] at run time, the same `(r, ulp)`: the root of the
+/// same top bits from a table and a Newton step
+/// ([`root_q64`](crate::conic::root_q64), within about 10⁻⁹ relative: a
+/// few units), made exact by a square or two each way. On a M0 some 300
+/// instructions where the digit-by-digit root of 64 bits takes 2,000 (it
+/// stays the `const` one, for tables made at compile time).
+pub(crate) fn isqrt_u128_top_fast(n: u128) -> (u64, u64) {
+    let (top, half) = if n <= u64::MAX as u128 {
+        (n as u64, 0)
+    } else {
+        let bits = 128 - n.leading_zeros();
+        let shift = (bits - 62) & !1;
+        ((n >> shift) as u64, shift / 2)
+    };
+    (isqrt_u64_fast(top) << half, 1 << half)
+}
+
+/// [`isqrt_u64`] at run time (see [`isqrt_u128_top_fast`]).
+fn isqrt_u64_fast(n: u64) -> u64 {
+    // √n for n in Q64 is the root in Q32, so the same integer; under 2³²
+    // within a few units (and never negative).
+    let estimate = crate::conic::root_q64(n as u128).map_or(0, |(root, _)| root);
+    let mut root = (estimate.clamp(0, u32::MAX as i64)) as u32;
+    // r² as a 64-bit product (r < 2³²); the root is at most 2³² − 1, as
+    // 2⁶⁴ is above every n.
+    let square = |r: u32| mul_u32_wide(r, r);
+    while root > 0 && square(root) > n {
+        root -= 1;
+    }
+    while root < u32::MAX && square(root + 1) <= n {
+        root += 1;
+    }
+    root as u64
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -100,6 +137,41 @@ mod tests {
     fn holds_u64(n: u64, root: u32) -> bool {
         let (n, r) = (n as u128, root as u128);
         r * r <= n && n < (r + 1) * (r + 1)
+    }
+
+    #[test]
+    fn the_run_time_root_is_the_const_one() {
+        let mut random = crate::xorshift::xorshift64(0x6A09_E667_F3BC_C908);
+        let check = |n: u128| assert_eq!(isqrt_u128_top_fast(n), isqrt_u128_top(n), "n = {n}");
+        for _ in 0..200_000 {
+            let wide = ((random() as u128) << 64) | random() as u128;
+            check(wide >> (random() % 128));
+        }
+        // Squares and their neighbours at every size (where a root off by
+        // one shows), and the ends.
+        for bits in 0..64u32 {
+            for r in [
+                1u64 << bits,
+                (1u64 << bits) + 1,
+                (1u64 << bits).saturating_sub(1),
+            ] {
+                let square = r as u128 * r as u128;
+                for n in [square.saturating_sub(1), square, square + 1] {
+                    check(n);
+                }
+            }
+        }
+        for n in [
+            0,
+            1,
+            2,
+            3,
+            u64::MAX as u128,
+            u64::MAX as u128 + 1,
+            u128::MAX,
+        ] {
+            check(n);
+        }
     }
 
     #[test]

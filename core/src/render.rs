@@ -22,7 +22,7 @@ use crate::color::{QuickShade, Scaled255};
 use crate::column_a::{a_form, directions, AForms};
 use crate::conic::{Conic, Lin, Spans};
 use crate::exact::ExactRenderer;
-use crate::isqrt::isqrt_u128_top;
+use crate::isqrt::isqrt_u128_top_fast;
 use crate::row_axis::CellForm;
 use crate::scanline::send_row;
 use crate::sphere_row::{PolyRows, SphereForms};
@@ -290,7 +290,7 @@ impl<const N: usize> Fast<N> {
             let mut disc = Conic::square(&b)?;
             disc.sub_assign(&a.scale(bits(sphere.c))?)?;
             let spans = disc.spans()?;
-            let (sigma, _) = isqrt_u128_top(spans.scale as u128);
+            let (sigma, _) = isqrt_u128_top_fast(spans.scale as u128);
             // g = G/r, G = A·(oc·L) − B·(D·L).
             let mut g = a.scale(bits(sphere.oc.dot(light)))?;
             g.sub_assign(&Conic::product(&b, &d_l)?)?;
