@@ -163,12 +163,13 @@ impl<const N: usize> RowWalk<N> {
             };
             rest = tail;
             if plain {
-                let table = background.and_then(|(parity, lit): (usize, usize)| {
-                    paint.table.get(parity).and_then(|pair| pair.get(lit))
-                });
                 // The sky's colour made where it shows (`plain`: the same
                 // at any column), not once a row: most rows show none.
-                let run = table.copied().unwrap_or_else(|| colour(self.sky, col, row));
+                // (Parity and lit-ness are 0 or 1: masked, no bounds test.)
+                let run = match background {
+                    Some((parity, lit)) => paint.table[parity & 1][lit & 1],
+                    None => colour(self.sky, col, row),
+                };
                 fill_run(pixels, run);
             } else {
                 let rgb = self.background_rgb(background);
