@@ -187,9 +187,10 @@ pub(crate) fn wide_mul_q32(a: I32F32, b: I32F32) -> I64F64 {
 /// `⌊x·k/2³²⌋`, or `None` if `x·k` itself does not fit an `i128`: what
 /// `x.checked_mul(k as i128)? >> 32` gives. Where the magnitudes' bit
 /// lengths add up to at most 127 the product fits, and it is assembled
-/// from five [`mul_u32_wide`] products and two `MULS` (the pieces at 2⁹⁶
-/// need only their low words, those past 2¹²⁸ none); otherwise Rust's
-/// checked product decides.
+/// from two to five [`mul_u32_wide`] products and up to two `MULS` (the
+/// pieces at 2⁹⁶ need only their low words, those past 2¹²⁸ none; those
+/// of a zero high half of `|x|` or high word of `|k|` are left out);
+/// otherwise Rust's checked product decides.
 #[inline(never)]
 pub(crate) fn mul_i128_i64_q32(x: i128, k: i64) -> Option<i128> {
     // A zero part (the forms of a frame without roll have several) costs
@@ -204,13 +205,24 @@ pub(crate) fn mul_i128_i64_q32(x: i128, k: i64) -> Option<i128> {
     let limb = |i: u32| (magnitude_x >> (32 * i)) as u32;
     let (k_lo, k_hi) = (magnitude_k as u32, (magnitude_k >> 32) as u32);
     let at = |value: u64, words: u32| (value as u128) << (32 * words);
-    let product = at(mul_u32_wide(limb(0), k_lo), 0)
-        .wrapping_add(at(mul_u32_wide(limb(1), k_lo), 1))
-        .wrapping_add(at(mul_u32_wide(limb(0), k_hi), 1))
-        .wrapping_add(at(mul_u32_wide(limb(2), k_lo), 2))
-        .wrapping_add(at(mul_u32_wide(limb(1), k_hi), 2))
-        .wrapping_add(at(limb(3).wrapping_mul(k_lo) as u64, 3))
-        .wrapping_add(at(limb(2).wrapping_mul(k_hi) as u64, 3));
+    // The pieces of a zero high half of |x| or high word of |k| are left
+    // out (most of a frame's parts are under 1, 2⁶⁴ in Q64).
+    let x_high = (magnitude_x >> 64) != 0;
+    let mut product =
+        at(mul_u32_wide(limb(0), k_lo), 0).wrapping_add(at(mul_u32_wide(limb(1), k_lo), 1));
+    if x_high {
+        product = product
+            .wrapping_add(at(mul_u32_wide(limb(2), k_lo), 2))
+            .wrapping_add(at(limb(3).wrapping_mul(k_lo) as u64, 3));
+    }
+    if k_hi != 0 {
+        product = product
+            .wrapping_add(at(mul_u32_wide(limb(0), k_hi), 1))
+            .wrapping_add(at(mul_u32_wide(limb(1), k_hi), 2));
+        if x_high {
+            product = product.wrapping_add(at(limb(2).wrapping_mul(k_hi) as u64, 3));
+        }
+    }
     // The product is under 2¹²⁷; ⌊−p/2³²⌋ = −⌈p/2³²⌉.
     Some(if (x < 0) != (k < 0) {
         -(((product + 0xFFFF_FFFF) >> 32) as i128)
