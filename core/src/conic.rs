@@ -17,7 +17,7 @@ use crate::div::div_u128_to_u64;
 use crate::lut::{mul_hi, recip, rim};
 use crate::wide::{
     bit_length_u128, bit_length_u64, mul_i128_i32, mul_i128_i64_q32, mul_i128_u32, mul_i64_i32,
-    mul_i64_wide, mul_q32, mul_u32_wide, shl_u64, shr_u64,
+    mul_i64_wide, mul_i64_wide_short, mul_q32, mul_u32_wide, shl_u64, shr_u64,
 };
 
 /// A linear form `c + u·du + v·dv` over the pixel grid, Q32.
@@ -89,7 +89,7 @@ impl Conic {
     // own 96-byte temporaries on the stack.
     #[inline(never)]
     pub fn product(a: &Lin, b: &Lin) -> Option<Self> {
-        let m = mul_i64_wide;
+        let m = mul_i64_wide_short;
         Some(Self {
             uu: m(a.u, b.u),
             uv: m(a.u, b.v).checked_add(m(a.v, b.u))?,
@@ -106,7 +106,7 @@ impl Conic {
     // (Out of line, as `product`.)
     #[inline(never)]
     pub fn square(a: &Lin) -> Option<Self> {
-        let m = |x: i64, y: i64| if x == 0 { 0 } else { mul_i64_wide(x, y) };
+        let m = |x: i64, y: i64| if x == 0 { 0 } else { mul_i64_wide_short(x, y) };
         let twice = |x: i128| x.checked_add(x);
         Some(Self {
             uu: m(a.u, a.u),

@@ -171,6 +171,33 @@ pub(crate) fn mul_i64_wide(a: i64, b: i64) -> i128 {
     }
 }
 
+/// [`mul_i64_wide`] from one to four products, as the magnitudes' high
+/// words are zero or not (most of a frame's forms' parts are under 1 in
+/// Q32): out of line, for the per-frame forms.
+#[inline(never)]
+pub(crate) fn mul_i64_wide_short(a: i64, b: i64) -> i128 {
+    let negative = (a < 0) != (b < 0);
+    let (a, b) = (a.unsigned_abs(), b.unsigned_abs());
+    let (a_hi, a_lo) = ((a >> 32) as u32, a as u32);
+    let (b_hi, b_lo) = ((b >> 32) as u32, b as u32);
+    // |a·b| ≤ 2¹²⁶: no sum can overflow.
+    let mut magnitude = mul_u32_wide(a_lo, b_lo) as u128;
+    if a_hi != 0 {
+        magnitude += (mul_u32_wide(a_hi, b_lo) as u128) << 32;
+        if b_hi != 0 {
+            magnitude += (mul_u32_wide(a_hi, b_hi) as u128) << 64;
+        }
+    }
+    if b_hi != 0 {
+        magnitude += (mul_u32_wide(a_lo, b_hi) as u128) << 32;
+    }
+    if negative {
+        -(magnitude as i128)
+    } else {
+        magnitude as i128
+    }
+}
+
 /// `a·b` with every bit kept, Q64: `fixed`'s `I32F32::wide_mul`, the same
 /// bits. Where the core has no long multiply (`fixray_mul32`) from
 /// [`mul_i64_wide`]: on a M0 some 60 instructions less than the four
@@ -367,8 +394,8 @@ mod tests {
     use super::{
         bit_length_u128, bit_length_u32, bit_length_u64, mul_i128_i32, mul_i128_i32_wrapping,
         mul_i128_i64_q32, mul_i128_u32, mul_i32_pieces, mul_i32_wide, mul_i64_i32, mul_i64_wide,
-        mul_q32, mul_q32_u32, mul_u32_pieces, mul_u32_wide, mul_wrapping, shl_u64, shr_u64, I32F32,
-        I64F64,
+        mul_i64_wide_short, mul_q32, mul_q32_u32, mul_u32_pieces, mul_u32_wide, mul_wrapping,
+        shl_u64, shr_u64, I32F32, I64F64,
     };
     use crate::xorshift::xorshift64;
 
@@ -587,6 +614,7 @@ mod tests {
             let a = (random() as i64) >> (random() % 64);
             let b = (random() as i64) >> (random() % 64);
             assert_eq!(mul_i64_wide(a, b), a as i128 * b as i128, "{a} · {b}");
+            assert_eq!(mul_i64_wide_short(a, b), a as i128 * b as i128, "{a} · {b}");
             // So `wide_mul_q32`'s M0 route is `fixed`'s `wide_mul`, bit
             // for bit.
             let (a, b) = (I32F32::from_bits(a), I32F32::from_bits(b));
@@ -598,6 +626,7 @@ mod tests {
         for a in [0, 1, -1, i64::MAX, i64::MIN] {
             for b in [0, 1, -1, i64::MAX, i64::MIN] {
                 assert_eq!(mul_i64_wide(a, b), a as i128 * b as i128, "{a} · {b}");
+                assert_eq!(mul_i64_wide_short(a, b), a as i128 * b as i128, "{a} · {b}");
             }
         }
     }
