@@ -259,13 +259,20 @@ pub(crate) fn mul_i128_i64_q32(x: i128, k: i64) -> Option<i128> {
 }
 
 /// `x·k` word by word: the low 128 bits and the carry out of them (under
-/// 2³²), from four [`mul_u32_wide`] products (each step's sum is under
-/// 2⁶⁴). The products below share it.
+/// 2³²), from up to four [`mul_u32_wide`] products, none for a zero word
+/// (each step's sum is under 2⁶⁴). The products below share it.
 #[inline(always)]
 fn mul_u128_u32(x: u128, k: u32) -> (u128, u64) {
     let (mut product, mut carry) = (0u128, 0u64);
     for i in 0..4 {
-        let step = mul_u32_wide((x >> (32 * i)) as u32, k) + carry;
+        let limb = (x >> (32 * i)) as u32;
+        // A zero top word (most of a frame's forms are under 2⁹⁶) adds
+        // only the carry.
+        let step = if limb == 0 {
+            carry
+        } else {
+            mul_u32_wide(limb, k) + carry
+        };
         product |= ((step as u32) as u128) << (32 * i);
         carry = step >> 32;
     }
@@ -289,9 +296,9 @@ fn signed_product((product, carry): (u128, u64), negative: bool) -> Option<i128>
 }
 
 /// `x·k`, or `None` if it does not fit an `i128` (what `x.checked_mul(k
-/// as i128)` gives): four [`mul_u32_wide`] products of the magnitude's
-/// words, where Rust's checked `i128` product is a chain of library calls
-/// on a Cortex-M0.
+/// as i128)` gives): up to four [`mul_u32_wide`] products of the
+/// magnitude's words, where Rust's checked `i128` product is a chain of
+/// library calls on a Cortex-M0.
 pub(crate) fn mul_i128_u32(x: i128, k: u32) -> Option<i128> {
     signed_product(mul_u128_u32(x.unsigned_abs(), k), x < 0)
 }
