@@ -214,7 +214,10 @@ impl AColumns {
         let u0 = (2 * start as i32).wrapping_add(1 - width as i32);
         let (mut value, mut du, duu) = PolyRows::new(&forms.cols, (u0, 0)).along_row();
         let (mut least, mut most) = (i32::MAX, i32::MIN);
-        for slot in self.values.iter_mut().take(len as usize) {
+        let Some(slots) = self.values.get_mut(..len as usize) else {
+            return;
+        };
+        for slot in slots {
             let Some(at) = q57_to_q15(value) else {
                 return;
             };
