@@ -86,8 +86,8 @@ impl LinesForm {
     }
 
     /// Row `v`'s values (`|v| <` the frame's height): from `last`, the row
-    /// above (`v + 2`), by one addition each (of `down`), else by products. (The
-    /// same integers either way: the form is exact in `v` once its
+    /// above (`v + 2`), by one addition each (of `down`), else by products.
+    /// (The same integers either way: the form is exact in `v` once its
     /// coefficients are rounded, and every value is under 2⁶⁰, as
     /// [`LinesForm::new`] checked.)
     fn at(&self, v: i32, last: Option<LinesRow>) -> LinesRow {
@@ -162,8 +162,8 @@ fn region_floor(offset: i64) -> i64 {
 /// on all its columns: `w` does not vary along such a row, so
 /// [`TableRow::update`]'s region test holds on the whole row or on none
 /// of it, and as `w` is linear in `v` it holds on one range of rows, found
-/// once a frame (about 70 instructions a row on a M0 to take `w` and test
-/// it).
+/// once a frame (`TableRow::update` took some 95 instructions a row fewer
+/// on a M0).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct LevelRows {
     /// The rows `v` in `[low, high]` (none if `low > high`), clamped to

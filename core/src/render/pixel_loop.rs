@@ -51,10 +51,10 @@ pub(super) fn shade_run_rgb565<C: 'static>(
 
 /// [`shade_run_rgb565`] for one pixel, a row's first of a sphere (`*at`
 /// the step its search starts from, and then the step found). Apart, so
-/// that the step found there is known (a pixel loop that left it in a
-/// second place, or that took the first pixel apart itself, made its other
-/// pixels dearer); out of line, so that the row walk's registers are not
-/// taken.
+/// that the step found there is known (a pixel loop that took its first
+/// pixel apart itself made its other pixels dearer: 10.5 k instructions a
+/// frame more on a M0); out of line, so that the row walk's registers are
+/// not taken.
 #[inline(never)]
 pub(super) fn shade_first_rgb565<C: 'static>(
     step: &mut SphereStep,

@@ -69,8 +69,9 @@ pub(super) struct RowWalk<const N: usize> {
     pub(super) ramp_at: [usize; N],
     /// Each sphere's step at the first pixel of its row, where the next
     /// row's first search starts: the last pixel of a row is on the
-    /// other side of the sphere, often dozens of steps away (2,600 steps
-    /// of search a `table` frame, about 18 k instructions on a M0).
+    /// other side of the sphere, often dozens of steps away (from there,
+    /// 2,625 steps of search at the run starts of a `table` frame; from
+    /// here, 6.5 k instructions fewer in all on a M0).
     pub(super) ramp_first: [usize; N],
     /// `A`'s part for each column of the chunk being filled.
     pub(super) a_cols: AColumns,
