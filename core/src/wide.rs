@@ -107,10 +107,36 @@ pub(crate) fn mul_i32_pieces(a: i32, b: i32) -> i64 {
 pub(crate) fn mul_q32_u32(a: i64, b: u32) -> Option<i64> {
     let hi = (a >> 32) as i32;
     let low = (mul_u32_wide(a as u32, b) >> 32) as i64;
-    // |hi| ≤ 2³¹ and b < 2³²: the magnitude is under 2⁶³.
-    let high = mul_u32_wide(hi.unsigned_abs(), b) as i64;
+    // |hi| ≤ 2³¹ and b < 2³²: the magnitude is under 2⁶³. (A `hi` under
+    // 2¹⁶ in size, the usual one (a pixel coordinate's offset, a radius in
+    // them), takes two 16-bit products where the core has no long
+    // multiply.)
+    let high = mul_small_u32(hi.unsigned_abs(), b) as i64;
     let high = if hi < 0 { high.wrapping_neg() } else { high };
     high.checked_add(low)
+}
+
+/// [`mul_u32_wide`] for an `a` that is usually under 2¹⁶: where the core
+/// has no long multiply, [`mul_small_pieces`].
+#[inline(always)]
+fn mul_small_u32(a: u32, b: u32) -> u64 {
+    #[cfg(fixray_mul32)]
+    return mul_small_pieces(a, b);
+    #[cfg(not(fixray_mul32))]
+    return mul_u32_wide(a, b);
+}
+
+/// `a·b`, exactly: for an `a` under 2¹⁶ `a·b_hi·2¹⁶ + a·b_lo` (two 32-bit
+/// products), else [`mul_u32_pieces`]' four.
+// (Compiled where used, and for its test on the host.)
+#[cfg(any(fixray_mul32, test))]
+#[inline(always)]
+fn mul_small_pieces(a: u32, b: u32) -> u64 {
+    if a >> 16 == 0 {
+        // Each product under 2³² (a, and each half of b, under 2¹⁶).
+        return (((a * (b >> 16)) as u64) << 16) + (a * (b & 0xFFFF)) as u64;
+    }
+    mul_u32_pieces(a, b)
 }
 
 /// `x·k`, or `None` if it does not fit an `i64`: a Q32 value times a
@@ -401,8 +427,8 @@ mod tests {
     use super::{
         bit_length_u128, bit_length_u32, bit_length_u64, mul_i128_i32, mul_i128_i32_wrapping,
         mul_i128_i64_q32, mul_i128_u32, mul_i32_pieces, mul_i32_wide, mul_i64_i32, mul_i64_wide,
-        mul_i64_wide_short, mul_q32, mul_q32_u32, mul_u32_pieces, mul_u32_wide, mul_wrapping,
-        shl_u64, shr_u64, I32F32, I64F64,
+        mul_i64_wide_short, mul_q32, mul_q32_u32, mul_small_pieces, mul_u32_pieces, mul_u32_wide,
+        mul_wrapping, shl_u64, shr_u64, I32F32, I64F64,
     };
     use crate::xorshift::xorshift64;
 
@@ -421,6 +447,23 @@ mod tests {
         for _ in 0..100_000 {
             let (a, b) = (random() as u32, random() as u32);
             assert_eq!(mul_u32_pieces(a, b), a as u64 * b as u64, "{a} · {b}");
+        }
+    }
+
+    #[test]
+    fn mul_small_pieces_is_the_product() {
+        // Both of its routes: an `a` under 2¹⁶ and one over, at the edges
+        // and at random.
+        let edges = [0, 1, 0xFFFF, 0x1_0000, 0x8000_0000, u32::MAX - 1, u32::MAX];
+        for a in edges {
+            for b in edges {
+                assert_eq!(mul_small_pieces(a, b), a as u64 * b as u64, "{a} · {b}");
+            }
+        }
+        let mut random = xorshift64(0x3C6E_F372_FE94_F82B);
+        for _ in 0..100_000 {
+            let (a, b) = ((random() as u32) >> (random() % 32), random() as u32);
+            assert_eq!(mul_small_pieces(a, b), a as u64 * b as u64, "{a} · {b}");
         }
     }
 
