@@ -117,7 +117,7 @@ pub(crate) fn mul_q32_u32(a: i64, b: u32) -> Option<i64> {
 }
 
 /// [`mul_u32_wide`] for an `a` that is usually under 2¹⁶: where the core
-/// has no long multiply, [`mul_small_pieces`].
+/// has no long multiply, `mul_small_pieces`.
 #[inline(always)]
 fn mul_small_u32(a: u32, b: u32) -> u64 {
     #[cfg(fixray_mul32)]
