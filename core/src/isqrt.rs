@@ -98,8 +98,11 @@ pub const fn isqrt_u128_top(n: u128) -> (u64, u64) {
 /// same top bits from a table and a Newton step
 /// ([`root_q64`](crate::conic::root_q64), within about 10⁻⁹ relative: a
 /// few units), made exact by a square or two each way. On a M0 some 300
-/// instructions where the digit-by-digit root of 64 bits takes 2,000 (it
-/// stays the `const` one, for tables made at compile time).
+/// instructions where the digit-by-digit root of 64 bits takes 2,000. The
+/// fast renderer's per-frame roots take it (its tables are in that
+/// renderer's flash anyway); the exact renderer's keep the digit-by-digit
+/// one, which the tables would cost some 6 KB of flash, and tables made
+/// at compile time the `const` one.
 pub(crate) fn isqrt_u128_top_fast(n: u128) -> (u64, u64) {
     let (top, half) = if n <= u64::MAX as u128 {
         (n as u64, 0)

@@ -150,7 +150,7 @@ impl Wide3 {
         if len_sq <= 0 {
             return None;
         }
-        let (len_bits, _) = crate::isqrt::isqrt_u128_top_fast(len_sq as u128);
+        let (len_bits, _) = crate::isqrt::isqrt_u128_top(len_sq as u128);
         let len = I32F32::from_bits(i64::try_from(len_bits).ok()?);
         if len == 0 {
             return None;
