@@ -433,36 +433,22 @@ mod tests {
     use crate::xorshift::xorshift64;
 
     #[test]
-    fn mul_u32_pieces_is_the_product() {
-        // (The M0's path, tested here on the host, where `mul_u32_wide`
-        // is the hardware product.)
+    fn mul_u32_pieces_and_mul_small_pieces_are_the_product() {
+        // (The M0's paths, tested here on the host, where `mul_u32_wide`
+        // is the hardware product; `mul_small_pieces` on both of its
+        // routes, an `a` under 2¹⁶ and one over.)
         let edges = [0, 1, 0xFFFF, 0x1_0000, 0x8000_0000, u32::MAX - 1, u32::MAX];
         for a in edges {
             for b in edges {
                 assert_eq!(mul_u32_pieces(a, b), a as u64 * b as u64, "{a} · {b}");
+                assert_eq!(mul_small_pieces(a, b), a as u64 * b as u64, "{a} · {b}");
                 assert_eq!(mul_u32_wide(a, b), a as u64 * b as u64, "{a} · {b}");
             }
         }
         let mut random = xorshift64(0x9E37_79B9_7F4A_7C15);
         for _ in 0..100_000 {
-            let (a, b) = (random() as u32, random() as u32);
-            assert_eq!(mul_u32_pieces(a, b), a as u64 * b as u64, "{a} · {b}");
-        }
-    }
-
-    #[test]
-    fn mul_small_pieces_is_the_product() {
-        // Both of its routes: an `a` under 2¹⁶ and one over, at the edges
-        // and at random.
-        let edges = [0, 1, 0xFFFF, 0x1_0000, 0x8000_0000, u32::MAX - 1, u32::MAX];
-        for a in edges {
-            for b in edges {
-                assert_eq!(mul_small_pieces(a, b), a as u64 * b as u64, "{a} · {b}");
-            }
-        }
-        let mut random = xorshift64(0x3C6E_F372_FE94_F82B);
-        for _ in 0..100_000 {
             let (a, b) = ((random() as u32) >> (random() % 32), random() as u32);
+            assert_eq!(mul_u32_pieces(a, b), a as u64 * b as u64, "{a} · {b}");
             assert_eq!(mul_small_pieces(a, b), a as u64 * b as u64, "{a} · {b}");
         }
     }
