@@ -65,7 +65,7 @@ use crate::conic::{Conic, Lin, Overflow, RowSpan};
 use crate::lut::{mul_hi, rim, rim_circle, signed_circle, RIM_LIMIT_Q30, SIGNED_BIAS_Q30};
 use crate::ramp::key;
 use crate::wide::{
-    mul_i128_i32_wrapping, mul_i32_wide, mul_i64_i32, mul_q32, mul_q32_u32, mul_wrapping,
+    mul_i128_i32_wrapping, mul_i32_wide, mul_q32, mul_q32_u32, mul_small_u32, mul_wrapping,
 };
 
 /// The per-frame forms of one sphere that the row set-up needs.
@@ -560,9 +560,11 @@ impl SphereStep {
         if self.d_xi < 0 || pixels == 0 {
             return (pixels == 0).then_some((0, 0));
         }
-        let last =
-            (self.xi() as i64).checked_add(mul_i64_i32(self.d_xi as i64, pixels as i32 - 1)?)?;
-        let last = i32::try_from(last).ok()?;
+        // d_xi ≥ 0 and under 2³¹, pixels − 1 under 2³² (a row's, under
+        // 2¹², takes two 16-bit pieces on a M0): the product is under 2⁶³
+        // − 2³³, so neither it nor the sum wraps an i64.
+        let steps = mul_small_u32(pixels - 1, self.d_xi as u32) as i64;
+        let last = i32::try_from(self.xi() as i64 + steps).ok()?;
         let limit = XI_ONE as i32;
         let (mut lo, mut xi) = (0, self.xi());
         while lo < pixels && xi < -limit {

@@ -119,7 +119,7 @@ pub(crate) fn mul_q32_u32(a: i64, b: u32) -> Option<i64> {
 /// [`mul_u32_wide`] for an `a` that is usually under 2¹⁶: where the core
 /// has no long multiply, `mul_small_pieces`.
 #[inline(always)]
-fn mul_small_u32(a: u32, b: u32) -> u64 {
+pub(crate) fn mul_small_u32(a: u32, b: u32) -> u64 {
     #[cfg(fixray_mul32)]
     return mul_small_pieces(a, b);
     #[cfg(not(fixray_mul32))]
