@@ -86,8 +86,9 @@ fn wide(a: i64, b: i64) -> i128 {
 /// The rows `v` (within ±2²⁰) where `form` is at least 0, `[first, last]`
 /// (empty if `first > last`): as `form(v) = c − h·v` (`h` half its change
 /// a row down), `v ≤ ⌊c/h⌋` for `h > 0` and `v ≥ −⌊c/|h|⌋` for `h < 0`.
-/// `None` if a quotient does not come.
-fn rows_at_least_zero((c, down): Form) -> Option<(i32, i32)> {
+/// `None` if a quotient does not come. (Also the level table's rows:
+/// [`LevelRows`](crate::table_row::LevelRows).)
+pub(crate) fn rows_at_least_zero((c, down): Form) -> Option<(i32, i32)> {
     const FAR: i64 = 1 << 20;
     let h = down >> 1;
     if h == 0 {

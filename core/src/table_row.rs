@@ -12,7 +12,7 @@
 use crate::checker::{Axis, AxisMap};
 use crate::conic::{first_col_at, last_col_at, ratio_q32, Lin};
 use crate::lines::AxisRun;
-use crate::row_axis::{CellForm, CellRow};
+use crate::row_axis::{rows_at_least_zero, CellForm, CellRow};
 use crate::wide::{mul_i64_i32, mul_q32};
 use embedded_graphics_core::pixelcolor::Rgb888;
 
@@ -181,30 +181,15 @@ impl LevelRows {
         if w.u != 0 || reach >= 1 << 62 {
             return None;
         }
-        const FAR: i64 = 1 << 20;
-        let none = Self { low: 1, high: 0 };
         if offset == 0 {
-            return Some(none);
+            return Some(Self { low: 1, high: 0 });
         }
-        // sign(offset)·(c + d·v) ≥ floor over the integers v: d·v ≥ gap.
-        let (c, d) = if offset < 0 { (-w.c, -w.v) } else { (w.c, w.v) };
-        let gap = region_floor(offset) - c; // under 2⁶² + 2⁶⁰ in size
-        let (low, high) = match d.signum() {
-            0 if gap <= 0 => (-FAR, FAR),
-            0 => return Some(none),
-            // v ≥ ⌈gap/d⌉ = −⌊−gap/d⌋.
-            1 => (-(gap.checked_neg()?.checked_div_euclid(d)?), FAR),
-            // v ≤ ⌊gap/d⌋ = ⌊−gap/−d⌋.
-            _ => (
-                -FAR,
-                gap.checked_neg()?.checked_div_euclid(d.checked_neg()?)?,
-            ),
-        };
-        let clamp = |v: i64| v.clamp(-FAR, FAR) as i32;
-        Some(Self {
-            low: clamp(low),
-            high: clamp(high),
-        })
+        // sign(offset)·(c + d·v) − floor ≥ 0: a form in v, whose change a
+        // row down (v − 2) is −2·sign(offset)·d.
+        let (c, d) = (w.c as i128, w.v as i128);
+        let (c, d) = if offset < 0 { (-c, -d) } else { (c, d) };
+        let (low, high) = rows_at_least_zero((c - region_floor(offset) as i128, -2 * d))?;
+        Some(Self { low, high })
     }
 
     /// Whether the table is hit on row `v` (`|v|` at most the height + 1).
