@@ -83,15 +83,20 @@ pub const fn isqrt_u64(n: u64) -> u32 {
 /// assert_eq!(isqrt_u128_top(99), (9, 1));
 /// ```
 pub const fn isqrt_u128_top(n: u128) -> (u64, u64) {
+    let (top, half) = top_bits(n);
+    ((isqrt_u64(top) as u64) << half, 1 << half)
+}
+
+/// The bits of `n` that [`isqrt_u128_top`] roots, and half the even shift
+/// that took them: all of `n` below 2⁶⁴ (no shift), else its top 62 or 63.
+const fn top_bits(n: u128) -> (u64, u32) {
     if n <= u64::MAX as u128 {
-        return (isqrt_u64(n as u64) as u64, 1);
+        return (n as u64, 0);
     }
     let bits = 128 - n.leading_zeros();
     // The even shift that keeps 62 or 63 bits.
     let shift = (bits - 62) & !1;
-    let root = isqrt_u64((n >> shift) as u64) as u64;
-    let half = shift / 2;
-    (root << half, 1 << half)
+    ((n >> shift) as u64, shift / 2)
 }
 
 /// [`isqrt_u128_top`] at run time, the same `(r, ulp)`: the root of the
@@ -104,13 +109,7 @@ pub const fn isqrt_u128_top(n: u128) -> (u64, u64) {
 /// one, which the tables would cost some 6 KB of flash, and tables made
 /// at compile time the `const` one.
 pub(crate) fn isqrt_u128_top_fast(n: u128) -> (u64, u64) {
-    let (top, half) = if n <= u64::MAX as u128 {
-        (n as u64, 0)
-    } else {
-        let bits = 128 - n.leading_zeros();
-        let shift = (bits - 62) & !1;
-        ((n >> shift) as u64, shift / 2)
-    };
+    let (top, half) = top_bits(n);
     (isqrt_u64_fast(top) << half, 1 << half)
 }
 
