@@ -106,7 +106,7 @@ impl Conic {
     // (Out of line, as `product`.)
     #[inline(never)]
     pub fn square(a: &Lin) -> Option<Self> {
-        let m = |x: i64, y: i64| if x == 0 { 0 } else { mul_i64_wide_short(x, y) };
+        let m = mul_i64_wide_short;
         let twice = |x: i128| x.checked_add(x);
         Some(Self {
             uu: m(a.u, a.u),

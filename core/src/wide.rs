@@ -197,11 +197,15 @@ pub(crate) fn mul_i64_wide(a: i64, b: i64) -> i128 {
     }
 }
 
-/// [`mul_i64_wide`] from one to four products, as the magnitudes' high
+/// [`mul_i64_wide`] from none to four products, as the operands are zero
+/// (a level camera's forms have zero components) and the magnitudes' high
 /// words are zero or not (most of a frame's forms' parts are under 1 in
 /// Q32): out of line, for the per-frame forms.
 #[inline(never)]
 pub(crate) fn mul_i64_wide_short(a: i64, b: i64) -> i128 {
+    if a == 0 || b == 0 {
+        return 0;
+    }
     let negative = (a < 0) != (b < 0);
     let (a, b) = (a.unsigned_abs(), b.unsigned_abs());
     let (a_hi, a_lo) = ((a >> 32) as u32, a as u32);
