@@ -9,6 +9,11 @@
 use crate::{Camera, Field, SceneError, Vec3, I16F16};
 use micromath::F32Ext;
 
+/// The orbit steps of one turn that the board firmwares draw, a frame each
+/// (4° a step), and that the simulator's `--orbit-step` and `--frames`
+/// name: step `k` is [`Orbit::camera_at_step`]`(k, STEPS_PER_TURN)`.
+pub const STEPS_PER_TURN: u32 = 90;
+
 /// An orbit through a camera's eye around its target.
 ///
 /// ```

@@ -4,12 +4,14 @@ use std::{fmt, path::PathBuf, str::FromStr};
 
 use clap::{Parser, ValueEnum};
 use embedded_graphics::prelude::Size;
+use fixray::orbit::STEPS_PER_TURN;
 
 /// Desktop simulator for fixray, the fixed-point raytracer.
 ///
 /// Without --out or --checksum it opens a window that shows the scene with
-/// the camera orbiting the target. Keys: Space pauses or resumes, S or Right
-/// steps one frame while paused, Q or Escape quits.
+/// the camera orbiting the target, the frame time, the frame rate and
+/// whether it is paused in the title. Keys: Space pauses or resumes, S or
+/// Right steps one orbit step while paused, Q or Escape quits.
 ///
 /// With --out and/or --checksum it renders one frame headless (no window,
 /// no display needed) and exits.
@@ -23,7 +25,7 @@ use embedded_graphics::prelude::Size;
     version,
     about,
     long_about,
-    after_help = "Exit status: 0 done; 1 no display, or --out cannot be written; \
+    after_help = "Exit status: 0 done; 1 no display or no window, or --out cannot be written; \
                   2 a bad flag or value, --display together with --size or --color, \
                   or a --size the core refuses."
 )]
@@ -71,6 +73,23 @@ pub struct Cli {
     /// Window only: seconds per full turn of the camera orbit.
     #[arg(long, value_name = "SECONDS", default_value_t = 20.0, value_parser = parse_period_s)]
     pub period_s: f32,
+
+    /// The camera at this step of its orbit, 0 to 89 (4° a step, as the
+    /// board firmwares draw a frame each): the headless frame, and the
+    /// window's first.
+    #[arg(long, value_name = "K", default_value_t = 0,
+          value_parser = clap::value_parser!(u32).range(0..i64::from(STEPS_PER_TURN)))]
+    pub orbit_step: u32,
+
+    /// Window only: start paused (Space resumes).
+    #[arg(long, conflicts_with = "frames")]
+    pub paused: bool,
+
+    /// Window only: draw N frames, one orbit step each from --orbit-step
+    /// (so the run is the same every time), print a line per frame, then
+    /// exit.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    pub frames: Option<u32>,
 
     /// Screen pixels per display pixel, 1 to 8: in the window (default:
     /// the --display profile's, else 1) and, if given, in the --out PNG

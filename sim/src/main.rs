@@ -11,7 +11,8 @@ mod window;
 use std::process::ExitCode;
 
 use clap::Parser;
-use fixray::{Renderer, Scene};
+use fixray::{orbit::STEPS_PER_TURN, Renderer, Scene};
+use fixray_sim::Orbit;
 
 use crate::{
     cli::{Cli, SceneName},
@@ -40,7 +41,12 @@ fn run<const N: usize>(scene: &Scene<N>, cli: &Cli) -> Result<(), Failure> {
     let size = cli.frame_size();
     Renderer::new(scene, size.0).map_err(|err| Failure::usage(format!("--size {size}: {err}")))?;
     if cli.headless() {
-        headless::run(scene, cli)
+        let orbit = Orbit::new(*scene.camera());
+        let scene = orbit
+            .camera_at_step(cli.orbit_step, STEPS_PER_TURN)
+            .and_then(|camera| scene.with_camera(camera))
+            .map_err(|err| Failure::usage(format!("--orbit-step {}: {err}", cli.orbit_step)))?;
+        headless::run(&scene, cli)
     } else {
         window::run(scene, cli)
     }

@@ -104,6 +104,20 @@ fn checksum_is_stable_and_depends_on_the_size() {
 }
 
 #[test]
+fn orbit_steps_name_the_firmwares_frames() {
+    let start = checksum(&["--checksum"]);
+    assert_eq!(checksum(&["--checksum", "--orbit-step", "0"]), start);
+    let mut seen = vec![start];
+    for step in ["1", "45", "89"] {
+        let moved = checksum(&["--checksum", "--orbit-step", step]);
+        assert!(!seen.contains(&moved), "step {step} repeats a frame");
+        // The same step, the same frame.
+        assert_eq!(checksum(&["--checksum", "--orbit-step", step]), moved);
+        seen.push(moved);
+    }
+}
+
+#[test]
 fn checksum_is_that_of_the_rgb565_png() {
     let dir = temp_dir("checksum-png");
     let path = dir.join("frame.png");
@@ -255,6 +269,10 @@ fn bad_flags_and_values_exit_2() {
         &["--size", "ax2"],
         &["--period-s", "0"],
         &["--scale", "0"],
+        &["--orbit-step", "90"],
+        &["--orbit-step", "-1"],
+        &["--frames", "0"],
+        &["--frames", "3", "--paused"],
     ] {
         let output = sim(args);
         assert_eq!(
