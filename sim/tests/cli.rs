@@ -338,6 +338,9 @@ fn help_documents_every_flag() {
         "--checksum",
         "--period-s",
         "--scale",
+        "--orbit-step",
+        "--paused",
+        "--frames",
         "--help",
         "--version",
     ] {

@@ -335,6 +335,25 @@ fn a_display_that_does_not_answer_fails_in_one_line() {
 }
 
 #[test]
+fn a_window_too_big_for_x11_is_refused_before_it_opens() {
+    // 4096 × 8 = 32768 screen pixels a side: more than X11 takes. Refused
+    // before any display is sought, so no Xvfb is needed.
+    let output = Command::new(BIN)
+        .args(["--size", "4096x256", "--scale", "8"])
+        .env_remove("DISPLAY")
+        .stdin(Stdio::null())
+        .output()
+        .expect("fixray-sim runs");
+    let err = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.contains("32768x2048") && err.contains("--scale"),
+        "{err}"
+    );
+}
+
+#[test]
 fn the_binary_links_no_sdl() {
     // The default build's window is minifb, which loads libX11 at run time:
     // the binary itself needs no SDL (nor any X library) to start.

@@ -44,6 +44,10 @@ const MAX_FRAME_S: f32 = 0.25;
 /// enough to read.
 const TITLE_EVERY: Duration = Duration::from_millis(250);
 
+/// The widest and tallest window, in screen pixels: X11 takes sides up to
+/// 32767, and a side of 16384 is already a frame buffer of up to 1 GiB.
+const MAX_WINDOW_SIDE: u32 = 16384;
+
 /// What a window shows frames on, and the keys it reports.
 pub trait Screen: Sized {
     /// Opens a window titled `title` that fits `display` at `settings`.
@@ -215,6 +219,14 @@ fn animate<S: Screen, C: Paint, const N: usize>(
     settings: &OutputSettings,
 ) -> Result<(), Failure> {
     let mut display = SimulatorDisplay::<C>::new(cli.frame_size().0);
+    let window = display.output_size(settings);
+    if window.width.max(window.height) > MAX_WINDOW_SIDE {
+        return Err(Failure::usage(format!(
+            "the window would be {}x{} screen pixels, more than {MAX_WINDOW_SIDE} a side: \
+             use a smaller --scale",
+            window.width, window.height
+        )));
+    }
     let what = cli.describe();
     let orbit = Orbit::new(*scene.camera());
     let mut clock = Clock {
