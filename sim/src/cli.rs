@@ -2,16 +2,17 @@
 
 use std::{fmt, path::PathBuf, str::FromStr};
 
-use clap::{Parser, ValueEnum};
+use clap::{builder::PossibleValue, Parser, ValueEnum};
 use embedded_graphics::prelude::Size;
-use fixray::orbit::STEPS_PER_TURN;
+use fixray::{orbit::STEPS_PER_TURN, scenes::Gallery};
 
 /// Desktop simulator for fixray, the fixed-point raytracer.
 ///
 /// Without --out or --checksum it opens a window that shows the scene with
 /// the camera orbiting the target, the frame time, the frame rate and
 /// whether it is paused in the title. Keys: Space pauses or resumes, S or
-/// Right steps one orbit step while paused, Q or Escape quits.
+/// Right steps one orbit step while paused, N shows the next gallery scene,
+/// Q or Escape quits.
 ///
 /// With --out and/or --checksum it renders one frame headless (no window,
 /// no display needed) and exits.
@@ -30,9 +31,14 @@ use fixray::orbit::STEPS_PER_TURN;
                   or a --size the core refuses."
 )]
 pub struct Cli {
-    /// The scene to render.
-    #[arg(long, value_enum, default_value_t = SceneName::Table)]
+    /// The scene to render, from the gallery (--list-scenes). In the
+    /// window, N shows the next one.
+    #[arg(long, value_enum, default_value_t = SceneName(Gallery::Table))]
     pub scene: SceneName,
+
+    /// Print the gallery's scenes, a name and a line each, and exit.
+    #[arg(long)]
+    pub list_scenes: bool,
 
     /// A display profile: the panel's size and colour type, and the
     /// window scale that suits it. st7789-240x240, ili9341-320x240 and
@@ -127,11 +133,11 @@ impl Cli {
 
     /// What is shown, for the window title: `table 240x240 rgb565`, or
     /// `table ssd1306-128x64 (128x64 binary)` with a profile.
-    pub fn describe(&self) -> String {
+    pub fn describe(&self, scene: SceneName) -> String {
         let what = format!("{} {}", self.frame_size(), self.color_kind());
         match self.display {
-            Some(profile) => format!("{} {profile} ({what})", self.scene),
-            None => format!("{} {what}", self.scene),
+            Some(profile) => format!("{scene} {profile} ({what})"),
+            None => format!("{scene} {what}"),
         }
     }
 }
@@ -190,18 +196,43 @@ impl fmt::Display for Profile {
     }
 }
 
-/// The standard scenes, by name.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum SceneName {
-    /// Three spheres on a checkered table (`fixray::scenes::table`).
-    Table,
+/// A scene of the gallery ([`fixray::scenes::Gallery`]), by name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SceneName(pub Gallery);
+
+/// Every gallery entry, for clap's list of values.
+static SCENES: [SceneName; Gallery::ALL.len()] = {
+    let mut names = [SceneName(Gallery::Table); Gallery::ALL.len()];
+    let mut k = 0;
+    while k < names.len() {
+        names[k] = SceneName(Gallery::ALL[k]);
+        k += 1;
+    }
+    names
+};
+
+impl SceneName {
+    /// The next entry of the gallery, after the last the first.
+    pub fn next(self) -> Self {
+        let at = Gallery::ALL.iter().position(|&entry| entry == self.0);
+        let next = at.map_or(0, |at| (at + 1) % Gallery::ALL.len());
+        SceneName(Gallery::ALL[next])
+    }
+}
+
+impl ValueEnum for SceneName {
+    fn value_variants<'a>() -> &'a [Self] {
+        &SCENES
+    }
+
+    fn to_possible_value(&self) -> Option<PossibleValue> {
+        Some(PossibleValue::new(self.0.name()).help(self.0.about()))
+    }
 }
 
 impl fmt::Display for SceneName {
     fn fmt(&self, out: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            SceneName::Table => out.write_str("table"),
-        }
+        out.write_str(self.0.name())
     }
 }
 
@@ -307,14 +338,17 @@ mod tests {
         assert_eq!(cli.frame_size(), FrameSize(Size::new(128, 64)));
         assert_eq!(cli.color_kind(), ColorKind::Binary);
         assert_eq!((cli.window_scale(), cli.out_scale()), (4, 1));
-        assert_eq!(cli.describe(), "table ssd1306-128x64 (128x64 binary)");
+        assert_eq!(
+            cli.describe(cli.scene),
+            "table ssd1306-128x64 (128x64 binary)"
+        );
         let cli = parse(&["fixray-sim", "--display", "ili9341-320x240", "--scale", "3"]);
         assert_eq!(cli.frame_size(), FrameSize(Size::new(320, 240)));
         assert_eq!(cli.color_kind(), ColorKind::Rgb565);
         assert_eq!((cli.window_scale(), cli.out_scale()), (3, 3));
         let cli = parse(&["fixray-sim"]);
         assert_eq!((cli.window_scale(), cli.out_scale()), (1, 1));
-        assert_eq!(cli.describe(), "table 240x240 rgb565");
+        assert_eq!(cli.describe(cli.scene), "table 240x240 rgb565");
         for &profile in Profile::value_variants() {
             let name = profile.to_string();
             let cli = parse(&["fixray-sim", "--display", &name]);

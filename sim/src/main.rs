@@ -8,22 +8,34 @@ mod frame;
 mod headless;
 mod window;
 
-use std::process::ExitCode;
+use std::{
+    io::{self, Write},
+    process::ExitCode,
+};
 
 use clap::Parser;
-use fixray::{orbit::STEPS_PER_TURN, Renderer, Scene};
+use fixray::{
+    orbit::STEPS_PER_TURN,
+    scenes::{Gallery, Visit},
+    Renderer, Scene,
+};
 use fixray_sim::Orbit;
 
-use crate::{
-    cli::{Cli, SceneName},
-    failure::Failure,
-};
+use crate::{cli::Cli, failure::Failure};
 
 fn main() -> ExitCode {
     // Usage errors exit 2 from here, --help and --version 0.
     let cli = Cli::parse();
-    let result = match cli.scene {
-        SceneName::Table => run(&fixray::scenes::table(), &cli),
+    let result = if cli.list_scenes {
+        list_scenes()
+    } else {
+        cli.scene.0.visit(Check(&cli)).and_then(|()| {
+            if cli.headless() {
+                cli.scene.0.visit(Headless(&cli))
+            } else {
+                window::run(&cli)
+            }
+        })
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -34,20 +46,45 @@ fn main() -> ExitCode {
     }
 }
 
-fn run<const N: usize>(scene: &Scene<N>, cli: &Cli) -> Result<(), Failure> {
-    // Ask the core about the size before anything else, so that every mode
-    // refuses it the same way (exit 2), before a window or a file exists.
-    // (A --display profile's size always passes.)
-    let size = cli.frame_size();
-    Renderer::new(scene, size.0).map_err(|err| Failure::usage(format!("--size {size}: {err}")))?;
-    if cli.headless() {
+/// `--list-scenes`: a name and a line each.
+fn list_scenes() -> Result<(), Failure> {
+    let mut out = io::stdout().lock();
+    for entry in Gallery::ALL {
+        writeln!(out, "{:<12} {}", entry.name(), entry.about())
+            .map_err(|err| Failure::runtime(format!("cannot print the scenes: {err}")))?;
+    }
+    Ok(())
+}
+
+/// Asks the core about the size before anything else, so that every mode
+/// refuses it the same way (exit 2), before a window or a file exists. (A
+/// --display profile's size always passes.)
+struct Check<'a>(&'a Cli);
+
+impl Visit for Check<'_> {
+    type Output = Result<(), Failure>;
+
+    fn scene<const N: usize>(self, scene: &Scene<N>) -> Self::Output {
+        let size = self.0.frame_size();
+        Renderer::new(scene, size.0)
+            .map(|_| ())
+            .map_err(|err| Failure::usage(format!("--size {size}: {err}")))
+    }
+}
+
+/// One frame of the scene at `--orbit-step`, to a file and/or a checksum.
+struct Headless<'a>(&'a Cli);
+
+impl Visit for Headless<'_> {
+    type Output = Result<(), Failure>;
+
+    fn scene<const N: usize>(self, scene: &Scene<N>) -> Self::Output {
+        let cli = self.0;
         let orbit = Orbit::new(*scene.camera());
         let scene = orbit
             .camera_at_step(cli.orbit_step, STEPS_PER_TURN)
             .and_then(|camera| scene.with_camera(camera))
             .map_err(|err| Failure::usage(format!("--orbit-step {}: {err}", cli.orbit_step)))?;
         headless::run(&scene, cli)
-    } else {
-        window::run(scene, cli)
     }
 }

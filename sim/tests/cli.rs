@@ -286,6 +286,26 @@ fn bad_flags_and_values_exit_2() {
 }
 
 #[test]
+fn list_scenes_names_the_gallery_and_each_renders() {
+    let output = sim(&["--list-scenes"]);
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    let out = stdout(&output);
+    let names: Vec<&str> = out
+        .lines()
+        .filter_map(|line| line.split_whitespace().next())
+        .collect();
+    assert!(names.len() >= 10, "{out}");
+    assert_eq!(names[0], "table");
+    let mut seen = Vec::new();
+    for name in names {
+        // Each name is a --scene value with a frame of its own.
+        let sum = checksum(&["--scene", name, "--size", "32x24", "--checksum"]);
+        assert!(!seen.contains(&sum), "{name} repeats another scene's frame");
+        seen.push(sum);
+    }
+}
+
+#[test]
 fn unknown_scene_exits_2_listing_the_scenes() {
     let output = sim(&["--scene", "teapot", "--checksum"]);
     assert_eq!(output.status.code(), Some(2));

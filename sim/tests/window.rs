@@ -168,7 +168,9 @@ fn frames_draws_that_many_frames_and_exits_0() {
     // One orbit step a frame, wrapping at the end of the turn.
     for (k, (line, step)) in frames.iter().zip([88, 89, 0]).enumerate() {
         assert!(
-            line.starts_with(&format!("fixray-sim: frame={k} step={step} render_ms=")),
+            line.starts_with(&format!(
+                "fixray-sim: frame={k} scene=table step={step} render_ms="
+            )),
             "{line}"
         );
         assert!(line.contains(" window=0x"), "{line}");

@@ -24,17 +24,17 @@ use embedded_graphics::pixelcolor::{BinaryColor, Gray8, Rgb565, Rgb888};
 use embedded_graphics_simulator::{
     BinaryColorTheme, OutputSettings, OutputSettingsBuilder, SimulatorDisplay,
 };
-use fixray::{orbit::STEPS_PER_TURN, Scene};
+use fixray::{orbit::STEPS_PER_TURN, scenes::Visit, Scene};
 use fixray_sim::Orbit;
 
 use crate::{
-    cli::{Cli, ColorKind},
+    cli::{Cli, ColorKind, SceneName},
     failure::Failure,
     frame::{self, Paint},
 };
 
 /// The keys, for the title bar and the start-up line.
-const KEYS: &str = "Space pause/resume, S or Right step (paused), Q or Esc quit";
+const KEYS: &str = "Space pause/resume, S or Right step (paused), N next scene, Q or Esc quit";
 
 /// The longest real time one running frame may advance the orbit, so that
 /// a stall (a window drag, a slow frame) does not jump the camera.
@@ -82,17 +82,19 @@ pub enum Command {
     TogglePause,
     /// S or Right (held: repeated).
     Step,
+    /// N: the next gallery scene.
+    NextScene,
 }
 
 /// Opens the window and animates until the user quits, or for
-/// `--frames N` frames.
-pub fn run<const N: usize>(scene: &Scene<N>, cli: &Cli) -> Result<(), Failure> {
+/// `--frames N` frames; N moves on to the next gallery scene.
+pub fn run(cli: &Cli) -> Result<(), Failure> {
     let settings = output_settings(cli.color_kind(), cli.window_scale());
     match cli.color_kind() {
-        ColorKind::Rgb565 => animate::<Backend, Rgb565, N>(scene, cli, &settings),
-        ColorKind::Rgb888 => animate::<Backend, Rgb888, N>(scene, cli, &settings),
-        ColorKind::Gray8 => animate::<Backend, Gray8, N>(scene, cli, &settings),
-        ColorKind::Binary => animate::<Backend, BinaryColor, N>(scene, cli, &settings),
+        ColorKind::Rgb565 => show::<Backend, Rgb565>(cli, &settings),
+        ColorKind::Rgb888 => show::<Backend, Rgb888>(cli, &settings),
+        ColorKind::Gray8 => show::<Backend, Gray8>(cli, &settings),
+        ColorKind::Binary => show::<Backend, BinaryColor>(cli, &settings),
     }
 }
 
@@ -213,12 +215,28 @@ fn title(what: &str, meter: &Meter, clock: &Clock) -> String {
     )
 }
 
-fn animate<S: Screen, C: Paint, const N: usize>(
-    scene: &Scene<N>,
-    cli: &Cli,
-    settings: &OutputSettings,
-) -> Result<(), Failure> {
-    let mut display = SimulatorDisplay::<C>::new(cli.frame_size().0);
+/// How one scene's part of the run ended.
+enum Outcome {
+    /// Q, Escape, the window closed, or --frames reached.
+    Stop,
+    /// N: show the next gallery scene.
+    NextScene,
+}
+
+/// The window and what lasts across scenes: the orbit clock, the meter,
+/// the frames shown.
+struct Session<'a, S, C> {
+    cli: &'a Cli,
+    settings: &'a OutputSettings,
+    screen: S,
+    display: SimulatorDisplay<C>,
+    clock: Clock,
+    meter: Meter,
+    shown: u32,
+}
+
+fn show<S: Screen, C: Paint>(cli: &Cli, settings: &OutputSettings) -> Result<(), Failure> {
+    let display = SimulatorDisplay::<C>::new(cli.frame_size().0);
     let window = display.output_size(settings);
     if window.width.max(window.height) > MAX_WINDOW_SIDE {
         return Err(Failure::usage(format!(
@@ -227,82 +245,138 @@ fn animate<S: Screen, C: Paint, const N: usize>(
             window.width, window.height
         )));
     }
-    let what = cli.describe();
-    let orbit = Orbit::new(*scene.camera());
-    let mut clock = Clock {
+    let clock = Clock {
         pose: Pose::Step(cli.orbit_step),
         period_s: cli.period_s,
         paused: cli.paused,
     };
-    let mut meter = Meter::new(Instant::now());
-    let mut screen = S::open(&title(&what, &meter, &clock), &display, settings)?;
+    let meter = Meter::new(Instant::now());
+    let mut scene = cli.scene;
+    let screen = S::open(
+        &title(&cli.describe(scene), &meter, &clock),
+        &display,
+        settings,
+    )?;
     // Informational only: a closed stdout is no reason to stop.
-    let _ = writeln!(io::stdout(), "fixray-sim: {what}; keys: {KEYS}");
-
-    let mut stale = true;
-    let mut shown = 0u32;
-    let mut last = Instant::now();
+    let _ = writeln!(
+        io::stdout(),
+        "fixray-sim: {}; keys: {KEYS}",
+        cli.describe(scene)
+    );
+    let mut session = Session {
+        cli,
+        settings,
+        screen,
+        display,
+        clock,
+        meter,
+        shown: 0,
+    };
     loop {
-        let rendered = stale;
-        if stale {
-            let start = Instant::now();
-            clock
-                .camera(&orbit)
-                .and_then(|camera| scene.with_camera(camera))
-                .and_then(|scene| frame::draw(&scene, &mut display))
-                .map_err(|err| Failure::runtime(format!("cannot render the orbit: {err}")))?;
-            meter.render_ms = start.elapsed().as_secs_f32() * 1e3;
-            stale = false;
+        match scene.0.visit(Animate(&mut session, scene))? {
+            Outcome::Stop => return Ok(()),
+            Outcome::NextScene => scene = scene.next(),
         }
-        let commands = screen.show(&display, settings)?;
-        if rendered {
-            // The first frame, and with --frames each one: a line to say
-            // what is on the screen (and where, for a screenshot).
-            if shown == 0 || cli.frames.is_some() {
-                let id = screen
-                    .id()
-                    .map_or(String::new(), |id| format!(" window=0x{id:x}"));
-                let pose = match clock.pose {
-                    Pose::Step(step) => format!("step={step}"),
-                    Pose::Time(time_s) => format!("time_s={time_s:.3}"),
-                };
-                let _ = writeln!(
-                    io::stdout(),
-                    "fixray-sim: frame={shown} {pose} render_ms={:.2}{id}",
-                    meter.render_ms
-                );
+    }
+}
+
+/// The session with one gallery scene, until it stops or moves on.
+struct Animate<'s, 'a, S, C>(&'s mut Session<'a, S, C>, SceneName);
+
+impl<S: Screen, C: Paint> Visit for Animate<'_, '_, S, C> {
+    type Output = Result<Outcome, Failure>;
+
+    fn scene<const N: usize>(self, scene: &Scene<N>) -> Self::Output {
+        let Animate(session, name) = self;
+        session.animate(scene, name)
+    }
+}
+
+impl<S: Screen, C: Paint> Session<'_, S, C> {
+    fn animate<const N: usize>(
+        &mut self,
+        scene: &Scene<N>,
+        name: SceneName,
+    ) -> Result<Outcome, Failure> {
+        let cli = self.cli;
+        let what = cli.describe(name);
+        let orbit = Orbit::new(*scene.camera());
+        let mut stale = true;
+        let mut retitle = true;
+        let mut last = Instant::now();
+        loop {
+            let rendered = stale;
+            if stale {
+                let start = Instant::now();
+                self.clock
+                    .camera(&orbit)
+                    .and_then(|camera| scene.with_camera(camera))
+                    .and_then(|scene| frame::draw(&scene, &mut self.display))
+                    .map_err(|err| {
+                        Failure::runtime(format!("cannot render the orbit of {name}: {err}"))
+                    })?;
+                self.meter.render_ms = start.elapsed().as_secs_f32() * 1e3;
+                stale = false;
             }
-            shown += 1;
-            if cli.frames.is_some_and(|frames| shown >= frames) {
-                return Ok(());
+            if retitle {
+                self.screen
+                    .set_title(&title(&what, &self.meter, &self.clock));
             }
-        }
-        let now = Instant::now();
-        let mut retitle = meter.frame_shown(now);
-        for command in commands {
-            match command {
-                Command::Quit => return Ok(()),
-                Command::TogglePause => clock.paused = !clock.paused,
-                Command::Step if clock.paused => {
-                    clock.step();
-                    stale = true;
+            let commands = self.screen.show(&self.display, self.settings)?;
+            if rendered {
+                self.frame_shown(name);
+                if cli.frames.is_some_and(|frames| self.shown >= frames) {
+                    return Ok(Outcome::Stop);
                 }
-                Command::Step => {}
             }
-            retitle = true;
+            let now = Instant::now();
+            retitle = self.meter.frame_shown(now);
+            for command in commands {
+                match command {
+                    Command::Quit => return Ok(Outcome::Stop),
+                    Command::NextScene => return Ok(Outcome::NextScene),
+                    Command::TogglePause => self.clock.paused = !self.clock.paused,
+                    Command::Step if self.clock.paused => {
+                        self.clock.step();
+                        stale = true;
+                    }
+                    Command::Step => {}
+                }
+                retitle = true;
+            }
+            if cli.frames.is_some() {
+                // Reproducible: one orbit step a frame, as the firmwares draw.
+                self.clock.step();
+                stale = true;
+            } else if !self.clock.paused {
+                self.clock
+                    .advance((now - last).as_secs_f32().min(MAX_FRAME_S));
+                stale = true;
+            }
+            last = now;
         }
-        if cli.frames.is_some() {
-            // Reproducible: one orbit step a frame, as the firmwares draw.
-            clock.step();
-            stale = true;
-        } else if !clock.paused {
-            clock.advance((now - last).as_secs_f32().min(MAX_FRAME_S));
-            stale = true;
+    }
+
+    /// Counts a frame on the screen. The first, and with --frames each one,
+    /// gets a line saying what is shown (and where, for a screenshot).
+    fn frame_shown(&mut self, name: SceneName) {
+        if self.shown == 0 || self.cli.frames.is_some() {
+            let id = self
+                .screen
+                .id()
+                .map_or(String::new(), |id| format!(" window=0x{id:x}"));
+            let pose = match self.clock.pose {
+                Pose::Step(step) => format!("step={step}"),
+                Pose::Time(time_s) => format!("time_s={time_s:.3}"),
+            };
+            let _ = writeln!(
+                io::stdout(),
+                "fixray-sim: frame={} scene={name} {pose} render_ms={:.2}{id}",
+                self.shown,
+                self.meter.render_ms
+            );
         }
-        last = now;
-        if retitle {
-            screen.set_title(&title(&what, &meter, &clock));
-        }
+        self.shown += 1;
     }
 }
 

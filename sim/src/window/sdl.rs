@@ -100,6 +100,7 @@ fn command(event: SimulatorEvent) -> Option<Command> {
             Keycode::Q => Some(Command::Quit),
             // A held Space would flicker between the two states.
             Keycode::SPACE if !repeat => Some(Command::TogglePause),
+            Keycode::N if !repeat => Some(Command::NextScene),
             // A held S keeps stepping: a slow-motion orbit.
             Keycode::S | Keycode::RIGHT => Some(Command::Step),
             _ => None,

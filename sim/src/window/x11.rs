@@ -96,6 +96,7 @@ fn command(key: Key, repeat: bool) -> Option<Command> {
     match (key, repeat) {
         (Key::Q | Key::Escape, false) => Some(Command::Quit),
         (Key::Space, false) => Some(Command::TogglePause),
+        (Key::N, false) => Some(Command::NextScene),
         (Key::S | Key::Right, true) => Some(Command::Step),
         _ => None,
     }
@@ -115,6 +116,8 @@ mod tests {
         assert_eq!(command(Key::S, true), Some(Command::Step));
         assert_eq!(command(Key::Right, true), Some(Command::Step));
         assert_eq!(command(Key::S, false), None);
+        assert_eq!(command(Key::N, false), Some(Command::NextScene));
+        assert_eq!(command(Key::N, true), None);
         assert_eq!(command(Key::A, false), None);
         assert_eq!(command(Key::A, true), None);
     }
