@@ -77,6 +77,12 @@ const SPI_BUFFER_BYTES: usize = WIDTH as usize * 2;
 pub static BOOT2_FIRMWARE: [u8; 256] = rp2040_boot2::BOOT_LOADER_W25Q080;
 
 #[hal::entry]
+// `bench-renderer` leaves `main` for `bench::run` before the panel is set
+// up: the rest is then dead code, and the timer unused.
+#[cfg_attr(
+    feature = "bench-renderer",
+    allow(unreachable_code, unused_variables, unused_mut)
+)]
 fn main() -> ! {
     let mut pac = pac::Peripherals::take().unwrap();
     let mut watchdog = hal::Watchdog::new(pac.WATCHDOG);
@@ -99,6 +105,8 @@ fn main() -> ! {
         &mut pac.RESETS,
     );
     let mut timer = hal::Timer::new(pac.TIMER, &mut pac.RESETS, &clocks);
+    #[cfg(feature = "bench-renderer")]
+    bench::run(pins.gpio25.reconfigure());
 
     let sck: Pin<LcdSck, FunctionSpi, PullNone> = pins.gpio10.reconfigure();
     let mosi: Pin<LcdMosi, FunctionSpi, PullNone> = pins.gpio11.reconfigure();
@@ -144,5 +152,98 @@ fn main() -> ! {
         // The label covers the bottom-left corner until the next frame's
         // last rows are traced over it, then it is redrawn.
         let _ = label::draw_fps(&mut display, frame_us, Rgb565::WHITE, Rgb565::BLACK);
+    }
+}
+
+// Integer division on the SIO hardware divider, as in the board build.
+// `disable-intrinsics` (feature `emulator`) also drops rp2040-hal's
+// `__aeabi_*div*` aliases for its divider routines (src/sio.rs), which
+// call no ROM; these put the same aliases back, so that the emulator runs
+// the board's division, not compiler_builtins' shift-and-subtract. They
+// need the routines in the same assembly, as the release profile's fat LTO
+// gives; without LTO (the dev profile) they resolve to nothing and
+// compiler_builtins' division is linked instead (the harness is for release
+// builds).
+#[cfg(all(feature = "emulator", target_arch = "arm"))]
+core::arch::global_asm!(
+    ".global __aeabi_uidiv",
+    ".global __aeabi_uidivmod",
+    ".global __aeabi_idiv",
+    ".global __aeabi_idivmod",
+    ".thumb_set __aeabi_uidiv, _rphal_unsigned_divmod",
+    ".thumb_set __aeabi_uidivmod, _rphal_unsigned_divmod",
+    ".thumb_set __aeabi_idiv, _rphal_signed_divmod",
+    ".thumb_set __aeabi_idivmod, _rphal_signed_divmod",
+);
+
+/// The renderer alone (feature `bench-renderer`): the firmware's frames,
+/// orbit step by orbit step, drawn into [`bench::Discard`] instead of the
+/// panel. GP25 (the Pico's LED) is high from the start of a frame's
+/// `renderer_at_step` to the end of its `draw`: the emulator harness
+/// (`--renderer-only`) counts the cycles in between, and a scope on a real
+/// board would show the same.
+#[cfg(feature = "bench-renderer")]
+mod bench {
+    use super::{Orbit, Pin, PullNone, Rgb565, ORBIT_STEPS};
+    use core::{convert::Infallible, hint::black_box};
+    use embedded_graphics::{prelude::*, primitives::Rectangle};
+    use embedded_hal::digital::OutputPin;
+    use fixray_demo::renderer_at_step;
+    use rp2040_hal::gpio::{bank0::Gpio25, FunctionSioOutput};
+
+    /// A 240×240 Rgb565 target that drops what it is given, as
+    /// firmware/qemu's display does with its CRC off: each call hands its
+    /// arguments to `black_box`, so the renderer must still finish every
+    /// row (the iterator points into its line buffer), and no pixel is
+    /// read.
+    pub struct Discard;
+
+    impl OriginDimensions for Discard {
+        fn size(&self) -> Size {
+            Size::new(super::WIDTH.into(), super::HEIGHT.into())
+        }
+    }
+
+    impl DrawTarget for Discard {
+        type Color = Rgb565;
+        type Error = Infallible;
+
+        fn draw_iter<I>(&mut self, pixels: I) -> Result<(), Self::Error>
+        where
+            I: IntoIterator<Item = Pixel<Self::Color>>,
+        {
+            let _ = black_box(pixels.into_iter());
+            Ok(())
+        }
+
+        fn fill_contiguous<I>(&mut self, area: &Rectangle, colors: I) -> Result<(), Self::Error>
+        where
+            I: IntoIterator<Item = Self::Color>,
+        {
+            let _ = black_box((area, colors.into_iter()));
+            Ok(())
+        }
+
+        fn fill_solid(&mut self, area: &Rectangle, color: Self::Color) -> Result<(), Self::Error> {
+            let _ = black_box((area, color));
+            Ok(())
+        }
+    }
+
+    pub fn run(mut marker: Pin<Gpio25, FunctionSioOutput, PullNone>) -> ! {
+        let scene = fixray::scenes::table();
+        let orbit = Orbit::new(*scene.camera());
+        let mut target = Discard;
+        let size = target.size();
+        let mut step = 0;
+        loop {
+            let this_step = step;
+            step = (step + 1) % ORBIT_STEPS;
+            let Ok(()) = marker.set_high();
+            if let Some(renderer) = renderer_at_step(&scene, &orbit, this_step, ORBIT_STEPS, size) {
+                let Ok(()) = renderer.draw(black_box(&mut target));
+            }
+            let Ok(()) = marker.set_low();
+        }
     }
 }
