@@ -8,7 +8,11 @@
 # only reported: IEEE f32 is bit-identical on both targets only as long as
 # the compiler does not contract a*b+c into a fused multiply-add. The 1-bit
 # frame (the one fixray-bench-binary line) must have a flash_bytes and the
-# same checksum on both targets (also the expected one, if given).
+# same checksum on both targets (also the expected one, if given). The
+# gallery (the fixray-bench-gallery lines, one per scene) must list the same
+# scenes on both targets, each with the same checksum and path (fast=).
+# (That every scene of fixray::scenes::Gallery is there, and that the
+# checksums are the host's, is cross_target.rs's to check.)
 #
 #   firmware/qemu/check.sh [EXPECTED_I32F32_CHECKSUM [EXPECTED_BINARY_CHECKSUM]]
 #
@@ -41,6 +45,11 @@ field() {
 # The value of key= on the fixray-bench-binary line in file.
 binary_field() {
     sed -n "s/^fixray-bench-binary .*\<$2=\([^ ]*\).*/\1/p" "$1"
+}
+
+# "scene checksum fast" for each fixray-bench-gallery line in file.
+gallery_summary() {
+    sed -n 's/^fixray-bench-gallery .* scene=\([^ ]*\) .* checksum=\([^ ]*\) .* fast=\([^ ]*\).*/\1 \2 \3/p' "$1"
 }
 
 for alias in qemu-m0 qemu-m4f; do
@@ -112,6 +121,18 @@ fi
 if [ -n "$expected_binary_checksum" ] && [ "$m0" != "$expected_binary_checksum" ]; then
     echo "FAIL: 1-bit frame checksum $m0, expected $expected_binary_checksum" >&2
     failed=1
+fi
+g0="$(gallery_summary "$out/qemu-m0.1")"
+g4="$(gallery_summary "$out/qemu-m4f.1")"
+if [ -z "$g0" ]; then
+    echo "FAIL: no fixray-bench-gallery line" >&2
+    failed=1
+elif [ "$g0" != "$g4" ]; then
+    echo "FAIL: the gallery differs between the targets (scene checksum fast):" >&2
+    diff <(printf '%s\n' "$g0") <(printf '%s\n' "$g4") >&2 || true
+    failed=1
+else
+    echo "check.sh: gallery: $(printf '%s\n' "$g0" | wc -l) scenes, the same checksums and paths on both targets"
 fi
 if [ -n "$expected_checksum" ]; then
     for alias in qemu-m0 qemu-m4f; do

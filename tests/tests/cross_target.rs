@@ -3,7 +3,10 @@
 //! each (`cargo qemu-m0`, `cargo qemu-m4f`) equals the host render's. So
 //! does the 1-bit frame, `table` at 128×64 through `draw_dithered` (the
 //! firmware's `fixray-bench-binary` line; checksum as
-//! `fixray_sim::checksum_binary`: on white, off black, as Rgb565).
+//! `fixray_sim::checksum_binary`: on white, off black, as Rgb565), and so
+//! does every scene of the gallery (`fixray::scenes::Gallery`) drawn by the
+//! default renderer at 240×240 (the firmware's `fixray-bench-gallery`
+//! lines), on whichever path it takes.
 //!
 //! Needs `qemu-system-arm` (and the thumb rustup targets). Without it the
 //! test says "skipped" and passes, except on CI (`CI` set), where it fails:
@@ -21,8 +24,9 @@ use std::thread;
 
 use embedded_graphics::pixelcolor::BinaryColor;
 use embedded_graphics::prelude::*;
+use fixray::scenes::Gallery;
 use fixray_tests::report::qemu::TargetRun;
-use fixray_tests::report::{frame_checksum, qemu, Target, Variant, FRAME_SIZE};
+use fixray_tests::report::{frame_checksum, gallery, qemu, Target, Variant, FRAME_SIZE};
 use fixray_tests::FrameBuffer;
 
 /// The 1-bit frame the firmware renders: an SSD1306's 128×64.
@@ -204,6 +208,84 @@ fn dithered_128x64_frame_is_bit_identical_on_m0_m4f_and_host() {
     );
 }
 
+#[test]
+fn every_gallery_frame_is_bit_identical_on_m0_m4f_and_host() {
+    // The host frames first (fixray::Renderer at 240×240, the checksum the
+    // firmware's CrcDisplay computes): the firmware may be running
+    // meanwhile, for the other tests.
+    let host = Gallery::ALL.map(|entry| gallery::render(entry, FRAME_SIZE));
+    let Some(runs) = firmware_runs() else {
+        return;
+    };
+    let (width, height) = FRAME_SIZE;
+    let mut failures = Vec::new();
+    let mut report = format!(
+        "gallery, fixray::Renderer at {width}x{height} (CRC-32 of the Rgb565 frame; \
+         instructions per pixel):\n"
+    );
+    for frame in &host {
+        let name = frame.entry.name();
+        let sum = frame.checksum();
+        let mut shown = Vec::new();
+        for run in runs {
+            let label = run.target.label();
+            let Some(line) = run.gallery.get(name) else {
+                failures.push(format!(
+                    "`{}` printed no fixray-bench-gallery line for scene={name}",
+                    run.command
+                ));
+                shown.push(format!("{label} (no line)"));
+                continue;
+            };
+            shown.push(format!(
+                "{label} {:08X} {:>7.1}/px",
+                line.checksum, line.per_px
+            ));
+            if line.checksum != sum {
+                failures.push(format!(
+                    "{name}: {label} checksum {:08X}, host {sum:08X}",
+                    line.checksum
+                ));
+            }
+            if line.size != FRAME_SIZE {
+                failures.push(format!(
+                    "{name}: {label} size={}x{}, expected {width}x{height}",
+                    line.size.0, line.size.1
+                ));
+            }
+            if line.fast != frame.fast {
+                failures.push(format!(
+                    "{name}: {label} fast={}, but the host's is_fast() is {}",
+                    line.fast, frame.fast
+                ));
+            }
+        }
+        report += &format!(
+            "  {name:<11} N={:<2} {:<9} {}  host {sum:08X}\n",
+            frame.spheres,
+            if frame.fast { "scanline" } else { "per-pixel" },
+            shown.join("  "),
+        );
+    }
+    for run in runs {
+        for scene in run.gallery.keys() {
+            if Gallery::from_name(scene).is_none() {
+                failures.push(format!(
+                    "`{}` printed a fixray-bench-gallery line for scene={scene}, \
+                     which is not in Gallery::ALL",
+                    run.command
+                ));
+            }
+        }
+    }
+    say(&report);
+    assert!(
+        failures.is_empty(),
+        "gallery frames differ between targets or are missing:\n  {}",
+        failures.join("\n  ")
+    );
+}
+
 /// The report's reader of the firmware's lines (`cargo speed-vs-error`)
 /// keys `fixray-bench` lines by variant: the 1-bit frame's line, which
 /// has a kind of its own, and its `fixray-flash` line must stay out of
@@ -225,6 +307,29 @@ fixray-flash target=thumbv6m variant=i32f32-dithered flash_bytes=41578 code_byte
         .find(|record| record.kind == "bench-binary")
         .expect("the binary line is a record");
     assert_eq!(binary.get("checksum"), Some("92AD9998"));
+}
+
+/// Likewise the gallery's lines: they say `variant=fast` too, but have a
+/// kind of their own, and must not replace or lend figures to the `fast`
+/// variant's line. (No QEMU needed.)
+#[test]
+fn the_gallery_lines_are_not_read_as_a_variant() {
+    let output = "\
+fixray-bench target=thumbv7em scene=table size=240x240 variant=fast instructions=1205160 per_px=20.9 checksum=A5E12403 stack_bytes=10572 flash_bytes=97316
+fixray-bench-gallery target=thumbv7em scene=table size=240x240 variant=fast instructions=1205200 per_px=20.9 checksum=A5E12403 stack_bytes=10572 fast=true
+fixray-bench-gallery target=thumbv7em scene=beside size=240x240 variant=fast instructions=253950480 per_px=4408.9 checksum=F14D33F1 stack_bytes=9916 fast=false flash_bytes=1
+fixray-flash target=thumbv7em variant=fast flash_bytes=97316 code_bytes=82492 rodata_bytes=14824 exclusive_bytes=24286 shared_bytes=73030
+";
+    let records = qemu::parse_records(output);
+    let lines = qemu::bench_lines(&records, Target::M4F).expect("the lines parse");
+    assert_eq!(lines.keys().collect::<Vec<_>>(), ["fast"]);
+    assert_eq!(lines["fast"].instructions, 1_205_160);
+    assert_eq!(lines["fast"].checksum, 0xA5E1_2403);
+    assert_eq!(lines["fast"].flash_bytes, Some(97316));
+    let gallery = qemu::gallery_lines(&records, Target::M4F).expect("the lines parse");
+    assert_eq!(gallery.keys().collect::<Vec<_>>(), ["beside", "table"]);
+    assert_eq!(gallery["table"].instructions, 1_205_200);
+    assert!(!gallery["beside"].fast);
 }
 
 /// The counting itself: on both targets the SysTick factor (40

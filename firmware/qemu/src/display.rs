@@ -45,7 +45,17 @@ use embedded_graphics_core::primitives::Rectangle;
 
 static CRC32: Crc<u32> = Crc::<u32>::new(&CRC_32_ISO_HDLC);
 
-pub struct CrcDisplay<C = Rgb565> {
+/// The display type of the gallery's measured functions for sphere counts
+/// other than 3 (`gallery.rs`): `CrcDisplay<Rgb565, Twin>` is the same
+/// display as `CrcDisplay<Rgb565>` under another type, so that the
+/// display-generic code those functions reach (embedded-graphics'
+/// `fill_solid`, for one) is a copy of its own and not a second caller of
+/// the copy the variants' functions use: with fat LTO, LLVM inlines a
+/// function with one caller that it does not inline once it has more.
+#[cfg(feature = "gallery")]
+pub struct Twin;
+
+pub struct CrcDisplay<C = Rgb565, T = ()> {
     digest: Digest<'static, u32>,
     size: Size,
     /// Fold pixels into the CRC (else drop them: the display does no work).
@@ -55,10 +65,10 @@ pub struct CrcDisplay<C = Rgb565> {
     in_order: bool,
     pixels: u32,
     excluded_ticks: u64,
-    colour: PhantomData<C>,
+    colour: PhantomData<(C, T)>,
 }
 
-impl<C: PixelColor + Into<Rgb565>> CrcDisplay<C> {
+impl<C: PixelColor + Into<Rgb565>, T> CrcDisplay<C, T> {
     pub fn new(size: Size, crc: bool) -> Self {
         Self {
             digest: CRC32.digest(),
@@ -129,13 +139,13 @@ impl<C: PixelColor + Into<Rgb565>> CrcDisplay<C> {
     }
 }
 
-impl<C> OriginDimensions for CrcDisplay<C> {
+impl<C, T> OriginDimensions for CrcDisplay<C, T> {
     fn size(&self) -> Size {
         self.size
     }
 }
 
-impl<C: PixelColor + Into<Rgb565>> DrawTarget for CrcDisplay<C> {
+impl<C: PixelColor + Into<Rgb565>, T> DrawTarget for CrcDisplay<C, T> {
     type Color = C;
     type Error = Infallible;
 

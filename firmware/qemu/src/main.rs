@@ -10,13 +10,16 @@
 //! fixray-io target=… size=240x240 crc_instructions=… residual_instructions=… without_crc=… leak=… leak_bound=… ok=…
 //! fixray-bench target=… scene=table size=240x240 variant=<name> instructions=… per_px=… checksum=… stack_bytes=…
 //! fixray-bench-binary target=… scene=table size=128x64 variant=i32f32-dithered color=binary instructions=… per_px=… checksum=… stack_bytes=…
+//! fixray-bench-gallery target=… scene=<name> size=240x240 variant=fast instructions=… per_px=… checksum=… stack_bytes=… fast=<true|false>
 //! ```
 //!
 //! (one `fixray-bench` line per variant, see [`variants!`]; then the 1-bit
-//! frame, see [`render_i32f32_dithered`]) and exits QEMU with status 0, or
-//! 1 if a check failed (after printing everything). The runner, `run.sh`,
-//! adds `flash_bytes=…` to the bench lines from the ELF's symbols. See
-//! README.md for how the counting works.
+//! frame, see [`render_i32f32_dithered`]; then one line per scene of
+//! `fixray::scenes::Gallery`, see `gallery.rs`) and exits QEMU with status
+//! 0, or 1 if a check failed (after printing everything). The runner,
+//! `run.sh`, adds `flash_bytes=…` to the `fixray-bench` and
+//! `fixray-bench-binary` lines from the ELF's symbols. See README.md for
+//! how the counting works.
 
 #![no_std]
 #![no_main]
@@ -37,6 +40,8 @@
 
 mod counter;
 mod display;
+#[cfg(feature = "gallery")]
+mod gallery;
 #[cfg(feature = "fast-f32")]
 mod sqrt;
 mod stack;
@@ -61,6 +66,9 @@ use panic_semihosting as _;
 
 /// `thumbv6m` or `thumbv7em`, from build.rs.
 const TARGET: &str = env!("FIXRAY_TARGET");
+
+/// The benchmark scene, `table`, by the name its lines print.
+const TABLE: (&str, &fixray::Scene<3>) = ("table", &fixray::scenes::TABLE);
 
 /// The benchmark frame.
 const WIDTH: u32 = 240;
@@ -286,9 +294,10 @@ fn draw<T: fixray::Real + Default>(
 }
 
 /// A variant's measured function: [`render_in`] for one format (or, with
-/// `C = BinaryColor`, [`render_i32f32_dithered`]).
-type RenderFn<C = Rgb565> =
-    fn(&fixray::Scene<3>, Size, &mut CrcDisplay<C>) -> Result<(), fixray::SceneError>;
+/// `C = BinaryColor`, [`render_i32f32_dithered`]; with another `N`, the
+/// default renderer for a gallery scene of `N` spheres, `gallery.rs`).
+type RenderFn<C = Rgb565, const N: usize = 3, T = ()> =
+    fn(&fixray::Scene<N>, Size, &mut CrcDisplay<C, T>) -> Result<(), fixray::SceneError>;
 
 /// One number format of the renderer, as the `variant=` of its line.
 struct Variant {
@@ -326,13 +335,27 @@ macro_rules! variants {
 
 /// The default renderer, `fixray::Renderer` (scanline-coherent; it traces
 /// in `I32F32` where it traces), set up and drawn out of line like the
-/// variants: its line is `variant=fast`.
+/// variants: its line is `variant=fast`. The gallery's scenes of three
+/// spheres are measured with this same function (see `gallery.rs`).
 #[cfg(feature = "fast")]
 #[inline(never)]
 fn render_fast(
     scene: &fixray::Scene<3>,
     size: Size,
     display: &mut CrcDisplay,
+) -> Result<(), fixray::SceneError> {
+    render_fast_in(scene, size, display)
+}
+
+/// The body of [`render_fast`], for a scene of any sphere count: the
+/// gallery's other counts have their own out-of-line copies
+/// (`render_fast_n<N>`, see `gallery.rs`).
+#[cfg(feature = "fast")]
+#[inline(always)]
+fn render_fast_in<const N: usize, T>(
+    scene: &fixray::Scene<N>,
+    size: Size,
+    display: &mut CrcDisplay<Rgb565, T>,
 ) -> Result<(), fixray::SceneError> {
     // Drawn where `prepare_fast` put it: moved out of the `Result` first,
     // the renderer took its size in stack twice.
@@ -348,17 +371,20 @@ fn render_fast(
 /// `Renderer::new`, out of line: see [`draw`].
 #[cfg(feature = "fast")]
 #[inline(never)]
-fn prepare_fast(
-    scene: &fixray::Scene<3>,
+fn prepare_fast<const N: usize>(
+    scene: &fixray::Scene<N>,
     size: Size,
-) -> Result<fixray::Renderer<3>, fixray::SceneError> {
+) -> Result<fixray::Renderer<N>, fixray::SceneError> {
     fixray::Renderer::new(scene, size)
 }
 
 /// `Renderer::draw`, out of line: see [`draw`].
 #[cfg(feature = "fast")]
 #[inline(never)]
-fn draw_fast(renderer: &fixray::Renderer<3>, display: &mut CrcDisplay) {
+fn draw_fast<const N: usize, T>(
+    renderer: &fixray::Renderer<N>,
+    display: &mut CrcDisplay<Rgb565, T>,
+) {
     match renderer.draw(display) {
         Ok(()) => {}
         Err(never) => match never {},
@@ -472,9 +498,10 @@ struct Bench {
     stack_bytes: Option<u32>,
 }
 
-/// Counts `render` (a variant's [`render_in`]) of `fixray::scenes::table()`
-/// at `size` (240×240; 128×64 for the 1-bit frame) into a [`CrcDisplay`],
-/// less the instructions spent inside the display (see `display.rs`):
+/// Counts `render` (a variant's [`render_in`]) of `scene` (named `name`:
+/// [`TABLE`], or a gallery scene) at `size` (240×240; 128×64 for the 1-bit
+/// frame) into a [`CrcDisplay`], less the instructions spent inside the
+/// display (see `display.rs`):
 /// `ExactRenderer::in_format` plus `ExactRenderer::draw` (or `draw_dithered`).
 /// The stack is painted before the count starts and scanned after it ends.
 /// With `crc` off the display drops the pixels, for the leak check of
@@ -484,16 +511,17 @@ struct Bench {
 /// the same code for every variant, and this function is not specialised
 /// (nor `render` inlined) per variant.
 #[inline(never)]
-fn bench_render<C: PixelColor + Into<Rgb565>>(
+fn bench_render<C: PixelColor + Into<Rgb565>, const N: usize, T>(
     counter: &mut Counter,
-    render: RenderFn<C>,
+    render: RenderFn<C, N, T>,
+    (name, scene): (&str, &fixray::Scene<N>),
     size: Size,
     crc: bool,
 ) -> Bench {
     let render = black_box(render);
-    let scene = black_box(fixray::scenes::table());
+    let scene = black_box(*scene);
     let size = black_box(size);
-    let mut display = CrcDisplay::<C>::new(size, crc);
+    let mut display = CrcDisplay::<C, T>::new(size, crc);
     // The display's address escapes: the compiler must keep its updates in
     // order with the counter reads (asm with a memory clobber).
     black_box(&mut display);
@@ -506,7 +534,7 @@ fn bench_render<C: PixelColor + Into<Rgb565>>(
     });
     if let Err(err) = drawn {
         panic!(
-            "the table scene does not render at {}x{}: {err:?}",
+            "the {name} scene does not render at {}x{}: {err:?}",
             size.width, size.height
         );
     }
@@ -561,7 +589,15 @@ fn bench_io(counter: &mut Counter, bench: &Bench, without_crc: &Bench) -> bool {
 /// Prints a variant's `fixray-bench` line; false if its frame or stack
 /// could not be measured.
 fn report(name: &str, bench: &Bench) -> bool {
-    report_line("fixray-bench", name, "", (WIDTH, HEIGHT), bench)
+    report_line(
+        "fixray-bench",
+        "table",
+        name,
+        "",
+        (WIDTH, HEIGHT),
+        bench,
+        "",
+    )
 }
 
 /// Prints the 1-bit frame's `fixray-bench-binary` line (a name of its
@@ -572,40 +608,45 @@ fn report(name: &str, bench: &Bench) -> bool {
 fn report_binary(bench: &Bench) -> bool {
     report_line(
         "fixray-bench-binary",
+        "table",
         "i32f32-dithered",
         " color=binary",
         (BINARY_WIDTH, BINARY_HEIGHT),
         bench,
+        "",
     )
 }
 
-/// One measurement line, `<kind> target=… scene=table size=WxH
-/// variant=<name><extra> instructions=… per_px=… checksum=… stack_bytes=…`,
-/// and a message for each figure that could not be measured; false then.
+/// One measurement line, `<kind> target=… scene=<scene> size=WxH
+/// variant=<name><extra> instructions=… per_px=… checksum=…
+/// stack_bytes=…<tail>`, and a message for each figure that could not be
+/// measured; false then.
 fn report_line(
     kind: &str,
+    scene: &str,
     name: &str,
     extra: &str,
     (width, height): (u32, u32),
     bench: &Bench,
+    tail: &str,
 ) -> bool {
     let pixels = u64::from(width * height);
     let tenths = (bench.instructions * 10 + pixels / 2) / pixels;
     let checksum = bench.checksum.unwrap_or(0);
     let stack_bytes = bench.stack_bytes.unwrap_or(u32::MAX);
     emit!(
-        "{kind} target={TARGET} scene=table size={width}x{height} variant={name}{extra} instructions={} per_px={}.{} checksum={checksum:08X} stack_bytes={stack_bytes}",
+        "{kind} target={TARGET} scene={scene} size={width}x{height} variant={name}{extra} instructions={} per_px={}.{} checksum={checksum:08X} stack_bytes={stack_bytes}{tail}",
         bench.instructions,
         tenths / 10,
         tenths % 10,
     );
     if bench.checksum.is_none() {
         heprintln!(
-            "fixray-qemu: {name}: the display did not get one row-major {width}x{height} frame"
+            "fixray-qemu: {scene} {name}: the display did not get one row-major {width}x{height} frame"
         );
     }
     if bench.stack_bytes.is_none() {
-        heprintln!("fixray-qemu: {name}: the stack reached the bottom of RAM");
+        heprintln!("fixray-qemu: {scene} {name}: the stack reached the bottom of RAM");
     }
     bench.checksum.is_some() && bench.stack_bytes.is_some()
 }
@@ -624,8 +665,8 @@ fn main() -> ! {
     let size = Size::new(WIDTH, HEIGHT);
     let mut io_bench = None;
     if let Some(variant) = VARIANTS.iter().find(|v| v.name == IO_VARIANT) {
-        let without_crc = bench_render(&mut counter, variant.render, size, false);
-        let bench = bench_render(&mut counter, variant.render, size, true);
+        let without_crc = bench_render(&mut counter, variant.render, TABLE, size, false);
+        let bench = bench_render(&mut counter, variant.render, TABLE, size, true);
         ok &= bench_io(&mut counter, &bench, &without_crc);
         io_bench = Some(bench);
     }
@@ -635,8 +676,8 @@ fn main() -> ! {
         } else {
             None
         };
-        let bench =
-            measured.unwrap_or_else(|| bench_render(&mut counter, variant.render, size, true));
+        let bench = measured
+            .unwrap_or_else(|| bench_render(&mut counter, variant.render, TABLE, size, true));
         ok &= report(variant.name, &bench);
     }
 
@@ -645,8 +686,15 @@ fn main() -> ! {
     #[cfg(feature = "i32f32-dithered")]
     {
         let size = Size::new(BINARY_WIDTH, BINARY_HEIGHT);
-        let bench = bench_render(&mut counter, render_i32f32_dithered, size, true);
+        let bench = bench_render(&mut counter, render_i32f32_dithered, TABLE, size, true);
         ok &= report_binary(&bench);
+    }
+
+    // The gallery, after everything else, so that the runs above are as
+    // before it existed.
+    #[cfg(feature = "gallery")]
+    {
+        ok &= gallery::bench_all(&mut counter);
     }
 
     debug::exit(if ok {

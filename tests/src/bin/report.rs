@@ -8,7 +8,9 @@
 //! frame with the f64 reference, reads Criterion's host times if present
 //! (`--bench` runs `cargo bench -p fixray-tests --bench render` first), and
 //! checks that each fixed-point variant's frame has the same checksum on
-//! M0, M4F and the host. Exit status: 0 when all is written and checks out,
+//! M0, M4F and the host. The same for every gallery scene
+//! (`fixray::scenes::Gallery`, drawn by the default renderer): its own
+//! table, from the firmware's `fixray-bench-gallery` lines. Exit status: 0 when all is written and checks out,
 //! 1 on a failure (a message says which), 2 on a usage error.
 
 use std::collections::BTreeMap;
@@ -17,10 +19,11 @@ use std::process::{Command, ExitCode};
 use std::time::{Instant, SystemTime};
 use std::{fs, thread};
 
+use fixray::scenes::Gallery;
 use fixray_tests::report::markdown::{self, Context};
 use fixray_tests::report::qemu::{self, RunError, TargetRun};
 use fixray_tests::report::{
-    estimates, host, plot, utc_date, ChecksumCheck, Row, Target, Variant, FRAME_SIZE,
+    estimates, gallery, host, plot, utc_date, ChecksumCheck, Row, Target, Variant, FRAME_SIZE,
 };
 
 const USAGE: &str = "\
@@ -81,6 +84,10 @@ fn run(bench: bool) -> Result<bool, String> {
         .iter()
         .map(|&variant| host::measure(variant, &references))
         .collect();
+    let gallery_figures: Vec<_> = Gallery::ALL
+        .into_iter()
+        .map(|entry| gallery::measure(entry, FRAME_SIZE))
+        .collect();
     let mut by_target = BTreeMap::new();
     let mut errors = Vec::new();
     for (target, handle) in Target::ALL.into_iter().zip(runs) {
@@ -115,29 +122,44 @@ fn run(bench: bool) -> Result<bool, String> {
         })
         .collect();
     rows.sort_by_key(Row::variant);
+    let gallery_rows: Vec<gallery::Row> = gallery_figures
+        .into_iter()
+        .map(|host| {
+            let line = |target| by_target[&target].gallery.get(host.entry.name()).cloned();
+            gallery::Row {
+                m0: line(Target::M0),
+                m4f: line(Target::M4F),
+                host,
+            }
+        })
+        .collect();
 
     let mut context = context(&rows);
     context.command = format!(
         "cargo speed-vs-error{}",
         if bench { " --bench" } else { "" }
     );
-    let ok = print_checks(&rows);
+    let ok = print_checks(&rows) & print_gallery_checks(&gallery_rows);
     let docs = root.join("docs");
     fs::create_dir_all(&docs).map_err(|err| format!("{}: {err}", docs.display()))?;
     let md = docs.join("speed-vs-error.md");
-    fs::write(&md, markdown::document(&rows, &context))
+    fs::write(&md, markdown::document(&rows, &gallery_rows, &context))
         .map_err(|err| format!("{}: {err}", md.display()))?;
     let svg = docs.join("speed-vs-error.svg");
     plot::draw(&plot_points(&rows), &subtitle(&context), &svg)?;
 
     println!("\n{}", markdown::table(&rows));
+    println!("{}", markdown::gallery_table(&gallery_rows));
     println!("wrote {} and {}", md.display(), svg.display());
     eprintln!(
         "report: done in {:.0} s",
         started.elapsed().as_secs_f64().round()
     );
     if !ok {
-        eprintln!("report: a fixed-point variant's checksum differs between targets (see above)");
+        eprintln!(
+            "report: a fixed-point variant's or gallery scene's checksum (or path) \
+             differs between targets (see above)"
+        );
     }
     Ok(ok)
 }
@@ -187,7 +209,69 @@ fn check_complete(run: &TargetRun) -> Result<(), String> {
             );
         }
     }
+    for entry in Gallery::ALL {
+        if !run.gallery.contains_key(entry.name()) {
+            eprintln!(
+                "report: warning: `{}` printed no fixray-bench-gallery line for scene={} \
+                 (shown as \"{}\")",
+                run.command,
+                entry.name(),
+                markdown::MISSING
+            );
+        }
+    }
+    for name in run.gallery.keys() {
+        if Gallery::from_name(name).is_none() {
+            eprintln!(
+                "report: warning: `{}` printed an unknown gallery scene={name} (left out)",
+                run.command
+            );
+        }
+    }
     Ok(())
+}
+
+/// Prints each gallery scene's checksums and path; false when a target's
+/// checksum or path differs from the host's (the default renderer is fixed
+/// point: they must agree).
+fn print_gallery_checks(rows: &[gallery::Row]) -> bool {
+    let mut ok = true;
+    println!("gallery checksums (fixray::Renderer) and paths on M0, M4F and the host:");
+    for row in rows {
+        let show = |target| {
+            row.on(target).map_or_else(
+                || markdown::MISSING.to_owned(),
+                |l| format!("{:08X}", l.checksum),
+            )
+        };
+        let check = row.checksum_check();
+        let paths = row.path_mismatches();
+        let verdict = match (&check, paths.is_empty()) {
+            (ChecksumCheck::Equal(_), true) => "equal".to_owned(),
+            (ChecksumCheck::Incomplete { .. }, true) => {
+                "incomplete (a target printed no line)".to_owned()
+            }
+            (ChecksumCheck::Differ { .. }, _) => "DIFFERENT (must be equal)".to_owned(),
+            (_, false) => format!(
+                "PATH DIFFERS on {} (is_fast() is {} on the host)",
+                paths
+                    .iter()
+                    .map(|t| t.label())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                row.host.fast
+            ),
+        };
+        ok &= check.no_mismatch() && paths.is_empty();
+        println!(
+            "  {:<14} M0 {}  M4F {}  host {:08X}  {verdict}",
+            row.host.entry.name(),
+            show(Target::M0),
+            show(Target::M4F),
+            row.host.checksum
+        );
+    }
+    ok
 }
 
 /// Prints each variant's checksums; false when a fixed-point one differs.

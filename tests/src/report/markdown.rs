@@ -3,7 +3,7 @@
 use std::fmt::Write;
 
 use crate::compare::ErrorUnit;
-use crate::report::{ChecksumCheck, Row, Target, FRAME_SIZE};
+use crate::report::{gallery, ChecksumCheck, Row, Target, FRAME_SIZE};
 
 /// What the document says about where and when the numbers were taken.
 #[derive(Clone, Debug, Default)]
@@ -140,6 +140,66 @@ pub fn table(rows: &[Row]) -> String {
     out
 }
 
+/// The gallery table's column headers.
+pub const GALLERY_HEADERS: [&str; 11] = [
+    "scene",
+    "spheres",
+    "M0 instr/px",
+    "M4F instr/px",
+    "stack bytes M0 / M4F",
+    "exact % (Rgb565)",
+    "> 1 step",
+    "of those, away from edges",
+    "path",
+    "pixels traced per pixel",
+    "checksum M0 = M4F = host?",
+];
+
+/// One gallery row's cells.
+pub fn gallery_cells(row: &gallery::Row) -> Vec<String> {
+    let host = &row.host;
+    let per_px = |target| {
+        row.on(target)
+            .map_or_else(|| MISSING.to_owned(), |line| format!("{:.1}", line.per_px))
+    };
+    let traced = if host.traced_per_pixel == 0 {
+        "0".to_owned()
+    } else {
+        format!("{} (all)", thousands(host.traced_per_pixel))
+    };
+    vec![
+        format!("`{}`", host.entry.name()),
+        host.spheres.to_string(),
+        per_px(Target::M0),
+        per_px(Target::M4F),
+        pair(
+            row.m0.as_ref().and_then(|line| line.stack_bytes),
+            row.m4f.as_ref().and_then(|line| line.stack_bytes),
+        ),
+        format!("{:.3}", host.comparison.exact_percent()),
+        thousands(host.comparison.off_by_more_than_one_step as u64),
+        thousands(host.comparison.off_away_from_boundary as u64),
+        if host.fast {
+            "scanline".to_owned()
+        } else {
+            "per-pixel frame".to_owned()
+        },
+        traced,
+        checksum_cell(&row.checksum_check()),
+    ]
+}
+
+/// The markdown table of the gallery's `rows`.
+pub fn gallery_table(rows: &[gallery::Row]) -> String {
+    let mut out = String::new();
+    let _ = writeln!(out, "| {} |", GALLERY_HEADERS.join(" | "));
+    let _ = writeln!(out, "|{}", "---|".repeat(GALLERY_HEADERS.len()));
+    for row in rows {
+        let _ = writeln!(out, "| {} |", gallery_cells(row).join(" | "));
+    }
+    out
+}
+
 /// The `t` comparison's figures, per variant.
 fn t_table(rows: &[Row]) -> String {
     let mut out = String::from(
@@ -177,8 +237,57 @@ fn t_table(rows: &[Row]) -> String {
     out
 }
 
+/// The gallery's section: its table and how each number was obtained.
+fn gallery_section(rows: &[gallery::Row], context: &Context) -> String {
+    let (width, height) = FRAME_SIZE;
+    let pixels = thousands(u64::from(width * height));
+    let mut doc = format!(
+        "\n## The gallery\n\n\
+         Every scene of `fixray::scenes::Gallery` (`cargo sim -- --list-scenes`), \
+         drawn by the default renderer, `fixray::Renderer`, at {width}×{height}:\n\n"
+    );
+    doc.push_str(&gallery_table(rows));
+    let _ = write!(
+        doc,
+        "\n- **M0 / M4F instr/px** and **stack bytes** are the firmware's \
+         `fixray-bench-gallery` lines (`cargo qemu-m0`, `cargo qemu-m4f`, \
+         {qemu}), counted as for `fast` above: `Renderer::new` plus `draw`, \
+         the display's own work left out, over {pixels} pixels. The scenes \
+         of three spheres run the very function `fast`'s line measures \
+         (`fixray_qemu::render_fast`), so `table`'s row is `fast`'s frame \
+         measured again; the other sphere counts (2, 4, 5, 12) have \
+         out-of-line copies of their own (`render_fast_n<N>`). They share \
+         the binary with the variants: with fat LTO, a second caller of a \
+         function can change how LLVM inlines it, and so the counts \
+         (`firmware/qemu/README.md`, \"The gallery\").\n\
+         - **exact %, > 1 step, of those away from edges** compare the host's \
+         frame (`Renderer::new` and `draw` into a `FrameBuffer<Rgb565>`) with \
+         the f64 reference of the same scene as the core holds it \
+         (`fixray_tests::ref_scene`: every input as its `I16F16` value), as \
+         `cargo test -p fixray-tests --test gallery` does; the measures are \
+         those of the first table. (`table` is compared with the spec's \
+         decimals there and with its `I16F16` values here, hence figures \
+         that can differ slightly.)\n\
+         - **path** is `Renderer::is_fast()` (the firmware prints it as \
+         `fast=`, and `cargo test -p fixray-tests --test cross_target` checks \
+         it against the host's): \"scanline\" where the frame takes the \
+         scanline path, \"per-pixel frame\" where it falls back and every \
+         pixel is traced by the exact path.\n\
+         - **pixels traced per pixel** is what follows from that: all \
+         {pixels} for a per-pixel frame, 0 for a scanline one. Where the \
+         scanline path itself traces pixels exactly (a row it gives up on, \
+         or a run of columns with a value outside its formats), they are \
+         **not counted yet**: fixray does not report them, so a scanline \
+         row's 0 is a lower bound.\n\
+         - **checksum** compares the firmware's CRC-32 of each frame on M0 \
+         and M4F with the host's, as for the variants.\n",
+        qemu = context.qemu,
+    );
+    doc
+}
+
 /// The whole document.
-pub fn document(rows: &[Row], context: &Context) -> String {
+pub fn document(rows: &[Row], gallery_rows: &[gallery::Row], context: &Context) -> String {
     let (width, height) = FRAME_SIZE;
     let pixels = thousands(u64::from(width * height));
     let mut doc = String::new();
@@ -188,8 +297,9 @@ pub fn document(rows: &[Row], context: &Context) -> String {
          *Written by `{command}` on {date} ({rustc}; {qemu}). \
          Do not edit by hand: run it again.*\n\n\
          Every figure is of the standard scene `table` at {width}×{height} \
-         ({pixels} pixels). Instructions are counted by QEMU, not cycles \
-         (see below).\n\n",
+         ({pixels} pixels), except in the last section, [the gallery](#the-gallery) \
+         of scenes drawn by the default renderer. Instructions are counted \
+         by QEMU, not cycles (see below).\n\n",
         command = context.command,
         date = context.date,
         rustc = context.rustc,
@@ -317,6 +427,9 @@ pub fn document(rows: &[Row], context: &Context) -> String {
          that no other beats on both (fewer instructions and more \
          exact pixels).\n",
     );
+    if !gallery_rows.is_empty() {
+        doc.push_str(&gallery_section(gallery_rows, context));
+    }
     doc
 }
 
@@ -364,6 +477,41 @@ mod tests {
         assert!(cells[11].starts_with("— (no M0 line"), "{}", cells[11]);
         let table = table(&[row]);
         assert_eq!(table.lines().count(), 3);
+    }
+
+    #[test]
+    fn a_gallery_scene_shows_its_path_and_the_pixels_traced() {
+        use crate::report::gallery::{measure, Row};
+        use crate::report::qemu::GalleryLine;
+        use fixray::scenes::Gallery;
+        let host = measure(Gallery::Sunk, (24, 18));
+        let fast = host.fast;
+        let m0 = GalleryLine {
+            scene: "sunk".into(),
+            size: (24, 18),
+            instructions: 1000,
+            per_px: 2.3,
+            checksum: host.checksum,
+            stack_bytes: Some(2000),
+            fast,
+        };
+        let row = Row {
+            host,
+            m0: Some(m0),
+            m4f: None,
+        };
+        let cells = gallery_cells(&row);
+        assert_eq!(cells.len(), GALLERY_HEADERS.len());
+        assert_eq!(&cells[..5], ["`sunk`", "2", "2.3", "—", "2,000 / —"]);
+        let (path, traced) = if fast {
+            ("scanline", "0")
+        } else {
+            ("per-pixel frame", "432 (all)")
+        };
+        assert_eq!(cells[8], path);
+        assert_eq!(cells[9], traced);
+        assert!(cells[10].starts_with("— (no M4F line"), "{}", cells[10]);
+        assert_eq!(gallery_table(&[row]).lines().count(), 3);
     }
 
     #[test]

@@ -6,13 +6,17 @@
 //!
 //! * [`variant`]: the number formats by name, and drawing in each;
 //! * [`host`]: a variant against the reference (pixels, `t`, checksum);
+//! * [`gallery`]: the gallery scenes, drawn by the default renderer, on
+//!   the host (checksum, path, against the reference) and on target;
 //! * [`qemu`]: running `cargo qemu-m0` / `cargo qemu-m4f` and reading them;
 //! * [`estimates`]: Criterion's host times;
 //! * [`markdown`] and [`plot`]: the two outputs.
 //!
-//! `tests/tests/cross_target.rs` uses [`qemu`] and [`variant`] too.
+//! `tests/tests/cross_target.rs` uses [`qemu`], [`variant`] and
+//! [`gallery`] too.
 
 pub mod estimates;
+pub mod gallery;
 pub mod host;
 pub mod markdown;
 pub mod plot;

@@ -2,10 +2,12 @@
 //! reading what it prints.
 //!
 //! The firmware prints `fixray-<kind> key=value …` lines; this module keeps
-//! every such line as a [`Record`] and reads the `fixray-bench` ones (one
-//! per variant) into [`BenchLine`]s. Flash sizes are taken from a
-//! `flash_bytes` key wherever it appears: on the bench line itself, or on a
-//! `fixray-flash target=… variant=… flash_bytes=…` line.
+//! every such line as a [`Record`], reads the `fixray-bench` ones (one per
+//! variant) into [`BenchLine`]s, and the `fixray-bench-gallery` ones (one
+//! per scene of `fixray::scenes::Gallery`, drawn by the default renderer)
+//! into [`GalleryLine`]s. Flash sizes are taken from a `flash_bytes` key
+//! wherever it appears: on the bench line itself, or on a `fixray-flash
+//! target=… variant=… flash_bytes=…` line.
 
 use std::collections::BTreeMap;
 use std::env;
@@ -101,6 +103,27 @@ pub struct BenchLine {
     pub flash_bytes: Option<u64>,
 }
 
+/// One gallery scene's measurement on one target: a
+/// `fixray-bench-gallery` line (the default renderer, `fixray::Renderer`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct GalleryLine {
+    /// `scene=`: the scene's `Gallery::name`.
+    pub scene: String,
+    /// `size=`: width and height.
+    pub size: (u32, u32),
+    /// `instructions=`: the frame, the display's own work left out.
+    pub instructions: u64,
+    /// `per_px=`: that over the frame's pixels.
+    pub per_px: f64,
+    /// `checksum=`: CRC-32 of the Rgb565 frame.
+    pub checksum: u32,
+    /// `stack_bytes=`: the stack high-water mark.
+    pub stack_bytes: Option<u64>,
+    /// `fast=`: `Renderer::is_fast()`, false when the whole frame was
+    /// traced per pixel.
+    pub fast: bool,
+}
+
 /// A line the firmware printed that this module cannot read.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ParseError(pub String);
@@ -113,10 +136,10 @@ impl fmt::Display for ParseError {
 
 impl std::error::Error for ParseError {}
 
-fn field<T: std::str::FromStr>(
+fn field<T, E>(
     record: &Record,
     key: &str,
-    parse: impl Fn(&str) -> Result<T, T::Err>,
+    parse: impl Fn(&str) -> Result<T, E>,
 ) -> Result<T, ParseError> {
     let value = record
         .get(key)
@@ -162,13 +185,57 @@ pub fn bench_lines(
             )));
         }
     }
-    for record in records.iter().filter(mine).filter(|r| r.kind != "bench") {
+    // Only `fixray-flash` lines: a `fixray-bench-gallery` line also says
+    // `variant=fast`, and must not lend that variant a figure.
+    for record in records.iter().filter(mine).filter(|r| r.kind == "flash") {
         let (Some(variant), Some(_)) = (record.get("variant"), record.get("flash_bytes")) else {
             continue;
         };
         let flash = optional_u64(record, "flash_bytes")?;
         if let Some(line) = lines.get_mut(variant) {
             line.flash_bytes = line.flash_bytes.or(flash);
+        }
+    }
+    Ok(lines)
+}
+
+/// `WxH` as numbers.
+fn parse_size(value: &str) -> Result<(u32, u32), ()> {
+    let (width, height) = value.split_once('x').ok_or(())?;
+    Ok((
+        width.parse().map_err(|_| ())?,
+        height.parse().map_err(|_| ())?,
+    ))
+}
+
+/// The `fixray-bench-gallery` lines of `target` in `records`, by scene
+/// name. Lines of another target are ignored; two lines for one scene are
+/// an error.
+pub fn gallery_lines(
+    records: &[Record],
+    target: Target,
+) -> Result<BTreeMap<String, GalleryLine>, ParseError> {
+    let mut lines = BTreeMap::new();
+    let mine = records
+        .iter()
+        .filter(|record| record.kind == "bench-gallery")
+        .filter(|record| record.get("target") == Some(target.printed()));
+    for record in mine {
+        let scene = field(record, "scene", str::parse::<String>)?;
+        let line = GalleryLine {
+            scene: scene.clone(),
+            size: field(record, "size", parse_size)?,
+            instructions: field(record, "instructions", str::parse::<u64>)?,
+            per_px: field(record, "per_px", str::parse::<f64>)?,
+            checksum: field(record, "checksum", |v| u32::from_str_radix(v, 16))?,
+            stack_bytes: optional_u64(record, "stack_bytes")?,
+            fast: field(record, "fast", str::parse::<bool>)?,
+        };
+        if lines.insert(scene.clone(), line).is_some() {
+            return Err(ParseError(format!(
+                "two fixray-bench-gallery lines for target={} scene={scene}",
+                target.printed()
+            )));
         }
     }
     Ok(lines)
@@ -245,6 +312,8 @@ pub struct TargetRun {
     pub records: Vec<Record>,
     /// The `fixray-bench` lines, by variant name.
     pub bench: BTreeMap<String, BenchLine>,
+    /// The `fixray-bench-gallery` lines, by scene name.
+    pub gallery: BTreeMap<String, GalleryLine>,
 }
 
 /// The last `lines` lines of `text`.
@@ -284,11 +353,13 @@ pub fn run(root: &Path, target: Target) -> Result<TargetRun, RunError> {
     // Semihosting output goes to QEMU's stdout; read both streams anyway.
     let records = parse_records(&format!("{stdout}\n{stderr}"));
     let bench = bench_lines(&records, target).map_err(RunError::Parse)?;
+    let gallery = gallery_lines(&records, target).map_err(RunError::Parse)?;
     Ok(TargetRun {
         target,
         command,
         records,
         bench,
+        gallery,
     })
 }
 
@@ -322,6 +393,49 @@ fixray-flash target=thumbv7em variant=i32f32 flash_bytes=999
         assert_eq!(lines["i16f16-sat"].flash_bytes, Some(9000));
         // The M4F flash line has no bench line to go with.
         assert!(bench_lines(&records, Target::M4F).unwrap().is_empty());
+    }
+
+    #[test]
+    fn reads_gallery_lines_by_scene_and_keeps_them_out_of_the_variants() {
+        let records = parse_records(
+            "\
+fixray-bench target=thumbv6m scene=table size=240x240 variant=fast instructions=1717440 per_px=29.8 checksum=A5E12403 stack_bytes=13620 flash_bytes=107122
+fixray-bench-gallery target=thumbv6m scene=table size=240x240 variant=fast instructions=1717440 per_px=29.8 checksum=A5E12403 stack_bytes=13620 fast=true
+fixray-bench-gallery target=thumbv6m scene=snowman size=240x240 variant=fast instructions=678183200 per_px=11774.0 checksum=AF34F9C5 stack_bytes=15544 fast=false
+fixray-bench-gallery target=thumbv7em scene=snowman size=240x240 variant=fast instructions=259705960 per_px=4508.8 checksum=AF34F9C5 stack_bytes=11748 fast=false
+",
+        );
+        let bench = bench_lines(&records, Target::M0).unwrap();
+        assert_eq!(bench.keys().collect::<Vec<_>>(), ["fast"]);
+        assert_eq!(bench["fast"].instructions, 1_717_440);
+        let gallery = gallery_lines(&records, Target::M0).unwrap();
+        assert_eq!(gallery.keys().collect::<Vec<_>>(), ["snowman", "table"]);
+        let snowman = &gallery["snowman"];
+        assert_eq!(snowman.size, (240, 240));
+        assert_eq!(snowman.instructions, 678_183_200);
+        assert_eq!(snowman.per_px, 11774.0);
+        assert_eq!(snowman.checksum, 0xAF34_F9C5);
+        assert_eq!(snowman.stack_bytes, Some(15544));
+        assert!(!snowman.fast);
+        assert!(gallery["table"].fast);
+        assert_eq!(gallery_lines(&records, Target::M4F).unwrap().len(), 1);
+    }
+
+    #[test]
+    fn a_bad_or_repeated_gallery_line_is_an_error() {
+        let line = "fixray-bench-gallery target=thumbv6m scene=sunk size=240x240 variant=fast \
+                    instructions=1 per_px=1.0 checksum=0000000A stack_bytes=1 fast=";
+        let err = gallery_lines(&parse_records(&format!("{line}maybe")), Target::M0).unwrap_err();
+        assert!(err.0.contains("fast=maybe"), "{err}");
+        let twice = format!("{line}true\n{line}false\n");
+        let err = gallery_lines(&parse_records(&twice), Target::M0).unwrap_err();
+        assert!(err.0.contains("two fixray-bench-gallery lines"), "{err}");
+        let err = gallery_lines(
+            &parse_records(&line.replace("240x240", "240").replace("fast=", "fast=true")),
+            Target::M0,
+        )
+        .unwrap_err();
+        assert!(err.0.contains("size=240"), "{err}");
     }
 
     #[test]
