@@ -29,57 +29,46 @@
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
-mod camera;
-mod checker;
-mod color;
-mod column_a;
-mod conic;
-pub mod dither;
-mod div;
-mod error;
-mod exact;
-pub mod interval;
-pub mod isqrt;
-mod light;
-mod lines;
-mod lut;
-#[cfg(feature = "orbit")]
-pub mod orbit;
-pub mod plane;
-mod ramp;
-mod real;
-mod render;
-mod row_axis;
-#[cfg(feature = "f32")]
-pub mod scan_f32;
-mod scanline;
-pub mod scene;
-pub mod scenes;
-mod sky;
-pub mod sphere;
-mod sphere_row;
-mod table;
-mod table_row;
-pub mod trig;
-pub mod variants;
-mod vec3;
-mod wide;
+// The code is in five layers, each a folder; a layer imports only the
+// layers below it (its `mod.rs` says which, and `fixray-tests`'s
+// `layers.rs` holds every `use` to that):
+//   arith    the fixed-point kernels
+//   model    what a user builds: the scene and its parts
+//   display  colours to pixels, rows to the display
+//   trace    the per-pixel path: intersections, ExactRenderer, formats
+//   scan     the scanline renderer, Renderer (and its f32 twin)
+// The limits below are the crate root's, open to every layer.
+mod arith;
+mod display;
+mod model;
+mod scan;
+mod trace;
 #[cfg(test)]
 mod xorshift;
 
-pub use camera::Camera;
-pub use color::Rgb;
-pub use error::{Field, SceneError};
-pub use exact::{ExactRenderer, LINE_PIXELS};
+pub use arith::{isqrt, trig};
+pub use display::dither;
+#[cfg(feature = "orbit")]
+pub use model::orbit;
+pub use model::{scene, scenes};
+#[cfg(feature = "f32")]
+pub use scan::scan_f32;
+pub use trace::{interval, plane, sphere, variants};
+
+pub use arith::real::Real;
+pub use display::scanline::LINE_PIXELS;
 pub use fixed::types::{I16F16, I32F32, U1F31};
-pub use interval::Interval;
-pub use light::{Light, Sky};
-pub use real::Real;
-pub use render::Renderer;
-pub use scene::Scene;
-pub use sphere::Sphere;
-pub use table::Table;
-pub use vec3::Vec3;
+pub use model::camera::Camera;
+pub use model::error::{Field, SceneError};
+pub use model::light::{Light, Sky};
+pub use model::rgb::Rgb;
+pub use model::scene::Scene;
+pub use model::sphere::Sphere;
+pub use model::table::Table;
+pub use model::vec3::Vec3;
+pub use scan::render::Renderer;
+pub use trace::exact::ExactRenderer;
+pub use trace::interval::Interval;
 
 /// The largest |coordinate| a scene may use (eye, target, up, centres,
 /// table height and half side, light direction).

@@ -1,0 +1,312 @@
+//! Exact integer divisions for a core without a divide instruction.
+//!
+//! A Cortex-M0 has no divide instruction: Rust's `u32` division is a
+//! library call and its `u128` division, inlined, costs about 96
+//! instructions per quotient bit. The per-frame set-up divides a few dozen
+//! times (normalising the camera and the light, `1/r` per sphere, the
+//! tangent's quotient); these give the same quotients for less: a 16-bit
+//! quotient digit per step, or one bit for the widest divisors
+//! ([`div_u128_to_u64`]). Each is tested against Rust's own division
+//! below.
+
+use crate::arith::wide::{bit_length_u128, mul_u32_wide, shl_u64};
+
+/// `⌊x/d⌋` if it is under 2⁶⁴ (`None` if not, or if `d = 0`): for a
+/// divisor under 2⁶³ by long division in base 2¹⁶ ([`div_by_u63`]),
+/// otherwise by shift and subtract, one quotient bit per step. The
+/// per-frame ratios of [`conic`](crate::scan::conic) have quotients of some 40
+/// bits, where shift and subtract was already three times cheaper on a
+/// Cortex-M0 than the library's `u128` division (one 96-instruction step
+/// per bit, inlined), and base 2¹⁶ takes that from some 1,000
+/// instructions to 630 (the `table` frame's 50 divisions, 51 k to 31 k).
+pub(crate) fn div_u128_to_u64(x: u128, d: u128) -> Option<u64> {
+    if d == 0 {
+        return None;
+    }
+    if x < d {
+        return Some(0);
+    }
+    // x/d lies in [2^(shift − 1), 2^(shift + 1)).
+    let d_bits = bit_length_u128(d);
+    let shift = bit_length_u128(x) - d_bits;
+    if shift >= 64 {
+        return u64::try_from(x / d).ok();
+    }
+    if d_bits < 64 {
+        return Some(div_by_u63(x, d as u64, d_bits));
+    }
+    // `d << shift` has the bit length of x: no overflow.
+    let mut divisor = d << shift;
+    let (mut rest, mut quotient) = (x, 0u64);
+    for _ in 0..shift + 1 {
+        quotient <<= 1;
+        if let Some(less) = rest.checked_sub(divisor) {
+            rest = less;
+            quotient |= 1;
+        }
+        divisor >>= 1;
+    }
+    Some(quotient)
+}
+
+/// [`div_u128_to_u64`] for a divisor under 2⁶³ of `d_bits` significant
+/// bits (`x ≥ d`, and the quotient under 2⁶⁴): long division in base
+/// 2¹⁶, Knuth's Algorithm D (*The Art of Computer Programming*, vol. 2,
+/// 4.3.1), whose every partial product is one 16×16-bit multiply on a
+/// Cortex-M0.
+///
+/// Normalised (shifted until its top bit is set, `x` as far, which keeps
+/// the quotient), the divisor's top digit `top` is in [2¹⁵, 2¹⁶), and
+/// then each quotient digit `q` is within `[t/top − 2, t/top]` for `t`
+/// the top two digits of the remainder so far (Knuth's theorem B). The
+/// estimate `t/top` is taken as `t·y/2³²` with `y` about `2³²/top`
+/// ([`per_digit`]), and made exact by steps down and up
+/// (a few), which test the remainder itself: exact
+/// whatever the estimate. About 630 instructions a division on a M0
+/// (`table`'s), against some 1,000 of one shift-and-subtract step per
+/// quotient bit.
+fn div_by_u63(x: u128, d: u64, d_bits: u32) -> u64 {
+    // 1 to 63 (0 < d < 2⁶³); x < d·2⁶⁴ (the quotient fits a u64), so
+    // x·2ˢ < 2¹²⁸: nothing is lost.
+    let s = 64 - d_bits;
+    let (d, x) = (shl_u64(d, s), x << s);
+    let top = (d >> 48) as u32;
+    let per_top = per_digit(top);
+    // The remainder, under d, starts as x's top half (x < d·2⁶⁴).
+    let (mut rest, mut low) = ((x >> 64) as u64, x as u64);
+    // Leading quotient digits that are 0 (the window is under d): taken
+    // into the remainder without a step (`table`'s quotients have some 40
+    // bits of 64, so one or two of the four steps go).
+    let mut digits = 4;
+    while digits > 1 {
+        let window = ((rest as u128) << 16) | (low >> 48) as u128;
+        if window >= d as u128 {
+            break;
+        }
+        (rest, low) = (window as u64, low << 16);
+        digits -= 1;
+    }
+    let mut quotient = 0;
+    for _ in 0..digits {
+        // The remainder with the next digit of x: under d·2¹⁶. (Shifted
+        // out of `low` at the top: a variable shift is a library call.)
+        let window = ((rest as u128) << 16) | (low >> 48) as u128;
+        low <<= 16;
+        let t = (rest >> 32) as u32; // window's top two digits
+        let mut digit = ((mul_u32_wide(t, per_top) >> 32) as u32).min(0xFFFF);
+        let mut product = times_digit(d, digit);
+        while product > window {
+            digit -= 1;
+            product -= d as u128;
+        }
+        let mut left = window - product;
+        while left >= d as u128 {
+            digit += 1;
+            left -= d as u128;
+        }
+        // left < d: the next remainder.
+        rest = left as u64;
+        quotient = (quotient << 16) | digit as u64;
+    }
+    quotient
+}
+
+/// About `2³²/top` for `top` in [2¹⁵, 2¹⁶): from [`PER_DIGIT`]'s 8 bits,
+/// one Newton step `y + y·(2³² − top·y)/2³²` (the error squared, to some
+/// 2⁻¹⁴ relative, so that a digit's estimate is within a few units; the
+/// steps after it make the digit exact whatever it is). A `u32` division
+/// cost some 90 instructions more a call on a M0, and the pixel loop's
+/// `1/a` table would add its 4 KB to every exact variant's flash.
+#[inline(always)]
+fn per_digit(top: u32) -> u32 {
+    let seed = PER_DIGIT
+        .get(((top >> 8) & 0x7F) as usize)
+        .copied()
+        .unwrap_or(0);
+    // In (2¹⁶, 2¹⁷].
+    let y = u32::from(seed) << 1;
+    // 2³² − top·y, modulo 2³²: under 2²⁵ in size, so an i32.
+    let error = top.wrapping_mul(y).wrapping_neg() as i32;
+    // y·error/2³² by 15- and 16-bit pieces (a 32-bit product).
+    y.wrapping_add((((y >> 2) as i32).wrapping_mul(error >> 9) >> 21) as u32)
+}
+
+/// `2³¹/top` for `top` at the middle of each of the 128 ranges `[2¹⁵ +
+/// j·2⁸, 2¹⁵ + (j + 1)·2⁸)`, rounded down: [`per_digit`]'s seeds, half of
+/// `2³²/top`.
+static PER_DIGIT: [u16; 128] = {
+    let mut table = [0; 128];
+    let mut j = 0;
+    while j < 128 {
+        let middle = (1u64 << 15) + ((j as u64) << 8) + (1 << 7);
+        table[j] = ((1u64 << 31) / middle) as u16;
+        j += 1;
+    }
+    table
+};
+
+/// `d·digit` for a 16-bit `digit`, from four 16×16-bit products.
+#[inline(always)]
+fn times_digit(d: u64, digit: u32) -> u128 {
+    let piece = |shift: u32| ((d >> shift) & 0xFFFF) as u32 * digit; // < 2³²
+    let low = piece(0) as u64 + ((piece(16) as u64) << 16); // < 2⁴⁸
+    let high = piece(32) as u64 + ((piece(48) as u64) << 16);
+    low as u128 + ((high as u128) << 32)
+}
+
+/// `num/den` rounded toward zero: what Rust's `i128` division gives,
+/// panic included (`den = 0`, or `i128::MIN / −1`), by [`div_u128_to_u64`]
+/// where the quotient's magnitude is under 2⁶⁴, by Rust's division otherwise.
+pub(crate) fn div_i128(num: i128, den: i128) -> i128 {
+    let Some(magnitude) = div_u128_to_u64(num.unsigned_abs(), den.unsigned_abs()) else {
+        return num / den;
+    };
+    if (num < 0) != (den < 0) {
+        -(magnitude as i128)
+    } else {
+        magnitude as i128
+    }
+}
+
+/// `a/b` for Q32 bits `a` and `b`, in Q32: what `fixed`'s `I32F32`
+/// division gives (`((a as i128) << 32) / b`, rounded toward zero, its low
+/// 64 bits), through [`div_i128`].
+pub(crate) fn div_q32(a: i64, b: i64) -> i64 {
+    div_i128((a as i128) << 32, b as i128) as i64
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{div_i128, div_q32, div_u128_to_u64, per_digit};
+    use crate::xorshift::xorshift64;
+
+    #[test]
+    fn div_u128_to_u64_is_the_quotient_or_none() {
+        let mut random = xorshift64(0x9E37_79B9_7F4A_7C15);
+        let wide = |random: &mut dyn FnMut() -> u64| {
+            let value = (random() as u128) << 64 | random() as u128;
+            value >> (random() % 128)
+        };
+        let edges = [
+            0,
+            1,
+            2,
+            3,
+            // The 64-bit remainder's edges: d just under 2⁶³, the largest
+            // quotient under 2⁶⁴.
+            (1 << 63) - 1,
+            1 << 63,
+            ((1 << 63) - 1) * (u64::MAX as u128) + (1 << 63) - 2,
+            u64::MAX as u128,
+            1 << 64,
+            u128::MAX >> 1,
+            u128::MAX,
+        ];
+        for x in edges {
+            for d in edges {
+                assert_eq!(
+                    div_u128_to_u64(x, d),
+                    x.checked_div(d).and_then(|q| u64::try_from(q).ok())
+                );
+            }
+        }
+        for _ in 0..200_000 {
+            let (x, d) = (wide(&mut random), wide(&mut random));
+            let expected = x.checked_div(d).and_then(|q| u64::try_from(q).ok());
+            assert_eq!(div_u128_to_u64(x, d), expected, "{x} / {d}");
+        }
+    }
+
+    #[test]
+    fn per_digit_is_near_the_reciprocal() {
+        // Every normalised top digit: within 2⁻¹⁴ of 2³²/top, relative.
+        let mut worst: f64 = 0.0;
+        for top in 1 << 15..1 << 16 {
+            let exact = (1u64 << 32) as f64 / top as f64;
+            let error = (per_digit(top) as f64 - exact).abs() / exact;
+            worst = worst.max(error);
+        }
+        assert!(worst < 1.0 / (1 << 14) as f64, "{worst}");
+        // Not loose: the seeds' 8 bits squared.
+        assert!(worst > 1.0 / (1 << 17) as f64, "{worst}");
+    }
+
+    #[test]
+    fn base_two_to_sixteen_digits_meet_their_hardest_cases() {
+        // Divisors whose normalised top digit is smallest (2¹⁵) or largest
+        // (2¹⁶ − 1), with low digits all 0 or all 1 (where the digit
+        // estimate is furthest off), and quotients and remainders at
+        // their ends, digits of 0 and 2¹⁶ − 1 among them.
+        let mut random = xorshift64(0x8CB9_2BA7_2F3D_8DD7);
+        for bits in 1..=63u32 {
+            let (one, top) = (1u64 << (bits - 1), u64::MAX >> (64 - bits));
+            let low = one.saturating_sub(1) >> 16;
+            for d in [one, one | low, top, top & !low, top ^ (one >> 1).max(1)] {
+                if d == 0 {
+                    continue;
+                }
+                let quotients = [
+                    1,
+                    0xFFFF,
+                    1 << 16,
+                    0xFFFF_0000_FFFF,
+                    u64::MAX,
+                    random(),
+                    random() >> (random() % 64),
+                ];
+                for q in quotients {
+                    for r in [0, 1, d / 2, d - 1].into_iter().filter(|&r| r < d) {
+                        let Some(x) = (q as u128 * d as u128).checked_add(r as u128) else {
+                            continue;
+                        };
+                        assert_eq!(div_u128_to_u64(x, d as u128), Some(q), "{x} / {d}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn div_i128_and_div_q32_are_rusts_and_fixeds_quotients() {
+        let mut random = xorshift64(0x2545_F491_4F6C_DD1D);
+        let edges = [
+            0,
+            1,
+            -1,
+            2,
+            -2,
+            1 << 32,
+            -(1 << 32),
+            i64::MAX,
+            i64::MIN + 1,
+            3,
+        ];
+        for a in edges {
+            for b in edges.into_iter().filter(|&b| b != 0) {
+                let (x, y) = (
+                    fixed::types::I32F32::from_bits(a),
+                    fixed::types::I32F32::from_bits(b),
+                );
+                let expected = ((a as i128) << 32).wrapping_div(b as i128) as i64;
+                assert_eq!(div_q32(a, b), expected, "{a} / {b}");
+                if ((a as i128) << 32) / (b as i128) == expected as i128 {
+                    assert_eq!(div_q32(a, b), (x / y).to_bits(), "{a} / {b}");
+                }
+            }
+        }
+        for _ in 0..200_000 {
+            let a = (random() as i64) >> (random() % 64);
+            let b = (random() as i64) >> (random() % 64);
+            if b == 0 {
+                continue;
+            }
+            let wide = ((a as i128) << 32) / b as i128;
+            assert_eq!(div_q32(a, b), wide as i64, "{a} / {b}");
+            let num = ((random() as i128) << 64 | random() as i128) >> (random() % 128);
+            let den = ((random() as i128) << 64 | random() as i128) >> (random() % 128);
+            if den != 0 {
+                assert_eq!(div_i128(num, den), num / den, "{num} / {den}");
+            }
+        }
+    }
+}

@@ -1,0 +1,426 @@
+//! The default renderer: scanline-coherent, one line buffer, one
+//! `fill_contiguous` per row (a `fill_solid` for a row of sky alone).
+//!
+//! It draws the same picture as [`ExactRenderer`] without tracing every
+//! pixel from scratch. Per frame it turns each sphere's silhouette and its
+//! shadow on the table into a conic over the pixel grid
+//! ([`conic`](crate::scan::conic)); per row it solves those for spans, and walks
+//! the table's checker lines ([`checker`](crate::scan::checker)); so sky and table
+//! pixels are runs of one colour, and only pixels inside a silhouette are
+//! shaded one by one.
+//!
+//! A frame the fast path does not cover is traced per pixel by the exact
+//! path, so every validated scene renders: see [`Renderer::is_fast`].
+
+mod pixel_loop;
+mod row_setup;
+mod row_walk;
+
+use self::pixel_loop::shades_rgb565;
+use self::row_walk::{trace_cols, Paint, RowWalk};
+use crate::arith::root::isqrt_u128_top_fast;
+use crate::arith::wide::{mul_i128_i32, mul_i64_i32, mul_i64_wide, wide_mul_q32};
+use crate::display::color::{QuickShade, Scaled255};
+use crate::display::scanline::send_row;
+use crate::display::scanline::LINE_PIXELS;
+use crate::model::error::SceneError;
+use crate::model::scene::Scene;
+use crate::model::vec3::V3;
+use crate::scan::column_a::{a_form, directions, AForms};
+use crate::scan::conic::{Conic, Lin, Spans};
+use crate::scan::row_axis::CellForm;
+use crate::scan::sphere_row::{PolyRows, SphereForms};
+use crate::scan::table_row::{LevelRows, LinesForm, TableForms};
+use crate::trace::exact::ExactRenderer;
+use core::ops::Range;
+use embedded_graphics_core::pixelcolor::{BinaryColor, Rgb888};
+use embedded_graphics_core::prelude::*;
+use embedded_graphics_core::primitives::Rectangle;
+use fixed::types::I32F32;
+
+/// The scanline-coherent renderer of a scene for one frame size.
+///
+/// ```
+/// # use embedded_graphics::{mock_display::MockDisplay, pixelcolor::Rgb565, prelude::*};
+/// let scene = fixray::scenes::table();
+/// let renderer = fixray::Renderer::new(&scene, Size::new(16, 12))?;
+/// assert!(renderer.is_fast());
+/// let mut display: MockDisplay<Rgb565> = MockDisplay::new();
+/// renderer.draw(&mut display).unwrap();
+/// // The top-left corner is blue sky; above the centre, the lit red sphere.
+/// assert!(display.get_pixel(Point::new(0, 0)).unwrap().b() > 25);
+/// let ball = display.get_pixel(Point::new(7, 4)).unwrap();
+/// assert!(ball.r() > 20 && ball.b() < 8);
+/// # Ok::<(), fixray::SceneError>(())
+/// ```
+#[derive(Clone, Copy, Debug)]
+pub struct Renderer<const N: usize> {
+    exact: ExactRenderer<N>,
+    fast: Option<Fast<N>>,
+}
+
+/// Everything the fast path needs per frame.
+#[derive(Clone, Copy, Debug)]
+struct Fast<const N: usize> {
+    /// Sphere indices by increasing power of the eye, `|oc|² − r²`: for
+    /// disjoint spheres, a ray that meets two meets the first one first.
+    order: [usize; N],
+    /// Each visible sphere's silhouette (`None`: entirely behind the eye).
+    silhouettes: [Option<Silhouette>; N],
+    /// Each sphere's shadow on the table (all `None` if the table is never
+    /// lit).
+    shadows: [Option<Spans>; N],
+    table: Option<TableForms>,
+    /// `A = D·D` as a column's part plus a row's ([`column_a`](crate::scan::column_a)).
+    a_parts: AForms,
+}
+
+/// A sphere in front of the eye, as forms over the pixel grid.
+#[derive(Clone, Copy, Debug)]
+struct Silhouette {
+    /// The discriminant `B² − A·C` over `|uu|`.
+    spans: Spans,
+    /// What [`SphereStep`](crate::scan::sphere_row::SphereStep) needs.
+    forms: SphereForms,
+    colour: QuickShade,
+}
+
+impl<const N: usize> Renderer<N> {
+    /// Prepares `scene` for a `size` frame (the limits are those of
+    /// [`ExactRenderer::new`]).
+    pub fn new(scene: &Scene<N>, size: Size) -> Result<Self, SceneError> {
+        let exact = ExactRenderer::new(scene, size)?;
+        Ok(Self {
+            fast: Fast::new(&exact, scene),
+            exact,
+        })
+    }
+
+    /// Whether this frame takes the scanline-coherent path. It does unless
+    /// a sphere straddles the plane of the eye, two spheres intersect, a
+    /// sphere can shadow another, a sphere crosses the table plane, or a
+    /// form does not fit the fast path's formats; then every pixel is traced
+    /// by [`ExactRenderer`] (the same picture, slower).
+    pub fn is_fast(&self) -> bool {
+        self.fast.is_some()
+    }
+
+    /// The frame size this renderer was prepared for.
+    pub fn size(&self) -> Size {
+        self.exact.size
+    }
+
+    /// Draws the whole frame at the display's origin.
+    ///
+    /// Colours go through `D::Color::from(Rgb888)`, except that for an
+    /// `Rgb565` display the sphere pixels are shaded straight to its bits:
+    /// the same colours, tested against the conversion (the `'static`
+    /// bound lets the renderer tell `Rgb565` apart, at compile time).
+    pub fn draw<D>(&self, display: &mut D) -> Result<(), D::Error>
+    where
+        D: DrawTarget,
+        D::Color: From<Rgb888> + 'static,
+    {
+        self.draw_rows(display, 0..self.exact.size.height)
+    }
+
+    /// Draws rows `rows` (clipped to the frame), top to bottom, each as one
+    /// `fill_contiguous` per [`LINE_PIXELS`] columns, or, where a row shows
+    /// only the sky (and its colour ignores the position), one `fill_solid`
+    /// of the whole row.
+    pub fn draw_rows<D>(&self, display: &mut D, rows: Range<u32>) -> Result<(), D::Error>
+    where
+        D: DrawTarget,
+        D::Color: From<Rgb888> + 'static,
+    {
+        self.draw_rows_mapped(display, rows, true, |rgb, _, _| D::Color::from(rgb))
+    }
+
+    /// Draws the whole frame on a 1-bit display through 4×4 ordered
+    /// dithering on luma ([`dither`](crate::dither::dither)).
+    pub fn draw_dithered<D>(&self, display: &mut D) -> Result<(), D::Error>
+    where
+        D: DrawTarget<Color = BinaryColor>,
+    {
+        self.draw_rows_dithered(display, 0..self.exact.size.height)
+    }
+
+    /// [`Renderer::draw_rows`] for a 1-bit display, dithered.
+    pub fn draw_rows_dithered<D>(&self, display: &mut D, rows: Range<u32>) -> Result<(), D::Error>
+    where
+        D: DrawTarget<Color = BinaryColor>,
+    {
+        self.draw_rows_mapped(display, rows, false, crate::display::dither::dither)
+    }
+
+    /// The scanline loop. `plain`: `colour` is `D::Color::from`, so it
+    /// ignores the position (a run of one colour is converted once), and
+    /// an `Rgb565` sphere pixel may be shaded straight to its bits.
+    fn draw_rows_mapped<D, F>(
+        &self,
+        display: &mut D,
+        rows: Range<u32>,
+        plain: bool,
+        colour: F,
+    ) -> Result<(), D::Error>
+    where
+        D: DrawTarget,
+        D::Color: 'static,
+        F: Fn(Rgb888, u32, u32) -> D::Color,
+    {
+        let mut line = [colour(Rgb888::BLACK, 0, 0); LINE_PIXELS];
+        let size = self.exact.size;
+        let mut steppers = self
+            .fast
+            .as_ref()
+            .and_then(|fast| fast.steppers(&self.exact, rows.start));
+        // One walk for all rows, refilled in place: it is a few hundred
+        // bytes, and a copy per row cost more than its set-up.
+        let mut walk = RowWalk::empty(size.width);
+        if let Some(fast) = self
+            .fast
+            .as_ref()
+            .filter(|_| shades_rgb565::<D::Color>(plain))
+        {
+            walk.fill_ramps(fast);
+        }
+        // The table's four colours converted once for the draw (and the
+        // sky once a row), where the colour ignores the position.
+        let table_colours = self.fast.as_ref().and_then(|fast| fast.table.as_ref());
+        let table_colours = table_colours.map_or([[Rgb888::BLACK; 2]; 2], |forms| forms.colours);
+        let paint = Paint {
+            plain,
+            table: table_colours.map(|pair| pair.map(|rgb| colour(rgb, 0, 0))),
+        };
+        for row in rows.start..rows.end.min(size.height) {
+            let fast_row = match (self.fast.as_ref(), steppers.as_mut()) {
+                (Some(fast), Some(steppers)) => {
+                    fast.row(&self.exact, row, steppers, &mut walk).is_some()
+                }
+                _ => false,
+            };
+            // A row of sky alone is one colour: the display fills it, and
+            // the line buffer is not written (about 400 instructions a row
+            // on a M0, for 54 of `table`'s 240 rows).
+            if let (true, true, Some(sky)) = (fast_row, plain, walk.sky_only()) {
+                let area = Rectangle::new(Point::new(0, row as i32), Size::new(size.width, 1));
+                display.fill_solid(&area, colour(sky, 0, row))?;
+                continue;
+            }
+            send_row(display, &mut line, row, size.width, |cols, buffer| {
+                if fast_row {
+                    walk.fill(self, cols, row, buffer, &paint, &colour)
+                } else {
+                    trace_cols(&self.exact, cols, row, buffer, &colour)
+                }
+            })?;
+        }
+        Ok(())
+    }
+}
+
+impl<const N: usize> Fast<N> {
+    /// The per-frame forms, or `None` if the frame is outside the fast path.
+    fn new(exact: &ExactRenderer<N>, scene: &Scene<N>) -> Option<Self> {
+        let basis = &exact.basis;
+        let bits = |x: I32F32| x.to_bits();
+        let d = directions(basis);
+        let dot_lin = |v: V3<I32F32>| -> Option<Lin> {
+            d[0].scale(bits(v.x))?
+                .add(&d[1].scale(bits(v.y))?)?
+                .add(&d[2].scale(bits(v.z))?)
+        };
+        let a = a_form(&d)?;
+        // The pixel loop keeps A = D·D in [1, 2) (its 1/A table), with 2⁻¹²
+        // to spare: A·n·L and the chord stay under 2 in size though each is
+        // within 1.1·10⁻⁴ (sphere_row.rs). A is convex, so its largest
+        // value is at a corner.
+        // (Checked products by the corner's coordinates, from 32-bit
+        // pieces: Rust's i128 products were 72 library calls a frame on a
+        // M0. |u|, |v| < 2¹³, so u·v fits an i32.)
+        let (w, h) = (exact.size.width as i32, exact.size.height as i32);
+        for (u, v) in [
+            (1 - w, 1 - h),
+            (1 - w, h - 1),
+            (w - 1, 1 - h),
+            (w - 1, h - 1),
+        ] {
+            let at = [
+                mul_i128_i32(a.uu, u * u)?,
+                mul_i128_i32(a.uv, u * v)?,
+                mul_i128_i32(a.vv, v * v)?,
+                mul_i128_i32(a.u, u)?,
+                mul_i128_i32(a.v, v)?,
+            ]
+            .into_iter()
+            .try_fold(a.c, i128::checked_add)?;
+            if at >= (2 << 64) - (1 << 52) {
+                return None;
+            }
+        }
+        let light = exact.light;
+        let margin = I32F32::from_bits(1 << 24);
+        let table = exact.table.as_ref();
+
+        let mut silhouettes = [None; N];
+        let ambient = scene.light().ambient;
+        let prepared = exact.spheres.iter().zip(scene.spheres());
+        for (slot, (sphere, spec)) in silhouettes.iter_mut().zip(prepared) {
+            let albedo = spec.albedo;
+            let radius = sphere.radius;
+            // (centre − eye)·F: where the sphere is along the view.
+            let ahead = -sphere.oc.dot(basis.forward);
+            if ahead < -radius - margin {
+                continue; // entirely behind the eye: never seen
+            }
+            if ahead <= radius + margin {
+                return None; // straddles the plane of the eye
+            }
+            if let Some(table) = table {
+                let (bottom, top) = (sphere.centre.y - radius, sphere.centre.y + radius);
+                let same_side = if table.offset > I32F32::ZERO {
+                    bottom >= table.height
+                } else {
+                    top <= table.height
+                };
+                if !same_side {
+                    return None; // the table may hide part of it
+                }
+            }
+            let b = dot_lin(sphere.oc)?;
+            let d_l = dot_lin(light)?;
+            let mut disc = Conic::square(&b)?;
+            disc.sub_assign(&a.scale(bits(sphere.c))?)?;
+            let spans = disc.spans()?;
+            let (sigma, _) = isqrt_u128_top_fast(spans.scale as u128);
+            // g = G/r, G = A·(oc·L) − B·(D·L).
+            let mut g = a.scale(bits(sphere.oc.dot(light)))?;
+            g.sub_assign(&Conic::product(&b, &d_l)?)?;
+            g.scale_assign(bits(sphere.inv_radius))?;
+            if !PolyRows::fits(&g) {
+                return None;
+            }
+            let sigma = i64::try_from(sigma).ok()?;
+            let sigma_over_r =
+                i64::try_from(mul_i64_wide(sigma, bits(sphere.inv_radius)) >> 32).ok()?;
+            *slot = Some(Silhouette {
+                spans,
+                forms: SphereForms {
+                    g,
+                    // D·L's constant part taken at column 0 (u = 1 − W).
+                    d_l: Lin {
+                        c: d_l.c.checked_add(mul_i64_i32(d_l.u, 1 - w)?)?,
+                        ..d_l
+                    },
+                    sigma_over_r,
+                    second: PolyRows::second_q30(&g),
+                },
+                colour: QuickShade::new(albedo, ambient),
+            });
+        }
+
+        // Disjoint spheres (touching allowed), none able to shadow another.
+        for (i, one) in exact.spheres.iter().enumerate() {
+            for other in &exact.spheres[i + 1..] {
+                let gap = one.centre.sub(other.centre);
+                let reach = one.radius + other.radius;
+                let dist_sq = wide_mul_q32(gap.x, gap.x)
+                    + wide_mul_q32(gap.y, gap.y)
+                    + wide_mul_q32(gap.z, gap.z);
+                if dist_sq < wide_mul_q32(reach, reach) {
+                    return None;
+                }
+                // The other's shadow cylinder (along ±L) reaching this one.
+                let along = gap.dot(light);
+                let perp_sq = dist_sq - wide_mul_q32(along, along);
+                let reach = reach + margin;
+                if perp_sq < wide_mul_q32(reach, reach) {
+                    return None;
+                }
+            }
+        }
+
+        let mut shadows = [None; N];
+        let table = match table {
+            None => None,
+            Some(table) => {
+                let w = Lin {
+                    c: -d[1].c,
+                    u: -d[1].u,
+                    v: -d[1].v,
+                };
+                let offset = bits(table.offset);
+                if light.y > I32F32::ZERO {
+                    for (slot, sphere) in shadows.iter_mut().zip(&exact.spheres) {
+                        if sphere.centre.y - sphere.radius < table.height {
+                            return None; // its line test would count rays below
+                        }
+                        // P − centre = q/w with q = w·oc + offset·D.
+                        let oc = [sphere.oc.x, sphere.oc.y, sphere.oc.z];
+                        let mut q = [Lin::default(); 3];
+                        for (q, (d, oc)) in q.iter_mut().zip(d.iter().zip(oc)) {
+                            *q = w.scale(bits(oc))?.add(&d.scale(offset)?)?;
+                        }
+                        let l_q = q[0]
+                            .scale(bits(light.x))?
+                            .add(&q[1].scale(bits(light.y))?)?
+                            .add(&q[2].scale(bits(light.z))?)?;
+                        // |q|² − w²·r², times |L|², from (L·q)²; in place,
+                        // as returned forms are copied.
+                        let mut far = Conic::sum_of_squares(&q)?;
+                        let mut w_r = Conic::square(&w)?;
+                        w_r.scale_assign(bits(sphere.radius_sq))?;
+                        far.sub_assign(&w_r)?;
+                        far.scale_assign(bits(exact.light_sq))?;
+                        let mut shadow = Conic::square(&l_q)?;
+                        shadow.sub_assign(&far)?;
+                        *slot = Some(shadow.spans()?);
+                    }
+                }
+                let shade = |colour: &Scaled255, lit| colour.shade(exact.shade(light.y, lit));
+                let (eye, half) = (
+                    (bits(basis.eye.x), bits(basis.eye.z)),
+                    bits(table.half_extent),
+                );
+                // Lines forms where they apply; one that does not fit the
+                // formats sends the frame to the exact path.
+                let height = exact.size.height;
+                let lines = |dir: &Lin, eye: i64| match w.u == 0 && dir.u != 0 {
+                    true => LinesForm::new(&w, dir, offset, eye, half, height).map(Some),
+                    false => Some(None),
+                };
+                let cells = |dir: &Lin, eye: i64| match w.u == 0 && dir.u == 0 && offset != 0 {
+                    true => CellForm::new(&w, dir, offset, eye, half, height).map(Some),
+                    false => Some(None),
+                };
+                Some(TableForms {
+                    offset,
+                    eye,
+                    half,
+                    dir: (d[0], d[2]),
+                    w,
+                    level: LevelRows::new(&w, offset, height),
+                    lines: (lines(&d[0], eye.0)?, lines(&d[2], eye.1)?),
+                    cells: (cells(&d[0], eye.0)?, cells(&d[2], eye.1)?),
+                    colours: [
+                        [shade(&table.even, false), shade(&table.even, true)],
+                        [shade(&table.odd, false), shade(&table.odd, true)],
+                    ],
+                })
+            }
+        };
+
+        let mut order = [0; N];
+        for (index, slot) in order.iter_mut().enumerate() {
+            *slot = index;
+        }
+        order.sort_unstable_by_key(|&index| exact.spheres[index].c);
+        Some(Self {
+            order,
+            silhouettes,
+            shadows,
+            table,
+            a_parts: AForms::new(&a, (exact.size.width, exact.size.height))?,
+        })
+    }
+}

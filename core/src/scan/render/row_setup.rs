@@ -1,0 +1,205 @@
+//! The fast path's per-row set-up: every conic stepped to the row, each
+//! sphere's span solved and its pixel state made, the table's row walk.
+
+use super::row_walk::{RowWalk, SphereRow};
+use super::Fast;
+use crate::scan::column_a::row_part;
+use crate::scan::conic::{Overflow, RowSpan, SpanRows};
+use crate::scan::sky::SkyRows;
+use crate::scan::sphere_row::{PolyRows, SphereForms, SphereRows, SphereStep};
+use crate::scan::table_row::TableRow;
+use crate::trace::exact::ExactRenderer;
+
+impl<const N: usize> Fast<N> {
+    /// Every conic's spans, and the sky, from row `row` on.
+    // Out of line: once a draw, and inlined, its temporaries (the walks'
+    // i128 start values) took 330 bytes of the row loop's stack.
+    #[inline(never)]
+    pub(super) fn steppers(&self, exact: &ExactRenderer<N>, row: u32) -> Option<Steppers<N>> {
+        let v0 = exact.size.height as i32 - 2 * row as i32 - 1;
+        // The walks of `g` start at column 0.
+        let u0 = 1 - exact.size.width as i32;
+        let mut steppers = Steppers {
+            sky: SkyRows::new(exact.zenith, exact.horizon, exact.size.height, row),
+            silhouettes: [Ok(SpanRows::default()); N],
+            polys: [SphereRows::default(); N],
+            a_rows: self.a_parts.rows(v0),
+            shadows: [Ok(SpanRows::default()); N],
+        };
+        let spheres = steppers.silhouettes.iter_mut().zip(&mut steppers.polys);
+        for ((slot, polys), silhouette) in spheres.zip(&self.silhouettes) {
+            if let Some(silhouette) = silhouette {
+                *slot = silhouette.spans.rows(v0, exact.size.height);
+                *polys = SphereRows::new(&silhouette.forms, (u0, v0));
+            }
+        }
+        for (slot, shadow) in steppers.shadows.iter_mut().zip(&self.shadows) {
+            if let Some(spans) = shadow {
+                *slot = spans.rows(v0, exact.size.height);
+            }
+        }
+        Some(steppers)
+    }
+
+    /// Row `row`'s spans and table walk into `walk`, or `None` to trace
+    /// it per pixel; steps `steppers` to the next row.
+    pub(super) fn row(
+        &self,
+        exact: &ExactRenderer<N>,
+        row: u32,
+        steppers: &mut Steppers<N>,
+        walk: &mut RowWalk<N>,
+    ) -> Option<()> {
+        let size = exact.size;
+        let v = size.height as i32 - 2 * row as i32 - 1;
+        // The sky's colour only where a row may show it (made up then).
+        steppers.sky.skip();
+        // Every conic steps to the next row, whatever happens to this one
+        // (each sphere index is in `order` once): a failed one sends the
+        // row to the exact path only after all have stepped.
+        let mut failed = false;
+        // A's part for the row, taken when a sphere first needs it.
+        let mut q_row = None;
+        for (slot, &index) in walk.spheres.iter_mut().zip(&self.order) {
+            *slot = None;
+            let (Some(Some(silhouette)), Some(Ok(stepper)), Some(polys)) = (
+                self.silhouettes.get(index),
+                steppers.silhouettes.get_mut(index),
+                steppers.polys.get_mut(index),
+            ) else {
+                // A sphere not in view, or whose rows could not be set up
+                // (then every row is traced per pixel).
+                failed |= matches!(self.silhouettes.get(index), Some(Some(_)));
+                continue;
+            };
+            // A span that could not be stepped: this row is traced per
+            // pixel, but the forms still step (rows below need them).
+            match stepper.next() {
+                Ok(Some(span)) => {
+                    let q = *q_row.get_or_insert_with(|| row_part(&mut steppers.a_rows));
+                    let Some(q) = q else {
+                        failed = true;
+                        polys.skip();
+                        continue;
+                    };
+                    sphere_row(
+                        slot,
+                        index,
+                        &silhouette.forms,
+                        polys,
+                        &span,
+                        (v, size.width, q),
+                    );
+                }
+                Ok(None) => polys.skip(),
+                Err(_) => {
+                    failed = true;
+                    polys.skip();
+                }
+            }
+        }
+        if q_row.is_none() {
+            steppers.a_rows.skip();
+        }
+        // The row's shadow spans, the empty ones left out.
+        walk.shadow_count = 0;
+        for (shadow, stepper) in self.shadows.iter().zip(&mut steppers.shadows) {
+            if shadow.is_none() {
+                continue;
+            }
+            match stepper.as_mut().map_err(|e| *e).and_then(SpanRows::next) {
+                Ok(Some(span)) => {
+                    let cols = span.cols(size.width, 0);
+                    if let (true, Some(slot)) =
+                        (cols.0 < cols.1, walk.shadows.get_mut(walk.shadow_count))
+                    {
+                        *slot = cols;
+                        walk.shadow_count += 1;
+                    }
+                }
+                Ok(None) => {}
+                Err(_) => failed = true,
+            }
+        }
+        if failed {
+            return None;
+        }
+        match (&self.table, &mut walk.table) {
+            (Some(forms), Some(table)) => table.update(forms, v)?,
+            (Some(forms), table) => *table = Some(TableRow::new(forms, v, size.width)?),
+            _ => {}
+        }
+        // Where the table fills the row, no pixel shows the sky, and
+        // `walk.sky` (the last colour taken) goes unused.
+        if !walk.table.as_ref().is_some_and(TableRow::fills_row) {
+            walk.sky = steppers.sky.last_skipped();
+        }
+        Some(())
+    }
+}
+
+/// A sphere's state on row `v` from its span there, into `slot` (left
+/// `None` where no pixel of the row is inside); steps `polys` to the next
+/// row. `q` is `A`'s part for the row. Out of line: inlined, its state
+/// crowded the registers of the row's other set-up. (Written in place: a
+/// returned `SphereRow` was copied.)
+#[inline(never)]
+pub(super) fn sphere_row(
+    slot: &mut Option<SphereRow>,
+    index: usize,
+    forms: &SphereForms,
+    polys: &mut SphereRows,
+    span: &RowSpan,
+    at: (i32, u32, i32),
+) {
+    *slot = sphere_row_state(index, forms, polys, span, at);
+}
+
+/// [`sphere_row`]'s state.
+#[inline(always)]
+pub(super) fn sphere_row_state(
+    index: usize,
+    forms: &SphereForms,
+    polys: &mut SphereRows,
+    span: &RowSpan,
+    (v, width, q_row): (i32, u32, i32),
+) -> Option<SphereRow> {
+    let (first, end) = span.cols(width, 1);
+    if first >= end {
+        polys.skip();
+        return None;
+    }
+    let u0 = 2 * first as i32 + 1 - width as i32;
+    let at = (v, u0, first, end - first);
+    // The sphere's columns are those inside the silhouette, so that the
+    // walk never needs the background under it; a state outside the fast
+    // formats keeps the padded span, which the exact path traces.
+    let padded = SphereRow {
+        index,
+        first,
+        end,
+        step: Err(Overflow),
+    };
+    let Ok(found) = SphereStep::new(forms, polys, span, at, q_row) else {
+        return Some(padded);
+    };
+    let (step, lo, hi) = found?;
+    Some(SphereRow {
+        index,
+        first: first + lo,
+        end: first + hi,
+        step: Ok(step),
+    })
+}
+
+/// Every conic's row-to-row state during one `draw_rows` call.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Steppers<const N: usize> {
+    pub(super) sky: SkyRows,
+    pub(super) silhouettes: [Result<SpanRows, Overflow>; N],
+    /// Each silhouette's `g` and `D·L` along the rows.
+    pub(super) polys: [SphereRows; N],
+    /// `A`'s part for each row ([`column_a`](crate::scan::column_a)).
+    pub(super) a_rows: PolyRows,
+    pub(super) shadows: [Result<SpanRows, Overflow>; N],
+}

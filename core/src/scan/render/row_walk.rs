@@ -1,0 +1,413 @@
+//! One row walked left to right: runs of sky and table filled, sphere
+//! pixels handed to the pixel loops.
+
+use super::pixel_loop::{shade_first_rgb565, shade_run, shade_run_rgb565, shades_rgb565};
+use super::{Fast, Renderer};
+use crate::display::scanline::{coverage, fill_run};
+use crate::scan::column_a::{AColumns, AForms};
+use crate::scan::conic::Overflow;
+use crate::scan::ramp::Ramp565;
+use crate::scan::sphere_row::SphereStep;
+use crate::scan::table_row::TableRow;
+use crate::trace::exact::ExactRenderer;
+use core::ops::Range;
+use core::slice;
+use embedded_graphics_core::pixelcolor::Rgb888;
+use embedded_graphics_core::prelude::*;
+
+/// A sphere on one row: its columns and its stepped state.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct SphereRow {
+    pub(super) index: usize,
+    /// The columns inside the silhouette; with `step` an `Err`, the padded
+    /// span's.
+    pub(super) first: u32,
+    pub(super) end: u32,
+    /// `Err`: a value outside the fast formats; the exact path traces
+    /// these pixels.
+    pub(super) step: Result<SphereStep, Overflow>,
+}
+
+/// Which spheres' columns hold a column.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Cover {
+    /// None: the background shows.
+    Open,
+    /// The sphere in this slot of [`RowWalk::spheres`] alone.
+    One(usize),
+    /// Two or more.
+    Many,
+}
+
+/// How a draw colours its background runs: `plain` (the colour ignores the
+/// position, so a run is one colour) and then the table's four colours
+/// converted (`[parity][lit]`).
+pub(super) struct Paint<C> {
+    pub(super) plain: bool,
+    pub(super) table: [[C; 2]; 2],
+}
+
+/// One row being walked left to right.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct RowWalk<const N: usize> {
+    pub(super) sky: Rgb888,
+    /// In power order (`None`: not on this row).
+    pub(super) spheres: [Option<SphereRow>; N],
+    /// The shadow columns `[first, end)` on this row, the first
+    /// `shadow_count` of them (each a sphere's, none empty).
+    pub(super) shadows: [(u32, u32); N],
+    pub(super) shadow_count: usize,
+    pub(super) table: Option<TableRow>,
+    pub(super) width: u32,
+    /// Each sphere's (by index) colours as `Rgb565` steps, made for a draw
+    /// that shades straight to `Rgb565` ([`shades_rgb565`]); 772 bytes
+    /// each (1,540 on a M0), so they live here, for the draw, not in the
+    /// [`Renderer`].
+    pub(super) ramps: [Ramp565; N],
+    /// Each sphere's step of its ramp at the last pixel shaded through it,
+    /// where the next search starts.
+    pub(super) ramp_at: [usize; N],
+    /// Each sphere's step at the first pixel of its row, where the next
+    /// row's first search starts: the last pixel of a row is on the
+    /// other side of the sphere, often dozens of steps away (from there,
+    /// 2,625 steps of search at the run starts of a `table` frame; from
+    /// here, 6.5 k instructions fewer in all on a M0).
+    pub(super) ramp_first: [usize; N],
+    /// `A`'s part for each column of the chunk being filled.
+    pub(super) a_cols: AColumns,
+}
+
+impl<const N: usize> RowWalk<N> {
+    /// A walk with nothing on it, for [`Fast::row`] to fill.
+    pub(super) fn empty(width: u32) -> Self {
+        Self {
+            sky: Rgb888::BLACK,
+            spheres: [None; N],
+            shadows: [(0, 0); N],
+            shadow_count: 0,
+            table: None,
+            width,
+            ramps: [Ramp565::default(); N],
+            ramp_at: [0; N],
+            ramp_first: [0; N],
+            a_cols: AColumns::default(),
+        }
+    }
+
+    /// The sky's colour, if it is all this row shows: no sphere on it, and
+    /// no table.
+    pub(super) fn sky_only(&self) -> Option<Rgb888> {
+        let table = self.table.as_ref().is_some_and(TableRow::shows);
+        (!table && self.spheres.iter().all(Option::is_none)).then_some(self.sky)
+    }
+
+    /// Makes each visible sphere's ramp.
+    pub(super) fn fill_ramps(&mut self, fast: &Fast<N>) {
+        for (ramp, silhouette) in self.ramps.iter_mut().zip(&fast.silhouettes) {
+            if let Some(silhouette) = silhouette {
+                ramp.fill(&silhouette.colour);
+            }
+        }
+    }
+
+    /// Fills `buffer` with columns `cols` (which follow the last call's).
+    pub(super) fn fill<C, F>(
+        &mut self,
+        renderer: &Renderer<N>,
+        cols: Range<u32>,
+        row: u32,
+        buffer: &mut [C],
+        paint: &Paint<C>,
+        colour: &F,
+    ) where
+        C: Copy + 'static,
+        F: Fn(Rgb888, u32, u32) -> C,
+    {
+        let plain = paint.plain;
+        let mut col = cols.start;
+        // The pixels from `col` on.
+        let mut rest = buffer;
+        // Each of the two is looked up again only where it may change.
+        let (mut background, mut background_end) = (None, col);
+        let (mut covered, mut cover_end) = (Cover::Open, col);
+        let rgb565 = shades_rgb565::<C>(plain);
+        while col < cols.end {
+            if col >= cover_end {
+                (covered, cover_end) = self.coverage(col);
+            }
+            if covered != Cover::Open {
+                // Every pixel here is inside a silhouette: the background
+                // does not show, and is looked up again only past them.
+                let end = cover_end.min(cols.end).max(col + 1);
+                let Some((pixels, tail)) = rest.split_at_mut_checked((end - col) as usize) else {
+                    return;
+                };
+                rest = tail;
+                // The common case, straight to the pixel loop: one sphere,
+                // in the fast formats, shaded to Rgb565 bits.
+                if let (Cover::One(slot), true, Some(fast)) = (covered, rgb565, &renderer.fast) {
+                    if self.shade_rgb565(&fast.a_parts, slot, col, pixels) {
+                        col = end;
+                        continue;
+                    }
+                }
+                self.fill_spheres(renderer, (col, row), pixels, plain, colour);
+                col = end;
+                continue;
+            }
+            if col >= background_end {
+                (background, background_end) = self.background(col);
+            }
+            let end = background_end.min(cover_end).min(cols.end).max(col + 1);
+            let Some((pixels, tail)) = rest.split_at_mut_checked((end - col) as usize) else {
+                return;
+            };
+            rest = tail;
+            if plain {
+                // The sky's colour made where it shows (`plain`: the same
+                // at any column), not once a row: most rows show none.
+                // (Parity and lit-ness are 0 or 1: masked, no bounds test.)
+                let run = match background {
+                    Some((parity, lit)) => paint.table[parity & 1][lit & 1],
+                    None => colour(self.sky, col, row),
+                };
+                fill_run(pixels, run);
+            } else {
+                let rgb = self.background_rgb(background);
+                for (pixel, c) in pixels.iter_mut().zip(col..end) {
+                    *pixel = colour(rgb, c, row);
+                }
+            }
+            col = end;
+        }
+    }
+
+    /// The colour of a [`background`](Self::background).
+    pub(super) fn background_rgb(&self, background: Option<(usize, usize)>) -> Rgb888 {
+        let table = self.table.as_ref().map(|table| table.colours);
+        let colour = background.zip(table).and_then(|((parity, lit), colours)| {
+            colours.get(parity).and_then(|pair| pair.get(lit)).copied()
+        });
+        colour.unwrap_or(self.sky)
+    }
+
+    /// What shows at `col` outside the spheres, the sky (`None`) or the
+    /// table's colour `[parity][lit]` (see [`TableRow::colours`]), and the
+    /// first column after it where that may change.
+    pub(super) fn background(&mut self, col: u32) -> (Option<(usize, usize)>, u32) {
+        let Some(table) = self.table.as_mut() else {
+            return (None, self.width);
+        };
+        let (parity, end) = table.at(col);
+        let Some(parity) = parity else {
+            return (None, end);
+        };
+        let shadows = self.shadows.get(..self.shadow_count).unwrap_or(&[]);
+        let (shadowed, end) = coverage(shadows.iter().copied(), col, end);
+        (Some((parity, usize::from(!shadowed))), end)
+    }
+
+    /// Which silhouettes' columns cover `col`, and the first column after
+    /// it where that may change.
+    pub(super) fn coverage(&self, col: u32) -> (Cover, u32) {
+        let (mut cover, mut end) = (Cover::Open, self.width);
+        for (slot, sphere) in self.spheres.iter().enumerate() {
+            let Some(SphereRow {
+                first, end: stop, ..
+            }) = *sphere
+            else {
+                continue;
+            };
+            if col < first {
+                end = end.min(first);
+            } else if col < stop {
+                end = end.min(stop);
+                cover = match cover {
+                    Cover::Open => Cover::One(slot),
+                    _ => Cover::Many,
+                };
+            }
+        }
+        (cover, end)
+    }
+
+    /// Pixels from `col` on, inside the columns of one or more spheres
+    /// (the same ones for all of them): each pixel takes the first sphere,
+    /// in power order, whose silhouette holds it. Every sphere whose
+    /// columns these are steps once per pixel.
+    pub(super) fn fill_spheres<C, F>(
+        &mut self,
+        renderer: &Renderer<N>,
+        (col, row): (u32, u32),
+        pixels: &mut [C],
+        plain: bool,
+        colour: &F,
+    ) where
+        C: 'static,
+        F: Fn(Rgb888, u32, u32) -> C,
+    {
+        let Some(fast) = renderer.fast.as_ref() else {
+            return;
+        };
+        // The spheres whose columns these are, in power order.
+        let mut active = [0; N];
+        let mut count = 0;
+        for (slot, sphere) in self.spheres.iter().enumerate() {
+            let Some(sphere) = sphere else { continue };
+            if sphere.first <= col && col < sphere.end {
+                let fits = matches!(fast.silhouettes.get(sphere.index), Some(Some(_)));
+                if sphere.step.is_err() || !fits {
+                    // A value outside the fast formats: trace these exactly.
+                    let cols = col..col + pixels.len() as u32;
+                    trace_cols(&renderer.exact, cols, row, pixels, colour);
+                    self.skip_spheres(col, pixels.len() as u32);
+                    return;
+                }
+                if let Some(active) = active.get_mut(count) {
+                    *active = slot;
+                    count += 1;
+                }
+            }
+        }
+        // The common case: one sphere, its state in locals.
+        let a_parts = &fast.a_parts;
+        if count == 1
+            && shades_rgb565::<C>(plain)
+            && self.shade_rgb565(a_parts, active[0], col, pixels)
+        {
+            return;
+        }
+        let cols = col..col + pixels.len() as u32;
+        // (Should a value not fit, no sphere pixel finds its part of `A`,
+        // and these are traced exactly.)
+        self.a_cols.cover(a_parts, (col, pixels.len()), self.width);
+        let Some(a_cols) = self.a_cols.get(col, pixels.len()) else {
+            trace_cols(&renderer.exact, cols, row, pixels, colour);
+            self.skip_spheres(col, pixels.len() as u32);
+            return;
+        };
+        if count == 1 {
+            let Some(Some(sphere)) = self.spheres.get_mut(active[0]) else {
+                return;
+            };
+            let silhouette = fast.silhouettes.get(sphere.index);
+            let (Ok(step), Some(Some(silhouette))) = (&mut sphere.step, silhouette) else {
+                return;
+            };
+            shade_run(
+                step,
+                &silhouette.colour,
+                (pixels, a_cols),
+                (col, row),
+                colour,
+            );
+            return;
+        }
+        for ((pixel, c), &a_col) in pixels.iter_mut().zip(col..).zip(a_cols) {
+            let mut rgb = None;
+            for &slot in active.get(..count).unwrap_or(&[]) {
+                let Some(Some(sphere)) = self.spheres.get_mut(slot) else {
+                    continue;
+                };
+                let silhouette = fast.silhouettes.get(sphere.index);
+                let (Ok(step), Some(Some(silhouette))) = (&mut sphere.step, silhouette) else {
+                    continue;
+                };
+                if let Some(n_dot_l) = step.next(a_col.into()) {
+                    rgb = rgb.or_else(|| Some(silhouette.colour.rgb(n_dot_l)));
+                }
+            }
+            match rgb {
+                Some(rgb) => *pixel = colour(rgb, c, row),
+                // Not reached: the columns are inside every active
+                // sphere's silhouette. Were they not, the pixel is traced.
+                None => trace_cols(
+                    &renderer.exact,
+                    c..c + 1,
+                    row,
+                    slice::from_mut(pixel),
+                    colour,
+                ),
+            }
+        }
+    }
+
+    /// Shades `pixels` from column `col` (`Rgb565` ones: see
+    /// [`shade_run_rgb565`]) through the ramp of the sphere in slot
+    /// `slot`, if its state is in the fast formats; `false`, with nothing
+    /// written, if not.
+    pub(super) fn shade_rgb565<C: 'static>(
+        &mut self,
+        a_parts: &AForms,
+        slot: usize,
+        col: u32,
+        pixels: &mut [C],
+    ) -> bool {
+        let Some(Some(SphereRow {
+            index,
+            first,
+            step: Ok(step),
+            ..
+        })) = self.spheres.get_mut(slot)
+        else {
+            return false;
+        };
+        self.a_cols.cover(a_parts, (col, pixels.len()), self.width);
+        let a_cols = self.a_cols.get(col, pixels.len());
+        let index = *index;
+        match (self.ramps.get(index), self.ramp_at.get_mut(index), a_cols) {
+            (Some(ramp), Some(at), Some(a_cols)) => {
+                let at_least_one = self.a_cols.at_least_one(step.q_row());
+                let (mut pixels, mut a_cols) = (pixels, a_cols);
+                // The row's first pixel of the sphere: its search starts
+                // from the last row's first, and leaves its step for the
+                // next row's.
+                if let (true, Some(start), Some((&a_col, a_rest))) = (
+                    col == *first,
+                    self.ramp_first.get_mut(index),
+                    a_cols.split_first(),
+                ) {
+                    // (Taken: an empty run stays empty.)
+                    if let Some((pixel, rest)) = core::mem::take(&mut pixels).split_first_mut() {
+                        shade_first_rgb565(step, ramp, start, (pixel, a_col), at_least_one);
+                        *at = *start;
+                        (pixels, a_cols) = (rest, a_rest);
+                    }
+                }
+                shade_run_rgb565(step, ramp, at, (pixels, a_cols), at_least_one);
+                true
+            }
+            _ => false,
+        }
+    }
+
+    /// Steps the spheres whose columns hold `col` over `count` pixels that
+    /// were traced exactly.
+    pub(super) fn skip_spheres(&mut self, col: u32, count: u32) {
+        for sphere in self.spheres.iter_mut().flatten() {
+            if sphere.first <= col && col < sphere.end {
+                if let Ok(step) = &mut sphere.step {
+                    step.skip(count);
+                }
+            }
+        }
+    }
+}
+
+/// [`ExactRenderer::fill_cols`] for what the fast path does not cover, out
+/// of line: where LTO inlined it into the row walk (as it did when the exact
+/// variant shared the binary) the walk's own code got worse by about 3
+/// instructions a pixel, while the exact renderer's own loop keeps it
+/// inlined (out of line there, its `f32` variants cost 20 % more on a M4F).
+#[inline(never)]
+pub(super) fn trace_cols<const N: usize, C, F>(
+    exact: &ExactRenderer<N>,
+    cols: Range<u32>,
+    row: u32,
+    buffer: &mut [C],
+    colour: &F,
+) where
+    F: Fn(Rgb888, u32, u32) -> C,
+{
+    exact.fill_cols(cols, row, buffer, colour);
+}
