@@ -1,8 +1,8 @@
 //! Exact integer divisions for a core without a divide instruction.
 //!
 //! A Cortex-M0 has no divide instruction: Rust's `u32` division is a
-//! library call and its `u128` division, inlined, costs about 96
-//! instructions per quotient bit. The per-frame set-up divides a few dozen
+//! library call and its `u128` division, inlined, a long step per
+//! quotient bit. The per-frame set-up divides a few dozen
 //! times (normalising the camera and the light, `1/r` per sphere, the
 //! tangent's quotient); these give the same quotients for less: a 16-bit
 //! quotient digit per step, or one bit for the widest divisors
@@ -14,11 +14,9 @@ use crate::arith::wide::{bit_length_u128, mul_u32_wide, shl_u64};
 /// `⌊x/d⌋` if it is under 2⁶⁴ (`None` if not, or if `d = 0`): for a
 /// divisor under 2⁶³ by long division in base 2¹⁶ ([`div_by_u63`]),
 /// otherwise by shift and subtract, one quotient bit per step. The
-/// per-frame ratios of [`conic`](crate::scan::conic) have quotients of some 40
-/// bits, where shift and subtract was already three times cheaper on a
-/// Cortex-M0 than the library's `u128` division (one 96-instruction step
-/// per bit, inlined), and base 2¹⁶ takes that from some 1,000
-/// instructions to 630 (the `table` frame's 50 divisions, 51 k to 31 k).
+/// per-frame ratios of [`conic`](crate::scan::conic) have quotients of
+/// some 40 bits: base 2¹⁶ takes three steps for them where shift and
+/// subtract takes 40, and the library's `u128` division 40 longer ones.
 pub(crate) fn div_u128_to_u64(x: u128, d: u128) -> Option<u64> {
     if d == 0 {
         return None;
@@ -62,9 +60,7 @@ pub(crate) fn div_u128_to_u64(x: u128, d: u128) -> Option<u64> {
 /// estimate `t/top` is taken as `t·y/2³²` with `y` about `2³²/top`
 /// ([`per_digit`]), and made exact by steps down and up
 /// (a few), which test the remainder itself: exact
-/// whatever the estimate. About 630 instructions a division on a M0
-/// (`table`'s), against some 1,000 of one shift-and-subtract step per
-/// quotient bit.
+/// whatever the estimate.
 fn div_by_u63(x: u128, d: u64, d_bits: u32) -> u64 {
     // 1 to 63 (0 < d < 2⁶³); x < d·2⁶⁴ (the quotient fits a u64), so
     // x·2ˢ < 2¹²⁸: nothing is lost.
@@ -114,9 +110,9 @@ fn div_by_u63(x: u128, d: u64, d_bits: u32) -> u64 {
 /// About `2³²/top` for `top` in [2¹⁵, 2¹⁶): from [`PER_DIGIT`]'s 8 bits,
 /// one Newton step `y + y·(2³² − top·y)/2³²` (the error squared, to some
 /// 2⁻¹⁴ relative, so that a digit's estimate is within a few units; the
-/// steps after it make the digit exact whatever it is). A `u32` division
-/// cost some 90 instructions more a call on a M0, and the pixel loop's
-/// `1/a` table would add its 4 KB to every exact variant's flash.
+/// steps after it make the digit exact whatever it is). No `u32`
+/// division (a library call on a M0), and not the pixel loop's `1/a`
+/// table, which would add its flash to every exact variant's.
 #[inline(always)]
 fn per_digit(top: u32) -> u32 {
     let seed = PER_DIGIT

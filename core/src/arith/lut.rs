@@ -3,8 +3,8 @@
 //!
 //! Both are built at compile time by integer arithmetic (no float), and read
 //! with linear interpolation, which replaces a square root and a division
-//! per pixel by one multiply each (on a Cortex-M0 both are library calls of
-//! hundreds of instructions). Each function states its error bound, tested
+//! per pixel by one multiply each (on a Cortex-M0 both are long library
+//! calls). Each function states its error bound, tested
 //! against `f64` in this file's unit tests at every table knot, every
 //! midpoint and random points between.
 
@@ -151,9 +151,9 @@ pub(crate) const SIGNED_BIAS_Q30: u32 = CIRCLE_LIMIT_Q30;
 /// under 2³¹): within `7.8·10⁻⁶ + 1.002·2⁻¹⁵` (3.9·10⁻⁵).
 ///
 /// `ξ` comes scaled so that the table's whole range is `x < 2³¹`: the
-/// pixel loop's test for it is the sign of `x` as an `i32` (where the
-/// unscaled `ξ` took a comparison with a constant from the literal pool,
-/// 2 instructions a sphere pixel more on a M0).
+/// pixel loop's test for it is the sign of `x` as an `i32`, with no
+/// constant to load (the unscaled `ξ` took a comparison with one from the
+/// literal pool).
 ///
 /// Linear interpolation between knots `h = 1/1056` of `ξ` apart (1/1024
 /// of `s`) is within `h²/8 · max|f''| = h²/8 · (1 − (32/33)²)^(−3/2) <
@@ -166,18 +166,15 @@ pub(crate) const SIGNED_BIAS_Q30: u32 = CIRCLE_LIMIT_Q30;
 /// either way (plus a Q30 unit, the knots' own rounding).
 ///
 /// One packed entry a pixel, read straight into the Q15 the chord's
-/// product takes: two Q30 knots, their difference and the cut to Q15 cost
-/// 20 k instructions more a frame on a M0. The interpolation is signed
-/// (the curve rises left of 0). Taking `ξ` biased, rather than `|ξ|`,
-/// saved about 4 instructions a sphere pixel on a M0; the limit at 0.96
-/// rather than 0.92 sent three in four fewer pixels to the rim's
-/// out-of-line root (it is 0.97 now).
+/// product takes (not two Q30 knots, their difference and a cut to Q15).
+/// The interpolation is signed (the curve rises left of 0), so `ξ` is
+/// taken biased, with no `|ξ|` to form. The table reaches `ξ = 32/33`
+/// (0.97) so that few pixels take the rim's out-of-line root.
 #[inline(always)]
 pub(crate) fn signed_circle(x_q30: u32) -> u32 {
     let index = (x_q30 >> 20) as usize;
-    // The position within the interval to 16 bits, a shift and a `uxth` on
-    // a M0 (9 bits took a mask from the literal pool: 10.7 k instructions
-    // a frame more, and coarser).
+    // The position within the interval to 16 bits: a shift and a `uxth`
+    // on a M0, no mask to load (as 9 bits would take, and coarser).
     let frac = (x_q30 >> 4) as u16 as i32;
     match SIGNED_CIRCLE.get(index) {
         Some(&packed) => {

@@ -12,12 +12,12 @@ use crate::arith::wide::{bit_length_u64, mul_u32_wide, shl_u64, shr_u64};
 /// [`isqrt_u128_top`](crate::isqrt::isqrt_u128_top) at run time, the same `(r, ulp)`: the root of the
 /// same top bits from a table and a Newton step
 /// ([`root_q64`], within about 10⁻⁹ relative: a
-/// few units), made exact by a square or two each way. On a M0 some 300
-/// instructions where the digit-by-digit root of 64 bits takes 2,000. The
+/// few units), made exact by a square or two each way: a handful of
+/// products where the digit-by-digit root loops once per root bit. The
 /// fast renderer's per-frame roots take it (its tables are in that
 /// renderer's flash anyway); the exact renderer's keep the digit-by-digit
-/// one, which the tables would cost some 6 KB of flash, and tables made
-/// at compile time the `const` one.
+/// one, which needs no tables in its flash, and tables made at compile
+/// time the `const` one.
 pub(crate) fn isqrt_u128_top_fast(n: u128) -> (u64, u64) {
     let (top, half) = top_bits(n);
     (isqrt_u64_fast(top) << half, 1 << half)
@@ -45,9 +45,10 @@ fn isqrt_u64_fast(n: u64) -> u64 {
 /// from [`rim`]'s table (relative error under 1.6·10⁻⁵), then one Newton
 /// step with `1/(2r)` from [`recip`]'s table instead of a division, which
 /// squares the error: within about 10⁻⁹ relative (tested against the exact
-/// root in this file). A 64-bit digit-by-digit root costs some 900
-/// instructions on a Cortex-M0; this about 100. With the root, the parts
-/// `RowSpan::inv` (in `scan::conic`) takes `1/ρ` from: `r1`, `1/(2·r0)` and the exponent.
+/// root below). Two table reads and a few products, where a 64-bit
+/// digit-by-digit root loops once per root bit. With the root, the parts
+/// that `RowSpan::inv` (in `scan::conic`) takes `1/ρ` from: `r1`,
+/// `1/(2·r0)` and the exponent.
 #[inline(always)]
 pub(crate) fn root_q64(x: u128) -> Option<(i64, (u32, u32, i32))> {
     // An even t with 2^(t−2) ≤ x < 2^t: m = x·2^(62−t) is in [2⁶⁰, 2⁶²).

@@ -5,9 +5,9 @@
 //! multiplies and never divides but once, for the quotient. fov is
 //! validated to [1°, 150°], so the half-angle `x` is at most 75° = 1.309
 //! rad; the first omitted term of either series, `x²⁰/20!`, is below
-//! 10⁻¹³, far under the Q32 result's `DELTA` (2.3·10⁻¹⁰). (The terms one
-//! by one, each divided by `2k·(2k + 1)`, cost some 10,000 instructions a
-//! frame more on a Cortex-M0.)
+//! 10⁻¹³, far under the Q32 result's `DELTA` (2.3·10⁻¹⁰). (Not the terms
+//! one by one, each divided by `2k·(2k + 1)`: a division each, which a
+//! Cortex-M0 has no instruction for.)
 
 use crate::arith::div::div_i128;
 use crate::arith::wide::mul_i64_wide;

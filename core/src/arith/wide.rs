@@ -3,11 +3,10 @@
 //! A Cortex-M0's `MULS` gives the low 32 bits of a 32×32 product and
 //! nothing more (cores with a long multiply use it instead: see
 //! [`mul_u32_wide`]), so Rust's `u64` product is a library call
-//! (`__aeabi_lmul`, 37 instructions) and an `i128` product of two `i64`
-//! about seven of them. The row set-up's products are built here instead
-//! from [`mul_u32_wide`] (four `MULS`, about 16 instructions), skipping the
-//! pieces whose high words are zero. Every function is exact, and tested
-//! against Rust's own product below.
+//! (`__aeabi_lmul`) and an `i128` product of two `i64` several of them.
+//! The row set-up's products are built here instead from [`mul_u32_wide`]
+//! (four `MULS`, inline), skipping the pieces whose high words are zero.
+//! Every function is exact, and tested against Rust's own product below.
 
 use fixed::types::{I32F32, I64F64};
 
@@ -101,8 +100,8 @@ pub(crate) fn mul_i32_pieces(a: i32, b: i32) -> i64 {
 /// [`mul_q32`] for a `b` under 2³²: `⌊a·b/2³²⌋`, or `None` if it does not
 /// fit an `i64`. With `a = hi·2³² + lo` (`hi` signed, `lo` unsigned) that
 /// is `hi·b + ⌊lo·b/2³²⌋` exactly: two [`mul_u32_wide`] products, and no
-/// 64-bit signs or rounding to fix (about 20 instructions fewer than
-/// `mul_q32` on a M0, where `mul_q32` takes two pieces too).
+/// 64-bit signs or rounding to fix, which [`mul_q32`] has even where it
+/// too takes two products.
 #[inline(always)]
 pub(crate) fn mul_q32_u32(a: i64, b: u32) -> Option<i64> {
     let hi = (a >> 32) as i32;
@@ -230,9 +229,9 @@ pub(crate) fn mul_i64_wide_short(a: i64, b: i64) -> i128 {
 
 /// `a·b` with every bit kept, Q64: `fixed`'s `I32F32::wide_mul`, the same
 /// bits. Where the core has no long multiply (`fixray_mul32`) from
-/// [`mul_i64_wide`]: on a M0 some 60 instructions less than the four
-/// `__aeabi_lmul` calls of Rust's `i128` product (11.8 k a `table` frame);
-/// elsewhere `fixed`'s own (on a M4F this route made 9 KB more code).
+/// [`mul_i64_wide`], instead of the four `__aeabi_lmul` calls of Rust's
+/// `i128` product; elsewhere `fixed`'s own, which the long multiply makes
+/// short (this route there is only more code).
 #[inline]
 pub(crate) fn wide_mul_q32(a: I32F32, b: I32F32) -> I64F64 {
     #[cfg(fixray_mul32)]
@@ -354,8 +353,7 @@ pub(crate) fn mul_i128_i32_wrapping(x: i128, k: i32) -> i128 {
 }
 
 /// `x >> s` for `s < 64`, from 32-bit shifts: a `u64` shift by a variable
-/// is a library call on a Cortex-M0 (`__aeabi_llsr`, about 20
-/// instructions with the call).
+/// is a library call on a Cortex-M0 (`__aeabi_llsr`).
 #[inline(always)]
 pub(crate) fn shr_u64(x: u64, s: u32) -> u64 {
     let (high, low) = ((x >> 32) as u32, x as u32);
@@ -379,8 +377,8 @@ pub(crate) fn shl_u64(x: u64, s: u32) -> u64 {
 
 /// The number of significant bits of `x` (0 for 0), by two compares and
 /// a byte's from [`BYTE_BITS`]: `leading_zeros` is a library call on a
-/// Cortex-M0 (no `CLZ`), and five compare-and-shift steps cost about 10
-/// instructions more there (some 10 k a `table` frame).
+/// Cortex-M0 (no `CLZ`), and the table replaces the last three of five
+/// compare-and-shift steps by one load.
 #[inline(always)]
 pub(crate) fn bit_length_u32(x: u32) -> u32 {
     let (byte, bits) = if x >> 16 != 0 {

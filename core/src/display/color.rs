@@ -72,8 +72,7 @@ impl QuickShade {
         let ambient = ambient.to_bits();
         let diffuse = (1 << 31) - ambient;
         // Q31 · Q31 · 255 = Q62 of the 0–255 scale: the Q62 product exact
-        // in a u64 (Rust's u128 products were 90 library calls a frame on
-        // a M0).
+        // in a u64 (a `u128` product is library calls on a M0).
         let scaled = |c: U1F31, k: u32| times_255(mul_u32_wide(c.to_bits(), k));
         let base = |c: U1F31| ((scaled(c, ambient) >> 39) as u32) + (1 << 22);
         let slope = |c: U1F31| ((scaled(c, diffuse) + (1 << 53)) >> 54) as u32;

@@ -43,9 +43,9 @@ where
     Ok(())
 }
 
-/// `pixels.fill(colour)`, four pixels per loop step: on a Cortex-M0 the
-/// plain loop spends as many instructions on its counter as on its stores
-/// (about 5 per pixel for `Rgb565`), this about 2.
+/// `pixels.fill(colour)`, four pixels per loop step: the loop's counter
+/// and test are paid once for four stores (on a Cortex-M0 the plain loop
+/// spends as much on them as on its stores).
 #[inline(always)]
 pub(crate) fn fill_run<C: Copy>(pixels: &mut [C], colour: C) {
     let mut chunks = pixels.chunks_exact_mut(4);

@@ -13,13 +13,8 @@
 //! - `Q(v) = vv·v² + v_·v`, one value per row,
 //!
 //! and what is left out, `uv·u·v`, is bounded once per frame
-//! ([`AForms::new`]). This took `A` out of the pixel loop's stepped state
-//! (three words of it) and out of each sphere's row set-up: on a M0 the
-//! pixel loop went from 76.4 to 74.2 instructions a sphere pixel, the
-//! `table` frame from 2,006,440 to 1,991,760 (the tables' making, about
-//! 18 k, included); on a M4F from 1,362,000 to 1,329,080. Adding the parts
-//! in Q15 took the loop to 72.6 and the frame (from 1,981,680 by then) to
-//! 1,964,120.
+//! ([`AForms::new`]). So `A` is not in the pixel loop's stepped state
+//! (three words fewer of it), nor in each sphere's row set-up.
 //!
 //! # Error
 //! Both parts are walked by [`PolyRows`] in Q57 (far under a Q30 unit of
@@ -123,7 +118,8 @@ impl AForms {
 
 /// `Q(v)` in Q15, to the nearest, from the rows' walk at this row (then
 /// stepped to the next row); `None` if it does not fit an `i32`. (Out of
-/// line: inlined into the row walk, it took registers from the rest.)
+/// line: inlined into the row walk, it would take registers from the
+/// rest.)
 #[inline(never)]
 pub(crate) fn row_part(rows: &mut PolyRows) -> Option<i32> {
     narrow(rows.next(0).0).map(to_q15)

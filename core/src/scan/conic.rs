@@ -153,7 +153,7 @@ impl Conic {
     }
 
     /// `self += rhs` (`None` where a part overflows), in place: a returned
-    /// form is copied (a `memcpy` of 97 bytes on a M0).
+    /// form would be copied (a `memcpy` call on a M0).
     #[inline(never)]
     pub fn add_assign(&mut self, rhs: &Self) -> Option<()> {
         self.zip_assign(rhs, i128::checked_add)
@@ -245,8 +245,8 @@ impl Spans {
         // Q32 to Q64 (exact: under 2⁹⁵ in size), and the products of two
         // Q32 values (exact in an i128) and of a Q64 one by a row
         // coordinate, built from 32-bit products (Rust's checked i128
-        // products are chains of library calls on a Cortex-M0: 17 k
-        // instructions a draw more). The row factors (v², 4 − 4v, with
+        // products are chains of library calls on a Cortex-M0). The row
+        // factors (v², 4 − 4v, with
         // |v| ≤ 4097 for frames up to 4096 rows) fit an i32; the products
         // are `checked_mul`'s.
         let q64 = |x: i64| (x as i128) << 32;
@@ -321,8 +321,8 @@ impl SpanRows {
     /// row), then a step to the next row.
     ///
     /// The rows without a span (done, or sure to be quiet) are taken
-    /// inline, the rest out of line: most rows miss most conics, and the
-    /// call alone cost some 20 instructions per conic and row on a M0.
+    /// inline, the rest out of line: most rows miss most conics, and so
+    /// pay no call.
     #[inline(always)]
     pub fn next(&mut self) -> Result<Option<RowSpan>, Overflow> {
         if self.done {
@@ -378,7 +378,7 @@ impl SpanRows {
     /// are stepped as before: the bound is `⌊gap'/(slope' + 1)⌋`, both cut
     /// to the slope's top 16 bits (exact where it has no more), one `u32`
     /// division. It is within `2⁻¹⁵·q + 2` of the quotient `q` (tested),
-    /// and on a M0 about 300 instructions cheaper than the exact `u128` one.
+    /// and needs no `u128` division.
     fn quiet_rows(&self) -> u32 {
         const MOST: u32 = 1 << 16;
         if self.rho_sq >= 0 || self.first <= 0 || self.second > 0 {
@@ -635,9 +635,8 @@ impl RowSpan {
     /// `ρ ≥ 2³¹` (a half; `None` below): from the root's own `1/(2·r0)`
     /// (within 1.2·10⁻⁶ of it, so within 1.8·10⁻⁵ of `1/(2·r1)`) by one
     /// Newton step for `1/r1`, which squares that to 3.3·10⁻¹⁰ (tested).
-    /// A reciprocal of `ρ` from scratch (the table after normalising `ρ`
-    /// again, then the same step) cost some 160 instructions a row on a
-    /// M0; this about 80.
+    /// The root left `ρ` normalised and its reciprocal's seed made, so
+    /// neither is done again.
     pub fn inv(&self) -> Option<u64> {
         let (r1, y0, exponent) = self.root;
         // ρ ≥ 2³¹ exactly where exponent ≥ 2 (t ≥ 64), and is then
@@ -663,7 +662,7 @@ impl RowSpan {
         let clip = |col: i64| col.clamp(0, width as i64) as u32;
         // Where m and ρ are under 2⁶¹ in size (every row a draw reaches:
         // its `u` is under 2⁴⁶), no sum below can wrap, and the saturating
-        // ones (some 60 instructions a call on a M0) are not needed.
+        // ones (several 64-bit steps each on a M0) are not needed.
         const SMALL: u64 = 1 << 61;
         if self.m.unsigned_abs() < SMALL && self.rho.unsigned_abs() < SMALL {
             let offset = ((width as i64) - 1) << 32;
@@ -696,8 +695,17 @@ pub(crate) fn last_col_at(u: i64, width: u32) -> i64 {
     u.saturating_add(((width as i64) - 1) << 32) >> 33
 }
 
-/// `num / den` as Q32 (for `num`, `den` of the same format), rounded
-/// toward −∞; `None` if it does not fit an `i64` or `den` is 0.
+/// `num / den` as Q32 (for `num`, `den` of the same format); `None` if it
+/// does not fit an `i64` or `den` is 0.
+///
+/// Where `num·2³²` fits an `i128` (`|num| < 2⁹⁵`, as for every `num` made
+/// from an `i64`) this is `⌊num·2³²/den⌋`, rounded toward −∞. Past that,
+/// `num` and `den` are first both shifted right (each rounded toward −∞)
+/// until `num` has 94 bits, and the cut quotient is rounded toward −∞:
+/// where it fits an `i64`, the cut `den` still has at least 62 bits, so the
+/// result is within 2⁻⁵⁹ relative of the exact quotient, but may lie a
+/// little above its floor as well as below (`None` too if the cut `den`
+/// is 0).
 pub(crate) fn ratio_q32(num: i128, den: i128) -> Option<i64> {
     if den == 0 {
         return None;
@@ -711,8 +719,8 @@ pub(crate) fn ratio_q32(num: i128, den: i128) -> Option<i64> {
         Some(scaled) => scaled,
         None => {
             // num·2³² overflows: drop the same low bits from both (den keeps
-            // at least 60 bits where the quotient fits an i64, so this costs
-            // under 2⁻⁵⁹ relative), then divide once.
+            // at least 62 bits where the quotient fits an i64, so this costs
+            // under 2⁻⁵⁹ relative, either way), then divide once.
             let shift = 128 - num.unsigned_abs().leading_zeros() - 94;
             num >>= shift;
             den >>= shift;

@@ -77,9 +77,8 @@ impl AxisRun {
     /// `−n` to `n`; the cell at the entering edge is `⌊−half⌋ = −n − 1`
     /// (rising) or `⌊half − ε⌋ = n` (falling).
     ///
-    /// Written into `self` (left as it was for `None`), in place: the row
-    /// set-up's returned runs were copied (some 30 instructions a run on a
-    /// M0).
+    /// Written into `self` (left as it was for `None`), in place: a
+    /// returned run would be copied.
     #[inline(always)]
     pub fn set_lines(&mut self, row: &LinesRow, width: u32) -> Option<()> {
         let LinesRow {
@@ -125,8 +124,8 @@ impl AxisRun {
     ///
     /// A line's column `col(pos)` is at most `at` exactly where `pos` is
     /// under `(at + 1)·2³³` (below 0 too: its column is 0): the walk
-    /// compares positions, and takes a column only where it stops (on a
-    /// M0 about half the instructions a line of taking each line's).
+    /// compares positions, and takes a column only where it stops, not
+    /// for each line.
     #[inline(always)]
     pub fn advance_to(&mut self, at: u32) {
         if self.next_col > at {

@@ -1,8 +1,6 @@
 //! A sphere's `Rgb565` colours as a step function of `n·L`, made once per
 //! draw: the pixel loop finds its step from the last pixel's instead of
-//! computing three channels. With `shade_run_rgb565`'s four pixels a loop
-//! step, `table` went from 56.7 to 55.0 instructions a frame pixel on a M0,
-//! the draw's set-up of its three ramps (25 k instructions) included.
+//! computing three channels.
 
 use crate::arith::lut::recip_near;
 use crate::display::color::{scale_channel, QuickShade, LAYOUT_565, LEVEL_STARTS_565};
@@ -12,10 +10,9 @@ use embedded_graphics_core::pixelcolor::Rgb565;
 /// changes level at most 31, 31 and 63 times as `n·L` goes from 0 to 1, so
 /// there are at most 126 steps, and one more entry holds the end marker.
 /// On a M0 (no long multiply, `fixray_mul32`) twice that: the search's
-/// index mask is then a `uxtb`, where 127 took a register or a stack slot
-/// in the crowded pixel loop (3.7 instructions a sphere pixel fewer, 24 k
-/// a `table` frame, for 2.3 KB more stack in the three ramps). A M4F's
-/// masks are immediates, and there the larger ramps cost 38 k more.
+/// index mask is then a `uxtb`, where 127 takes a register or a stack slot
+/// in the crowded pixel loop, for twice the ramps' stack. Where masks are
+/// immediates (a M4F's) the smaller ramps are the cheaper.
 #[cfg(fixray_mul32)]
 pub(crate) const RAMP_LEN: usize = 256;
 /// (See above: the size where masks are immediates.)
@@ -51,8 +48,8 @@ impl<T: Copy> Steps<T> {
         steps
     }
 
-    /// Makes this [`flat`](Self::flat), in place (a ramp is 772 bytes, or
-    /// 1,540 on a M0: [`RAMP_LEN`]).
+    /// Makes this [`flat`](Self::flat), in place (a ramp is 772 bytes at
+    /// 128 steps, 1,540 at 256: [`RAMP_LEN`]).
     pub fn reset(&mut self, first: T, end: T, bits: u16) {
         self.from = [end; RAMP_LEN + 1];
         self.from[0] = first;
@@ -125,8 +122,8 @@ const END: u32 = 1 << 16;
 /// bits:  c(0)  c(T₁) c(T₂) …  c(T_last)
 /// ```
 ///
-/// 772 bytes, 1,540 on a M0 ([`RAMP_LEN`]; starts of 32 bits: they are
-/// multiplied by `A` in place).
+/// 772 bytes at 128 steps, 1,540 at 256 ([`RAMP_LEN`]; starts of 32 bits:
+/// they are multiplied by `A` in place).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Ramp565 {
     /// Starts from 0, then [`END`].
@@ -163,8 +160,7 @@ impl Ramp565 {
             .reset(0, END, current[0] | current[1] | current[2]);
         // Each channel's next change (the end marker once none is left:
         // a head stops there, as no change equals it). Written out for the
-        // three channels: as loops over them, about 60 instructions a step
-        // on a M0.
+        // three channels, which LLVM did not unroll as loops over them.
         let [red, green, blue] = &changes;
         let next =
             |change: &Changes, head: usize| change.at.get(head).copied().unwrap_or(END_OF_CHANGES);

@@ -175,7 +175,7 @@ impl<const N: usize> Renderer<N> {
             .as_ref()
             .and_then(|fast| fast.steppers(&self.exact, rows.start));
         // One walk for all rows, refilled in place: it is a few hundred
-        // bytes, and a copy per row cost more than its set-up.
+        // bytes, and a copy per row would cost more than its set-up.
         let mut walk = RowWalk::empty(size.width);
         if let Some(fast) = self
             .fast
@@ -200,8 +200,7 @@ impl<const N: usize> Renderer<N> {
                 _ => false,
             };
             // A row of sky alone is one colour: the display fills it, and
-            // the line buffer is not written (about 400 instructions a row
-            // on a M0, for 54 of `table`'s 240 rows).
+            // the line buffer is not written.
             if let (true, true, Some(sky)) = (fast_row, plain, walk.sky_only()) {
                 let area = Rectangle::new(Point::new(0, row as i32), Size::new(size.width, 1));
                 display.fill_solid(&area, colour(sky, 0, row))?;
@@ -236,8 +235,8 @@ impl<const N: usize> Fast<N> {
         // within 1.1·10⁻⁴ (sphere_row.rs). A is convex, so its largest
         // value is at a corner.
         // (Checked products by the corner's coordinates, from 32-bit
-        // pieces: Rust's i128 products were 72 library calls a frame on a
-        // M0. |u|, |v| < 2¹³, so u·v fits an i32.)
+        // pieces: Rust's i128 products are library calls on a M0. |u|,
+        // |v| < 2¹³, so u·v fits an i32.)
         let (w, h) = (exact.size.width as i32, exact.size.height as i32);
         for (u, v) in [
             (1 - w, 1 - h),

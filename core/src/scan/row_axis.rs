@@ -17,9 +17,8 @@
 //! the table holds `x` are one range, where both of the last two are at
 //! least 0, found once a frame (a division each). These are exact integers
 //! (Q64 of the rounded per-frame forms): no division a row and no
-//! rounding, where the row's depth `t = offset/w` had taken a reciprocal
-//! and two products (about 300 instructions a row on a M0), and had
-//! rounded `x` twice.
+//! rounding, where the row's depth `t = offset/w` would take a
+//! reciprocal and two products, and round `x` twice.
 
 use crate::arith::div::div_u128_to_u64;
 use crate::arith::wide::{mul_i128_u32, mul_i64_wide};
@@ -43,8 +42,8 @@ pub(crate) struct CellForm {
     w: (i64, i64),
     /// The rows `v` in `[first, last]` where `N + (half + eye)·W` and
     /// `(half − eye)·W − N` are both at least 0 (the table holds `x`),
-    /// clamped to ±2²⁰: found once a frame, as each is linear in `v`
-    /// (stepping both took some 30 instructions a row on a M0).
+    /// clamped to ±2²⁰: found once a frame, as each is linear in `v`, so
+    /// neither is stepped per row.
     inside: (i32, i32),
     /// The eye's coordinate, Q32.
     eye: i64,
@@ -66,7 +65,7 @@ pub(crate) struct CellRow {
 
 /// `form` at `v`, or `None` past `i128`: `c − v·down/2`. (This and
 /// [`wide`] are out of line: a few calls per draw, and inlined at each
-/// they took kilobytes of flash.)
+/// they would take kilobytes of flash.)
 #[inline(never)]
 fn at((c, down): Form, v: i32) -> Option<i128> {
     let product = mul_i128_u32(down >> 1, v.unsigned_abs())?;
@@ -121,7 +120,8 @@ fn form(c: i128, per_v: i128) -> Option<Form> {
 
 /// `x·(−2)`, or `None` where it overflows: `checked_mul(−2)`'s answer for
 /// every `x` (−x fails only at `MIN`, whose product overflows too), as a
-/// negation and an addition where a M0 made library calls.
+/// negation and an addition, where the product is library calls on a
+/// M0.
 fn times_minus_two(x: i128) -> Option<i128> {
     let negated = x.checked_neg()?;
     negated.checked_add(negated)
@@ -141,7 +141,8 @@ impl CellForm {
         let size = offset.unsigned_abs() as i64;
         let sign = offset.signum();
         let n = (wide(size, dir.c), wide(size, dir.v));
-        // (Times the sign as a negation: a M0 made library calls.)
+        // (Times the sign as a negation: the product is library calls on a
+        // M0.)
         let signed = |x: i64| if sign < 0 { x.checked_neg() } else { Some(x) };
         let w = (signed(w.c)?, signed(w.v)?);
         let scaled = |k: i64| (wide(k, w.0), wide(k, w.1));

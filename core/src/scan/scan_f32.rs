@@ -319,8 +319,8 @@ impl<const N: usize> Ramps<N> {
         }
     }
 
-    /// Makes each visible sphere's ramp, in place (moved about, 772 bytes
-    /// each, or 1,540 on a M0, cost as much stack again).
+    /// Makes each visible sphere's ramp, in place (moved about, a ramp's
+    /// 772 or 1,540 bytes would take as much stack again).
     fn fill(&mut self, frame: &Frame<N>) {
         for (ramp, forms) in self.steps.iter_mut().zip(&frame.spheres) {
             if let Some(forms) = forms {

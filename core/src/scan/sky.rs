@@ -79,7 +79,7 @@ impl SkyRows {
 
     /// Passes over a row without its colour: the rows passed over are
     /// stepped when a colour is next asked for. Below the horizon, where the
-    /// table fills the rows, none is (about 120 instructions a row on a M0).
+    /// table fills the rows, none is, and no row's colour is made.
     pub fn skip(&mut self) {
         // Once a row, and at most 4096 rows: no wrap.
         self.pending = self.pending.wrapping_add(1);

@@ -57,9 +57,9 @@
 //! (and then, in Rgb565, only where that moves it across a 5- or 6-bit
 //! step). The accuracy tests measure the outcome (`tests/tests/accuracy.rs`:
 //! 99.99 % of the 240×240 frame exact in Rgb565, none more than one step
-//! off). Products of 16-bit pieces kept `n·L` within 7.8·10⁻⁵ at two more
-//! products a pixel (about 1.8 instructions per frame pixel on a M0); in
-//! the frame that changed one pixel.
+//! off). Products of 16-bit pieces would keep `n·L` within 7.8·10⁻⁵ at two
+//! more products a pixel; in the frame that changed one pixel, so the
+//! pixel loop does without them.
 
 use crate::arith::lut::{mul_hi, rim, rim_circle, signed_circle, RIM_LIMIT_Q30, SIGNED_BIAS_Q30};
 use crate::arith::wide::{
@@ -126,8 +126,8 @@ pub(crate) struct SphereStep {
 /// is within `(1 + k)/2` units after `k` steps, and after `n` pixels
 /// `value` within `(1 + n + n²/2)/2` units of the polynomial (2.4·10⁻⁶ for
 /// a 100-pixel run, 1.4·10⁻⁵ for 240). Finer differences (Q38, with a shift
-/// per step) kept that under 4·10⁻⁷ but cost 1.2 instructions a frame pixel
-/// on a M0, in the shift's register, and changed no pixel of the frame.
+/// per step) would keep that under 4·10⁻⁷, for a shift and a register in
+/// the pixel loop, and change no pixel of the frame.
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct Quad {
     value: i32,
@@ -229,10 +229,9 @@ impl SphereRows {
 /// - `dv = q(u, v − 2) − q(u, v) = vv·(4 − 4v) − 2·uv·u − 2·v_`, which a
 ///   row changes by `8·vv` and a step in `u` by `−4·uv`.
 ///
-/// The walk replaced a per-row Horner evaluation at the row's first pixel
-/// (four 64-bit products a form, about 280 instructions a row on a M0 with
-/// `Quad::new`); a row now costs one step in `v` and the pixel or two the
-/// first pixel moved by, and only a far move takes products.
+/// A row costs one step in `v` and the pixel or two the first pixel moved
+/// by, and only a far move takes products, where a Horner evaluation at
+/// the row's first pixel takes four 64-bit products a form.
 ///
 /// The coefficients themselves can be far larger than 2⁶³ in Q57 (`c` is
 /// the form at `u = v = 0`, perhaps far from the sphere), but every
@@ -438,7 +437,7 @@ impl SphereStep {
     ///
     /// `ξ` comes first, at `u0`, to find `[lo, hi)`; then `g`, `A` and `k`
     /// are taken at the first pixel inside, so nothing is stepped over the
-    /// padding (it cost about 150 instructions a row on a M0).
+    /// padding.
     ///
     /// [`inside`]: Self::inside
     pub fn new(
@@ -521,8 +520,8 @@ impl SphereStep {
         // 32-bit pieces: see `mul_q32_u32`), then cut to Q30 (under 2³¹, as
         // it is under √2), and D·L (under 2 in size) to Q30, its change
         // per unit of `u` (under 2⁻¹ in size) to Q32, each an `i32`: each
-        // product is then one 32-bit one (some 100 instructions a row
-        // fewer on a M0 than two 64-bit ones). The cuts move k by under
+        // product is then one 32-bit one, not two 64-bit ones. The cuts
+        // move k by under
         // `2⁻³⁰·(|D·L| + ρσ/r) < 1.5` Q29 units, and `d_k` by under
         // `2⁻²⁹·|d(D·L)/du|`, a small fraction of one.
         let factor = match u32::try_from(forms.sigma_over_r) {
@@ -657,8 +656,8 @@ impl SphereStep {
 /// [`CIRCLE_LIMIT_Q30`](crate::arith::lut::CIRCLE_LIMIT_Q30) on, where the curve
 /// is too steep for the circle table: the finer rim table up to
 /// [`RIM_LIMIT_Q30`], past that the root of `1 − ξ²`. Out of line and
-/// cold: a few pixels a row at most, and inlined it took registers from
-/// the pixel loop.
+/// cold: a few pixels a row at most, and inlined it would take registers
+/// from the pixel loop.
 #[cold]
 #[inline(never)]
 fn rim_root(s: u32) -> u32 {

@@ -147,8 +147,7 @@ fn region_floor(offset: i64) -> i64 {
 /// on all its columns: `w` does not vary along such a row, so
 /// [`TableRow::update`]'s region test holds on the whole row or on none
 /// of it, and as `w` is linear in `v` it holds on one range of rows, found
-/// once a frame (`TableRow::update` took some 95 instructions a row fewer
-/// on a M0).
+/// once a frame, so that [`TableRow::update`] makes no region test per row.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct LevelRows {
     /// The rows `v` in `[low, high]` (none if `low > high`), clamped to
@@ -203,7 +202,7 @@ pub(crate) struct TableRow {
     width: u32,
     /// Without roll, the axes as columns ([`AxisRun`]), if `runs_on`.
     /// Kept in place from row to row: built there, not moved (a move is a
-    /// `memcpy` call on a M0, 140 instructions a row).
+    /// `memcpy` call on a M0).
     runs: Runs,
     runs_on: bool,
     /// With roll, each axis a Möbius function of `u`, walked from the
@@ -262,7 +261,7 @@ impl TableRow {
             // crossings come from the per-frame lines form, or, where it
             // does not vary along the row, its cell from the cell walk
             // down the rows.
-            // Each axis's run is written in place (returned, it was copied).
+            // Each axis's run is written in place (returned, it would be copied).
             let run = |lines: &Option<LinesForm>,
                        cells: &Option<CellForm>,
                        last: &mut Option<LinesRow>,

@@ -1,4 +1,9 @@
-//! The scanline renderer: one line buffer, one `fill_contiguous` per row.
+//! The per-pixel tracer: each pixel's primary ray traced from scratch
+//! against the table and the spheres, with a shadow ray to the light, in
+//! any [`Real`] format. Its rows go through one line buffer, one
+//! `fill_contiguous` per row. It is the reference the scanline renderer
+//! ([`Renderer`](crate::Renderer)) is held to, and that renderer's fallback
+//! for what its fast path does not cover.
 
 use crate::arith::div::div_q32;
 use crate::arith::real::Real;

@@ -272,9 +272,9 @@ mod float {
 
     /// [`F32Libm`] under another name, for the per-pixel fallback of
     /// [`ScanF32Renderer`](crate::scan_f32::ScanF32Renderer): with its own
-    /// copy of the tracer it is not a second caller of `F32Libm`'s (fat LTO
-    /// then inlines those differently, and the `f32-libm` count on M4F
-    /// moved by +39 % when `fast-f32` fell back in `F32Libm` itself).
+    /// copy of the tracer it is not a second caller of `F32Libm`'s, which
+    /// fat LTO would then inline differently, so that the `f32-libm`
+    /// variant's code would depend on whether `fast-f32` shares its binary.
     #[derive(Clone, Copy, Debug, Default, PartialEq, PartialOrd)]
     pub struct F32LibmTwin(pub f32);
 

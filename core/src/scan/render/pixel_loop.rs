@@ -22,12 +22,11 @@ pub(super) fn shades_rgb565<C: 'static>(plain: bool) -> bool {
 /// ([`column_a`](crate::scan::column_a)), `at_least_one` whether `A` is in [1, 2)
 /// on all of them.
 ///
-/// A loop of its own: one `shade_run` taking the pixel's colouring as a
-/// closure measured 0.6 instructions per frame pixel dearer on a M0 (57.4
-/// against 56.8). Four pixels a loop step: each loop-carried value that
-/// does not fit the registers is then loaded and stored once for four
-/// pixels, not for each (2 a frame pixel fewer than one pixel a step; 8
-/// pixels a step was dearer again).
+/// A loop of its own, not [`shade_run`] with the pixel's colouring as a
+/// closure, which LLVM compiles less tightly. Four pixels a loop step:
+/// each loop-carried value that does not fit the registers is then loaded
+/// and stored once for four pixels, not for each (eight a step are dearer
+/// again).
 #[inline(never)]
 pub(super) fn shade_run_rgb565<C: 'static>(
     step: &mut SphereStep,
@@ -38,8 +37,7 @@ pub(super) fn shade_run_rgb565<C: 'static>(
 ) {
     // Where A stays in [1, 2) (away from the frame's centre, where it is
     // 1 and rounding can leave it a unit under) the key needs no clamp:
-    // one test per run (0.9 instructions a frame pixel fewer on a M0 when
-    // A was stepped, the frame unchanged).
+    // one test per run, not one per pixel (the frame is the same).
     if at_least_one {
         shade_loop(step, at, (pixels, a_cols), |ratio, at| {
             ramp.bits_at_least_one(ratio, at)
@@ -51,10 +49,9 @@ pub(super) fn shade_run_rgb565<C: 'static>(
 
 /// [`shade_run_rgb565`] for one pixel, a row's first of a sphere (`*at`
 /// the step its search starts from, and then the step found). Apart, so
-/// that the step found there is known (a pixel loop that took its first
-/// pixel apart itself made its other pixels dearer: 10.5 k instructions a
-/// frame more on a M0); out of line, so that the row walk's registers are
-/// not taken.
+/// that the step found there is known (a pixel loop that takes its first
+/// pixel apart itself makes its other pixels dearer); out of line, so that
+/// the row walk's registers are not taken.
 #[inline(never)]
 pub(super) fn shade_first_rgb565<C: 'static>(
     step: &mut SphereStep,
@@ -76,8 +73,8 @@ pub(super) fn shade_first_rgb565<C: 'static>(
 
 /// [`shade_run_rgb565`]'s loop, with the ramp's search `bits`. (Each four
 /// pixels are an array and their body a function called four times: as a
-/// zipped iterator LLVM did not unroll it, and as a closure did not inline
-/// it, 170 k and 84 k instructions a frame dearer on a M0.)
+/// zipped iterator LLVM does not unroll it, and as a closure does not
+/// inline it.)
 #[inline(always)]
 pub(super) fn shade_loop<C: 'static, B>(
     step: &mut SphereStep,

@@ -13,7 +13,7 @@ use crate::trace::exact::ExactRenderer;
 impl<const N: usize> Fast<N> {
     /// Every conic's spans, and the sky, from row `row` on.
     // Out of line: once a draw, and inlined, its temporaries (the walks'
-    // i128 start values) took 330 bytes of the row loop's stack.
+    // i128 start values) would add to the row loop's stack.
     #[inline(never)]
     pub(super) fn steppers(&self, exact: &ExactRenderer<N>, row: u32) -> Option<Steppers<N>> {
         let v0 = exact.size.height as i32 - 2 * row as i32 - 1;
@@ -141,8 +141,8 @@ impl<const N: usize> Fast<N> {
 /// A sphere's state on row `v` from its span there, into `slot` (left
 /// `None` where no pixel of the row is inside); steps `polys` to the next
 /// row. `q` is `A`'s part for the row. Out of line: inlined, its state
-/// crowded the registers of the row's other set-up. (Written in place: a
-/// returned `SphereRow` was copied.)
+/// would crowd the registers of the row's other set-up. (Written in
+/// place: a returned `SphereRow` would be copied.)
 #[inline(never)]
 pub(super) fn sphere_row(
     slot: &mut Option<SphereRow>,

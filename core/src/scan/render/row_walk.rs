@@ -60,18 +60,17 @@ pub(super) struct RowWalk<const N: usize> {
     pub(super) table: Option<TableRow>,
     pub(super) width: u32,
     /// Each sphere's (by index) colours as `Rgb565` steps, made for a draw
-    /// that shades straight to `Rgb565` ([`shades_rgb565`]); 772 bytes
-    /// each (1,540 on a M0), so they live here, for the draw, not in the
-    /// [`Renderer`].
+    /// that shades straight to `Rgb565` ([`shades_rgb565`]); 772 or 1,540
+    /// bytes each ([`RAMP_LEN`](crate::scan::ramp::RAMP_LEN)), so they live
+    /// here, for the draw, not in the [`Renderer`].
     pub(super) ramps: [Ramp565; N],
     /// Each sphere's step of its ramp at the last pixel shaded through it,
     /// where the next search starts.
     pub(super) ramp_at: [usize; N],
     /// Each sphere's step at the first pixel of its row, where the next
     /// row's first search starts: the last pixel of a row is on the
-    /// other side of the sphere, often dozens of steps away (from there,
-    /// 2,625 steps of search at the run starts of a `table` frame; from
-    /// here, 6.5 k instructions fewer in all on a M0).
+    /// other side of the sphere, often dozens of steps away, and the first
+    /// pixel of the row above is near in `n·L`.
     pub(super) ramp_first: [usize; N],
     /// `A`'s part for each column of the chunk being filled.
     pub(super) a_cols: AColumns,
@@ -395,10 +394,10 @@ impl<const N: usize> RowWalk<N> {
 }
 
 /// [`ExactRenderer::fill_cols`] for what the fast path does not cover, out
-/// of line: where LTO inlined it into the row walk (as it did when the exact
-/// variant shared the binary) the walk's own code got worse by about 3
-/// instructions a pixel, while the exact renderer's own loop keeps it
-/// inlined (out of line there, its `f32` variants cost 20 % more on a M4F).
+/// of line: inlined into the row walk (as LTO does when the exact variant
+/// shares the binary) it crowds the walk's own code, while the exact
+/// renderer's own loop keeps it inlined (out of line there, its `f32`
+/// variants are dearer).
 #[inline(never)]
 pub(super) fn trace_cols<const N: usize, C, F>(
     exact: &ExactRenderer<N>,
