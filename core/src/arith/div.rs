@@ -6,8 +6,10 @@
 //! times (normalising the camera and the light, `1/r` per sphere, the
 //! tangent's quotient); these give the same quotients for less: a 16-bit
 //! quotient digit per step, or one bit for the widest divisors
-//! ([`div_u128_to_u64`]). Each is tested against Rust's own division
-//! below.
+//! ([`checked_div_u128_to_u64`]). Each is tested against Rust's own division
+//! below. Names say what happens where the quotient does not fit, as in
+//! [`wide`](crate::arith::wide): `checked_` (`None`), `wrapping_`, or
+//! plain for Rust's own panic.
 
 use crate::arith::wide::{bit_length_u128, mul_u32_wide, shl_u64};
 
@@ -17,7 +19,7 @@ use crate::arith::wide::{bit_length_u128, mul_u32_wide, shl_u64};
 /// per-frame ratios of [`conic`](crate::scan::conic) have quotients of
 /// some 40 bits: base 2¹⁶ takes three steps for them where shift and
 /// subtract takes 40, and the library's `u128` division 40 longer ones.
-pub(crate) fn div_u128_to_u64(x: u128, d: u128) -> Option<u64> {
+pub(crate) fn checked_div_u128_to_u64(x: u128, d: u128) -> Option<u64> {
     if d == 0 {
         return None;
     }
@@ -47,7 +49,7 @@ pub(crate) fn div_u128_to_u64(x: u128, d: u128) -> Option<u64> {
     Some(quotient)
 }
 
-/// [`div_u128_to_u64`] for a divisor under 2⁶³ of `d_bits` significant
+/// [`checked_div_u128_to_u64`] for a divisor under 2⁶³ of `d_bits` significant
 /// bits (`x ≥ d`, and the quotient under 2⁶⁴): long division in base
 /// 2¹⁶, Knuth's Algorithm D (*The Art of Computer Programming*, vol. 2,
 /// 4.3.1), whose every partial product is one 16×16-bit multiply on a
@@ -151,10 +153,10 @@ fn times_digit(d: u64, digit: u32) -> u128 {
 }
 
 /// `num/den` rounded toward zero: what Rust's `i128` division gives,
-/// panic included (`den = 0`, or `i128::MIN / −1`), by [`div_u128_to_u64`]
+/// panic included, hence the plain name (`den = 0`, or `i128::MIN / −1`), by [`checked_div_u128_to_u64`]
 /// where the quotient's magnitude is under 2⁶⁴, by Rust's division otherwise.
 pub(crate) fn div_i128(num: i128, den: i128) -> i128 {
-    let Some(magnitude) = div_u128_to_u64(num.unsigned_abs(), den.unsigned_abs()) else {
+    let Some(magnitude) = checked_div_u128_to_u64(num.unsigned_abs(), den.unsigned_abs()) else {
         return num / den;
     };
     if (num < 0) != (den < 0) {
@@ -166,18 +168,125 @@ pub(crate) fn div_i128(num: i128, den: i128) -> i128 {
 
 /// `a/b` for Q32 bits `a` and `b`, in Q32: what `fixed`'s `I32F32`
 /// division gives (`((a as i128) << 32) / b`, rounded toward zero, its low
-/// 64 bits), through [`div_i128`].
-pub(crate) fn div_q32(a: i64, b: i64) -> i64 {
+/// 64 bits: wrapping where the quotient does not fit an `i64`; the
+/// callers' quotients, a unit vector's parts and `1/r`, all do), through
+/// [`div_i128`].
+pub(crate) fn wrapping_div_q32(a: i64, b: i64) -> i64 {
     div_i128((a as i128) << 32, b as i128) as i64
+}
+
+/// `num / den` as Q32 (for `num`, `den` of the same format); `None` if it
+/// does not fit an `i64` or `den` is 0, and at the edges of `i128`:
+/// `den = i128::MIN`, `num = i128::MIN` with `den < 0`, and a negative
+/// quotient with `|num·2³²| + |den| > 2¹²⁷` (so one of the two over 2¹²⁶;
+/// past 2⁹⁵, of the cut values below), where the rounding's `+ den − 1`
+/// would overflow.
+///
+/// Where `num·2³²` fits an `i128` (`|num| < 2⁹⁵`, as for every `num` made
+/// from an `i64`) this is `⌊num·2³²/den⌋`, rounded toward −∞. Past that,
+/// `num` and `den` are first both shifted right (each rounded toward −∞)
+/// until `num` has 94 bits, and the cut quotient is rounded toward −∞:
+/// where it fits an `i64`, the cut `den` still has at least 62 bits, so the
+/// result is within 2⁻⁵⁹ relative of the exact quotient, but may lie a
+/// little above its floor as well as below (`None` too if the cut `den`
+/// is 0).
+pub(crate) fn checked_ratio_q32(num: i128, den: i128) -> Option<i64> {
+    if den == 0 {
+        return None;
+    }
+    let (mut num, mut den) = if den < 0 {
+        (num.checked_neg()?, den.checked_neg()?)
+    } else {
+        (num, den)
+    };
+    let scaled = match num.checked_mul(1 << 32) {
+        Some(scaled) => scaled,
+        None => {
+            // num·2³² overflows: drop the same low bits from both (den keeps
+            // at least 62 bits where the quotient fits an i64, so this costs
+            // under 2⁻⁵⁹ relative, either way), then divide once.
+            let shift = 128 - num.unsigned_abs().leading_zeros() - 94;
+            num >>= shift;
+            den >>= shift;
+            if den == 0 {
+                return None;
+            }
+            num * (1 << 32)
+        }
+    };
+    // One division: ⌊scaled/den⌋ (den > 0), ⌊x⌋ = −⌈−x⌉ below 0.
+    let quotient = if scaled >= 0 {
+        checked_div_u128_to_u64(scaled as u128, den as u128)? as i128
+    } else {
+        let magnitude = scaled.checked_neg()?.checked_add(den - 1)?;
+        -(checked_div_u128_to_u64(magnitude as u128, den as u128)? as i128)
+    };
+    i64::try_from(quotient).ok()
 }
 
 #[cfg(test)]
 mod tests {
-    use super::{div_i128, div_q32, div_u128_to_u64, per_digit};
+    use super::{
+        checked_div_u128_to_u64, checked_ratio_q32, div_i128, per_digit, wrapping_div_q32,
+    };
     use crate::xorshift::xorshift64;
 
+    /// `a·b` in full, as `(high, low)` 128-bit words.
+    fn product_256(a: u128, b: u128) -> (u128, u128) {
+        const LOW: u128 = u64::MAX as u128;
+        let (a1, a0, b1, b0) = (a >> 64, a & LOW, b >> 64, b & LOW);
+        let (p00, p01, p10, p11) = (a0 * b0, a0 * b1, a1 * b0, a1 * b1);
+        let middle = (p00 >> 64) + (p01 & LOW) + (p10 & LOW);
+        let low = (p00 & LOW) | (middle << 64);
+        (p11 + (p01 >> 64) + (p10 >> 64) + (middle >> 64), low)
+    }
+
+    /// `|a − b|` of two 256-bit values.
+    fn distance_256(a: (u128, u128), b: (u128, u128)) -> (u128, u128) {
+        let (big, small) = if a >= b { (a, b) } else { (b, a) };
+        let (low, borrow) = big.1.overflowing_sub(small.1);
+        (big.0 - small.0 - borrow as u128, low)
+    }
+
     #[test]
-    fn div_u128_to_u64_is_the_quotient_or_none() {
+    fn checked_ratio_q32_is_the_floor_or_within_its_bound() {
+        let mut random = xorshift64(0xD1B5_4A32_D192_ED03);
+        let wide = |random: &mut dyn FnMut() -> u64| {
+            let value = ((random() as u128) << 64 | random() as u128) as i128;
+            value >> (random() % 128)
+        };
+        let mut cut = 0;
+        for case in 0..200_000u32 {
+            let (num, den) = (wide(&mut random), wide(&mut random));
+            let got = checked_ratio_q32(num, den);
+            if den == 0 || den == i128::MIN || num == i128::MIN {
+                continue;
+            }
+            // den's sign folded into num's.
+            let (num, den) = if den < 0 { (-num, -den) } else { (num, den) };
+            if num.checked_mul(1 << 32).is_some() {
+                let exact = i64::try_from((num << 32).div_euclid(den)).ok();
+                // The documented edge: a negative quotient whose
+                // |num·2³²| + den passes i128.
+                let edge = num < 0 && (num << 32).unsigned_abs() + den as u128 > 1 << 127;
+                let expected = if edge { None } else { exact };
+                assert_eq!(got, expected, "case {case}: {num} / {den}");
+                continue;
+            }
+            // Past 2⁹⁵: |q·den − num·2³²| ≤ den·(2⁻⁵⁹·|q| + 2), exactly.
+            let Some(q) = got else { continue };
+            cut += 1;
+            let magnitude = num.unsigned_abs();
+            let scaled = (magnitude >> 96, magnitude << 32);
+            let error = distance_256(product_256(q.unsigned_abs() as u128, den as u128), scaled);
+            let bound = product_256(den as u128, ((q.unsigned_abs() >> 59) + 2) as u128);
+            assert!(error <= bound, "case {case}: {num} / {den}: {q}");
+        }
+        assert!(cut > 1000, "only {cut} cases past 2⁹⁵");
+    }
+
+    #[test]
+    fn checked_div_u128_to_u64_is_the_quotient_or_none() {
         let mut random = xorshift64(0x9E37_79B9_7F4A_7C15);
         let wide = |random: &mut dyn FnMut() -> u64| {
             let value = (random() as u128) << 64 | random() as u128;
@@ -201,7 +310,7 @@ mod tests {
         for x in edges {
             for d in edges {
                 assert_eq!(
-                    div_u128_to_u64(x, d),
+                    checked_div_u128_to_u64(x, d),
                     x.checked_div(d).and_then(|q| u64::try_from(q).ok())
                 );
             }
@@ -209,7 +318,7 @@ mod tests {
         for _ in 0..200_000 {
             let (x, d) = (wide(&mut random), wide(&mut random));
             let expected = x.checked_div(d).and_then(|q| u64::try_from(q).ok());
-            assert_eq!(div_u128_to_u64(x, d), expected, "{x} / {d}");
+            assert_eq!(checked_div_u128_to_u64(x, d), expected, "{x} / {d}");
         }
     }
 
@@ -255,7 +364,7 @@ mod tests {
                         let Some(x) = (q as u128 * d as u128).checked_add(r as u128) else {
                             continue;
                         };
-                        assert_eq!(div_u128_to_u64(x, d as u128), Some(q), "{x} / {d}");
+                        assert_eq!(checked_div_u128_to_u64(x, d as u128), Some(q), "{x} / {d}");
                     }
                 }
             }
@@ -263,7 +372,7 @@ mod tests {
     }
 
     #[test]
-    fn div_i128_and_div_q32_are_rusts_and_fixeds_quotients() {
+    fn div_i128_and_wrapping_div_q32_are_rusts_and_fixeds_quotients() {
         let mut random = xorshift64(0x2545_F491_4F6C_DD1D);
         let edges = [
             0,
@@ -284,9 +393,9 @@ mod tests {
                     fixed::types::I32F32::from_bits(b),
                 );
                 let expected = ((a as i128) << 32).wrapping_div(b as i128) as i64;
-                assert_eq!(div_q32(a, b), expected, "{a} / {b}");
+                assert_eq!(wrapping_div_q32(a, b), expected, "{a} / {b}");
                 if ((a as i128) << 32) / (b as i128) == expected as i128 {
-                    assert_eq!(div_q32(a, b), (x / y).to_bits(), "{a} / {b}");
+                    assert_eq!(wrapping_div_q32(a, b), (x / y).to_bits(), "{a} / {b}");
                 }
             }
         }
@@ -297,7 +406,7 @@ mod tests {
                 continue;
             }
             let wide = ((a as i128) << 32) / b as i128;
-            assert_eq!(div_q32(a, b), wide as i64, "{a} / {b}");
+            assert_eq!(wrapping_div_q32(a, b), wide as i64, "{a} / {b}");
             let num = ((random() as i128) << 64 | random() as i128) >> (random() % 128);
             let den = ((random() as i128) << 64 | random() as i128) >> (random() % 128);
             if den != 0 {

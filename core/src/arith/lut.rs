@@ -261,44 +261,13 @@ pub(crate) fn recip_near(a_q30: i32) -> u32 {
     falling(&RECIP, offset, 20).unwrap_or(1 << 31)
 }
 
-/// `⌊a·b/2³²⌋`: what `(a as i64 * b as i64) >> 32` computes, from four
-/// 16-bit products where the core has no 32×32→64 multiply (a Cortex-M0
-/// would call a library routine), the hardware's `SMULL` elsewhere.
-#[inline(always)]
-pub(crate) fn mul_hi(a: i32, b: u32) -> i32 {
-    #[cfg(fixray_mul32)]
-    return mul_hi_pieces(a, b);
-    #[cfg(not(fixray_mul32))]
-    return ((a as i64 * b as i64) >> 32) as i32;
-}
-
-/// [`mul_hi`] from 16-bit pieces (the Cortex-M0's way, `fixray_mul32`).
-// (Compiled where used, and for its test on the host.)
-#[cfg(any(fixray_mul32, test))]
-#[inline(always)]
-pub(crate) fn mul_hi_pieces(a: i32, b: u32) -> i32 {
-    let (a_hi, a_lo) = (a >> 16, (a as u32) & 0xFFFF);
-    let (b_hi, b_lo) = (b >> 16, b & 0xFFFF);
-    // a·b = a_hi·b_hi·2³² + (a_hi·b_lo + a_lo·b_hi)·2¹⁶ + a_lo·b_lo.
-    let high = a_hi.wrapping_mul(b_hi as i32); // |·| < 2³¹
-    let cross_signed = a_hi.wrapping_mul(b_lo as i32); // |·| < 2³¹
-    let cross_unsigned = a_lo * b_hi; // < 2³²
-    let low = a_lo * b_lo; // < 2³²
-
-    // The bits below 2¹⁶ of the cross terms and the top of `low` carry.
-    let carry = ((cross_signed as u32 & 0xFFFF) + (cross_unsigned & 0xFFFF) + (low >> 16)) >> 16;
-    high.wrapping_add(cross_signed >> 16)
-        .wrapping_add((cross_unsigned >> 16) as i32)
-        .wrapping_add(carry as i32)
-}
-
 #[cfg(test)]
 mod tests {
     use super::{
-        mul_hi_pieces, recip, recip_near, rim, rim_circle, signed_circle, signed_circle_knots,
-        CIRCLE_KNOT, CIRCLE_LIMIT_Q30, RIM_LIMIT_Q30, SIGNED_BIAS_Q30,
+        recip, recip_near, rim, rim_circle, signed_circle, signed_circle_knots, CIRCLE_KNOT,
+        CIRCLE_LIMIT_Q30, RIM_LIMIT_Q30, SIGNED_BIAS_Q30,
     };
-    use crate::xorshift::{xorshift32, xorshift64};
+    use crate::xorshift::xorshift32;
 
     const Q15: f64 = (1u64 << 15) as f64;
     const Q30: f64 = (1u64 << 30) as f64;
@@ -400,17 +369,6 @@ mod tests {
             assert_eq!(recip_near(a), 1 << 31);
             let a = a.max(0) as u32;
             assert!(recip(a).abs_diff(1 << 31) <= 1);
-        }
-    }
-
-    #[test]
-    fn product_pieces_are_the_products() {
-        let mut random = xorshift64(0x0123_4567_89AB_CDEF);
-        for _ in 0..100_000 {
-            let seed = random();
-            let a = (seed as i32) >> (seed >> 59);
-            let b = (seed >> 32) as u32;
-            assert_eq!(mul_hi_pieces(a, b), ((a as i64 * b as i64) >> 32) as i32);
         }
     }
 }

@@ -8,7 +8,7 @@
 //! - [`variants`](crate::variants): narrower formats, cheaper roots, `f32`.
 
 use crate::arith::isqrt::isqrt_u128_top;
-use crate::arith::wide::wide_mul_q32;
+use crate::arith::wide::mul_q32_wide;
 use core::ops::{Add, Mul, Neg, Sub};
 use fixed::types::I32F32;
 
@@ -109,7 +109,7 @@ impl Real for I32F32 {
     }
 
     fn root_disc(a: Self, b: Self, c: Self) -> Option<Self> {
-        let disc = wide_mul_q32(b, b).checked_sub(wide_mul_q32(a, c))?;
+        let disc = mul_q32_wide(b, b).checked_sub(mul_q32_wide(a, c))?;
         if disc < 0 {
             return None;
         }
@@ -119,7 +119,7 @@ impl Real for I32F32 {
     }
 
     fn sq_ge_product(b: Self, a: Self, c: Self) -> bool {
-        wide_mul_q32(b, b) >= wide_mul_q32(a, c)
+        mul_q32_wide(b, b) >= mul_q32_wide(a, c)
     }
 
     fn floor_i32(self) -> i32 {
@@ -135,7 +135,7 @@ impl Real for I32F32 {
     }
 
     fn dot3(a: [Self; 3], b: [Self; 3]) -> Self {
-        let wide = wide_mul_q32(a[0], b[0]) + wide_mul_q32(a[1], b[1]) + wide_mul_q32(a[2], b[2]);
+        let wide = mul_q32_wide(a[0], b[0]) + mul_q32_wide(a[1], b[1]) + mul_q32_wide(a[2], b[2]);
         I32F32::from_bits((wide.to_bits() >> 32) as i64)
     }
 }

@@ -6,8 +6,8 @@
 //! digit-by-digit ones of [`isqrt`](crate::arith::isqrt).
 
 use crate::arith::isqrt::top_bits;
-use crate::arith::lut::{mul_hi, recip, rim};
-use crate::arith::wide::{bit_length_u64, mul_u32_wide, shl_u64, shr_u64};
+use crate::arith::lut::{recip, rim};
+use crate::arith::wide::{bit_length_u64, mul_hi, mul_u32_wide, shl_u64, shr_u64};
 
 /// [`isqrt_u128_top`](crate::isqrt::isqrt_u128_top) at run time, the same `(r, ulp)`: the root of the
 /// same top bits from a table and a Newton step
@@ -27,7 +27,7 @@ pub(crate) fn isqrt_u128_top_fast(n: u128) -> (u64, u64) {
 fn isqrt_u64_fast(n: u64) -> u64 {
     // √n for n in Q64 is the root in Q32, so the same integer; under 2³²
     // within a few units (and never negative).
-    let estimate = root_q64(n as u128).map_or(0, |(root, _)| root);
+    let estimate = root_q64(n as u128).map_or(0, |root| root.value);
     let mut root = (estimate.clamp(0, u32::MAX as i64)) as u32;
     // r² as a 64-bit product (r < 2³²); the root is at most 2³² − 1, as
     // 2⁶⁴ is above every n.
@@ -41,16 +41,37 @@ fn isqrt_u64_fast(n: u64) -> u64 {
     root as u64
 }
 
+/// A root from [`root_q64`]: its value, and the parts it was made of.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) struct Root {
+    /// `√x` in Q32, rounded to within about 10⁻⁹ relative.
+    pub value: i64,
+    /// What a reciprocal of the root can start from.
+    pub parts: RootParts,
+}
+
+/// The parts of a [`Root`] that `1/√x` can be taken from without
+/// normalising `x` again: `√x = r1·2^exponent` (in Q32 units, `r1` in
+/// [2²⁹, 2³¹)), and the table's `1/(2·r0)` that refined `r0` into `r1`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) struct RootParts {
+    /// The refined root of the normalised `x`, Q30.
+    pub r1: u32,
+    /// `1/(2·r0)`, Q31, for the table's root `r0` (within 1.2·10⁻⁶).
+    pub inv_2r0: u32,
+    /// The power of two that scales `r1` to `√x` in Q32 (−30 to 34).
+    pub exponent: i32,
+}
+
 /// `√x` for a Q64 `x`, in Q32: `x` scaled by 4ᵉ into `[1/4, 1)`, its root
 /// from [`rim`]'s table (relative error under 1.6·10⁻⁵), then one Newton
 /// step with `1/(2r)` from [`recip`]'s table instead of a division, which
 /// squares the error: within about 10⁻⁹ relative (tested against the exact
 /// root below). Two table reads and a few products, where a 64-bit
 /// digit-by-digit root loops once per root bit. With the root, the parts
-/// that `RowSpan::inv` (in `scan::conic`) takes `1/ρ` from: `r1`,
-/// `1/(2·r0)` and the exponent.
+/// that `RowSpan::inv` (in `scan::conic`) takes `1/ρ` from.
 #[inline(always)]
-pub(crate) fn root_q64(x: u128) -> Option<(i64, (u32, u32, i32))> {
+pub(crate) fn root_q64(x: u128) -> Option<Root> {
     // An even t with 2^(t−2) ≤ x < 2^t: m = x·2^(62−t) is in [2⁶⁰, 2⁶²).
     // By 64-bit halves: a `u128` shift by a variable is a long library
     // routine on a M0, and ρ² on a frame is in [2⁶⁴, 2⁹⁶) (ρ from 1 to
@@ -58,7 +79,7 @@ pub(crate) fn root_q64(x: u128) -> Option<(i64, (u32, u32, i32))> {
     let (high, low) = ((x >> 64) as u64, x as u64);
     let (t, m) = if high == 0 {
         if low == 0 {
-            return Some((0, (0, 0, 0)));
+            return Some(Root::default());
         }
         let bits = bit_length_u64(low);
         let t = bits + (bits & 1); // at most 64
@@ -98,7 +119,14 @@ pub(crate) fn root_q64(x: u128) -> Option<(i64, (u32, u32, i32))> {
         32.. => i64::try_from((r1 as u128) << exponent).ok()?,
         _ => (r1 >> (-exponent) as u32) as i64,
     };
-    Some((root, (r1 as u32, inv, exponent)))
+    Some(Root {
+        value: root,
+        parts: RootParts {
+            r1: r1 as u32,
+            inv_2r0: inv,
+            exponent,
+        },
+    })
 }
 
 #[cfg(test)]
@@ -150,8 +178,7 @@ mod tests {
             for _ in 0..64 {
                 let value = x + (random() as u128 % x.max(1));
                 let exact = (value as f64).sqrt();
-                let (root, _) = root_q64(value).unwrap();
-                let root = root as f64;
+                let root = root_q64(value).unwrap().value as f64;
                 // About 10⁻⁹ relative, plus one unit for the rounding.
                 assert!(
                     (root - exact).abs() <= exact * 2e-9 + 1.0,

@@ -7,6 +7,12 @@
 //! The row set-up's products are built here instead from [`mul_u32_wide`]
 //! (four `MULS`, inline), skipping the pieces whose high words are zero.
 //! Every function is exact, and tested against Rust's own product below.
+//!
+//! Each name says what happens where the result does not fit, as Rust's
+//! and `fixed`'s do: `checked_*` returns `None`, `wrapping_*` wraps modulo
+//! its width, and a plain name (`mul_u32_wide`, `mul_i64_wide`,
+//! `mul_q32_wide`, `mul_hi`, …) cannot overflow: its result type holds
+//! every product of its operands' types.
 
 use fixed::types::{I32F32, I64F64};
 
@@ -41,7 +47,7 @@ pub(crate) fn mul_u32_pieces(a: u32, b: u32) -> u64 {
 /// Q32. One to four [`mul_u32_wide`] products, as the magnitudes' high
 /// words are zero or not.
 #[inline(always)]
-pub(crate) fn mul_q32(a: i64, b: i64) -> Option<i64> {
+pub(crate) fn checked_mul_q32(a: i64, b: i64) -> Option<i64> {
     let negative = (a < 0) != (b < 0);
     let (a, b) = (a.unsigned_abs(), b.unsigned_abs());
     let (a_hi, a_lo) = ((a >> 32) as u32, a as u32);
@@ -71,6 +77,37 @@ pub(crate) fn mul_q32(a: i64, b: i64) -> Option<i64> {
     }
 }
 
+/// `⌊a·b/2³²⌋`: what `(a as i64 * b as i64) >> 32` computes, from four
+/// 16-bit products where the core has no 32×32→64 multiply (a Cortex-M0
+/// would call a library routine), the hardware's `SMULL` elsewhere.
+#[inline(always)]
+pub(crate) fn mul_hi(a: i32, b: u32) -> i32 {
+    #[cfg(fixray_mul32)]
+    return mul_hi_pieces(a, b);
+    #[cfg(not(fixray_mul32))]
+    return ((a as i64 * b as i64) >> 32) as i32;
+}
+
+/// [`mul_hi`] from 16-bit pieces (the Cortex-M0's way, `fixray_mul32`).
+// (Compiled where used, and for its test on the host.)
+#[cfg(any(fixray_mul32, test))]
+#[inline(always)]
+pub(crate) fn mul_hi_pieces(a: i32, b: u32) -> i32 {
+    let (a_hi, a_lo) = (a >> 16, (a as u32) & 0xFFFF);
+    let (b_hi, b_lo) = (b >> 16, b & 0xFFFF);
+    // a·b = a_hi·b_hi·2³² + (a_hi·b_lo + a_lo·b_hi)·2¹⁶ + a_lo·b_lo.
+    let high = a_hi.wrapping_mul(b_hi as i32); // |·| < 2³¹
+    let cross_signed = a_hi.wrapping_mul(b_lo as i32); // |·| < 2³¹
+    let cross_unsigned = a_lo * b_hi; // < 2³²
+    let low = a_lo * b_lo; // < 2³²
+
+    // The bits below 2¹⁶ of the cross terms and the top of `low` carry.
+    let carry = ((cross_signed as u32 & 0xFFFF) + (cross_unsigned & 0xFFFF) + (low >> 16)) >> 16;
+    high.wrapping_add(cross_signed >> 16)
+        .wrapping_add((cross_unsigned >> 16) as i32)
+        .wrapping_add(carry as i32)
+}
+
 /// `a·b` for two `i32`, exactly: `mul_i32_pieces` where the core has no
 /// long multiply (`fixray_mul32`: Rust's `i64` product is a library call
 /// there), the hardware's `SMULL` (or `MUL`/`MULH`) everywhere else, as
@@ -97,13 +134,13 @@ pub(crate) fn mul_i32_pieces(a: i32, b: i32) -> i64 {
     }
 }
 
-/// [`mul_q32`] for a `b` under 2³²: `⌊a·b/2³²⌋`, or `None` if it does not
+/// [`checked_mul_q32`] for a `b` under 2³²: `⌊a·b/2³²⌋`, or `None` if it does not
 /// fit an `i64`. With `a = hi·2³² + lo` (`hi` signed, `lo` unsigned) that
 /// is `hi·b + ⌊lo·b/2³²⌋` exactly: two [`mul_u32_wide`] products, and no
-/// 64-bit signs or rounding to fix, which [`mul_q32`] has even where it
+/// 64-bit signs or rounding to fix, which [`checked_mul_q32`] has even where it
 /// too takes two products.
 #[inline(always)]
-pub(crate) fn mul_q32_u32(a: i64, b: u32) -> Option<i64> {
+pub(crate) fn checked_mul_q32_u32(a: i64, b: u32) -> Option<i64> {
     let hi = (a >> 32) as i32;
     let low = (mul_u32_wide(a as u32, b) >> 32) as i64;
     // |hi| ≤ 2³¹ and b < 2³²: the magnitude is under 2⁶³. (A `hi` under
@@ -141,7 +178,7 @@ fn mul_small_pieces(a: u32, b: u32) -> u64 {
 /// `x·k`, or `None` if it does not fit an `i64`: a Q32 value times a
 /// pixel coordinate. One or two [`mul_u32_wide`] products.
 #[inline]
-pub(crate) fn mul_i64_i32(x: i64, k: i32) -> Option<i64> {
+pub(crate) fn checked_mul_i64_i32(x: i64, k: i32) -> Option<i64> {
     let negative = (x < 0) != (k < 0);
     let (x, k) = (x.unsigned_abs(), k.unsigned_abs());
     let mut magnitude = mul_u32_wide(x as u32, k);
@@ -163,7 +200,7 @@ pub(crate) fn mul_i64_i32(x: i64, k: i32) -> Option<i64> {
 /// `x·k` modulo 2⁶⁴ (Rust's `wrapping_mul`), from one [`mul_u32_wide`]
 /// product and one `MULS`.
 #[inline]
-pub(crate) fn mul_wrapping(x: i64, k: i32) -> i64 {
+pub(crate) fn wrapping_mul_i64_i32(x: i64, k: i32) -> i64 {
     let (x, k_abs) = (x as u64, k.unsigned_abs());
     // x·|k| mod 2⁶⁴ = x_lo·|k| + (x_hi·|k| mod 2³²)·2³².
     let low = mul_u32_wide(x as u32, k_abs);
@@ -227,13 +264,13 @@ pub(crate) fn mul_i64_wide_short(a: i64, b: i64) -> i128 {
     }
 }
 
-/// `a·b` with every bit kept, Q64: `fixed`'s `I32F32::wide_mul`, the same
-/// bits. Where the core has no long multiply (`fixray_mul32`) from
+/// `a·b` with every bit kept, Q64 (every product of two Q32 values fits
+/// it): `fixed`'s `I32F32::wide_mul`, the same bits. Where the core has no long multiply (`fixray_mul32`) from
 /// [`mul_i64_wide`], instead of the four `__aeabi_lmul` calls of Rust's
 /// `i128` product; elsewhere `fixed`'s own, which the long multiply makes
 /// short (this route there is only more code).
 #[inline]
-pub(crate) fn wide_mul_q32(a: I32F32, b: I32F32) -> I64F64 {
+pub(crate) fn mul_q32_wide(a: I32F32, b: I32F32) -> I64F64 {
     #[cfg(fixray_mul32)]
     return I64F64::from_bits(mul_i64_wide(a.to_bits(), b.to_bits()));
     #[cfg(not(fixray_mul32))]
@@ -248,7 +285,7 @@ pub(crate) fn wide_mul_q32(a: I32F32, b: I32F32) -> I64F64 {
 /// of a zero high half of `|x|` or high word of `|k|` are left out);
 /// otherwise Rust's checked product decides.
 #[inline(never)]
-pub(crate) fn mul_i128_i64_q32(x: i128, k: i64) -> Option<i128> {
+pub(crate) fn checked_mul_i128_i64_q32(x: i128, k: i64) -> Option<i128> {
     // A zero part (the forms of a frame without roll have several) costs
     // no product.
     if x == 0 {
@@ -312,7 +349,7 @@ fn mul_u128_u32(x: u128, k: u32) -> (u128, u64) {
 /// [`mul_u128_u32`]), negative if `negative`, or `None` if it does not fit
 /// an `i128`.
 #[inline(always)]
-fn signed_product((product, carry): (u128, u64), negative: bool) -> Option<i128> {
+fn checked_signed_product((product, carry): (u128, u64), negative: bool) -> Option<i128> {
     if carry != 0 {
         return None;
     }
@@ -328,21 +365,21 @@ fn signed_product((product, carry): (u128, u64), negative: bool) -> Option<i128>
 /// as i128)` gives): up to four [`mul_u32_wide`] products of the
 /// magnitude's words, where Rust's checked `i128` product is a chain of
 /// library calls on a Cortex-M0.
-pub(crate) fn mul_i128_u32(x: i128, k: u32) -> Option<i128> {
-    signed_product(mul_u128_u32(x.unsigned_abs(), k), x < 0)
+pub(crate) fn checked_mul_i128_u32(x: i128, k: u32) -> Option<i128> {
+    checked_signed_product(mul_u128_u32(x.unsigned_abs(), k), x < 0)
 }
 
 /// `x·k`, or `None` if it does not fit an `i128` (what `x.checked_mul(k
-/// as i128)` gives), as [`mul_i128_u32`] for a `k` of either sign.
-pub(crate) fn mul_i128_i32(x: i128, k: i32) -> Option<i128> {
+/// as i128)` gives), as [`checked_mul_i128_u32`] for a `k` of either sign.
+pub(crate) fn checked_mul_i128_i32(x: i128, k: i32) -> Option<i128> {
     let magnitude = mul_u128_u32(x.unsigned_abs(), k.unsigned_abs());
-    signed_product(magnitude, (x < 0) != (k < 0))
+    checked_signed_product(magnitude, (x < 0) != (k < 0))
 }
 
 /// `x·k` modulo 2¹²⁸ (Rust's `wrapping_mul`), from [`mul_u128_u32`]: the
 /// two's complement words times `|k|` are `x·|k|` modulo 2¹²⁸, negated for
 /// a negative `k`.
-pub(crate) fn mul_i128_i32_wrapping(x: i128, k: i32) -> i128 {
+pub(crate) fn wrapping_mul_i128_i32(x: i128, k: i32) -> i128 {
     let (product, _) = mul_u128_u32(x as u128, k.unsigned_abs());
     let product = product as i128;
     if k < 0 {
@@ -427,10 +464,11 @@ pub(crate) fn bit_length_u128(x: u128) -> u32 {
 #[cfg(test)]
 mod tests {
     use super::{
-        bit_length_u128, bit_length_u32, bit_length_u64, mul_i128_i32, mul_i128_i32_wrapping,
-        mul_i128_i64_q32, mul_i128_u32, mul_i32_pieces, mul_i32_wide, mul_i64_i32, mul_i64_wide,
-        mul_i64_wide_short, mul_q32, mul_q32_u32, mul_small_pieces, mul_u32_pieces, mul_u32_wide,
-        mul_wrapping, shl_u64, shr_u64, I32F32, I64F64,
+        bit_length_u128, bit_length_u32, bit_length_u64, checked_mul_i128_i32,
+        checked_mul_i128_i64_q32, checked_mul_i128_u32, checked_mul_i64_i32, checked_mul_q32,
+        checked_mul_q32_u32, mul_hi_pieces, mul_i32_pieces, mul_i32_wide, mul_i64_wide,
+        mul_i64_wide_short, mul_small_pieces, mul_u32_pieces, mul_u32_wide, shl_u64, shr_u64,
+        wrapping_mul_i128_i32, wrapping_mul_i64_i32, I32F32, I64F64,
     };
     use crate::xorshift::xorshift64;
 
@@ -456,7 +494,18 @@ mod tests {
     }
 
     #[test]
-    fn mul_q32_is_the_shifted_product_or_none() {
+    fn mul_hi_pieces_is_the_high_word() {
+        let mut random = xorshift64(0x0123_4567_89AB_CDEF);
+        for _ in 0..100_000 {
+            let seed = random();
+            let a = (seed as i32) >> (seed >> 59);
+            let b = (seed >> 32) as u32;
+            assert_eq!(mul_hi_pieces(a, b), ((a as i64 * b as i64) >> 32) as i32);
+        }
+    }
+
+    #[test]
+    fn checked_mul_q32_is_the_shifted_product_or_none() {
         let exact = |a: i64, b: i64| i64::try_from((a as i128 * b as i128) >> 32).ok();
         let edges = [
             0,
@@ -474,7 +523,7 @@ mod tests {
         ];
         for a in edges {
             for b in edges {
-                assert_eq!(mul_q32(a, b), exact(a, b), "{a} · {b}");
+                assert_eq!(checked_mul_q32(a, b), exact(a, b), "{a} · {b}");
             }
         }
         let mut random = xorshift64(0x2545_F491_4F6C_DD1D);
@@ -483,18 +532,22 @@ mod tests {
             // overflow edge are taken.
             let a = (random() as i64) >> (random() % 64);
             let b = (random() as i64) >> (random() % 64);
-            assert_eq!(mul_q32(a, b), exact(a, b), "{a} · {b}");
+            assert_eq!(checked_mul_q32(a, b), exact(a, b), "{a} · {b}");
         }
     }
 
     /// Both `i128 × i32` products, checked and wrapping, against Rust's.
     #[test]
-    fn mul_i128_i32_products_are_rusts() {
+    fn checked_mul_i128_i32_products_are_rusts() {
         let mut random = xorshift64(0x94D0_49BB_1331_11EB);
         let check = |x: i128, k: i32| {
-            assert_eq!(mul_i128_i32(x, k), x.checked_mul(k as i128), "{x} · {k}");
             assert_eq!(
-                mul_i128_i32_wrapping(x, k),
+                checked_mul_i128_i32(x, k),
+                x.checked_mul(k as i128),
+                "{x} · {k}"
+            );
+            assert_eq!(
+                wrapping_mul_i128_i32(x, k),
                 x.wrapping_mul(k as i128),
                 "{x} · {k}"
             );
@@ -523,7 +576,7 @@ mod tests {
     }
 
     #[test]
-    fn mul_i64_i32_is_the_product_or_none() {
+    fn checked_mul_i64_i32_is_the_product_or_none() {
         let exact = |x: i64, k: i32| x.checked_mul(k as i64);
         let edges = [
             0,
@@ -537,28 +590,36 @@ mod tests {
         ];
         for x in edges {
             for k in [0, 1, -1, 2, -2, 3, i32::MAX, i32::MIN] {
-                assert_eq!(mul_i64_i32(x, k), exact(x, k), "{x} · {k}");
+                assert_eq!(checked_mul_i64_i32(x, k), exact(x, k), "{x} · {k}");
             }
         }
         let mut random = xorshift64(0x1234_5678_9ABC_DEF1);
         for _ in 0..100_000 {
             let x = (random() as i64) >> (random() % 64);
             let k = (random() as i32) >> (random() % 32);
-            assert_eq!(mul_i64_i32(x, k), exact(x, k), "{x} · {k}");
+            assert_eq!(checked_mul_i64_i32(x, k), exact(x, k), "{x} · {k}");
         }
     }
 
     #[test]
-    fn mul_wrapping_is_the_wrapping_product() {
+    fn wrapping_mul_i64_i32_is_the_wrapping_product() {
         let mut random = xorshift64(0x0DDB_1A5E_5BAD_5EED);
         for _ in 0..100_000 {
             let x = random() as i64;
             let k = (random() as i32) >> (random() % 32);
-            assert_eq!(mul_wrapping(x, k), x.wrapping_mul(k as i64), "{x} · {k}");
+            assert_eq!(
+                wrapping_mul_i64_i32(x, k),
+                x.wrapping_mul(k as i64),
+                "{x} · {k}"
+            );
         }
         for x in [0, 1, -1, i64::MAX, i64::MIN] {
             for k in [0, 1, -1, i32::MAX, i32::MIN] {
-                assert_eq!(mul_wrapping(x, k), x.wrapping_mul(k as i64), "{x} · {k}");
+                assert_eq!(
+                    wrapping_mul_i64_i32(x, k),
+                    x.wrapping_mul(k as i64),
+                    "{x} · {k}"
+                );
             }
         }
     }
@@ -623,7 +684,7 @@ mod tests {
     }
 
     #[test]
-    fn mul_q32_u32_is_the_floor_of_the_product() {
+    fn checked_mul_q32_u32_is_the_floor_of_the_product() {
         let mut random = xorshift64(0xA076_1D64_78BD_642F);
         let exact = |a: i64, b: i64| i64::try_from((a as i128 * b as i128) >> 32).ok();
         let ends = [i64::MIN, i64::MIN + 1, -1, 0, 1, i64::MAX];
@@ -637,10 +698,14 @@ mod tests {
                 1 => 0,
                 _ => (random() as u32) >> (random() % 32),
             };
-            assert_eq!(mul_q32_u32(a, b32), exact(a, b32 as i64), "{a} · {b32}");
+            assert_eq!(
+                checked_mul_q32_u32(a, b32),
+                exact(a, b32 as i64),
+                "{a} · {b32}"
+            );
             // Where it fits, the same as the general product.
             if let Some(q) = exact(a, b32 as i64) {
-                assert_eq!(mul_q32(a, b32 as i64), Some(q));
+                assert_eq!(checked_mul_q32(a, b32 as i64), Some(q));
             }
         }
     }
@@ -653,7 +718,7 @@ mod tests {
             let b = (random() as i64) >> (random() % 64);
             assert_eq!(mul_i64_wide(a, b), a as i128 * b as i128, "{a} · {b}");
             assert_eq!(mul_i64_wide_short(a, b), a as i128 * b as i128, "{a} · {b}");
-            // So `wide_mul_q32`'s M0 route is `fixed`'s `wide_mul`, bit
+            // So `mul_q32_wide`'s M0 route is `fixed`'s `wide_mul`, bit
             // for bit.
             let (a, b) = (I32F32::from_bits(a), I32F32::from_bits(b));
             assert_eq!(
@@ -670,13 +735,13 @@ mod tests {
     }
 
     #[test]
-    fn mul_i128_i64_q32_is_the_checked_shifted_product() {
+    fn checked_mul_i128_i64_q32_is_the_checked_shifted_product() {
         let exact = |x: i128, k: i64| Some(x.checked_mul(k as i128)? >> 32);
         let mut random = xorshift64(0xC0FF_EE00_1234_5678);
         for _ in 0..100_000 {
             let x = (((random() as i128) << 64) | random() as i128) >> (random() % 128);
             let k = (random() as i64) >> (random() % 64);
-            assert_eq!(mul_i128_i64_q32(x, k), exact(x, k), "{x} · {k}");
+            assert_eq!(checked_mul_i128_i64_q32(x, k), exact(x, k), "{x} · {k}");
         }
         let edges_x = [
             0,
@@ -690,18 +755,22 @@ mod tests {
         ];
         for x in edges_x {
             for k in [0, 1, -1, i64::MAX, i64::MIN, 1 << 26, -(1 << 27) + 1] {
-                assert_eq!(mul_i128_i64_q32(x, k), exact(x, k), "{x} · {k}");
+                assert_eq!(checked_mul_i128_i64_q32(x, k), exact(x, k), "{x} · {k}");
             }
         }
     }
 
     #[test]
-    fn mul_i128_u32_is_the_checked_product() {
+    fn checked_mul_i128_u32_is_the_checked_product() {
         let mut random = xorshift64(0x1357_9BDF_2468_ACE0);
         for _ in 0..200_000 {
             let x = (((random() as i128) << 64) | random() as i128) >> (random() % 128);
             let k = (random() as u32) >> (random() % 32);
-            assert_eq!(mul_i128_u32(x, k), x.checked_mul(k as i128), "{x} · {k}");
+            assert_eq!(
+                checked_mul_i128_u32(x, k),
+                x.checked_mul(k as i128),
+                "{x} · {k}"
+            );
         }
         for x in [
             0,
@@ -713,7 +782,11 @@ mod tests {
             -(1 << 126) - 1,
         ] {
             for k in [0, 1, 2, 3, u32::MAX] {
-                assert_eq!(mul_i128_u32(x, k), x.checked_mul(k as i128), "{x} · {k}");
+                assert_eq!(
+                    checked_mul_i128_u32(x, k),
+                    x.checked_mul(k as i128),
+                    "{x} · {k}"
+                );
             }
         }
     }

@@ -2,9 +2,9 @@
 //! crate-internal `V3<T>` in the tracer's format (`Wide3` in `I32F32` for
 //! the per-frame camera basis).
 
-use crate::arith::div::div_q32;
+use crate::arith::div::wrapping_div_q32;
 use crate::arith::real::Real;
-use crate::arith::wide::wide_mul_q32 as mul;
+use crate::arith::wide::mul_q32_wide as mul;
 use fixed::types::{I16F16, I32F32, I64F64};
 
 /// A point or direction in scene space, each component an [`I16F16`].
@@ -156,7 +156,7 @@ impl Wide3 {
             return None;
         }
         // (`fixed`'s division, by a cheaper route on a M0: the same bits.)
-        let unit = |c: I32F32| I32F32::from_bits(div_q32(c.to_bits(), len.to_bits()));
+        let unit = |c: I32F32| I32F32::from_bits(wrapping_div_q32(c.to_bits(), len.to_bits()));
         Some(Self::new(unit(self.x), unit(self.y), unit(self.z)))
     }
 }

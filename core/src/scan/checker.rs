@@ -18,7 +18,8 @@
 //! rounded once per frame: a pixel changes side only if its centre is that
 //! close to the exact crossing.
 
-use crate::scan::conic::{first_col_at, last_col_at, ratio_q32};
+use crate::arith::div::checked_ratio_q32;
+use crate::scan::conic::{first_col_at, last_col_at};
 
 /// How `x(u)` depends on `u` along a row with roll:
 /// `x = e + offset·D(u)/w(u)`, with `offset·D` (Q64) and `w` (Q32) at
@@ -36,7 +37,7 @@ impl AxisMap {
         let (off_d, w) = (self.off_d, self.w);
         let num = off_d.0.checked_add(off_d.1.checked_mul(u as i128)?)?;
         let den = (w.0 as i128 + w.1 as i128 * u as i128).checked_mul(1 << 32)?;
-        ratio_q32(num, den)?.checked_add(self.eye)
+        checked_ratio_q32(num, den)?.checked_add(self.eye)
     }
 
     /// Whether `x` grows with `u`, or `None` if it is constant on the row.
@@ -56,7 +57,7 @@ impl AxisMap {
         let gap = self.eye.checked_sub(value)? as i128;
         let alpha = off_d.0.checked_add(gap.checked_mul(w.0 as i128)?)?;
         let beta = off_d.1.checked_add(gap.checked_mul(w.1 as i128)?)?;
-        let Some(u_star) = ratio_q32(alpha.checked_neg()?, beta) else {
+        let Some(u_star) = checked_ratio_q32(alpha.checked_neg()?, beta) else {
             return Some(None);
         };
         // The line equation also has a root on the far branch of the

@@ -27,7 +27,7 @@
 //! ([`sphere_row`](crate::scan::sphere_row) has the whole budget). Adding the
 //! parts in Q15, not cutting their Q30 sum, saves the pixel loop a shift.
 
-use crate::arith::wide::mul_i128_i32;
+use crate::arith::wide::checked_mul_i128_i32;
 use crate::display::scanline::LINE_PIXELS;
 use crate::model::camera::Basis;
 use crate::scan::conic::{Conic, Lin};
@@ -82,7 +82,7 @@ impl AForms {
     pub fn new(a: &Conic, (width, height): (u32, u32)) -> Option<Self> {
         // |u| ≤ W − 1 and |v| ≤ H − 1, each under 2¹³: the product fits.
         let corner = i32::try_from((width.max(1) - 1) * (height.max(1) - 1)).ok()?;
-        if mul_i128_i32(a.uv, corner)?.unsigned_abs() >= CROSS_LIMIT_Q64 as u128 {
+        if checked_mul_i128_i32(a.uv, corner)?.unsigned_abs() >= CROSS_LIMIT_Q64 as u128 {
             return None;
         }
         let zero = Conic {

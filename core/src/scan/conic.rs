@@ -13,11 +13,12 @@
 //! `i64`) and `I64F64` bits (Q64, in `i128`), checked: a form that does not
 //! fit returns `None`, and the renderer then traces that frame per pixel.
 
-use crate::arith::div::div_u128_to_u64;
-use crate::arith::root::root_q64;
+use crate::arith::div::checked_ratio_q32;
+use crate::arith::root::{root_q64, RootParts};
 use crate::arith::wide::{
-    bit_length_u128, bit_length_u64, mul_i128_i32, mul_i128_i64_q32, mul_i128_u32, mul_i64_i32,
-    mul_i64_wide, mul_i64_wide_short, mul_q32, mul_u32_wide, shr_u64,
+    bit_length_u128, bit_length_u64, checked_mul_i128_i32, checked_mul_i128_i64_q32,
+    checked_mul_i128_u32, checked_mul_i64_i32, checked_mul_q32, mul_i64_wide, mul_i64_wide_short,
+    mul_u32_wide, shr_u64,
 };
 
 /// A linear form `c + u·du + v·dv` over the pixel grid, Q32.
@@ -31,7 +32,7 @@ pub(crate) struct Lin {
 impl Lin {
     /// On row `v`: `(value at u = 0, change per unit of u)`, Q32.
     pub fn row(&self, v: i32) -> Option<(i64, i64)> {
-        let base = mul_i64_i32(self.v, v)?.checked_add(self.c)?;
+        let base = checked_mul_i64_i32(self.v, v)?.checked_add(self.c)?;
         Some((base, self.u))
     }
 
@@ -54,7 +55,13 @@ impl Lin {
     pub fn scale(&self, k: i64) -> Option<Self> {
         // A zero part costs no product: a level camera's ray steps have
         // several (`table`'s: four of nine).
-        let mul = |x: i64| if x == 0 { Some(0) } else { mul_q32(x, k) };
+        let mul = |x: i64| {
+            if x == 0 {
+                Some(0)
+            } else {
+                checked_mul_q32(x, k)
+            }
+        };
         Some(Self {
             c: mul(self.c)?,
             u: mul(self.u)?,
@@ -170,7 +177,7 @@ impl Conic {
     #[inline(never)]
     pub fn scale_assign(&mut self, k: i64) -> Option<()> {
         for part in self.parts_mut() {
-            *part = mul_i128_i64_q32(*part, k)?;
+            *part = checked_mul_i128_i64_q32(*part, k)?;
         }
         Some(())
     }
@@ -193,11 +200,11 @@ impl Conic {
         let scale = self.uu.checked_neg()?;
         let twice = scale.checked_mul(2)?;
         Some(Spans {
-            m_v: ratio_q32(self.uv, twice)?,
-            m_c: ratio_q32(self.u, twice)?,
-            g_vv: ratio_q32(self.vv, scale)?,
-            g_v: ratio_q32(self.v, scale)?,
-            g_c: ratio_q32(self.c, scale)?,
+            m_v: checked_ratio_q32(self.uv, twice)?,
+            m_c: checked_ratio_q32(self.u, twice)?,
+            g_vv: checked_ratio_q32(self.vv, scale)?,
+            g_v: checked_ratio_q32(self.v, scale)?,
+            g_c: checked_ratio_q32(self.c, scale)?,
             scale,
         })
     }
@@ -230,10 +237,68 @@ pub(crate) struct RowSpan {
     pub m: i64,
     /// `ρ`, Q32, rounded down.
     pub rho: i64,
-    /// What [`RowSpan::inv`] needs of the root: `r1` and `1/(2·r0)` (Q30
-    /// and Q31, see [`root_q64`]) and the exponent, `ρ = r1·2^exponent`.
-    root: (u32, u32, i32),
+    /// What [`RowSpan::inv`] needs of the root ([`root_q64`]'s parts).
+    root: RootParts,
 }
+
+impl RowSpan {
+    /// `2⁶²/ρ` (`2³⁰/ρ` in Q32) within `2⁻³⁰` relative and two units, for
+    /// `ρ ≥ 2³¹` (a half; `None` below): from the root's own `1/(2·r0)`
+    /// (within 1.2·10⁻⁶ of it, so within 1.8·10⁻⁵ of `1/(2·r1)`) by one
+    /// Newton step for `1/r1`, which squares that to 3.3·10⁻¹⁰ (tested).
+    /// The root left `ρ` normalised and its reciprocal's seed made, so
+    /// neither is done again.
+    pub fn inv(&self) -> Option<u64> {
+        let RootParts {
+            r1,
+            inv_2r0: y0,
+            exponent,
+        } = self.root;
+        // ρ ≥ 2³¹ exactly where exponent ≥ 2 (t ≥ 64), and is then
+        // r1·2^exponent exactly: 2⁶²/ρ = (2⁶⁰/r1)·2^(2 − exponent).
+        if exponent < 2 {
+            return None;
+        }
+        // y1 = y0·(2 − m·y0) for m = 2·r1 in Q30 (in [1, 2]) and y0 = 1/m
+        // in Q31: m·y0 is Q61, within 2⁴⁶ of 2⁶¹.
+        let error = (1i64 << 61) - mul_u32_wide(r1 << 1, y0) as i64;
+        let small = error >> 20; // under 2²⁶ in size
+        let magnitude = mul_u32_wide(small.unsigned_abs() as u32, y0) as i64;
+        let step = if small < 0 { -magnitude } else { magnitude };
+        let y1 = (y0 as i64 + (step >> 41)) as u64; // 2⁶⁰/r1, about 2³¹ at most
+        Some(shr_u64(y1, (exponent - 2) as u32)) // a shift of 0 to 32
+    }
+
+    /// The columns whose `u = 2·col + 1 − width` lies in `[m − ρ − 2·pad,
+    /// m + ρ + 2·pad]`, clipped to the row: `pad` pixels of margin each side
+    /// (`pad` from 0 to 2²⁰).
+    pub fn cols(&self, width: u32, pad: i64) -> (u32, u32) {
+        let margin = pad.clamp(0, 1 << 20) << 33;
+        let clip = |col: i64| col.clamp(0, width as i64) as u32;
+        // Where m and ρ are under 2⁶¹ in size (every row a draw reaches:
+        // its `u` is under 2⁴⁶), no sum below can wrap, and the saturating
+        // ones (several 64-bit steps each on a M0) are not needed.
+        const SMALL: u64 = 1 << 61;
+        if self.m.unsigned_abs() < SMALL && self.rho.unsigned_abs() < SMALL {
+            let offset = ((width as i64) - 1) << 32;
+            let (lo, hi) = (self.m - self.rho - margin, self.m + self.rho + margin);
+            return (
+                clip(-(-(lo + offset) >> 33)),
+                clip(((hi + offset) >> 33) + 1),
+            );
+        }
+        let lo = self.m.saturating_sub(self.rho).saturating_sub(margin);
+        let hi = self.m.saturating_add(self.rho).saturating_add(margin);
+        (
+            clip(first_col_at(lo, width)),
+            clip(last_col_at(hi, width) + 1),
+        )
+    }
+}
+
+/// A form or value outside what the fast path computes in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Overflow;
 
 impl Spans {
     /// The rows' spans from row `v0` on, stepped row by row.
@@ -250,7 +315,7 @@ impl Spans {
         // |v| ≤ 4097 for frames up to 4096 rows) fit an i32; the products
         // are `checked_mul`'s.
         let q64 = |x: i64| (x as i128) << 32;
-        let by_v = |x: i128, v: i64| mul_i128_i32(x, i32::try_from(v).ok()?);
+        let by_v = |x: i128, v: i64| checked_mul_i128_i32(x, i32::try_from(v).ok()?);
         // ρ²(v) = m(v)² + g(v) = p2·v² + p1·v + p0, exactly, in Q64.
         let p2 = mul_i64_wide(self.m_v, self.m_v).checked_add(q64(self.g_vv))?;
         let p1 = by_v(mul_i64_wide(self.m_v, self.m_c), 2)?.checked_add(q64(self.g_v))?;
@@ -357,8 +422,12 @@ impl SpanRows {
             self.quiet = self.quiet_rows();
             return Ok(None);
         }
-        let (rho, root) = root_q64(rho_sq as u128).ok_or(Overflow)?;
-        Ok(Some(RowSpan { m, rho, root }))
+        let root = root_q64(rho_sq as u128).ok_or(Overflow)?;
+        Ok(Some(RowSpan {
+            m,
+            rho: root.value,
+            root: root.parts,
+        }))
     }
 }
 
@@ -413,20 +482,36 @@ impl SpanRows {
         let pairs = ((k as u64 * (k as u64 - 1)) / 2) as u32;
         self.m = self
             .m
-            .checked_add(mul_i64_i32(self.d_m, i32::try_from(k).ok()?)?)?;
+            .checked_add(checked_mul_i64_i32(self.d_m, i32::try_from(k).ok()?)?)?;
         self.rho_sq = self
             .rho_sq
-            .checked_add(mul_i128_u32(self.first, k)?)?
-            .checked_add(mul_i128_u32(self.second, pairs)?)?;
-        self.first = self.first.checked_add(mul_i128_u32(self.second, k)?)?;
+            .checked_add(checked_mul_i128_u32(self.first, k)?)?
+            .checked_add(checked_mul_i128_u32(self.second, pairs)?)?;
+        self.first = self
+            .first
+            .checked_add(checked_mul_i128_u32(self.second, k)?)?;
         Some(())
     }
+}
+
+/// The first column whose pixel coordinate `u = 2·col + 1 − width` is at
+/// least `u` (Q32), not clipped to the row: `⌈(u + W − 1)/2⌉`. Saturating:
+/// a `u` beyond ±2⁶² is far outside any row either way.
+pub(crate) fn first_col_at(u: i64, width: u32) -> i64 {
+    let shifted = u.saturating_add(((width as i64) - 1) << 32);
+    -(shifted.saturating_neg() >> 33)
+}
+
+/// The last column whose pixel coordinate is at most `u` (Q32), not
+/// clipped: `⌊(u + W − 1)/2⌋`.
+pub(crate) fn last_col_at(u: i64, width: u32) -> i64 {
+    u.saturating_add(((width as i64) - 1) << 32) >> 33
 }
 
 #[cfg(test)]
 mod tests {
     use super::{Conic, Lin, RowSpan, SpanRows, Spans};
-    use crate::arith::root::root_q64;
+    use crate::arith::root::{root_q64, RootParts};
     use crate::xorshift::xorshift64;
 
     #[test]
@@ -465,7 +550,7 @@ mod tests {
             let span = RowSpan {
                 m,
                 rho,
-                root: (0, 0, 0),
+                root: RootParts::default(),
             };
             let (width, pad) = (1 + (random() % 4096) as u32, (case % 3) as i64);
             let margin = (2 * pad as i128) << 32;
@@ -597,12 +682,13 @@ mod tests {
         while x < 1 << 126 {
             for _ in 0..64 {
                 let value = x + (random() as u128 % x.max(1));
-                let (root, parts) = root_q64(value).unwrap();
+                let root = root_q64(value).unwrap();
                 let span = RowSpan {
                     m: 0,
-                    rho: root,
-                    root: parts,
+                    rho: root.value,
+                    root: root.parts,
                 };
+                let root = root.value;
                 let root = root as f64;
                 // 2⁶²/ρ within 2⁻³⁰ relative and two units, from 2³¹ on.
                 if root >= (1u64 << 31) as f64 {
@@ -624,118 +710,4 @@ mod tests {
         // against 9.3·10⁻¹⁰): a weaker step would show.
         assert!(worst > 1e-10, "worst {worst}");
     }
-}
-
-/// A form or value outside what the fast path computes in.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) struct Overflow;
-
-impl RowSpan {
-    /// `2⁶²/ρ` (`2³⁰/ρ` in Q32) within `2⁻³⁰` relative and two units, for
-    /// `ρ ≥ 2³¹` (a half; `None` below): from the root's own `1/(2·r0)`
-    /// (within 1.2·10⁻⁶ of it, so within 1.8·10⁻⁵ of `1/(2·r1)`) by one
-    /// Newton step for `1/r1`, which squares that to 3.3·10⁻¹⁰ (tested).
-    /// The root left `ρ` normalised and its reciprocal's seed made, so
-    /// neither is done again.
-    pub fn inv(&self) -> Option<u64> {
-        let (r1, y0, exponent) = self.root;
-        // ρ ≥ 2³¹ exactly where exponent ≥ 2 (t ≥ 64), and is then
-        // r1·2^exponent exactly: 2⁶²/ρ = (2⁶⁰/r1)·2^(2 − exponent).
-        if exponent < 2 {
-            return None;
-        }
-        // y1 = y0·(2 − m·y0) for m = 2·r1 in Q30 (in [1, 2]) and y0 = 1/m
-        // in Q31: m·y0 is Q61, within 2⁴⁶ of 2⁶¹.
-        let error = (1i64 << 61) - mul_u32_wide(r1 << 1, y0) as i64;
-        let small = error >> 20; // under 2²⁶ in size
-        let magnitude = mul_u32_wide(small.unsigned_abs() as u32, y0) as i64;
-        let step = if small < 0 { -magnitude } else { magnitude };
-        let y1 = (y0 as i64 + (step >> 41)) as u64; // 2⁶⁰/r1, about 2³¹ at most
-        Some(shr_u64(y1, (exponent - 2) as u32)) // a shift of 0 to 32
-    }
-
-    /// The columns whose `u = 2·col + 1 − width` lies in `[m − ρ − 2·pad,
-    /// m + ρ + 2·pad]`, clipped to the row: `pad` pixels of margin each side
-    /// (`pad` from 0 to 2²⁰).
-    pub fn cols(&self, width: u32, pad: i64) -> (u32, u32) {
-        let margin = pad.clamp(0, 1 << 20) << 33;
-        let clip = |col: i64| col.clamp(0, width as i64) as u32;
-        // Where m and ρ are under 2⁶¹ in size (every row a draw reaches:
-        // its `u` is under 2⁴⁶), no sum below can wrap, and the saturating
-        // ones (several 64-bit steps each on a M0) are not needed.
-        const SMALL: u64 = 1 << 61;
-        if self.m.unsigned_abs() < SMALL && self.rho.unsigned_abs() < SMALL {
-            let offset = ((width as i64) - 1) << 32;
-            let (lo, hi) = (self.m - self.rho - margin, self.m + self.rho + margin);
-            return (
-                clip(-(-(lo + offset) >> 33)),
-                clip(((hi + offset) >> 33) + 1),
-            );
-        }
-        let lo = self.m.saturating_sub(self.rho).saturating_sub(margin);
-        let hi = self.m.saturating_add(self.rho).saturating_add(margin);
-        (
-            clip(first_col_at(lo, width)),
-            clip(last_col_at(hi, width) + 1),
-        )
-    }
-}
-
-/// The first column whose pixel coordinate `u = 2·col + 1 − width` is at
-/// least `u` (Q32), not clipped to the row: `⌈(u + W − 1)/2⌉`. Saturating:
-/// a `u` beyond ±2⁶² is far outside any row either way.
-pub(crate) fn first_col_at(u: i64, width: u32) -> i64 {
-    let shifted = u.saturating_add(((width as i64) - 1) << 32);
-    -(shifted.saturating_neg() >> 33)
-}
-
-/// The last column whose pixel coordinate is at most `u` (Q32), not
-/// clipped: `⌊(u + W − 1)/2⌋`.
-pub(crate) fn last_col_at(u: i64, width: u32) -> i64 {
-    u.saturating_add(((width as i64) - 1) << 32) >> 33
-}
-
-/// `num / den` as Q32 (for `num`, `den` of the same format); `None` if it
-/// does not fit an `i64` or `den` is 0.
-///
-/// Where `num·2³²` fits an `i128` (`|num| < 2⁹⁵`, as for every `num` made
-/// from an `i64`) this is `⌊num·2³²/den⌋`, rounded toward −∞. Past that,
-/// `num` and `den` are first both shifted right (each rounded toward −∞)
-/// until `num` has 94 bits, and the cut quotient is rounded toward −∞:
-/// where it fits an `i64`, the cut `den` still has at least 62 bits, so the
-/// result is within 2⁻⁵⁹ relative of the exact quotient, but may lie a
-/// little above its floor as well as below (`None` too if the cut `den`
-/// is 0).
-pub(crate) fn ratio_q32(num: i128, den: i128) -> Option<i64> {
-    if den == 0 {
-        return None;
-    }
-    let (mut num, mut den) = if den < 0 {
-        (num.checked_neg()?, den.checked_neg()?)
-    } else {
-        (num, den)
-    };
-    let scaled = match num.checked_mul(1 << 32) {
-        Some(scaled) => scaled,
-        None => {
-            // num·2³² overflows: drop the same low bits from both (den keeps
-            // at least 62 bits where the quotient fits an i64, so this costs
-            // under 2⁻⁵⁹ relative, either way), then divide once.
-            let shift = 128 - num.unsigned_abs().leading_zeros() - 94;
-            num >>= shift;
-            den >>= shift;
-            if den == 0 {
-                return None;
-            }
-            num * (1 << 32)
-        }
-    };
-    // One division: ⌊scaled/den⌋ (den > 0), ⌊x⌋ = −⌈−x⌉ below 0.
-    let quotient = if scaled >= 0 {
-        div_u128_to_u64(scaled as u128, den as u128)? as i128
-    } else {
-        let magnitude = scaled.checked_neg()?.checked_add(den - 1)?;
-        -(div_u128_to_u64(magnitude as u128, den as u128)? as i128)
-    };
-    i64::try_from(quotient).ok()
 }

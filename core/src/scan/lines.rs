@@ -15,7 +15,7 @@
 //! a line going to the side the row walks into. A constant coordinate (the
 //! axis along the view, for a level camera) has one cell for the row.
 
-use crate::arith::wide::mul_i64_i32;
+use crate::arith::wide::checked_mul_i64_i32;
 
 /// One table axis's lines on row `v` (made by `LinesForm` in
 /// `table_row.rs`, row by row).
@@ -171,7 +171,7 @@ impl AxisRun {
         // The lines from the next one on whose columns are at most `at`
         // are a prefix (the columns grow line by line): find its length.
         let line_col = |k: u32| {
-            let pos = mul_i64_i32(self.step, k as i32).map(|d| self.pos.wrapping_add(d));
+            let pos = checked_mul_i64_i32(self.step, k as i32).map(|d| self.pos.wrapping_add(d));
             pos.map_or(u32::MAX, col)
         };
         let (mut lo, mut hi) = (1, self.left); // at(lo - 1) ≤ col

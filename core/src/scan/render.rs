@@ -19,7 +19,7 @@ mod row_walk;
 use self::pixel_loop::shades_rgb565;
 use self::row_walk::{trace_cols, Paint, RowWalk};
 use crate::arith::root::isqrt_u128_top_fast;
-use crate::arith::wide::{mul_i128_i32, mul_i64_i32, mul_i64_wide, wide_mul_q32};
+use crate::arith::wide::{checked_mul_i128_i32, checked_mul_i64_i32, mul_i64_wide, mul_q32_wide};
 use crate::display::color::{QuickShade, Scaled255};
 use crate::display::scanline::send_row;
 use crate::display::scanline::LINE_PIXELS;
@@ -153,14 +153,15 @@ impl<const N: usize> Renderer<N> {
         self.draw_rows_mapped(display, rows, false, crate::display::dither::dither)
     }
 
-    /// The scanline loop. `plain`: `colour` is `D::Color::from`, so it
-    /// ignores the position (a run of one colour is converted once), and
-    /// an `Rgb565` sphere pixel may be shaded straight to its bits.
+    /// The scanline loop. `colour_ignores_position`: `colour` is
+    /// `D::Color::from`, so it ignores the position (a run of one colour is
+    /// converted once), and an `Rgb565` sphere pixel may be shaded straight
+    /// to its bits.
     fn draw_rows_mapped<D, F>(
         &self,
         display: &mut D,
         rows: Range<u32>,
-        plain: bool,
+        colour_ignores_position: bool,
         colour: F,
     ) -> Result<(), D::Error>
     where
@@ -180,7 +181,7 @@ impl<const N: usize> Renderer<N> {
         if let Some(fast) = self
             .fast
             .as_ref()
-            .filter(|_| shades_rgb565::<D::Color>(plain))
+            .filter(|_| shades_rgb565::<D::Color>(colour_ignores_position))
         {
             walk.fill_ramps(fast);
         }
@@ -189,7 +190,7 @@ impl<const N: usize> Renderer<N> {
         let table_colours = self.fast.as_ref().and_then(|fast| fast.table.as_ref());
         let table_colours = table_colours.map_or([[Rgb888::BLACK; 2]; 2], |forms| forms.colours);
         let paint = Paint {
-            plain,
+            colour_ignores_position,
             table: table_colours.map(|pair| pair.map(|rgb| colour(rgb, 0, 0))),
         };
         for row in rows.start..rows.end.min(size.height) {
@@ -201,7 +202,7 @@ impl<const N: usize> Renderer<N> {
             };
             // A row of sky alone is one colour: the display fills it, and
             // the line buffer is not written.
-            if let (true, true, Some(sky)) = (fast_row, plain, walk.sky_only()) {
+            if let (true, true, Some(sky)) = (fast_row, colour_ignores_position, walk.sky_only()) {
                 let area = Rectangle::new(Point::new(0, row as i32), Size::new(size.width, 1));
                 display.fill_solid(&area, colour(sky, 0, row))?;
                 continue;
@@ -245,11 +246,11 @@ impl<const N: usize> Fast<N> {
             (w - 1, h - 1),
         ] {
             let at = [
-                mul_i128_i32(a.uu, u * u)?,
-                mul_i128_i32(a.uv, u * v)?,
-                mul_i128_i32(a.vv, v * v)?,
-                mul_i128_i32(a.u, u)?,
-                mul_i128_i32(a.v, v)?,
+                checked_mul_i128_i32(a.uu, u * u)?,
+                checked_mul_i128_i32(a.uv, u * v)?,
+                checked_mul_i128_i32(a.vv, v * v)?,
+                checked_mul_i128_i32(a.u, u)?,
+                checked_mul_i128_i32(a.v, v)?,
             ]
             .into_iter()
             .try_fold(a.c, i128::checked_add)?;
@@ -308,7 +309,7 @@ impl<const N: usize> Fast<N> {
                     g,
                     // D·L's constant part taken at column 0 (u = 1 − W).
                     d_l: Lin {
-                        c: d_l.c.checked_add(mul_i64_i32(d_l.u, 1 - w)?)?,
+                        c: d_l.c.checked_add(checked_mul_i64_i32(d_l.u, 1 - w)?)?,
                         ..d_l
                     },
                     sigma_over_r,
@@ -323,17 +324,17 @@ impl<const N: usize> Fast<N> {
             for other in &exact.spheres[i + 1..] {
                 let gap = one.centre.sub(other.centre);
                 let reach = one.radius + other.radius;
-                let dist_sq = wide_mul_q32(gap.x, gap.x)
-                    + wide_mul_q32(gap.y, gap.y)
-                    + wide_mul_q32(gap.z, gap.z);
-                if dist_sq < wide_mul_q32(reach, reach) {
+                let dist_sq = mul_q32_wide(gap.x, gap.x)
+                    + mul_q32_wide(gap.y, gap.y)
+                    + mul_q32_wide(gap.z, gap.z);
+                if dist_sq < mul_q32_wide(reach, reach) {
                     return None;
                 }
                 // The other's shadow cylinder (along ±L) reaching this one.
                 let along = gap.dot(light);
-                let perp_sq = dist_sq - wide_mul_q32(along, along);
+                let perp_sq = dist_sq - mul_q32_wide(along, along);
                 let reach = reach + margin;
-                if perp_sq < wide_mul_q32(reach, reach) {
+                if perp_sq < mul_q32_wide(reach, reach) {
                     return None;
                 }
             }

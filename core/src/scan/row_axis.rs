@@ -20,8 +20,8 @@
 //! rounding, where the row's depth `t = offset/w` would take a
 //! reciprocal and two products, and round `x` twice.
 
-use crate::arith::div::div_u128_to_u64;
-use crate::arith::wide::{mul_i128_u32, mul_i64_wide};
+use crate::arith::div::checked_div_u128_to_u64;
+use crate::arith::wide::{checked_mul_i128_u32, mul_i64_wide};
 use crate::scan::conic::Lin;
 
 /// A form in `v` alone, Q64: its value at `v = 0` and its change a row
@@ -68,7 +68,7 @@ pub(crate) struct CellRow {
 /// they would take kilobytes of flash.)
 #[inline(never)]
 fn at((c, down): Form, v: i32) -> Option<i128> {
-    let product = mul_i128_u32(down >> 1, v.unsigned_abs())?;
+    let product = checked_mul_i128_u32(down >> 1, v.unsigned_abs())?;
     c.checked_add(if v < 0 {
         product
     } else {
@@ -100,10 +100,10 @@ pub(crate) fn rows_at_least_zero((c, down): Form) -> Option<(i32, i32)> {
     // ⌊c/|h|⌋, clamped to ±FAR (a quotient past 2⁶⁴ is past it).
     let magnitude = h.unsigned_abs();
     let floor = if c >= 0 {
-        div_u128_to_u64(c as u128, magnitude).map_or(FAR, |q| q.min(FAR as u64) as i64)
+        checked_div_u128_to_u64(c as u128, magnitude).map_or(FAR, |q| q.min(FAR as u64) as i64)
     } else {
         let up = c.unsigned_abs().checked_add(magnitude - 1)?;
-        -div_u128_to_u64(up, magnitude).map_or(FAR, |q| q.min(FAR as u64) as i64)
+        -checked_div_u128_to_u64(up, magnitude).map_or(FAR, |q| q.min(FAR as u64) as i64)
     };
     let floor = floor.clamp(-FAR, FAR) as i32;
     Some(if h > 0 {

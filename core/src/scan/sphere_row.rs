@@ -61,12 +61,14 @@
 //! more products a pixel; in the frame that changed one pixel, so the
 //! pixel loop does without them.
 
-use crate::arith::lut::{mul_hi, rim, rim_circle, signed_circle, RIM_LIMIT_Q30, SIGNED_BIAS_Q30};
+use crate::arith::lut::{rim, rim_circle, signed_circle, RIM_LIMIT_Q30, SIGNED_BIAS_Q30};
 use crate::arith::wide::{
-    mul_i128_i32_wrapping, mul_i32_wide, mul_q32, mul_q32_u32, mul_small_u32, mul_wrapping,
+    checked_mul_q32, checked_mul_q32_u32, mul_hi, mul_i32_wide, mul_small_u32,
+    wrapping_mul_i128_i32, wrapping_mul_i64_i32,
 };
 use crate::scan::conic::{Conic, Lin, Overflow, RowSpan};
 use crate::scan::ramp::key;
+use core::ops::Range;
 
 /// The per-frame forms of one sphere that the row set-up needs.
 #[derive(Clone, Copy, Debug)]
@@ -301,7 +303,7 @@ impl PolyRows {
         let q57 = |x: i128| (x >> 7) as i64;
         // Products by a pixel or row coordinate (|u|, |v| < 2¹³) from
         // 32-bit pieces: Rust's i128 product is library calls on a M0.
-        let by = mul_i128_i32_wrapping;
+        let by = wrapping_mul_i128_i32;
         let (uu, uv, vv) = (form.uu, form.uv, form.vv);
         Self {
             value: q57(by(by(uu, u) + by(uv, v) + form.u, u) + by(by(vv, v) + form.v, v) + form.c),
@@ -421,21 +423,35 @@ impl PolyRows {
 fn jump((value, along, across): (&mut i64, &mut i64, &mut i64), (dd, de): (i64, i64), k: i32) {
     let pairs = k.wrapping_mul(k.wrapping_sub(1)) / 2;
     *value = value
-        .wrapping_add(mul_wrapping(*along, k))
-        .wrapping_add(mul_wrapping(dd, pairs));
-    *along = along.wrapping_add(mul_wrapping(dd, k));
-    *across = across.wrapping_add(mul_wrapping(de, k));
+        .wrapping_add(wrapping_mul_i64_i32(*along, k))
+        .wrapping_add(wrapping_mul_i64_i32(dd, pairs));
+    *along = along.wrapping_add(wrapping_mul_i64_i32(dd, k));
+    *across = across.wrapping_add(wrapping_mul_i64_i32(de, k));
+}
+
+/// A sphere's padded span on one row, as [`SphereStep::new`] takes it:
+/// `pixels` pixels from column `col0`, whose pixel coordinate is `u0`, on
+/// the row of coordinate `v`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct PaddedRun {
+    /// The row's coordinate `v = H − 2·row − 1`.
+    pub v: i32,
+    /// The first pixel's coordinate `u = 2·col0 + 1 − W`.
+    pub u0: i32,
+    /// The first pixel's column.
+    pub col0: u32,
+    /// How many pixels the span has.
+    pub pixels: u32,
 }
 
 impl SphereStep {
-    /// The state at the first pixel inside the silhouette among the
-    /// `pixels` from pixel coordinate `u0` (column `col0`) of row `v` (the
-    /// padded span), with the offsets `[lo, hi)` of those inside
-    /// ([`inside`]); `None` if none is. Steps `rows` (the form `g`) to the
-    /// next row; `q_row` is `A`'s part for the row
-    /// ([`column_a`](crate::scan::column_a)).
+    /// The state at the first pixel inside the silhouette among the pixels
+    /// of `run` (the padded span), with the offsets `lo..hi` (from
+    /// `run.col0`) of those inside ([`inside`]); `None` if none is. Steps
+    /// `rows` (the form `g`) to the next row; `q_row` is `A`'s part for the
+    /// row ([`column_a`](crate::scan::column_a)).
     ///
-    /// `ξ` comes first, at `u0`, to find `[lo, hi)`; then `g`, `A` and `k`
+    /// `ξ` comes first, at `u0`, to find `lo..hi`; then `g`, `A` and `k`
     /// are taken at the first pixel inside, so nothing is stepped over the
     /// padding.
     ///
@@ -444,9 +460,15 @@ impl SphereStep {
         forms: &SphereForms,
         rows: &mut SphereRows,
         span: &RowSpan,
-        (v, u0, col0, pixels): (i32, i32, u32, u32),
+        run: PaddedRun,
         q_row: i32,
-    ) -> Result<Option<(Self, u32, u32)>, Overflow> {
+    ) -> Result<Option<(Self, Range<u32>)>, Overflow> {
+        let PaddedRun {
+            v,
+            u0,
+            col0,
+            pixels,
+        } = run;
         let Some(probe) = Self::xi_at(span, u0) else {
             rows.skip();
             return Err(Overflow);
@@ -473,7 +495,7 @@ impl SphereStep {
         let at = (col0 + lo, hi - lo);
         let d_l = forms.d_l.row_after(v, &mut rows.d_l).ok_or(Overflow)?;
         let step = Self::try_new(forms, (g, d_l), (xi, probe.d_xi), span, at, q_row);
-        step.map(|step| (step, lo, hi)).map(Some).ok_or(Overflow)
+        step.map(|step| (step, lo..hi)).map(Some).ok_or(Overflow)
     }
 
     /// `s = ξ·33/32` at pixel coordinate `u` (biased) and its step, alone.
@@ -491,7 +513,7 @@ impl SphereStep {
         let d_xi = i32::try_from(inv >> 1).ok()?;
         let offset = ((u as i64) << 32).checked_sub(span.m)?;
         // inv < 2³² (ρ ≥ 2³¹ in Q32); ⌊⌊x/2³²⌋/4⌋ = ⌊x/2³⁴⌋.
-        let xi = i32::try_from(mul_q32_u32(offset, u32::try_from(inv).ok()?)? >> 2).ok()?;
+        let xi = i32::try_from(checked_mul_q32_u32(offset, u32::try_from(inv).ok()?)? >> 2).ok()?;
         Some(Self {
             xi: xi.wrapping_add(XI_BIAS),
             d_xi,
@@ -517,7 +539,7 @@ impl SphereStep {
         // there fits Q29, and the wrapping steps reach the integer the
         // single steps would.
         // The factor ρσ/r in Q32 (σ/r under 2³² is the common case, by two
-        // 32-bit pieces: see `mul_q32_u32`), then cut to Q30 (under 2³¹, as
+        // 32-bit pieces: see `checked_mul_q32_u32`), then cut to Q30 (under 2³¹, as
         // it is under √2), and D·L (under 2 in size) to Q30, its change
         // per unit of `u` (under 2⁻¹ in size) to Q32, each an `i32`: each
         // product is then one 32-bit one, not two 64-bit ones. The cuts
@@ -525,8 +547,8 @@ impl SphereStep {
         // `2⁻³⁰·(|D·L| + ρσ/r) < 1.5` Q29 units, and `d_k` by under
         // `2⁻²⁹·|d(D·L)/du|`, a small fraction of one.
         let factor = match u32::try_from(forms.sigma_over_r) {
-            Ok(sigma_over_r) => mul_q32_u32(span.rho, sigma_over_r)?,
-            Err(_) => mul_q32(span.rho, forms.sigma_over_r)?,
+            Ok(sigma_over_r) => checked_mul_q32_u32(span.rho, sigma_over_r)?,
+            Err(_) => checked_mul_q32(span.rho, forms.sigma_over_r)?,
         };
         let factor = i32::try_from(factor >> 2).ok()?;
         let d_l = i32::try_from(d_l >> 2).ok()?;

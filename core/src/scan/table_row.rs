@@ -9,9 +9,10 @@
 //! one cell walked down the rows ([`row_axis`](crate::scan::row_axis)); with
 //! roll, by the Möbius [`Axis`].
 
-use crate::arith::wide::{mul_i64_i32, mul_q32};
+use crate::arith::div::checked_ratio_q32;
+use crate::arith::wide::{checked_mul_i64_i32, checked_mul_q32};
 use crate::scan::checker::{Axis, AxisMap};
-use crate::scan::conic::{first_col_at, last_col_at, ratio_q32, Lin};
+use crate::scan::conic::{first_col_at, last_col_at, Lin};
 use crate::scan::lines::{AxisRun, LinesRow};
 use crate::scan::row_axis::{rows_at_least_zero, CellForm, CellRow};
 use embedded_graphics_core::pixelcolor::Rgb888;
@@ -54,17 +55,21 @@ impl LinesForm {
     /// 2⁶⁰ in size (the frame then takes the exact path).
     pub fn new(w: &Lin, dir: &Lin, offset: i64, eye: i64, half: i64, height: u32) -> Option<Self> {
         let den = offset as i128 * dir.u as i128;
-        // 2⁶⁴·w/(offset·D_u) = ratio_q32(w·2³², offset·D_u).
-        let step_of = |w_part: i64| ratio_q32((w_part as i128) << 32, den);
+        // 2⁶⁴·w/(offset·D_u) = checked_ratio_q32(w·2³², offset·D_u).
+        let step_of = |w_part: i64| checked_ratio_q32((w_part as i128) << 32, den);
         let step = (step_of(w.c)?, step_of(w.v)?);
-        let origin_of =
-            |s: i64, d: i64| mul_q32(eye, s)?.checked_add(ratio_q32(d as i128, dir.u as i128)?);
+        let origin_of = |s: i64, d: i64| {
+            checked_mul_q32(eye, s)?.checked_add(checked_ratio_q32(d as i128, dir.u as i128)?)
+        };
         let n = u32::try_from((half - 1) >> 32).ok()?;
-        let line = |s: i64| mul_i64_i32(s, i32::try_from(n).ok()?);
+        let line = |s: i64| checked_mul_i64_i32(s, i32::try_from(n).ok()?);
         let mut form = Self {
             step,
             origin: (origin_of(step.0, dir.c)?, origin_of(step.1, dir.v)?),
-            half: (mul_q32(half, step.0)?, mul_q32(half, step.1)?),
+            half: (
+                checked_mul_q32(half, step.0)?,
+                checked_mul_q32(half, step.1)?,
+            ),
             line: (line(step.0)?, line(step.1)?),
             down: [0; 4],
             n,
@@ -332,7 +337,7 @@ impl TableRow {
                 (0, 0)
             }
         } else {
-            let bound = ratio_q32((floor - a) as i128, b as i128)?;
+            let bound = checked_ratio_q32((floor - a) as i128, b as i128)?;
             let clip = |col: i64| col.clamp(0, width as i64) as u32;
             if b > 0 {
                 (clip(first_col_at(bound, width)), width)

@@ -5,7 +5,7 @@
 //! ([`Renderer`](crate::Renderer)) is held to, and that renderer's fallback
 //! for what its fast path does not cover.
 
-use crate::arith::div::div_q32;
+use crate::arith::div::wrapping_div_q32;
 use crate::arith::real::Real;
 use crate::display::color::Scaled255;
 use crate::display::dither::dither;
@@ -151,7 +151,10 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
                 radius: T::from_i32f32(radius),
                 radius_sq: T::from_i32f32(radius_sq),
                 // (`I32F32::ONE / radius`, by a cheaper route on a M0.)
-                inv_radius: T::from_i32f32(I32F32::from_bits(div_q32(1 << 32, radius.to_bits()))),
+                inv_radius: T::from_i32f32(I32F32::from_bits(wrapping_div_q32(
+                    1 << 32,
+                    radius.to_bits(),
+                ))),
                 colour: Scaled255::new(sphere.albedo),
             };
         }

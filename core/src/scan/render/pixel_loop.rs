@@ -8,10 +8,11 @@ use core::any::Any;
 use embedded_graphics_core::pixelcolor::raw::RawU16;
 use embedded_graphics_core::pixelcolor::{Rgb565, Rgb888};
 
-/// Whether a draw into `C` pixels, `plain` (colours by `C::from`), shades
-/// spheres straight to `Rgb565` bits: whether `C` is `Rgb565`.
-pub(super) fn shades_rgb565<C: 'static>(plain: bool) -> bool {
-    plain && is_rgb565::<C>()
+/// Whether a draw into `C` pixels whose colour ignores the position
+/// (colours by `C::from`) shades spheres straight to `Rgb565` bits:
+/// whether `C` is `Rgb565`.
+pub(super) fn shades_rgb565<C: 'static>(colour_ignores_position: bool) -> bool {
+    colour_ignores_position && is_rgb565::<C>()
 }
 
 /// [`shade_run`] for `Rgb565` pixels and `D::Color::from`: the same

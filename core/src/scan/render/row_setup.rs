@@ -6,7 +6,7 @@ use super::Fast;
 use crate::scan::column_a::row_part;
 use crate::scan::conic::{Overflow, RowSpan, SpanRows};
 use crate::scan::sky::SkyRows;
-use crate::scan::sphere_row::{PolyRows, SphereForms, SphereRows, SphereStep};
+use crate::scan::sphere_row::{PaddedRun, PolyRows, SphereForms, SphereRows, SphereStep};
 use crate::scan::table_row::TableRow;
 use crate::trace::exact::ExactRenderer;
 
@@ -170,7 +170,12 @@ pub(super) fn sphere_row_state(
         return None;
     }
     let u0 = 2 * first as i32 + 1 - width as i32;
-    let at = (v, u0, first, end - first);
+    let run = PaddedRun {
+        v,
+        u0,
+        col0: first,
+        pixels: end - first,
+    };
     // The sphere's columns are those inside the silhouette, so that the
     // walk never needs the background under it; a state outside the fast
     // formats keeps the padded span, which the exact path traces.
@@ -180,14 +185,14 @@ pub(super) fn sphere_row_state(
         end,
         step: Err(Overflow),
     };
-    let Ok(found) = SphereStep::new(forms, polys, span, at, q_row) else {
+    let Ok(found) = SphereStep::new(forms, polys, span, run, q_row) else {
         return Some(padded);
     };
-    let (step, lo, hi) = found?;
+    let (step, inside) = found?;
     Some(SphereRow {
         index,
-        first: first + lo,
-        end: first + hi,
+        first: first + inside.start,
+        end: first + inside.end,
         step: Ok(step),
     })
 }

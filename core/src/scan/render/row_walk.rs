@@ -39,12 +39,32 @@ pub(super) enum Cover {
     Many,
 }
 
-/// How a draw colours its background runs: `plain` (the colour ignores the
-/// position, so a run is one colour) and then the table's four colours
+/// How a draw colours its background runs: whether the colour ignores the
+/// position (so that a run is one colour), and the table's four colours
 /// converted (`[parity][lit]`).
 pub(super) struct Paint<C> {
-    pub(super) plain: bool,
+    pub(super) colour_ignores_position: bool,
     pub(super) table: [[C; 2]; 2],
+}
+
+/// A table cell's colour: `[parity][lit]` in [`TableRow::colours`] (each
+/// 0 or 1).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) struct TableCell {
+    /// The checker parity of the cell.
+    pub(super) parity: usize,
+    /// 1 where the light reaches it, 0 in a shadow.
+    pub(super) lit: usize,
+}
+
+/// What shows outside the spheres from a column on ([`RowWalk::background`]),
+/// up to the first column where that may change.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) struct Background {
+    /// The table's cell, or `None`: the sky.
+    pub(super) cell: Option<TableCell>,
+    /// The first column after it where that may change.
+    pub(super) end: u32,
 }
 
 /// One row being walked left to right.
@@ -122,14 +142,17 @@ impl<const N: usize> RowWalk<N> {
         C: Copy + 'static,
         F: Fn(Rgb888, u32, u32) -> C,
     {
-        let plain = paint.plain;
+        let colour_ignores_position = paint.colour_ignores_position;
         let mut col = cols.start;
         // The pixels from `col` on.
         let mut rest = buffer;
         // Each of the two is looked up again only where it may change.
-        let (mut background, mut background_end) = (None, col);
+        let mut background = Background {
+            cell: None,
+            end: col,
+        };
         let (mut covered, mut cover_end) = (Cover::Open, col);
-        let rgb565 = shades_rgb565::<C>(plain);
+        let rgb565 = shades_rgb565::<C>(colour_ignores_position);
         while col < cols.end {
             if col >= cover_end {
                 (covered, cover_end) = self.coverage(col);
@@ -150,29 +173,36 @@ impl<const N: usize> RowWalk<N> {
                         continue;
                     }
                 }
-                self.fill_spheres(renderer, (col, row), pixels, plain, colour);
+                self.fill_spheres(
+                    renderer,
+                    (col, row),
+                    pixels,
+                    colour_ignores_position,
+                    colour,
+                );
                 col = end;
                 continue;
             }
-            if col >= background_end {
-                (background, background_end) = self.background(col);
+            if col >= background.end {
+                background = self.background(col);
             }
-            let end = background_end.min(cover_end).min(cols.end).max(col + 1);
+            let end = background.end.min(cover_end).min(cols.end).max(col + 1);
             let Some((pixels, tail)) = rest.split_at_mut_checked((end - col) as usize) else {
                 return;
             };
             rest = tail;
-            if plain {
-                // The sky's colour made where it shows (`plain`: the same
-                // at any column), not once a row: most rows show none.
+            if colour_ignores_position {
+                // The sky's colour made where it shows (ignoring the
+                // position, the same at any column), not once a row: most
+                // rows show none.
                 // (Parity and lit-ness are 0 or 1: masked, no bounds test.)
-                let run = match background {
-                    Some((parity, lit)) => paint.table[parity & 1][lit & 1],
+                let run = match background.cell {
+                    Some(TableCell { parity, lit }) => paint.table[parity & 1][lit & 1],
                     None => colour(self.sky, col, row),
                 };
                 fill_run(pixels, run);
             } else {
-                let rgb = self.background_rgb(background);
+                let rgb = self.background_rgb(background.cell);
                 for (pixel, c) in pixels.iter_mut().zip(col..end) {
                     *pixel = colour(rgb, c, row);
                 }
@@ -182,28 +212,36 @@ impl<const N: usize> RowWalk<N> {
     }
 
     /// The colour of a [`background`](Self::background).
-    pub(super) fn background_rgb(&self, background: Option<(usize, usize)>) -> Rgb888 {
+    pub(super) fn background_rgb(&self, cell: Option<TableCell>) -> Rgb888 {
         let table = self.table.as_ref().map(|table| table.colours);
-        let colour = background.zip(table).and_then(|((parity, lit), colours)| {
-            colours.get(parity).and_then(|pair| pair.get(lit)).copied()
-        });
+        let colour = cell
+            .zip(table)
+            .and_then(|(TableCell { parity, lit }, colours)| {
+                colours.get(parity).and_then(|pair| pair.get(lit)).copied()
+            });
         colour.unwrap_or(self.sky)
     }
 
-    /// What shows at `col` outside the spheres, the sky (`None`) or the
-    /// table's colour `[parity][lit]` (see [`TableRow::colours`]), and the
-    /// first column after it where that may change.
-    pub(super) fn background(&mut self, col: u32) -> (Option<(usize, usize)>, u32) {
+    /// What shows at `col` outside the spheres, the sky or a table cell,
+    /// and the first column after it where that may change.
+    pub(super) fn background(&mut self, col: u32) -> Background {
         let Some(table) = self.table.as_mut() else {
-            return (None, self.width);
+            return Background {
+                cell: None,
+                end: self.width,
+            };
         };
         let (parity, end) = table.at(col);
         let Some(parity) = parity else {
-            return (None, end);
+            return Background { cell: None, end };
         };
         let shadows = self.shadows.get(..self.shadow_count).unwrap_or(&[]);
         let (shadowed, end) = coverage(shadows.iter().copied(), col, end);
-        (Some((parity, usize::from(!shadowed))), end)
+        let lit = usize::from(!shadowed);
+        Background {
+            cell: Some(TableCell { parity, lit }),
+            end,
+        }
     }
 
     /// Which silhouettes' columns cover `col`, and the first column after
@@ -239,7 +277,7 @@ impl<const N: usize> RowWalk<N> {
         renderer: &Renderer<N>,
         (col, row): (u32, u32),
         pixels: &mut [C],
-        plain: bool,
+        colour_ignores_position: bool,
         colour: &F,
     ) where
         C: 'static,
@@ -271,7 +309,7 @@ impl<const N: usize> RowWalk<N> {
         // The common case: one sphere, its state in locals.
         let a_parts = &fast.a_parts;
         if count == 1
-            && shades_rgb565::<C>(plain)
+            && shades_rgb565::<C>(colour_ignores_position)
             && self.shade_rgb565(a_parts, active[0], col, pixels)
         {
             return;
