@@ -1,6 +1,7 @@
 //! Standard scenes, shared by the tests, the simulator and the benchmarks.
 
 use crate::model::camera::Camera;
+use crate::model::error::SceneError;
 use crate::model::light::{Light, Sky};
 use crate::model::rgb::Rgb;
 use crate::model::scene::Scene;
@@ -90,7 +91,7 @@ const fn camera(eye: Vec3, target: Vec3, fov_deg: &str) -> Camera {
 }
 
 /// The scene, or a compile-time error for a gallery entry out of range.
-const fn valid<const N: usize>(scene: Result<Scene<N>, crate::SceneError>) -> Scene<N> {
+const fn valid<const N: usize>(scene: Result<Scene<N>, SceneError>) -> Scene<N> {
     match scene {
         Ok(scene) => scene,
         Err(_) => panic!("every gallery scene is valid"),
