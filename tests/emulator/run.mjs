@@ -3,7 +3,7 @@
 // the SPI link to an ST7789 at the firmware's own SPI clock, decodes the
 // panel's command stream into frames and prints one line per frame:
 //
-//   fixray-board board=pico-st7789 frame=N cycles=… ms_at_125mhz=… fps=… crc=XXXXXXXX
+//   fixray-board board=pico-st7789 frame=N cycles=… ms_at_125mhz=… fps=… crc=XXXXXXXX spi_busy=…%
 //
 // With --renderer-only it runs a `bench-renderer` build instead, which
 // draws nowhere and holds a marker pin high while each frame renders:
@@ -20,6 +20,7 @@
 // See README.md for the options.
 
 import { readFileSync, mkdirSync, writeFileSync } from 'node:fs';
+import { spawnSync } from 'node:child_process';
 import { basename, dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { parseArgs } from 'node:util';
@@ -28,6 +29,7 @@ import { parseElf, symbolize } from './lib/elf.mjs';
 import { St7789 } from './lib/st7789.mjs';
 import { hex32 } from './lib/crc32.mjs';
 import { rgb565ToPng } from './lib/png.mjs';
+import { Profile } from './lib/profile.mjs';
 
 const HERE = dirname(fileURLToPath(import.meta.url));
 const DEFAULT_ELF = resolve(
@@ -66,6 +68,10 @@ const USAGE = `usage: node run.mjs [options]   (each option also from the enviro
   --png DIR                  also write each decoded frame as DIR/frame-N.png (FIXRAY_EMU_PNG)
   --vector-table ADDR        where the core starts (FIXRAY_EMU_VECTOR_TABLE; default the ELF's
                              .vector_table, else 0x10000100: after boot2)
+  --profile FILE             cycles by instruction address over frames 1 to N-1, written to FILE,
+                             and a summary by source file and line on stderr (FIXRAY_EMU_PROFILE)
+  --addr2line PATH           the addr2line the summary uses (FIXRAY_EMU_ADDR2LINE; default
+                             arm-none-eabi-addr2line; without one, FILE only)
   --help`;
 
 class UsageError extends Error {}
@@ -109,6 +115,8 @@ function parseOptions(argv) {
     board: { type: 'string', env: 'FIXRAY_EMU_BOARD' },
     png: { type: 'string', env: 'FIXRAY_EMU_PNG' },
     'vector-table': { type: 'string', env: 'FIXRAY_EMU_VECTOR_TABLE' },
+    profile: { type: 'string', env: 'FIXRAY_EMU_PROFILE' },
+    addr2line: { type: 'string', env: 'FIXRAY_EMU_ADDR2LINE' },
     help: { type: 'boolean' },
   };
   let parsed;
@@ -163,6 +171,8 @@ function parseOptions(argv) {
     board: values.board ?? basename(elf),
     png: values.png ?? null,
     vectorTable: values['vector-table'] !== undefined ? parseAddress(values['vector-table']) : null,
+    profile: values.profile ?? null,
+    addr2line: values.addr2line ?? 'arm-none-eabi-addr2line',
   };
 }
 
@@ -280,6 +290,8 @@ function run(options) {
 
   const frames = [];
   let done = false;
+  // Cycles by PC from the end of frame 0 (see --profile).
+  const profile = options.profile ? new Profile() : null;
   const pixelCount = options.width * options.height;
   const emit = (line) => process.stdout.write(`${line}\n`);
 
@@ -294,11 +306,16 @@ function run(options) {
       const n = frames.length;
       const start = n === 0 ? frame0Start : frames[n - 1].completedAt;
       const frameCycles = completedAt - start;
-      frames.push({ crc, completedAt, cycles: frameCycles });
+      // The wire's share of the frame: the cycles it was shifting (the
+      // byte in progress at the frame's start counts in full).
+      const busy = spiBusyCycles - (n === 0 ? spiBusyAtFrame0 : frames[n - 1].spiBusy);
+      frames.push({ crc, completedAt, cycles: frameCycles, spiBusy: spiBusyCycles });
+      if (profile && n === 0) profile.start(completedAt);
       emit(
         `fixray-board board=${board} frame=${n} cycles=${frameCycles}` +
           ` ms_at_125mhz=${((frameCycles / REPORT_HZ) * 1e3).toFixed(3)}` +
-          ` fps=${(REPORT_HZ / frameCycles).toFixed(2)} crc=${hex32(crc)}`,
+          ` fps=${(REPORT_HZ / frameCycles).toFixed(2)} crc=${hex32(crc)}` +
+          ` spi_busy=${((100 * busy) / frameCycles).toFixed(1)}%`,
       );
       if (options.png) {
         mkdirSync(options.png, { recursive: true });
@@ -316,6 +333,19 @@ function run(options) {
   let spiCyclesPerByte = null;
   let spiHz = null;
   let spiBytes = 0;
+  // Cycles the wire has been shifting, and at frame 0's start.
+  let spiBusyCycles = 0;
+  let spiBusyAtFrame0 = 0;
+  // Writes to the data register while the transmit FIFO was full: the
+  // PL022 (and rp2040js) drops them. A DMA paced by the SPI's TX DREQ, or a
+  // CPU that waits for TNF, never does this.
+  let spiDropped = 0;
+  const SSPDR = 0x008;
+  const spiWrite = spi.writeUint32.bind(spi);
+  spi.writeUint32 = (offset, value) => {
+    if (offset === SSPDR && spi.txFIFO.full) spiDropped++;
+    spiWrite(offset, value);
+  };
   // Cycles for one SPI frame of `dataBits` bits (one SPI clock a bit).
   const spiCost = () => {
     const bits = spi.dataBits;
@@ -337,6 +367,7 @@ function run(options) {
       const data = dc.outputValue;
       if (frame0Start === null && data && panel.pixelsWritten === 0 && isPixelCommand(panel)) {
         frame0Start = lastTimerRead;
+        spiBusyAtFrame0 = spiBusyCycles;
       }
       // An SPI frame of up to 8 bits is a byte; of 9 to 16 (16-bit pixel
       // writes, say), two, most significant first as on the wire.
@@ -345,6 +376,7 @@ function run(options) {
       }
       panel.byte(value & 0xff, data, now + Math.ceil(cost));
     }
+    spiBusyCycles += cost;
     if (cost > 0) completeAlarm.schedule(cost * nsPerCycle);
     else spi.completeTransmit(0);
   };
@@ -361,6 +393,7 @@ function run(options) {
         const frameCycles = now - markerRise;
         markerRise = null;
         frames.push({ cycles: frameCycles, completedAt: now });
+        if (profile && n === 0) profile.start(now);
         emit(
           `fixray-board board=${board} renderer-only frame=${n} cycles=${frameCycles}` +
             ` cycles_per_pixel=${(frameCycles / pixelCount).toFixed(1)}`,
@@ -412,6 +445,7 @@ function run(options) {
       }
       const delta = core.executeInstruction();
       cycles += delta;
+      if (profile?.running) profile.count(pc, delta);
       clock.tick(delta * nsPerCycle);
       if (pendingFailure) {
         stoppedPc = pc;
@@ -465,12 +499,20 @@ function run(options) {
     `spi_hz=${spiHz ?? 'unset'}`,
     `spi_cycles_per_byte=${spiCyclesPerByte ?? 'none'}`,
     `spi_bytes=${spiBytes}`,
+    `spi_dropped=${spiDropped}`,
     `pixels_written=${panel.pixelsWritten}`,
     `pixels_off_panel=${panel.pixelsOffPanel}`,
     `wall_s=${seconds.toFixed(2)}`,
     `mcycles_per_s=${(cycles / 1e6 / seconds).toFixed(1)}`,
   ].join(' ');
   process.stderr.write(`${summary}\n`);
+  if (spiDropped > 0) {
+    process.stderr.write(
+      `fixray-board-note ${spiDropped} writes to SPI${options.spi}'s data register found its` +
+        ' transmit FIFO full and were dropped (as on the chip): a DMA not paced by the' +
+        " SPI's TX DREQ, or a write without waiting for TNF\n",
+    );
+  }
   if (panel.pixelsOffPanel > 0) {
     process.stderr.write(
       `fixray-board-note ${panel.pixelsOffPanel} pixels were written outside the` +
@@ -483,6 +525,14 @@ function run(options) {
       process.stderr.write(`fixray-board-note (rp2040js) ${message}${count > 1 ? ` (x${count})` : ''}\n`);
     }
   }
+  if (profile) {
+    if (!profile.running) {
+      process.stderr.write('fixray-board-note --profile: no frame completed, nothing profiled\n');
+    } else {
+      profile.stop(cycles);
+      writeProfile(profile, elf, options);
+    }
+  }
   if (failure) {
     process.stderr.write(
       `fixray-board board=${board} failed=${failure.kind} cycles=${cycles} frames=${frames.length}` +
@@ -491,6 +541,46 @@ function run(options) {
     return 1;
   }
   return 0;
+}
+
+/**
+ * Writes `--profile`'s FILE (`0xPC cycles function+offset`, by address) and,
+ * if addr2line runs, the summary by source file and line on stderr.
+ */
+function writeProfile(profile, elf, options) {
+  const entries = profile.entries();
+  const lines = entries.map(
+    ({ pc, cycles }) => `0x${pc.toString(16)} ${cycles} ${symbolize(elf, pc) ?? '?'}`,
+  );
+  writeFileSync(options.profile, `${lines.join('\n')}\n`);
+  const total = profile.total;
+  process.stderr.write(
+    `fixray-board-profile cycles=${total} from_cycle=${profile.from} to_cycle=${profile.to}` +
+      ` file=${options.profile}\n`,
+  );
+  const result = spawnSync(options.addr2line, ['-e', options.elf, '-f', '-i', '-C', '-a'], {
+    input: entries.map(({ pc }) => `0x${pc.toString(16)}`).join('\n'),
+    encoding: 'utf8',
+    maxBuffer: 1 << 28,
+  });
+  if (result.error || result.status !== 0) {
+    process.stderr.write(
+      `fixray-board-note --profile: ${options.addr2line} did not run` +
+        ` (${result.error?.code ?? `status ${result.status}`}); the summary needs it\n`,
+    );
+    return;
+  }
+  const summary = Profile.summarize(entries, result.stdout);
+  const share = (cycles) => `${((100 * cycles) / total).toFixed(1)}%`;
+  for (const [title, rows, limit] of [
+    ['by source file (the innermost inlined frame outside core/alloc/compiler_builtins)', summary.byFile, 25],
+    ['by source line (the same frame)', summary.byLine, 40],
+  ]) {
+    process.stderr.write(`fixray-board-profile ${title}:\n`);
+    for (const [where, cycles] of rows.slice(0, limit)) {
+      process.stderr.write(`  ${String(cycles).padStart(10)} ${share(cycles).padStart(6)}  ${where}\n`);
+    }
+  }
 }
 
 /** Whether the panel is taking pixels (after a RAMWR or RAMWRC). */

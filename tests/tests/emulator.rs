@@ -7,13 +7,16 @@
 //! (`--features bench-renderer`) is measured too, and the harness's
 //! failures (a panic, a call into the boot ROM, a sleep with nothing to
 //! wake it, a hang, a budget too small) are checked to be one clear line
-//! and a non-zero exit.
+//! and a non-zero exit. The panel firmware streams its rows by DMA, so
+//! each frame must take at most 1.3 times the renderer's own cycles, and
+//! no write may find the SPI's transmit FIFO full.
 //!
 //! Needs `node` on `PATH` and `npm ci` run in `tests/emulator` (rp2040js
 //! in its `node_modules`), and the `thumbv6m-none-eabi` rustup target.
 //! Without node or rp2040js the tests say "skipped" and pass, except on
 //! CI (`CI` set), where they fail: CI must install them. Speed figures
-//! are printed, not asserted.
+//! are printed; the one bound asserted is that ratio (the emulator's
+//! cycle counts are the same on every run of the same build).
 //!
 //! The firmware is its own Cargo workspace with its own target directory,
 //! so building it from inside `cargo test` does not wait on the build lock
@@ -401,6 +404,104 @@ fn the_renderer_alone_is_measured_in_the_emulator() {
         );
         assert!((per_pixel - cycles / pixels).abs() < 0.06);
     }
+}
+
+/// The `fixray-board-summary` line's `key=value` fields.
+fn summary(stderr: &str) -> Line {
+    let line = stderr
+        .lines()
+        .find_map(|line| line.strip_prefix("fixray-board-summary "))
+        .unwrap_or_else(|| panic!("no fixray-board-summary line:\n{stderr}"));
+    Line::parse(&format!("fixray-board {line}")).expect("a summary line")
+}
+
+/// Most cycles a panel frame may take for each of the renderer's own
+/// (issue G's target): the rows go out by DMA while the next ones render,
+/// so the panel adds the copy into the line buffers and little else.
+const MOST_CYCLES_PER_RENDERER_CYCLE: f64 = 1.3;
+
+#[test]
+fn the_panel_keeps_up_with_the_renderer_and_the_dma_keeps_to_the_spi() {
+    let Some(node) = node() else { return };
+    let builds = builds();
+    let frames = FRAMES.to_string();
+    let panel = harness(
+        &node,
+        &[
+            "--elf",
+            &builds.emulator.to_string_lossy(),
+            "--board",
+            "pico-st7789",
+            "--frames",
+            &frames,
+        ],
+    );
+    let alone = harness(
+        &node,
+        &[
+            "--elf",
+            &builds.bench_renderer.to_string_lossy(),
+            "--board",
+            "pico-st7789",
+            "--renderer-only",
+            "--frames",
+            &frames,
+        ],
+    );
+    assert!(
+        panel.status.success(),
+        "the harness failed:\n{}",
+        panel.stderr
+    );
+    assert!(
+        alone.status.success(),
+        "the harness failed:\n{}",
+        alone.stderr
+    );
+
+    // The DMA is paced by the SPI's TX DREQ: no write to the data register
+    // finds the transmit FIFO full (the chip would drop it, and the CRCs
+    // above would not match).
+    let totals = summary(&panel.stderr);
+    assert_eq!(
+        totals.get("spi_dropped"),
+        Some("0"),
+        "writes to SPI1's data register were dropped:\n{}",
+        panel.stderr
+    );
+
+    let panel = lines(&panel.stdout);
+    let alone = lines(&alone.stdout);
+    assert_eq!(
+        panel.len(),
+        FRAMES as usize,
+        "expected {FRAMES} frame lines"
+    );
+    assert_eq!(
+        alone.len(),
+        FRAMES as usize,
+        "expected {FRAMES} renderer-only lines"
+    );
+    let mut report = String::from("frame cycles, panel vs the renderer alone:\n");
+    let mut over = Vec::new();
+    for (k, (frame, rendered)) in panel.iter().zip(&alone).enumerate() {
+        let (cycles, own) = (frame.number("cycles"), rendered.number("cycles"));
+        let ratio = cycles / own;
+        let busy = frame.get("spi_busy").unwrap_or("?");
+        report += &format!(
+            "  frame {k}: {cycles} cycles ({:.2} fps), renderer {own}: {ratio:.3}x; SPI busy {busy}\n",
+            125e6 / cycles
+        );
+        if ratio > MOST_CYCLES_PER_RENDERER_CYCLE {
+            over.push(format!("frame {k}: {ratio:.3}x the renderer's cycles"));
+        }
+    }
+    say(&report);
+    assert!(
+        over.is_empty(),
+        "over {MOST_CYCLES_PER_RENDERER_CYCLE}x the renderer alone:\n{}",
+        over.join("\n")
+    );
 }
 
 /// The failure line: the last line on stderr, `failed=KIND cycles=N`.

@@ -1,8 +1,10 @@
 //! fixray on a Raspberry Pi Pico: the standard scene `table`, its camera
-//! orbiting the target, traced row by row straight into a 240×240 ST7789
-//! over SPI (no framebuffer: one fixray line buffer and mipidsi's SPI
-//! buffer). Each frame is timed with the RP2040's 1 MHz timer and its fps
-//! drawn in the bottom-left corner.
+//! orbiting the target, traced row by row into a 240×240 ST7789 over SPI.
+//! No framebuffer: each row is copied from fixray's line buffer into a
+//! ring of line buffers, which DMA sends to the panel while the next rows
+//! are traced (`panel`). Each frame is timed with the RP2040's 1 MHz timer
+//! and its fps drawn in the bottom-left corner. One core: the emulator the
+//! firmware is measured in (tests/emulator) runs core 0 only.
 //!
 //! Build: `cargo build --release` in this directory. Flash: see README.md.
 #![no_std]
@@ -19,9 +21,16 @@ use panic_halt as _;
 use rp2040_hal::{
     self as hal,
     clocks::Clock,
+    dma::DMAExt,
     gpio::{bank0, FunctionSioOutput, FunctionSpi, Pin, PullNone},
     pac,
 };
+
+mod band;
+mod panel;
+
+use band::Band;
+use panel::Panel;
 
 // ---- Wiring --------------------------------------------------------------
 // The pins of Waveshare's Pico-LCD-1.3 (a 240×240 ST7789 board that plugs
@@ -66,9 +75,15 @@ const HEIGHT: u16 = 240;
 /// Frames per turn of the orbit (4° a frame). A step per frame, not per
 /// second: at well under one frame a second, a time-based orbit would jump.
 const ORBIT_STEPS: u32 = 90;
-/// mipidsi's SPI buffer: one 240-pixel Rgb565 row, so each fixray row is
-/// one SPI write.
-const SPI_BUFFER_BYTES: usize = WIDTH as usize * 2;
+/// The panel's origin in the controller's memory (mipidsi's
+/// `display_offset`; 240×135 modules sit at 40,53 of it, say).
+const OFFSET: (u16, u16) = (0, 0);
+/// The ring of line buffers the rows wait in for the DMA (see `panel`):
+/// this many rows of `WIDTH` pixels.
+const RING_ROWS: usize = 64;
+const RING_PIXELS: usize = RING_ROWS * WIDTH as usize;
+/// The bottom rows kept in RAM for the fps label.
+const BAND_PIXELS: usize = WIDTH as usize * band::ROWS;
 
 /// The second-stage bootloader for the Pico's W25Q16JV flash, at the start
 /// of flash (`.boot2` in memory.x).
@@ -110,48 +125,97 @@ fn main() -> ! {
 
     let sck: Pin<LcdSck, FunctionSpi, PullNone> = pins.gpio10.reconfigure();
     let mosi: Pin<LcdMosi, FunctionSpi, PullNone> = pins.gpio11.reconfigure();
-    let cs: Pin<LcdCs, FunctionSioOutput, PullNone> = pins.gpio9.reconfigure();
-    let dc: Pin<LcdDc, FunctionSioOutput, PullNone> = pins.gpio8.reconfigure();
+    let mut cs: Pin<LcdCs, FunctionSioOutput, PullNone> = pins.gpio9.reconfigure();
+    let mut dc: Pin<LcdDc, FunctionSioOutput, PullNone> = pins.gpio8.reconfigure();
     let rst: Pin<LcdRst, FunctionSioOutput, PullNone> = pins.gpio12.reconfigure();
     let mut backlight: Pin<LcdBacklight, FunctionSioOutput, PullNone> = pins.gpio13.reconfigure();
     let Ok(()) = backlight.set_high();
 
-    let spi_bus = hal::Spi::<_, LcdSpi, _, 8>::new(pac.SPI1, (mosi, sck)).init(
+    // The panel's init through mipidsi (reset, sleep-out, address mode,
+    // inversion, colour mode, display on), with 8-bit SPI frames and
+    // blocking writes; mipidsi has the parts on loan only.
+    let mut spi_bus = hal::Spi::<_, LcdSpi, _, 8>::new(pac.SPI1, (mosi, sck)).init(
         &mut pac.RESETS,
         clocks.peripheral_clock.freq(),
         SPI_HZ.Hz(),
         SPI_MODE,
     );
-    let Ok(spi) = ExclusiveDevice::new(spi_bus, cs, timer);
-    let mut spi_buffer = [0u8; SPI_BUFFER_BYTES];
-    let interface = SpiInterface::new(spi, dc, &mut spi_buffer);
-    let mut display = Builder::new(ST7789, interface)
-        .display_size(WIDTH, HEIGHT)
-        .invert_colors(INVERSION)
-        .reset_pin(rst)
-        .init(&mut timer)
-        .unwrap();
+    // Kept to the end: dropping the display must not let go of reset.
+    let _rst = {
+        let Ok(spi) = ExclusiveDevice::new(&mut spi_bus, &mut cs, timer);
+        let mut init_buffer = [0u8; 16];
+        let interface = SpiInterface::new(spi, &mut dc, &mut init_buffer);
+        let display = Builder::new(ST7789, interface)
+            .display_size(WIDTH, HEIGHT)
+            .display_offset(OFFSET.0, OFFSET.1)
+            .invert_colors(INVERSION)
+            .reset_pin(rst)
+            .init(&mut timer)
+            .unwrap();
+        display.release().2
+    };
+    // Then 16-bit frames, for good: a row's Rgb565 halfwords go to the SPI
+    // as they are, most significant byte first (see `panel`).
+    let (spi1, spi_pins) = spi_bus.disable().free();
+    let spi_bus = hal::Spi::<_, LcdSpi, _, 16>::new(spi1, spi_pins).init(
+        &mut pac.RESETS,
+        clocks.peripheral_clock.freq(),
+        SPI_HZ.Hz(),
+        SPI_MODE,
+    );
+    let dma = pac.DMA.split(&mut pac.RESETS);
+    let ring = cortex_m::singleton!(: [u16; RING_PIXELS] = [0; RING_PIXELS]).unwrap();
+    let mut panel = Panel::new(
+        (dma.ch0, dma.ch1),
+        spi_bus,
+        dc,
+        cs,
+        ring,
+        (WIDTH, HEIGHT),
+        OFFSET,
+    );
+    let band_pixels =
+        cortex_m::singleton!(: [Rgb565; BAND_PIXELS] = [Rgb565::BLACK; BAND_PIXELS]).unwrap();
+    let mut band = Band::new(band_pixels, WIDTH, HEIGHT);
 
     let scene = fixray::scenes::table();
     let orbit = Orbit::new(*scene.camera());
     let size = Size::new(WIDTH.into(), HEIGHT.into());
     let mut step = 0;
+    let mut last_start = None;
     loop {
         let this_step = step;
         step = (step + 1) % ORBIT_STEPS;
+        // The label shows frames per second from one frame's start to the
+        // next (the period on screen, DMA included); for the first frame,
+        // its own draw.
         let start = timer.get_counter();
+        let previous = last_start.replace(start);
         // An invalid camera (or renderer) skips the frame: the last one
         // stays on screen and the orbit moves on.
         let Some(renderer) = renderer_at_step(&scene, &orbit, this_step, ORBIT_STEPS, size) else {
             continue;
         };
-        if renderer.draw(&mut display).is_err() {
+        // A DMA error or timeout skips the frame too (the panel opens a
+        // new window for the next one).
+        if renderer.draw(&mut panel).is_err() {
             continue;
         }
-        let frame_us = (timer.get_counter() - start).to_micros();
+        let frame_us = match previous {
+            Some(previous) => (start - previous).to_micros(),
+            None => (timer.get_counter() - start).to_micros(),
+        };
         // The label covers the bottom-left corner until the next frame's
-        // last rows are traced over it, then it is redrawn.
-        let _ = label::draw_fps(&mut display, frame_us, Rgb565::WHITE, Rgb565::BLACK);
+        // last rows are traced over it, then it is redrawn. It is drawn in
+        // RAM while the frame's last rows go out; then those are all handed
+        // to the DMA, so that they go on while the next frame is prepared,
+        // and the label's box follows them.
+        let Ok(area) = label::draw_fps(&mut band, frame_us, Rgb565::WHITE, Rgb565::BLACK);
+        if panel.kick().is_err() {
+            continue;
+        }
+        let (area, rows) = band.rows(&area);
+        let _ = panel.fill_rows(&area, rows);
     }
 }
 
