@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# Runs the QEMU firmware for both targets twice and checks the output:
+# Runs the QEMU firmware for both targets twice (the variants' build, then
+# the gallery's own: `cargo qemu-m0` and `cargo qemu-m0-gallery`, likewise
+# for M4F) and checks the output:
 # every `ok=` is true, QEMU exits 0, the two runs of a target print exactly
 # the same lines (instruction counts are deterministic), every variant has
 # its bench line with a flash_bytes, and each fixed-point variant gives the
@@ -9,7 +11,8 @@
 # the compiler does not contract a*b+c into a fused multiply-add. The 1-bit
 # frame (the one fixray-bench-binary line) must have a flash_bytes and the
 # same checksum on both targets (also the expected one, if given). The
-# gallery (the fixray-bench-gallery lines, one per scene) must list the same
+# gallery (the fixray-bench-gallery lines, one per scene, from the gallery's
+# build only; that build prints no fixray-bench line) must list the same
 # scenes on both targets, each with the same checksum and path (fast=).
 # (That every scene of fixray::scenes::Gallery is there, and that the
 # checksums are the host's, is cross_target.rs's to check.)
@@ -52,13 +55,15 @@ gallery_summary() {
     sed -n 's/^fixray-bench-gallery .* scene=\([^ ]*\) .* checksum=\([^ ]*\) .* fast=\([^ ]*\).*/\1 \2 \3/p' "$1"
 }
 
-for alias in qemu-m0 qemu-m4f; do
-    case "$alias" in
-        qemu-m0) target=thumbv6m-none-eabi ;;
-        qemu-m4f) target=thumbv7em-none-eabihf ;;
-    esac
+for alias in qemu-m0 qemu-m4f qemu-m0-gallery qemu-m4f-gallery; do
     # Build first, so that the timed runs are (almost) QEMU alone.
-    cargo build --quiet --manifest-path firmware/qemu/Cargo.toml --release --target "$target"
+    case "$alias" in
+        qemu-m0) build=(--target thumbv6m-none-eabi) ;;
+        qemu-m4f) build=(--target thumbv7em-none-eabihf) ;;
+        qemu-m0-gallery) build=(--target thumbv6m-none-eabi --no-default-features --features gallery --target-dir firmware/qemu/target/gallery) ;;
+        qemu-m4f-gallery) build=(--target thumbv7em-none-eabihf --no-default-features --features gallery --target-dir firmware/qemu/target/gallery) ;;
+    esac
+    cargo build --quiet --manifest-path firmware/qemu/Cargo.toml --release "${build[@]}"
     for run in 1 2; do
         start=$(date +%s%N)
         if ! cargo "$alias" --quiet >"$out/$alias.$run" 2>"$out/$alias.$run.err"; then
@@ -78,6 +83,20 @@ for alias in qemu-m0 qemu-m4f; do
     fi
     if grep -q 'ok=false' "$out/$alias.1" || ! grep -q '^fixray-calibrate .* ok=true$' "$out/$alias.1"; then
         echo "FAIL $alias: a check printed ok=false (or no calibration line)" >&2
+        failed=1
+    fi
+    case "$alias" in
+        *-gallery)
+            # The gallery's build: its lines, and no variant's.
+            if grep -q '^fixray-bench\(-binary\)\? ' "$out/$alias.1"; then
+                echo "FAIL $alias: the gallery's build printed a fixray-bench line" >&2
+                failed=1
+            fi
+            continue
+            ;;
+    esac
+    if grep -q '^fixray-bench-gallery ' "$out/$alias.1"; then
+        echo "FAIL $alias: the variants' build printed a fixray-bench-gallery line" >&2
         failed=1
     fi
     for variant in $variants; do
@@ -122,8 +141,8 @@ if [ -n "$expected_binary_checksum" ] && [ "$m0" != "$expected_binary_checksum" 
     echo "FAIL: 1-bit frame checksum $m0, expected $expected_binary_checksum" >&2
     failed=1
 fi
-g0="$(gallery_summary "$out/qemu-m0.1")"
-g4="$(gallery_summary "$out/qemu-m4f.1")"
+g0="$(gallery_summary "$out/qemu-m0-gallery.1")"
+g4="$(gallery_summary "$out/qemu-m4f-gallery.1")"
 if [ -z "$g0" ]; then
     echo "FAIL: no fixray-bench-gallery line" >&2
     failed=1

@@ -9,9 +9,10 @@
 #
 #   firmware/qemu/flash-sizes.sh [--list] ELF
 #
-# Prints, for each `fixray_qemu::render_<variant>` in the ELF (and each
-# `fixray_qemu::gallery::render_fast_n<N>`, the gallery's default renderer
-# for N spheres, as variant fast-n<N>; in the firmware's output order):
+# Prints, for each `fixray_qemu::render_<variant>` in the ELF (or, in the
+# gallery's own ELF, `--features gallery`, each
+# `fixray_qemu::gallery::render_fast_n<N>`, its default renderer for N
+# spheres, as variant fast-n<N>; in the firmware's output order):
 #   fixray-flash target=<thumbv6m|thumbv7em> variant=<name> flash_bytes=<n> code_bytes=<n> rodata_bytes=<n> exclusive_bytes=<n> shared_bytes=<n>
 # then one line for the whole ELF:
 #   fixray-flash-elf target=<…> text_bytes=<n> rodata_bytes=<n> variants_code_bytes=<n> harness_code_bytes=<n> unreached_code_bytes=<n> padding_bytes=<n>
@@ -199,7 +200,7 @@ END {
     if (node_at(entry)) root[node_at(entry)] = 1
 
     # The variants, in the firmware output order.
-    order = " fast fast-f32 i32f32 i32f32-root16 i16f16-sat f32-libm f32-micromath i32f32-dithered fast-n2 fast-n4 fast-n5 fast-n12 "
+    order = " fast fast-f32 i32f32 i32f32-root16 i16f16-sat f32-libm f32-micromath i32f32-dithered fast-n2 fast-n3 fast-n4 fast-n5 fast-n12 "
     nv = 0
     for (i = 1; i <= nn; i++) {
         if (kind[i] == "code" && nname[i] ~ /^fixray_qemu::(gallery::)?render_[a-z0-9_]+(::h[0-9a-f]+)?$/) {
@@ -219,9 +220,9 @@ END {
 
     # The harness: everything its roots reach, not going into a variant.
     # A probe (fixray_qemu::probe_*, or gallery::probe_*: the harness asking
-    # the set-up of the measured code a question, outside any count) is
-    # harness code, but what it calls is not made harness code by it: that
-    # is counted for the variants that call it.
+    # the set-up of the measured code a question, outside any count; only
+    # the gallery ELF has one) is harness code, but what it calls is not
+    # made harness code by it: that is counted for the variants that call it.
     for (i = 1; i <= nn; i++) if (kind[i] == "code" && nname[i] ~ /^fixray_qemu::(gallery::)?probe_/) nofollow[i] = 1
     qn = 0
     for (i in root) if (!(i in stop)) { mark["H", i] = 1; if (!(i in nofollow)) queue[++qn] = i }

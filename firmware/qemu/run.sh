@@ -8,7 +8,10 @@
 # `fixray-bench` and `fixray-bench-binary` line (by its variant=), then
 # prints flash-sizes.sh's `fixray-flash` and
 # `fixray-flash-elf` lines for the same ELF. The flash sizes are read from
-# the ELF before QEMU starts; the firmware itself does not print them.
+# the ELF before QEMU starts; the firmware itself does not print them. (The
+# gallery's own ELF, `cargo qemu-m0-gallery`, prints no bench line: its
+# `fixray-bench-gallery` lines get no flash_bytes, and its `fixray-flash`
+# lines are those of its `fast-n<N>`.)
 #
 # Exit status: QEMU's (the firmware exits 0, or 1 if a check failed), or 1
 # if the flash sizes could not be read or a bench line has none.

@@ -5,8 +5,9 @@
 //! firmware's `fixray-bench-binary` line; checksum as
 //! `fixray_sim::checksum_binary`: on white, off black, as Rgb565), and so
 //! does every scene of the gallery (`fixray::scenes::Gallery`) drawn by the
-//! default renderer at 240×240 (the firmware's `fixray-bench-gallery`
-//! lines), on whichever path it takes.
+//! default renderer at 240×240 (the `fixray-bench-gallery` lines of the
+//! gallery's own build, `cargo qemu-m0-gallery`, `cargo qemu-m4f-gallery`),
+//! on whichever path it takes, with the host's `is_fast()` as its `fast=`.
 //!
 //! Needs `qemu-system-arm` (and the thumb rustup targets). Without it the
 //! test says "skipped" and passes, except on CI (`CI` set), where it fails:
@@ -14,9 +15,10 @@
 //! asserted: IEEE `f32` is deterministic too, but only the integer formats
 //! promise it.
 //!
-//! The firmware is its own Cargo workspace with its own target directory
-//! (`firmware/qemu/target`), so building it from inside `cargo test` does
-//! not wait on the build lock of the `cargo test` that runs this.
+//! The firmware is its own Cargo workspace with its own target directories
+//! (`firmware/qemu/target`, and `firmware/qemu/target/gallery` for the
+//! gallery), so building it from inside `cargo test` does not wait on the
+//! build lock of the `cargo test` that runs this.
 
 use std::io::Write;
 use std::sync::OnceLock;

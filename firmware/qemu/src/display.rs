@@ -45,17 +45,7 @@ use embedded_graphics_core::primitives::Rectangle;
 
 static CRC32: Crc<u32> = Crc::<u32>::new(&CRC_32_ISO_HDLC);
 
-/// The display type of the gallery's measured functions for sphere counts
-/// other than 3 (`gallery.rs`): `CrcDisplay<Rgb565, Twin>` is the same
-/// display as `CrcDisplay<Rgb565>` under another type, so that the
-/// display-generic code those functions reach (embedded-graphics'
-/// `fill_solid`, for one) is a copy of its own and not a second caller of
-/// the copy the variants' functions use: with fat LTO, LLVM inlines a
-/// function with one caller that it does not inline once it has more.
-#[cfg(feature = "gallery")]
-pub struct Twin;
-
-pub struct CrcDisplay<C = Rgb565, T = ()> {
+pub struct CrcDisplay<C = Rgb565> {
     digest: Digest<'static, u32>,
     size: Size,
     /// Fold pixels into the CRC (else drop them: the display does no work).
@@ -65,10 +55,10 @@ pub struct CrcDisplay<C = Rgb565, T = ()> {
     in_order: bool,
     pixels: u32,
     excluded_ticks: u64,
-    colour: PhantomData<(C, T)>,
+    colour: PhantomData<C>,
 }
 
-impl<C: PixelColor + Into<Rgb565>, T> CrcDisplay<C, T> {
+impl<C: PixelColor + Into<Rgb565>> CrcDisplay<C> {
     pub fn new(size: Size, crc: bool) -> Self {
         Self {
             digest: CRC32.digest(),
@@ -139,13 +129,13 @@ impl<C: PixelColor + Into<Rgb565>, T> CrcDisplay<C, T> {
     }
 }
 
-impl<C, T> OriginDimensions for CrcDisplay<C, T> {
+impl<C> OriginDimensions for CrcDisplay<C> {
     fn size(&self) -> Size {
         self.size
     }
 }
 
-impl<C: PixelColor + Into<Rgb565>, T> DrawTarget for CrcDisplay<C, T> {
+impl<C: PixelColor + Into<Rgb565>> DrawTarget for CrcDisplay<C> {
     type Color = C;
     type Error = Infallible;
 

@@ -1,6 +1,6 @@
 //! The gallery (`fixray::scenes::Gallery`): every scene drawn by the
 //! default renderer, `fixray::Renderer`, at 240×240, counted like the
-//! variants, one line each after everything else:
+//! variants, one line each:
 //!
 //! ```text
 //! fixray-bench-gallery target=… scene=<name> size=240x240 variant=fast instructions=… per_px=… checksum=… stack_bytes=… fast=<true|false>
@@ -11,17 +11,22 @@
 //! the `fixray-bench` lines, which key them by `variant=`, do not take a
 //! gallery line for the `fast` variant's.
 //!
-//! The measured function depends on the scene's sphere count `N`:
-//! - `N = 3`: [`render_fast`], the very function the `fast` variant's line
-//!   measures, so that adding the gallery adds no second copy of
-//!   `Renderer<3>` (with fat LTO a second copy could change the inlining,
-//!   and so the count, of the first); `table`'s gallery line is the
-//!   `fast` line's frame measured again;
-//! - every other `N` of the gallery: `render_fast_n<N>`, an
-//!   `#[inline(never)]` copy of the same body, with `N`'s own out-of-line
-//!   `prepare_fast::<N>` and `draw_fast::<N>`. Its name makes
-//!   `flash-sizes.sh` count its flash as that of a variant `fast-n<N>`
-//!   (what `Renderer<N>` adds; the bench lines do not carry it).
+//! This module is the whole of the gallery's own build (`cargo
+//! qemu-m0-gallery`, `cargo qemu-m4f-gallery`: `--no-default-features
+//! --features gallery`, which no variant feature may join): in the
+//! variants' ELF, `Renderer<N>` for four more sphere counts changed LLVM's
+//! inlining of code the variants share, and so their counts (README.md,
+//! "The gallery").
+//!
+//! Each sphere count `N` of the gallery (2, 3, 4, 5 and 12 today) has its
+//! own measured function, `render_fast_n<N>`: an `#[inline(never)]` copy
+//! of the `fast` variant's body (`render_fast_in::<N>`), with `N`'s own
+//! out-of-line `prepare_fast::<N>` and `draw_fast::<N>`. Its name makes
+//! `flash-sizes.sh` count its flash as that of a variant `fast-n<N>` (the
+//! gallery lines do not carry it). The counts of one sphere count may
+//! depend on the others being in this ELF (they share
+//! `sphere::intersect::<I32F32>`, for one); they do not depend on the
+//! variants, nor the variants' on them.
 //!
 //! A gallery scene of a sphere count that has no function here is
 //! reported on stderr, and the firmware exits with status 1.
@@ -34,52 +39,39 @@ use embedded_graphics_core::prelude::*;
 use fixray::scenes::{Gallery, Visit};
 
 use crate::counter::Counter;
-use crate::display::{CrcDisplay, Twin};
+use crate::display::CrcDisplay;
 use crate::{
-    bench_render, prepare_fast, render_fast, render_fast_in, report_line, Bench, RenderFn, HEIGHT,
-    WIDTH,
+    bench_render, prepare_fast, render_fast_in, report_line, Bench, RenderFn, HEIGHT, WIDTH,
 };
-
-/// The measured function of a scene of `N` spheres: [`render_fast`] for
-/// 3, into the variants' display type; another sphere count's own copy,
-/// into [`Twin`]'s.
-enum Render<const N: usize> {
-    Three(RenderFn<Rgb565, N>),
-    Other(RenderFn<Rgb565, N, Twin>),
-}
 
 /// `render` as a function of type `R`, if it is one.
 fn cast<F: Any + Copy, R: Any + Copy>(render: F) -> Option<R> {
     (&render as &dyn Any).downcast_ref::<R>().copied()
 }
 
-/// Defines `render_fast_n<N>` for each sphere count given (other than 3,
-/// which is [`render_fast`]), and [`render_for`], which finds a scene's
-/// function by its sphere count.
+/// Defines `render_fast_n<N>` for each sphere count given, and
+/// [`function_for`], which finds a scene's function by its sphere count.
 macro_rules! sphere_counts {
     ($($n:literal => $func:ident,)*) => {
         $(
             #[doc = concat!("The default renderer for a scene of ", stringify!($n), " spheres: ")]
-            /// [`render_fast`]'s body, out of line, into a [`Twin`] display.
+            /// the `fast` variant's body, out of line.
             #[inline(never)]
             fn $func(
                 scene: &fixray::Scene<$n>,
                 size: Size,
-                display: &mut CrcDisplay<Rgb565, Twin>,
+                display: &mut CrcDisplay,
             ) -> Result<(), fixray::SceneError> {
                 render_fast_in(scene, size, display)
             }
         )*
 
-        /// The measured function for a scene of `N` spheres, if there is
-        /// one: [`render_fast`] for 3, `render_fast_n<N>` for the others.
-        fn render_for<const N: usize>() -> Option<Render<N>> {
-            if let Some(render) = cast(render_fast as RenderFn<Rgb565, 3>) {
-                return Some(Render::Three(render));
-            }
+        /// The measured function for a scene of `N` spheres,
+        /// `render_fast_n<N>`, if there is one.
+        fn function_for<const N: usize>() -> Option<RenderFn<Rgb565, N>> {
             $(
-                if let Some(render) = cast($func as RenderFn<Rgb565, $n, Twin>) {
-                    return Some(Render::Other(render));
+                if let Some(render) = cast($func as RenderFn<Rgb565, $n>) {
+                    return Some(render);
                 }
             )*
             None
@@ -89,6 +81,7 @@ macro_rules! sphere_counts {
 
 sphere_counts! {
     2 => render_fast_n2,
+    3 => render_fast_n3,
     4 => render_fast_n4,
     5 => render_fast_n5,
     12 => render_fast_n12,
@@ -100,8 +93,8 @@ sphere_counts! {
 /// that does not render at `size` is not fast; its count then panics.)
 ///
 /// Its name tells `flash-sizes.sh` that it is harness code which does not
-/// make harness code of what it calls (`prepare_fast`, which the variants
-/// reach too, and whose bytes are theirs).
+/// make harness code of what it calls (`prepare_fast`, which the
+/// `render_fast_n<N>` reach too, and whose bytes are theirs).
 #[inline(never)]
 fn probe_fast<const N: usize>(scene: &fixray::Scene<N>, size: Size) -> bool {
     prepare_fast(scene, size).is_ok_and(|renderer| renderer.is_fast())
@@ -118,14 +111,10 @@ impl Visit for Measure<'_> {
     type Output = Result<(Bench, bool), usize>;
 
     fn scene<const N: usize>(self, scene: &fixray::Scene<N>) -> Self::Output {
-        let render = render_for::<N>().ok_or(N)?;
+        let render = function_for::<N>().ok_or(N)?;
         let size = Size::new(WIDTH, HEIGHT);
         let fast = probe_fast(scene, size);
-        let scene = (self.name, scene);
-        let bench = match render {
-            Render::Three(render) => bench_render(self.counter, render, scene, size, true),
-            Render::Other(render) => bench_render(self.counter, render, scene, size, true),
-        };
+        let bench = bench_render(self.counter, render, (self.name, scene), size, true);
         Ok((bench, fast))
     }
 }

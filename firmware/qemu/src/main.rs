@@ -1,8 +1,10 @@
 //! fixray on a Cortex-M under QEMU: deterministic instruction counts.
 //!
 //! Run from the repository root with `cargo qemu-m0` (thumbv6m-none-eabi on
-//! mps2-an385) or `cargo qemu-m4f` (thumbv7em-none-eabihf on mps2-an386).
-//! It prints, over semihosting, one line per measurement:
+//! mps2-an385) or `cargo qemu-m4f` (thumbv7em-none-eabihf on mps2-an386),
+//! and the gallery, a build of its own, with `cargo qemu-m0-gallery` or
+//! `cargo qemu-m4f-gallery`. It prints, over semihosting, one line per
+//! measurement:
 //!
 //! ```text
 //! fixray-selftest target=… counter=monotonic period_ticks=4096 reads=… pending_seen=4 ok=…
@@ -14,12 +16,13 @@
 //! ```
 //!
 //! (one `fixray-bench` line per variant, see [`variants!`]; then the 1-bit
-//! frame, see [`render_i32f32_dithered`]; then one line per scene of
-//! `fixray::scenes::Gallery`, see `gallery.rs`) and exits QEMU with status
-//! 0, or 1 if a check failed (after printing everything). The runner,
-//! `run.sh`, adds `flash_bytes=…` to the `fixray-bench` and
-//! `fixray-bench-binary` lines from the ELF's symbols. See README.md for
-//! how the counting works.
+//! frame, see [`render_i32f32_dithered`]; or, in the gallery's build
+//! (feature `gallery` alone), the self-test and calibration lines and then
+//! one line per scene of `fixray::scenes::Gallery`, see `gallery.rs`) and
+//! exits QEMU with status 0, or 1 if a check failed (after printing
+//! everything). The runner, `run.sh`, adds `flash_bytes=…` to the
+//! `fixray-bench` and `fixray-bench-binary` lines from the ELF's symbols.
+//! See README.md for how the counting works.
 
 #![no_std]
 #![no_main]
@@ -37,6 +40,28 @@
     )),
     allow(dead_code)
 )]
+
+// The gallery is measured from an ELF of its own: in the variants' ELF its
+// `Renderer<N>` for other sphere counts changed LLVM's inlining of code the
+// variants share (`i32f32` +1.06 % on M0, +3.2 % on M4F; README.md, "The
+// gallery"), and a variant's count must not depend on what else is measured.
+#[cfg(all(
+    feature = "gallery",
+    any(
+        feature = "fast",
+        feature = "fast-f32",
+        feature = "i32f32",
+        feature = "i32f32-root16",
+        feature = "i16f16-sat",
+        feature = "f32-libm",
+        feature = "f32-micromath",
+        feature = "i32f32-dithered"
+    )
+))]
+compile_error!(
+    "feature `gallery` builds the gallery's own ELF: use it alone \
+     (`--no-default-features --features gallery`, as `cargo qemu-m0-gallery` does)"
+);
 
 mod counter;
 mod display;
@@ -294,10 +319,10 @@ fn draw<T: fixray::Real + Default>(
 }
 
 /// A variant's measured function: [`render_in`] for one format (or, with
-/// `C = BinaryColor`, [`render_i32f32_dithered`]; with another `N`, the
-/// default renderer for a gallery scene of `N` spheres, `gallery.rs`).
-type RenderFn<C = Rgb565, const N: usize = 3, T = ()> =
-    fn(&fixray::Scene<N>, Size, &mut CrcDisplay<C, T>) -> Result<(), fixray::SceneError>;
+/// `C = BinaryColor`, [`render_i32f32_dithered`]; in the gallery's build,
+/// the default renderer for a scene of `N` spheres, `gallery.rs`).
+type RenderFn<C = Rgb565, const N: usize = 3> =
+    fn(&fixray::Scene<N>, Size, &mut CrcDisplay<C>) -> Result<(), fixray::SceneError>;
 
 /// One number format of the renderer, as the `variant=` of its line.
 struct Variant {
@@ -335,8 +360,7 @@ macro_rules! variants {
 
 /// The default renderer, `fixray::Renderer` (scanline-coherent; it traces
 /// in `I32F32` where it traces), set up and drawn out of line like the
-/// variants: its line is `variant=fast`. The gallery's scenes of three
-/// spheres are measured with this same function (see `gallery.rs`).
+/// variants: its line is `variant=fast`.
 #[cfg(feature = "fast")]
 #[inline(never)]
 fn render_fast(
@@ -347,15 +371,15 @@ fn render_fast(
     render_fast_in(scene, size, display)
 }
 
-/// The body of [`render_fast`], for a scene of any sphere count: the
-/// gallery's other counts have their own out-of-line copies
+/// The body of [`render_fast`], for a scene of any sphere count: in the
+/// gallery's build, each sphere count has its own out-of-line copy
 /// (`render_fast_n<N>`, see `gallery.rs`).
-#[cfg(feature = "fast")]
+#[cfg(any(feature = "fast", feature = "gallery"))]
 #[inline(always)]
-fn render_fast_in<const N: usize, T>(
+fn render_fast_in<const N: usize>(
     scene: &fixray::Scene<N>,
     size: Size,
-    display: &mut CrcDisplay<Rgb565, T>,
+    display: &mut CrcDisplay,
 ) -> Result<(), fixray::SceneError> {
     // Drawn where `prepare_fast` put it: moved out of the `Result` first,
     // the renderer took its size in stack twice.
@@ -369,7 +393,7 @@ fn render_fast_in<const N: usize, T>(
 }
 
 /// `Renderer::new`, out of line: see [`draw`].
-#[cfg(feature = "fast")]
+#[cfg(any(feature = "fast", feature = "gallery"))]
 #[inline(never)]
 fn prepare_fast<const N: usize>(
     scene: &fixray::Scene<N>,
@@ -379,12 +403,9 @@ fn prepare_fast<const N: usize>(
 }
 
 /// `Renderer::draw`, out of line: see [`draw`].
-#[cfg(feature = "fast")]
+#[cfg(any(feature = "fast", feature = "gallery"))]
 #[inline(never)]
-fn draw_fast<const N: usize, T>(
-    renderer: &fixray::Renderer<N>,
-    display: &mut CrcDisplay<Rgb565, T>,
-) {
+fn draw_fast<const N: usize>(renderer: &fixray::Renderer<N>, display: &mut CrcDisplay) {
     match renderer.draw(display) {
         Ok(()) => {}
         Err(never) => match never {},
@@ -511,9 +532,9 @@ struct Bench {
 /// the same code for every variant, and this function is not specialised
 /// (nor `render` inlined) per variant.
 #[inline(never)]
-fn bench_render<C: PixelColor + Into<Rgb565>, const N: usize, T>(
+fn bench_render<C: PixelColor + Into<Rgb565>, const N: usize>(
     counter: &mut Counter,
-    render: RenderFn<C, N, T>,
+    render: RenderFn<C, N>,
     (name, scene): (&str, &fixray::Scene<N>),
     size: Size,
     crc: bool,
@@ -521,7 +542,7 @@ fn bench_render<C: PixelColor + Into<Rgb565>, const N: usize, T>(
     let render = black_box(render);
     let scene = black_box(*scene);
     let size = black_box(size);
-    let mut display = CrcDisplay::<C, T>::new(size, crc);
+    let mut display = CrcDisplay::<C>::new(size, crc);
     // The display's address escapes: the compiler must keep its updates in
     // order with the counter reads (asm with a memory clobber).
     black_box(&mut display);
@@ -690,8 +711,7 @@ fn main() -> ! {
         ok &= report_binary(&bench);
     }
 
-    // The gallery, after everything else, so that the runs above are as
-    // before it existed.
+    // The gallery: in its own build, where nothing above is measured.
     #[cfg(feature = "gallery")]
     {
         ok &= gallery::bench_all(&mut counter);

@@ -4,7 +4,8 @@
 //! `docs/speed-vs-error.svg`, and prints the table.
 //!
 //! It runs `cargo qemu-m0` and `cargo qemu-m4f` (instruction counts, stack
-//! and checksums on Cortex-M under QEMU), compares every variant's host
+//! and checksums on Cortex-M under QEMU; then the gallery's own build,
+//! `cargo qemu-m0-gallery` and `cargo qemu-m4f-gallery`), compares every variant's host
 //! frame with the f64 reference, reads Criterion's host times if present
 //! (`--bench` runs `cargo bench -p fixray-tests --bench render` first), and
 //! checks that each fixed-point variant's frame has the same checksum on
@@ -73,7 +74,10 @@ fn run(bench: bool) -> Result<bool, String> {
 
     // Both firmware runs in parallel (QEMU is single-threaded and its counts
     // do not depend on timing), the host comparison meanwhile.
-    eprintln!("report: running `cargo qemu-m0` and `cargo qemu-m4f` …");
+    eprintln!(
+        "report: running `cargo qemu-m0 && cargo qemu-m0-gallery` and \
+         `cargo qemu-m4f && cargo qemu-m4f-gallery` …"
+    );
     let runs = Target::ALL.map(|target| {
         let root = root.clone();
         thread::spawn(move || qemu::run(&root, target))

@@ -250,16 +250,17 @@ fn gallery_section(rows: &[gallery::Row], context: &Context) -> String {
     let _ = write!(
         doc,
         "\n- **M0 / M4F instr/px** and **stack bytes** are the firmware's \
-         `fixray-bench-gallery` lines (`cargo qemu-m0`, `cargo qemu-m4f`, \
-         {qemu}), counted as for `fast` above: `Renderer::new` plus `draw`, \
-         the display's own work left out, over {pixels} pixels. The scenes \
-         of three spheres run the very function `fast`'s line measures \
-         (`fixray_qemu::render_fast`), so `table`'s row is `fast`'s frame \
-         measured again; the other sphere counts (2, 4, 5, 12) have \
-         out-of-line copies of their own (`render_fast_n<N>`). They share \
-         the binary with the variants: with fat LTO, a second caller of a \
-         function can change how LLVM inlines it, and so the counts \
-         (`firmware/qemu/README.md`, \"The gallery\").\n\
+         `fixray-bench-gallery` lines (`cargo qemu-m0-gallery`, `cargo \
+         qemu-m4f-gallery`, {qemu}), counted as for `fast` above: \
+         `Renderer::new` plus `draw`, the display's own work left out, over \
+         {pixels} pixels. The gallery is a firmware build of its own, apart \
+         from the variants': with fat LTO, a second caller of a function can \
+         change how LLVM inlines it, and `Renderer<N>` for more sphere counts \
+         moved the variants' counts (`firmware/qemu/README.md`, \"The \
+         gallery\"). Each sphere count (2, 3, 4, 5, 12) has its own \
+         out-of-line copy of `fast`'s measured function \
+         (`render_fast_n<N>`), so `table`'s row is `fast`'s frame, counted \
+         in that build.\n\
          - **exact %, > 1 step, of those away from edges** compare the host's \
          frame (`Renderer::new` and `draw` into a `FrameBuffer<Rgb565>`) with \
          the f64 reference of the same scene as the core holds it \
@@ -418,7 +419,8 @@ pub fn document(rows: &[Row], gallery_rows: &[gallery::Row], context: &Context) 
          the firmware printed no line for that variant.\n\n\
          `cargo speed-vs-error` (an alias of `cargo run --release -p \
          fixray-tests --bin report --`) runs `cargo qemu-m0` and `cargo \
-         qemu-m4f` itself, measures the host figures, and reads the Criterion \
+         qemu-m4f` (and the gallery's `cargo qemu-m0-gallery` and `cargo \
+         qemu-m4f-gallery`) itself, measures the host figures, and reads the Criterion \
          results if present; `cargo speed-vs-error --bench` runs the \
          benchmark first. The plot `speed-vs-error.svg` has one point per \
          variant that has an M0 count: x is M0 instructions per pixel, y the \

@@ -8,7 +8,9 @@
 //! * [`host`]: a variant against the reference (pixels, `t`, checksum);
 //! * [`gallery`]: the gallery scenes, drawn by the default renderer, on
 //!   the host (checksum, path, against the reference) and on target;
-//! * [`qemu`]: running `cargo qemu-m0` / `cargo qemu-m4f` and reading them;
+//! * [`qemu`]: running `cargo qemu-m0` / `cargo qemu-m4f` (and the
+//!   gallery's `cargo qemu-m0-gallery` / `cargo qemu-m4f-gallery`) and
+//!   reading them;
 //! * [`estimates`]: Criterion's host times;
 //! * [`markdown`] and [`plot`]: the two outputs.
 //!

@@ -1,5 +1,6 @@
-//! Running the QEMU firmware (`cargo qemu-m0`, `cargo qemu-m4f`) and
-//! reading what it prints.
+//! Running the QEMU firmware (`cargo qemu-m0`, `cargo qemu-m4f`, and the
+//! gallery's own build, `cargo qemu-m0-gallery`, `cargo qemu-m4f-gallery`)
+//! and reading what it prints.
 //!
 //! The firmware prints `fixray-<kind> key=value …` lines; this module keeps
 //! every such line as a [`Record`], reads the `fixray-bench` ones (one per
@@ -28,11 +29,22 @@ impl Target {
     /// Both targets.
     pub const ALL: [Target; 2] = [Target::M0, Target::M4F];
 
-    /// The cargo alias that builds and runs the firmware for it.
+    /// The cargo alias that builds and runs the firmware for it (the
+    /// variants: `fixray-bench` lines and the rest).
     pub fn alias(self) -> &'static str {
         match self {
             Target::M0 => "qemu-m0",
             Target::M4F => "qemu-m4f",
+        }
+    }
+
+    /// The cargo alias that builds and runs the gallery's own firmware for
+    /// it (`fixray-bench-gallery` lines): an ELF apart from the variants',
+    /// so that their counts do not depend on the gallery.
+    pub fn gallery_alias(self) -> &'static str {
+        match self {
+            Target::M0 => "qemu-m0-gallery",
+            Target::M4F => "qemu-m4f-gallery",
         }
     }
 
@@ -301,18 +313,20 @@ impl fmt::Display for RunError {
 
 impl std::error::Error for RunError {}
 
-/// What one `cargo qemu-…` run printed.
+/// What a target's two firmware runs (`cargo qemu-…`, then `cargo
+/// qemu-…-gallery`) printed.
 #[derive(Clone, Debug)]
 pub struct TargetRun {
     /// The target.
     pub target: Target,
-    /// The command, as a person would type it.
+    /// The commands, as a person would type them.
     pub command: String,
-    /// Every `fixray-…` line.
+    /// Every `fixray-…` line, the variants' run's first.
     pub records: Vec<Record>,
-    /// The `fixray-bench` lines, by variant name.
+    /// The `fixray-bench` lines of the variants' run, by variant name.
     pub bench: BTreeMap<String, BenchLine>,
-    /// The `fixray-bench-gallery` lines, by scene name.
+    /// The `fixray-bench-gallery` lines of the gallery's run, by scene
+    /// name.
     pub gallery: BTreeMap<String, GalleryLine>,
 }
 
@@ -322,20 +336,11 @@ fn tail(text: &str, lines: usize) -> String {
     all[all.len().saturating_sub(lines)..].join("\n")
 }
 
-/// Builds and runs the firmware for `target` (`cargo qemu-m0` or
-/// `cargo qemu-m4f`, from `root`) and reads its output.
-///
-/// The firmware is its own workspace with its own target directory
-/// (`firmware/qemu/target`), so this does not wait for the build lock of a
-/// `cargo test` or `cargo run` that called it; `CARGO_TARGET_DIR` is
-/// removed from the child's environment so that it stays so.
-pub fn run(root: &Path, target: Target) -> Result<TargetRun, RunError> {
-    if qemu_on_path().is_none() {
-        return Err(RunError::NoQemu);
-    }
-    let command = format!("cargo {}", target.alias());
+/// Runs `cargo <alias>` in `root` and returns the `fixray-…` lines it
+/// printed.
+fn run_alias(root: &Path, alias: &str) -> Result<Vec<Record>, RunError> {
     let output = Command::new(cargo())
-        .arg(target.alias())
+        .arg(alias)
         .current_dir(root)
         .env_remove("CARGO_TARGET_DIR")
         .env_remove("CARGO_BUILD_TARGET_DIR")
@@ -345,15 +350,39 @@ pub fn run(root: &Path, target: Target) -> Result<TargetRun, RunError> {
     let stderr = String::from_utf8_lossy(&output.stderr);
     if !output.status.success() {
         return Err(RunError::Failed {
-            command,
+            command: format!("cargo {alias}"),
             status: output.status,
             output: format!("{stdout}{}", tail(&stderr, 30)),
         });
     }
     // Semihosting output goes to QEMU's stdout; read both streams anyway.
-    let records = parse_records(&format!("{stdout}\n{stderr}"));
+    Ok(parse_records(&format!("{stdout}\n{stderr}")))
+}
+
+/// Builds and runs the firmware for `target` from `root`, the variants'
+/// (`cargo qemu-m0` or `cargo qemu-m4f`) and then the gallery's (`cargo
+/// qemu-m0-gallery` or `cargo qemu-m4f-gallery`), and reads their output:
+/// the bench lines from the first, the gallery lines from the second.
+///
+/// The firmware is its own workspace with its own target directories
+/// (`firmware/qemu/target`, and `firmware/qemu/target/gallery` for the
+/// gallery), so this does not wait for the build lock of a `cargo test` or
+/// `cargo run` that called it; `CARGO_TARGET_DIR` is removed from the
+/// children's environment so that it stays so.
+pub fn run(root: &Path, target: Target) -> Result<TargetRun, RunError> {
+    if qemu_on_path().is_none() {
+        return Err(RunError::NoQemu);
+    }
+    let command = format!(
+        "cargo {} && cargo {}",
+        target.alias(),
+        target.gallery_alias()
+    );
+    let mut records = run_alias(root, target.alias())?;
+    let gallery_records = run_alias(root, target.gallery_alias())?;
     let bench = bench_lines(&records, target).map_err(RunError::Parse)?;
-    let gallery = gallery_lines(&records, target).map_err(RunError::Parse)?;
+    let gallery = gallery_lines(&gallery_records, target).map_err(RunError::Parse)?;
+    records.extend(gallery_records);
     Ok(TargetRun {
         target,
         command,
