@@ -8,6 +8,7 @@ use embedded_graphics::{
     pixelcolor::{Rgb565, Rgb888},
     prelude::*,
 };
+use fixray::prelude::*;
 use fixray::{Camera, Light, Renderer, Rgb, Scene, Sky, Sphere, Table, Vec3, I16F16, U1F31};
 
 /// Two spheres on a small checkered table, lit from the upper right.

@@ -4,6 +4,7 @@
 //! `cargo run -p fixray --example mock_display`
 
 use embedded_graphics::{mock_display::MockDisplay, pixelcolor::Rgb565, prelude::*};
+use fixray::prelude::*;
 use fixray::{scenes, Renderer};
 
 fn main() -> Result<(), fixray::SceneError> {

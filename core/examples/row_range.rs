@@ -5,6 +5,7 @@
 //! `cargo run -p fixray --example row_range`
 
 use embedded_graphics::{mock_display::MockDisplay, pixelcolor::Rgb565, prelude::*};
+use fixray::prelude::*;
 use fixray::{scenes, Renderer};
 
 fn main() -> Result<(), fixray::SceneError> {

@@ -8,12 +8,17 @@
 //!
 //! ```
 //! # use embedded_graphics::{mock_display::MockDisplay, pixelcolor::Rgb565, prelude::*};
+//! use fixray::prelude::*;
 //! let scene = fixray::scenes::table();
 //! let renderer = fixray::ExactRenderer::new(&scene, Size::new(64, 48))?;
 //! # let mut display: MockDisplay<Rgb565> = MockDisplay::new();
 //! renderer.draw(&mut display).unwrap();
 //! # Ok::<(), fixray::SceneError>(())
 //! ```
+//!
+//! The renderers share one drawing front, [`DrawRows`] (and
+//! [`DrawDithered`] for 1-bit displays), which [`prelude`] brings into
+//! scope.
 //!
 //! # Number formats
 //! - Scene geometry is [`I16F16`] (`DELTA = 2⁻¹⁶`); colours are [`U1F31`].
@@ -48,6 +53,7 @@ mod xorshift;
 
 pub use arith::{isqrt, trig};
 pub use display::dither;
+pub use display::draw::{DrawDithered, DrawRows};
 #[cfg(feature = "orbit")]
 pub use model::orbit;
 pub use model::{scene, scenes};
@@ -69,6 +75,12 @@ pub use model::vec3::Vec3;
 pub use scan::render::Renderer;
 pub use trace::exact::ExactRenderer;
 pub use trace::interval::Interval;
+
+/// The traits a caller needs to draw: `use fixray::prelude::*;`, as with
+/// embedded-graphics' prelude (their names do not clash with it).
+pub mod prelude {
+    pub use crate::display::draw::{DrawDithered, DrawRows};
+}
 
 /// The largest |coordinate| a scene may use (eye, target, up, centres,
 /// table height and half side, light direction).

@@ -5,6 +5,7 @@ use embedded_graphics::{
     prelude::*,
 };
 use embedded_graphics_simulator::SimulatorDisplay;
+use fixray::prelude::*;
 use fixray::{Renderer, Scene, SceneError};
 
 /// A colour type the simulator can show, and how the core draws into it.

@@ -21,6 +21,7 @@ use embedded_graphics::{
     prelude::*,
     primitives::Rectangle,
 };
+use fixray::prelude::*;
 use fixray::{scenes, ExactRenderer, Renderer};
 use fixray_tests::{
     compare::near_boundary_map, compare_rgb565, compare_rgb888, render_reference, Comparison,

@@ -42,6 +42,7 @@
 
 use embedded_graphics::pixelcolor::Rgb888;
 use embedded_graphics::prelude::*;
+use fixray::prelude::*;
 use fixray::{Camera, ExactRenderer, Light, Rgb, Scene, Sky, Sphere, Vec3, I16F16, U1F31};
 use fixray_tests::bounds::{self, check_nearest, sphere_ray, Expect, DELTA};
 use fixray_tests::{ref_scene, FrameBuffer, Vec3 as F3};

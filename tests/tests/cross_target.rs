@@ -26,6 +26,7 @@ use std::thread;
 
 use embedded_graphics::pixelcolor::BinaryColor;
 use embedded_graphics::prelude::*;
+use fixray::prelude::*;
 use fixray::scenes::Gallery;
 use fixray_tests::report::qemu::TargetRun;
 use fixray_tests::report::{frame_checksum, gallery, qemu, Target, Variant, FRAME_SIZE};

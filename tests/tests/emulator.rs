@@ -31,6 +31,7 @@ use std::{env, fs, thread};
 
 use embedded_graphics::pixelcolor::Rgb565;
 use embedded_graphics::prelude::*;
+use fixray::prelude::*;
 use fixray_tests::report::qemu::{cargo, workspace_root};
 use fixray_tests::FrameBuffer;
 

@@ -10,6 +10,7 @@
 
 use embedded_graphics::pixelcolor::Rgb565;
 use embedded_graphics::prelude::*;
+use fixray::prelude::*;
 use fixray::{scenes, Camera, ExactRenderer, Light, Renderer, Scene, Sphere, Vec3, I16F16};
 use fixray_tests::{compare_rgb565, ref_scene, render_reference, FrameBuffer};
 use proptest::prelude::*;

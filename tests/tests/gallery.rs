@@ -7,6 +7,7 @@
 //! see the figures, and which scenes the scanline path covers today.
 
 use embedded_graphics::{pixelcolor::Rgb565, prelude::*};
+use fixray::prelude::*;
 use fixray::{
     scenes::{Gallery, Visit},
     Renderer, Scene,

@@ -20,6 +20,7 @@
 use embedded_graphics::pixelcolor::{Rgb565, Rgb888};
 use embedded_graphics::prelude::*;
 use embedded_graphics::{mock_display::MockDisplay, pixelcolor::BinaryColor};
+use fixray::prelude::*;
 use fixray::{scenes, ExactRenderer};
 use fixray_tests::{compare_rgb565, render_reference, FrameBuffer, RefScene};
 

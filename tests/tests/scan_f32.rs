@@ -12,6 +12,7 @@ use embedded_graphics::{
     prelude::*,
     primitives::Rectangle,
 };
+use fixray::prelude::*;
 use fixray::scan_f32::ScanF32Renderer;
 use fixray::scenes;
 use fixray_tests::{compare_rgb565, compare_rgb888, render_reference, FrameBuffer, RefScene};

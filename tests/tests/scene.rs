@@ -2,6 +2,7 @@
 //! names its field, and the limits themselves are accepted.
 
 use embedded_graphics::prelude::Size;
+use fixray::prelude::*;
 use fixray::{
     scenes, Camera, ExactRenderer, Field, Light, Rgb, Scene, SceneError, Sphere, Vec3, I16F16,
     U1F31,

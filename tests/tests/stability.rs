@@ -4,6 +4,7 @@
 
 use embedded_graphics::pixelcolor::Rgb565;
 use embedded_graphics::prelude::*;
+use fixray::prelude::*;
 use fixray::variants::Sat16F16;
 use fixray::{
     Camera, ExactRenderer, Light, Renderer, Rgb, Scene, Sky, Sphere, Table, Vec3, I16F16, U1F31,

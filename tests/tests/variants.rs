@@ -5,6 +5,7 @@
 
 use embedded_graphics::pixelcolor::Rgb565;
 use embedded_graphics::prelude::*;
+use fixray::prelude::*;
 use fixray::variants::{F32Libm, F32Micromath, I32F32Root16, Sat16F16};
 use fixray::{scenes, ExactRenderer, Real, I32F32};
 use fixray_tests::{

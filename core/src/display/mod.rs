@@ -1,10 +1,11 @@
 //! From a scene's colours to what a display takes: shading to `Rgb888` and
-//! `Rgb565` ([`color`]), 1-bit ordered dithering ([`dither`]), and rows
-//! sent through the line buffer ([`scanline`]). Nothing here knows about
-//! rays.
+//! `Rgb565` ([`color`]), 1-bit ordered dithering ([`dither`]), rows sent
+//! through the line buffer ([`scanline`]), and the drawing front the
+//! renderers share ([`draw`]). Nothing here knows about rays.
 //!
 //! May import: arith, model.
 
 pub(crate) mod color;
 pub mod dither;
+pub(crate) mod draw;
 pub(crate) mod scanline;

@@ -21,6 +21,7 @@ use self::row_walk::{trace_cols, Paint, RowWalk};
 use crate::arith::root::isqrt_u128_top_fast;
 use crate::arith::wide::{checked_mul_i128_i32, checked_mul_i64_i32, mul_i64_wide, mul_q32_wide};
 use crate::display::color::{QuickShade, Scaled255};
+use crate::display::draw::{DrawDithered, DrawRows};
 use crate::display::scanline::send_row;
 use crate::display::scanline::LINE_PIXELS;
 use crate::model::error::SceneError;
@@ -42,6 +43,7 @@ use fixed::types::I32F32;
 ///
 /// ```
 /// # use embedded_graphics::{mock_display::MockDisplay, pixelcolor::Rgb565, prelude::*};
+/// use fixray::prelude::*;
 /// let scene = fixray::scenes::table();
 /// let renderer = fixray::Renderer::new(&scene, Size::new(16, 12))?;
 /// assert!(renderer.is_fast());
@@ -103,54 +105,6 @@ impl<const N: usize> Renderer<N> {
     /// by [`ExactRenderer`] (the same picture, slower).
     pub fn is_fast(&self) -> bool {
         self.fast.is_some()
-    }
-
-    /// The frame size this renderer was prepared for.
-    pub fn size(&self) -> Size {
-        self.exact.size
-    }
-
-    /// Draws the whole frame at the display's origin.
-    ///
-    /// Colours go through `D::Color::from(Rgb888)`, except that for an
-    /// `Rgb565` display the sphere pixels are shaded straight to its bits:
-    /// the same colours, tested against the conversion (the `'static`
-    /// bound lets the renderer tell `Rgb565` apart, at compile time).
-    pub fn draw<D>(&self, display: &mut D) -> Result<(), D::Error>
-    where
-        D: DrawTarget,
-        D::Color: From<Rgb888> + 'static,
-    {
-        self.draw_rows(display, 0..self.exact.size.height)
-    }
-
-    /// Draws rows `rows` (clipped to the frame), top to bottom, each as one
-    /// `fill_contiguous` per [`LINE_PIXELS`] columns, or, where a row shows
-    /// only the sky (and its colour ignores the position), one `fill_solid`
-    /// of the whole row.
-    pub fn draw_rows<D>(&self, display: &mut D, rows: Range<u32>) -> Result<(), D::Error>
-    where
-        D: DrawTarget,
-        D::Color: From<Rgb888> + 'static,
-    {
-        self.draw_rows_mapped(display, rows, true, |rgb, _, _| D::Color::from(rgb))
-    }
-
-    /// Draws the whole frame on a 1-bit display through 4×4 ordered
-    /// dithering on luma ([`dither`](crate::dither::dither)).
-    pub fn draw_dithered<D>(&self, display: &mut D) -> Result<(), D::Error>
-    where
-        D: DrawTarget<Color = BinaryColor>,
-    {
-        self.draw_rows_dithered(display, 0..self.exact.size.height)
-    }
-
-    /// [`Renderer::draw_rows`] for a 1-bit display, dithered.
-    pub fn draw_rows_dithered<D>(&self, display: &mut D, rows: Range<u32>) -> Result<(), D::Error>
-    where
-        D: DrawTarget<Color = BinaryColor>,
-    {
-        self.draw_rows_mapped(display, rows, false, crate::display::dither::dither)
     }
 
     /// The scanline loop. `colour_ignores_position`: `colour` is
@@ -216,6 +170,34 @@ impl<const N: usize> Renderer<N> {
             })?;
         }
         Ok(())
+    }
+}
+
+/// Colours go through `D::Color::from(Rgb888)`, except that for an
+/// `Rgb565` display the sphere pixels are shaded straight to its bits: the
+/// same colours, tested against the conversion (the `'static` bound lets
+/// the renderer tell `Rgb565` apart, at compile time). A row that shows
+/// only the sky is one `fill_solid` of the whole row.
+impl<const N: usize> DrawRows for Renderer<N> {
+    fn size(&self) -> Size {
+        self.exact.size
+    }
+
+    fn draw_rows<D>(&self, display: &mut D, rows: Range<u32>) -> Result<(), D::Error>
+    where
+        D: DrawTarget,
+        D::Color: From<Rgb888> + 'static,
+    {
+        self.draw_rows_mapped(display, rows, true, |rgb, _, _| D::Color::from(rgb))
+    }
+}
+
+impl<const N: usize> DrawDithered for Renderer<N> {
+    fn draw_rows_dithered<D>(&self, display: &mut D, rows: Range<u32>) -> Result<(), D::Error>
+    where
+        D: DrawTarget<Color = BinaryColor>,
+    {
+        self.draw_rows_mapped(display, rows, false, crate::display::dither::dither)
     }
 }
 

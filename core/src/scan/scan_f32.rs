@@ -41,9 +41,23 @@
 //! that the `f32-libm` benchmark's tracer keeps one caller):
 //! [`ScanF32Renderer::is_fast`].
 //!
+//! # A frozen comparison copy
+//! The row walk's types in `row.rs` (`RowWalk`, `SphereRow`, `TableRow`,
+//! `Quad`, `Axis`) are this module's own `f32` copies, not shared with the
+//! fixed-point walk (`render/row_walk.rs`, `table_row.rs`, `lines.rs`):
+//! they mirror it as of commit 9ecdf73 (2026-12-14), the last that changed
+//! both walks together. The fixed-point walk has moved on since (`A` from
+//! a column table, a row's first sphere pixel shaded apart) and this copy
+//! does not follow it: a change there need not be made here. Making the
+//! walk generic over both formats would put the fixed-point pixel loop's
+//! code, and so its instruction counts, at stake for a comparison variant.
+//! What the two do share stays shared: `coverage` (`display/scanline.rs`)
+//! for column ranges, and the ramps' `Steps<T>` and `is_rgb565`
+//! (`scan/ramp.rs`).
+//!
 //! ```
 //! # use embedded_graphics::{mock_display::MockDisplay, pixelcolor::Rgb565, prelude::*};
-//! use fixray::scan_f32::ScanF32Renderer;
+//! use fixray::{prelude::*, scan_f32::ScanF32Renderer};
 //! let renderer = ScanF32Renderer::new(&fixray::scenes::table(), Size::new(16, 12))?;
 //! assert!(renderer.is_fast());
 //! let mut display: MockDisplay<Rgb565> = MockDisplay::new();
@@ -53,6 +67,7 @@
 //! # Ok::<(), fixray::SceneError>(())
 //! ```
 
+use crate::display::draw::DrawRows;
 use crate::display::scanline::send_row;
 use crate::display::scanline::LINE_PIXELS;
 use crate::model::error::SceneError;
@@ -253,23 +268,24 @@ impl<const N: usize, S: SqrtF32> ScanF32Renderer<N, S> {
         self.fast.is_some()
     }
 
-    /// The frame size this renderer was prepared for.
-    pub fn size(&self) -> Size {
+    /// Pixels `cols` of `row` traced one by one (the fallback), out of line
+    /// so that the scanline loop is compiled as if it were not there.
+    #[inline(never)]
+    fn traced<C: From<Rgb888>>(&self, cols: Range<u32>, row: u32, buffer: &mut [C]) {
+        let colour = |rgb: Rgb888, _: u32, _: u32| C::from(rgb);
+        self.exact.fill_cols(cols, row, buffer, &colour);
+    }
+}
+
+/// Each row is one `fill_contiguous` per [`LINE_PIXELS`] columns. (No
+/// [`DrawDithered`](crate::DrawDithered): this variant is measured on colour
+/// displays only.)
+impl<const N: usize, S: SqrtF32> DrawRows for ScanF32Renderer<N, S> {
+    fn size(&self) -> Size {
         self.exact.size
     }
 
-    /// Draws the whole frame at the display's origin.
-    pub fn draw<D>(&self, display: &mut D) -> Result<(), D::Error>
-    where
-        D: DrawTarget,
-        D::Color: From<Rgb888> + 'static,
-    {
-        self.draw_rows(display, 0..self.exact.size.height)
-    }
-
-    /// Draws rows `rows` (clipped to the frame), each as one
-    /// `fill_contiguous` per [`LINE_PIXELS`] columns.
-    pub fn draw_rows<D>(&self, display: &mut D, rows: Range<u32>) -> Result<(), D::Error>
+    fn draw_rows<D>(&self, display: &mut D, rows: Range<u32>) -> Result<(), D::Error>
     where
         D: DrawTarget,
         D::Color: From<Rgb888> + 'static,
@@ -292,14 +308,6 @@ impl<const N: usize, S: SqrtF32> ScanF32Renderer<N, S> {
             })?;
         }
         Ok(())
-    }
-
-    /// Pixels `cols` of `row` traced one by one (the fallback), out of line
-    /// so that the scanline loop is compiled as if it were not there.
-    #[inline(never)]
-    fn traced<C: From<Rgb888>>(&self, cols: Range<u32>, row: u32, buffer: &mut [C]) {
-        let colour = |rgb: Rgb888, _: u32, _: u32| C::from(rgb);
-        self.exact.fill_cols(cols, row, buffer, &colour);
     }
 }
 

@@ -9,6 +9,7 @@ use crate::arith::div::wrapping_div_q32;
 use crate::arith::real::Real;
 use crate::display::color::Scaled255;
 use crate::display::dither::dither;
+use crate::display::draw::{DrawDithered, DrawRows};
 use crate::display::scanline::{send_row, LINE_PIXELS};
 use crate::model::camera::Basis;
 use crate::model::error::{Field, SceneError};
@@ -63,6 +64,7 @@ enum Hit<T> {
 ///
 /// ```
 /// # use embedded_graphics::{mock_display::MockDisplay, pixelcolor::Rgb565, prelude::*};
+/// use fixray::prelude::*;
 /// let scene = fixray::scenes::table();
 /// let renderer = fixray::ExactRenderer::new(&scene, Size::new(16, 12))?;
 /// let mut display: MockDisplay<Rgb565> = MockDisplay::new();
@@ -188,59 +190,6 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
             horizon: scene.sky().horizon,
             size,
         })
-    }
-
-    /// The frame size this renderer was prepared for.
-    pub fn size(&self) -> Size {
-        self.size
-    }
-
-    /// Draws the whole frame at the display's origin.
-    pub fn draw<D>(&self, display: &mut D) -> Result<(), D::Error>
-    where
-        D: DrawTarget,
-        D::Color: From<Rgb888>,
-    {
-        self.draw_rows(display, 0..self.size.height)
-    }
-
-    /// Draws rows `rows` (clipped to the frame), top to bottom, each as
-    /// one `fill_contiguous` of a 1-pixel-high rectangle per
-    /// [`LINE_PIXELS`] columns. Rows are independent, so any range can be
-    /// redrawn, or split between two cores.
-    pub fn draw_rows<D>(&self, display: &mut D, rows: Range<u32>) -> Result<(), D::Error>
-    where
-        D: DrawTarget,
-        D::Color: From<Rgb888>,
-    {
-        self.draw_rows_mapped(display, rows, |rgb, _, _| D::Color::from(rgb))
-    }
-
-    /// Draws the whole frame on a 1-bit display through 4×4 ordered
-    /// dithering on luma ([`dither`]).
-    ///
-    /// ```
-    /// # use embedded_graphics::{mock_display::MockDisplay, pixelcolor::BinaryColor, prelude::*};
-    /// let scene = fixray::scenes::table();
-    /// let renderer = fixray::ExactRenderer::new(&scene, Size::new(16, 8))?;
-    /// let mut display: MockDisplay<BinaryColor> = MockDisplay::new();
-    /// renderer.draw_dithered(&mut display).unwrap();
-    /// # Ok::<(), fixray::SceneError>(())
-    /// ```
-    pub fn draw_dithered<D>(&self, display: &mut D) -> Result<(), D::Error>
-    where
-        D: DrawTarget<Color = BinaryColor>,
-    {
-        self.draw_rows_dithered(display, 0..self.size.height)
-    }
-
-    /// [`ExactRenderer::draw_rows`] for a 1-bit display, dithered: the row index
-    /// feeds the matrix, so rows can be drawn in any order or range.
-    pub fn draw_rows_dithered<D>(&self, display: &mut D, rows: Range<u32>) -> Result<(), D::Error>
-    where
-        D: DrawTarget<Color = BinaryColor>,
-    {
-        self.draw_rows_mapped(display, rows, dither)
     }
 
     /// The scanline loop: each pixel's `Rgb888` (hit or sky) goes through
@@ -382,6 +331,29 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
             blend(self.zenith.g, self.horizon.g),
             blend(self.zenith.b, self.horizon.b),
         )
+    }
+}
+
+impl<const N: usize, T: Real + Default> DrawRows for ExactRenderer<N, T> {
+    fn size(&self) -> Size {
+        self.size
+    }
+
+    fn draw_rows<D>(&self, display: &mut D, rows: Range<u32>) -> Result<(), D::Error>
+    where
+        D: DrawTarget,
+        D::Color: From<Rgb888> + 'static,
+    {
+        self.draw_rows_mapped(display, rows, |rgb, _, _| D::Color::from(rgb))
+    }
+}
+
+impl<const N: usize, T: Real + Default> DrawDithered for ExactRenderer<N, T> {
+    fn draw_rows_dithered<D>(&self, display: &mut D, rows: Range<u32>) -> Result<(), D::Error>
+    where
+        D: DrawTarget<Color = BinaryColor>,
+    {
+        self.draw_rows_mapped(display, rows, dither)
     }
 }
 

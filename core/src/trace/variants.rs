@@ -39,7 +39,7 @@
 //!
 //! ```
 //! # use embedded_graphics::{mock_display::MockDisplay, pixelcolor::Rgb565, prelude::*};
-//! use fixray::{variants::Sat16F16, ExactRenderer};
+//! use fixray::{prelude::*, variants::Sat16F16, ExactRenderer};
 //! let scene = fixray::scenes::table();
 //! let narrow = ExactRenderer::<3, Sat16F16>::in_format(&scene, Size::new(16, 12))?;
 //! let mut display: MockDisplay<Rgb565> = MockDisplay::new();

@@ -23,6 +23,7 @@ use esp_hal::{
 };
 use esp_println::println;
 use fixray::orbit::Orbit;
+use fixray::prelude::*;
 use fixray_demo::{label, renderer_at_step};
 use ssd1306::{prelude::*, I2CDisplayInterface, Ssd1306};
 

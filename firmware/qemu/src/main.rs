@@ -87,6 +87,7 @@ use embedded_graphics_core::pixelcolor::BinaryColor;
 use embedded_graphics_core::pixelcolor::Rgb565;
 use embedded_graphics_core::prelude::*;
 use embedded_graphics_core::primitives::Rectangle;
+use fixray::prelude::*;
 use panic_semihosting as _;
 
 /// `thumbv6m` or `thumbv7em`, from build.rs.

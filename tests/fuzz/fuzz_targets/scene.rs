@@ -8,6 +8,7 @@ use arbitrary::Arbitrary;
 use core::convert::Infallible;
 use embedded_graphics_core::pixelcolor::Rgb565;
 use embedded_graphics_core::prelude::*;
+use fixray::prelude::*;
 use fixray::{
     plane, sphere, Camera, ExactRenderer, Interval, Light, Renderer, Rgb, Scene, Sky, Sphere, Table, Vec3, I16F16,
     I32F32, U1F31,

@@ -6,6 +6,7 @@
 
 use embedded_graphics::pixelcolor::{Rgb565, RgbColor};
 use embedded_graphics::prelude::Size;
+use fixray::prelude::*;
 use fixray::scenes::{Gallery, Visit};
 use fixray::{Renderer, Scene};
 

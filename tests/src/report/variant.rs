@@ -4,6 +4,7 @@
 
 use embedded_graphics::pixelcolor::{Rgb565, RgbColor};
 use embedded_graphics::prelude::Size;
+use fixray::prelude::*;
 use fixray::scan_f32::ScanF32Renderer;
 use fixray::variants::{F32Libm, F32Micromath, I32F32Root16, Sat16F16};
 use fixray::{scenes, ExactRenderer, Real, Renderer, I32F32};
