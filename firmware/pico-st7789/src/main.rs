@@ -14,6 +14,7 @@ use embedded_graphics::{pixelcolor::Rgb565, prelude::*};
 use embedded_hal::{digital::OutputPin, spi::MODE_3};
 use embedded_hal_bus::spi::ExclusiveDevice;
 use fixray::orbit::Orbit;
+use fixray::prelude::*;
 use fixray_demo::{label, renderer_at_step};
 use fugit::RateExtU32;
 use mipidsi::{interface::SpiInterface, models::ST7789, options::ColorInversion, Builder};
@@ -252,6 +253,7 @@ mod bench {
     use core::{convert::Infallible, hint::black_box};
     use embedded_graphics::{prelude::*, primitives::Rectangle};
     use embedded_hal::digital::OutputPin;
+    use fixray::prelude::*;
     use fixray_demo::renderer_at_step;
     use rp2040_hal::gpio::{bank0::Gpio25, FunctionSioOutput};
 
