@@ -1,9 +1,9 @@
 //! Integer square roots, digit by digit. (The scanline renderer's run-time
 //! roots, from a table and a Newton step, are in the crate's `arith::root`.)
 //!
-//! The cores fixray runs on (Cortex-M0, RV32IMC) have no divide instruction,
-//! so Newton's method, which divides every step, costs a library call per
-//! step. The digit-by-digit method (the binary form of the schoolbook method;
+//! A Cortex-M0 has no divide instruction, so Newton's method, which divides
+//! every step, costs a library call per step there (RV32IMC's M extension
+//! divides, but in 32 bits: a 64- or 128-bit quotient is a library call too). The digit-by-digit method (the binary form of the schoolbook method;
 //! see Hacker's Delight, 2nd ed., §11-1, figure 11-4) needs only shifts,
 //! adds and compares: one result bit per iteration.
 //!
