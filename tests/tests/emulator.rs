@@ -32,6 +32,7 @@ use std::{env, fs, thread};
 use embedded_graphics::pixelcolor::Rgb565;
 use embedded_graphics::prelude::*;
 use fixray::prelude::*;
+use fixray_tests::report::frame_checksum;
 use fixray_tests::report::qemu::{cargo, workspace_root};
 use fixray_tests::FrameBuffer;
 
@@ -304,7 +305,7 @@ fn host_checksum<const N: usize>(scene: &fixray::Scene<N>) -> u32 {
         .expect("table renders at 240x240")
         .draw(&mut frame)
         .unwrap_or_else(|never| match never {});
-    fixray_sim::checksum_rgb565(frame.pixels().iter().copied())
+    frame_checksum(&frame)
 }
 
 #[test]

@@ -6,48 +6,16 @@
 //! Run with `cargo test -p fixray-tests --test gallery -- --nocapture` to
 //! see the figures, and which scenes the scanline path covers today.
 
-use embedded_graphics::{pixelcolor::Rgb565, prelude::*};
-use fixray::prelude::*;
-use fixray::{
-    scenes::{Gallery, Visit},
-    Renderer, Scene,
-};
-use fixray_tests::{compare_rgb565, convert::ref_scene, render_reference, Comparison, FrameBuffer};
+use fixray::scenes::Gallery;
+use fixray_tests::report::gallery::measure;
 
-/// Renders a scene with the default renderer and compares it.
-struct Compare(Size);
-
-/// The comparison, and whether the frame took the scanline path.
-struct Figures {
-    comparison: Comparison,
-    fast: bool,
-}
-
-impl Visit for Compare {
-    type Output = Figures;
-
-    fn scene<const N: usize>(self, scene: &Scene<N>) -> Figures {
-        let Size { width, height } = self.0;
-        let renderer = Renderer::new(scene, self.0).expect("a valid frame size");
-        let mut core = FrameBuffer::new(width, height, Rgb565::BLACK);
-        renderer
-            .draw(&mut core)
-            .unwrap_or_else(|never| match never {});
-        let reference = render_reference(&ref_scene(scene), width, height);
-        Figures {
-            comparison: compare_rgb565(&core, &reference),
-            fast: renderer.is_fast(),
-        }
-    }
-}
-
-fn check(entry: Gallery, size: Size) {
-    let figures = entry.visit(Compare(size));
+/// Draws `entry` with the default renderer and its f64 reference at
+/// `width` × `height` (the report's [`measure`]) and holds it to the bar.
+fn check(entry: Gallery, (width, height): (u32, u32)) {
+    let figures = measure(entry, (width, height));
     let label = format!(
-        "{} {}x{} ({} path)",
+        "{} {width}x{height} ({} path)",
         entry.name(),
-        size.width,
-        size.height,
         if figures.fast {
             "scanline"
         } else {
@@ -61,7 +29,7 @@ fn check(entry: Gallery, size: Size) {
 #[test]
 fn every_gallery_scene_holds_the_bar_at_96x96() {
     for entry in Gallery::ALL {
-        check(entry, Size::new(96, 96));
+        check(entry, (96, 96));
     }
 }
 
@@ -69,7 +37,7 @@ fn every_gallery_scene_holds_the_bar_at_96x96() {
 fn every_gallery_scene_holds_the_bar_on_a_wide_panel() {
     // 160×80: aspect 2, so the lens is wider across than up.
     for entry in Gallery::ALL {
-        check(entry, Size::new(160, 80));
+        check(entry, (160, 80));
     }
 }
 

@@ -10,59 +10,7 @@ use crate::model::table::Table;
 use crate::model::vec3::Vec3;
 use fixed::types::{I16F16, U1F31};
 
-/// The standard scene `table`, exactly as specified in the README: three
-/// spheres on a 20 × 20 checkered table, seen from `(0, 2.2, −7)`.
-pub const TABLE: Scene<3> = match Scene::new(
-    Camera::new(
-        Vec3::lit("0", "2.2", "-7"),
-        Vec3::lit("0", "0.6", "0"),
-        Vec3::lit("0", "1", "0"),
-        I16F16::lit("40"),
-    ),
-    Some(Table::new(
-        I16F16::ZERO,
-        I16F16::lit("10"),
-        Rgb::lit("0.9", "0.9", "0.9"),
-        Rgb::lit("0.2", "0.2", "0.2"),
-    )),
-    [
-        Sphere::new(
-            Vec3::lit("0", "1", "0"),
-            I16F16::lit("1"),
-            Rgb::lit("0.85", "0.20", "0.15"),
-        ),
-        Sphere::new(
-            Vec3::lit("1.9", "0.5", "-0.8"),
-            I16F16::lit("0.5"),
-            Rgb::lit("0.20", "0.45", "0.85"),
-        ),
-        Sphere::new(
-            Vec3::lit("-1.7", "0.6", "0.9"),
-            I16F16::lit("0.6"),
-            Rgb::lit("0.30", "0.80", "0.30"),
-        ),
-    ],
-    Light::new(Vec3::lit("-1", "2", "-1.5"), U1F31::lit("0.15")),
-    Sky::new(
-        Rgb::lit("0.30", "0.50", "0.90"),
-        Rgb::lit("0.85", "0.90", "1.00"),
-    ),
-) {
-    Ok(scene) => scene,
-    Err(_) => panic!("the standard scene is valid"),
-};
-
-/// The standard scene `table` (a copy of [`TABLE`]).
-///
-/// ```
-/// let scene = fixray::scenes::table();
-/// assert_eq!(scene.spheres().len(), 3);
-/// ```
-pub const fn table() -> Scene<3> {
-    TABLE
-}
-
-/// The checkered table of [`TABLE`], at height 0, 20 × 20.
+/// [`TABLE`]'s checkered table: the plane `y = 0`, 20 × 20.
 const CHECKER: Table = Table::new(
     I16F16::ZERO,
     I16F16::lit("10"),
@@ -90,12 +38,41 @@ const fn camera(eye: Vec3, target: Vec3, fov_deg: &str) -> Camera {
     Camera::new(eye, target, Vec3::lit("0", "1", "0"), I16F16::lit(fov_deg))
 }
 
-/// The scene, or a compile-time error for a gallery entry out of range.
+/// The scene, or a compile-time error for a standard scene out of range.
 const fn valid<const N: usize>(scene: Result<Scene<N>, SceneError>) -> Scene<N> {
     match scene {
         Ok(scene) => scene,
-        Err(_) => panic!("every gallery scene is valid"),
+        Err(_) => panic!("every standard scene is valid"),
     }
+}
+
+/// The standard scene `table`, exactly as specified in the README: three
+/// spheres on a 20 × 20 checkered table, seen from `(0, 2.2, −7)`. Its
+/// table, light, sky and colours are the gallery's too.
+pub const TABLE: Scene<3> = valid(Scene::new(
+    camera(
+        Vec3::lit("0", "2.2", "-7"),
+        Vec3::lit("0", "0.6", "0"),
+        "40",
+    ),
+    Some(CHECKER),
+    [
+        Sphere::new(Vec3::lit("0", "1", "0"), I16F16::lit("1"), RED),
+        Sphere::new(Vec3::lit("1.9", "0.5", "-0.8"), I16F16::lit("0.5"), BLUE),
+        Sphere::new(Vec3::lit("-1.7", "0.6", "0.9"), I16F16::lit("0.6"), GREEN),
+    ],
+    LIGHT,
+    SKY,
+));
+
+/// The standard scene `table` (a copy of [`TABLE`]).
+///
+/// ```
+/// let scene = fixray::scenes::table();
+/// assert_eq!(scene.spheres().len(), 3);
+/// ```
+pub const fn table() -> Scene<3> {
+    TABLE
 }
 
 /// `snowman`: three spheres stacked into each other, and a nose that

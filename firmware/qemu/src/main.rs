@@ -41,10 +41,10 @@
     allow(dead_code)
 )]
 
-// The gallery is measured from an ELF of its own: in the variants' ELF its
-// `Renderer<N>` for other sphere counts changed LLVM's inlining of code the
-// variants share (`i32f32` +1.06 % on M0, +3.2 % on M4F; README.md, "The
-// gallery"), and a variant's count must not depend on what else is measured.
+// The gallery is measured from an ELF of its own, so that a variant's count
+// does not depend on what else is measured: its `Renderer<N>` for other
+// sphere counts share code with the variants (`sphere::intersect`), whose
+// inlining then changes (README.md, "The gallery").
 #[cfg(all(
     feature = "gallery",
     any(
