@@ -1,12 +1,14 @@
-//! The default renderer against the exact one over random scenes that take
-//! its fast path: wherever the exact renderer holds the accuracy bar
-//! against the f64 reference, the default renderer must hold it too.
+//! The default renderer against the exact one over random scenes:
+//! wherever the exact renderer holds the accuracy bar against the f64
+//! reference, the default renderer must hold it too.
 //!
-//! The scenes are `table`-like (the kind the fast path is for): spheres of
-//! random size and colour resting on or floating above the table, a camera
-//! at a random place, aimed at a random point, with random roll and field
-//! of view, and a random light from above. Found the far-branch crossing
-//! bug of rolled rows (`checker.rs`) when written.
+//! The first property's scenes are `table`-like: spheres of random size
+//! and colour resting on or floating above the table, a camera at a random
+//! place, aimed at a random point, with random roll and field of view, and
+//! a random light from above. Found the far-branch crossing bug of rolled
+//! rows (`checker.rs`) when written. The second's are any layout and lens
+//! the renderer takes: spheres that meet, shade one another or sink into
+//! the table, fields of view to 150°, panels to 4:1.
 
 use embedded_graphics::pixelcolor::Rgb565;
 use embedded_graphics::prelude::*;
@@ -80,5 +82,60 @@ proptest! {
         }
         let fast = compare_rgb565(&frame_of(&scene, true, width, height), &reference);
         prop_assert!(fast.holds_bar(), "exact:\n{exact}\ndefault renderer:\n{fast}");
+    }
+}
+
+prop_compose! {
+    /// Anywhere near the middle, sunk into the table or floating over it:
+    /// the spheres may meet, shade one another or cross the table.
+    fn any_sphere()(x in -2.5..2.5f64, z in -2.5..2.5f64, radius in 0.2..1.5f64, lift in -1.2..1.5f64) -> (f64, f64, f64, f64) {
+        (x, radius * lift, z, radius)
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    /// The whole validated range of layouts and lenses: spheres that meet,
+    /// shade one another or cross the table, a field of view up to 150°,
+    /// panels from 1:1 to 4:1. Where the exact renderer holds the bar, so
+    /// does the default one, and it traces per pixel no more than the
+    /// frame (all of it only where it is not on the scanline path).
+    #[test]
+    fn any_layout_and_lens_holds_the_bar_where_the_exact_one_does(
+        spheres in [any_sphere(), any_sphere(), any_sphere()],
+        (distance, height, azimuth) in (3.0..12.0f64, 0.3..6.0f64, 0.0..std::f64::consts::TAU),
+        (aim_x, aim_y, aim_z) in (-1.0..1.0f64, 0.0..1.5f64, -1.0..1.0f64),
+        fov in 20.0..150.0f64,
+        (width, height_px) in prop_oneof![Just((48u32, 48u32)), Just((64, 32)), Just((96, 24))],
+        (light_x, light_y, light_z) in (-2.0..2.0f64, 0.3..2.0f64, -2.0..2.0f64),
+    ) {
+        let base = scenes::table();
+        let eye = v3(distance * azimuth.sin(), height, -distance * azimuth.cos());
+        let camera = Camera::new(eye, v3(aim_x, aim_y, aim_z), v3(0.0, 1.0, 0.0), q16(fov));
+        let spheres = [0, 1, 2].map(|i| {
+            let (x, y, z, r) = spheres[i];
+            Sphere::new(v3(x, y, z), q16(r), base.spheres()[i].albedo)
+        });
+        let light = Light::new(v3(light_x, light_y, light_z), base.light().ambient);
+        let Ok(scene) = Scene::new(camera, base.table().copied(), spheres, light, *base.sky()) else {
+            return Ok(());
+        };
+        let Ok(renderer) = Renderer::new(&scene, Size::new(width, height_px)) else {
+            return Ok(());
+        };
+        let traced = renderer.traced_pixels();
+        let pixels = width * height_px;
+        prop_assert!(traced <= pixels);
+        if !renderer.is_fast() {
+            prop_assert_eq!(traced, pixels);
+        }
+        let reference = render_reference(&ref_scene(&scene), width, height_px);
+        let exact = compare_rgb565(&frame_of(&scene, false, width, height_px), &reference);
+        if !exact.holds_bar() {
+            return Ok(());
+        }
+        let fast = compare_rgb565(&frame_of(&scene, true, width, height_px), &reference);
+        prop_assert!(fast.holds_bar(), "traced {traced}\nexact:\n{exact}\ndefault renderer:\n{fast}");
     }
 }

@@ -66,11 +66,22 @@ pub(crate) fn a_form(d: &[Lin; 3]) -> Option<Conic> {
 /// `table` (its column step is the x axis exactly).
 const CROSS_LIMIT_Q64: i128 = 1 << 50;
 
+/// The pixel loops' bound on `A` in Q15: `A < 2 − 2⁻¹²` as the loops
+/// need it ([`sphere_row`](crate::scan::sphere_row): `A·n·L` and the chord
+/// stay under 2 in size), with 4 units to spare for the parts' rounding
+/// and the cross term (each pixel's `A` is within `3 + 2⁻¹⁴` units).
+pub(crate) const A_LIMIT_Q15: i32 = (1 << 16) - 8 - 4;
+
 /// `A`'s two parts as forms.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct AForms {
     /// `P(u) = A(u, 0)`.
     cols: Conic,
+    /// Whether `P(u)` is under 32 on every column, so that its walk in
+    /// Q57 never wraps and a column whose `P` leaves `u16` in Q15 can be
+    /// kept as `u16::MAX` (past [`A_LIMIT_Q15`]: no run through it takes
+    /// the pixel loops).
+    saturates: bool,
     /// `Q(v) = A(0, v) − c`.
     rows: Conic,
 }
@@ -93,7 +104,18 @@ impl AForms {
             v: 0,
             c: 0,
         };
+        // P is convex: its largest value is at the first or last column.
+        let edge = i32::try_from(width.max(1) - 1).ok()?;
+        let p_at = |u: i32| {
+            let uu = checked_mul_i128_i32(a.uu, u.checked_mul(u)?)?;
+            uu.checked_add(checked_mul_i128_i32(a.u, u)?)?
+                .checked_add(a.c)
+        };
+        let saturates = [-edge, edge]
+            .into_iter()
+            .all(|u| p_at(u).is_some_and(|p| p < 32 << 64));
         let forms = Self {
+            saturates,
             cols: Conic {
                 uu: a.uu,
                 u: a.u,
@@ -214,8 +236,10 @@ impl AColumns {
             return;
         };
         for slot in slots {
-            let Some(at) = q57_to_q15(value) else {
-                return;
+            let at = match (q57_to_q15(value), forms.saturates) {
+                (Some(at), _) => at,
+                (None, true) => u16::MAX,
+                (None, false) => return,
             };
             *slot = at;
             let at = i32::from(at);
@@ -227,15 +251,23 @@ impl AColumns {
     }
 
     /// `P(u)` for the `len` columns from `col` (inside the window made),
-    /// Q15.
+    /// Q15, if `A = P(u) + q_row` is under [`A_LIMIT_Q15`] on all of them
+    /// (`None` if not: the pixel loops need `A < 2`, which a wide lens or
+    /// panel passes toward the frame's corners). `P` is convex, so its
+    /// largest value on the run is at one of its ends.
     #[inline(always)]
-    pub fn get(&self, col: u32, len: usize) -> Option<&[u16]> {
+    pub fn get(&self, col: u32, len: usize, q_row: i32) -> Option<&[u16]> {
         let offset = col.wrapping_sub(self.start) as usize;
         let end = offset.checked_add(len)?;
         if end > self.len as usize {
             return None;
         }
-        self.values.get(offset..end)
+        let values = self.values.get(offset..end)?;
+        // (`u16`s plus `|q_row| < 2¹⁶`: no wrap.)
+        let below = |value: Option<&u16>| {
+            value.is_none_or(|&value| i32::from(value).wrapping_add(q_row) < A_LIMIT_Q15)
+        };
+        (below(values.first()) && below(values.last())).then_some(values)
     }
 
     /// Whether `A = P(u) + q_row` (Q15) is in [1, 2) on every column of
@@ -256,7 +288,8 @@ impl AColumns {
 #[cfg(test)]
 mod tests {
     use super::{
-        a_form, directions, q57_to_q15, row_part, to_q15, AColumns, AForms, CROSS_LIMIT_Q64,
+        a_form, directions, q57_to_q15, row_part, to_q15, AColumns, AForms, A_LIMIT_Q15,
+        CROSS_LIMIT_Q64,
     };
     use crate::display::scanline::LINE_PIXELS;
     use crate::model::camera::Basis;
@@ -342,7 +375,7 @@ mod tests {
                 for start in (0..width).step_by(LINE_PIXELS) {
                     let count = (width - start).min(LINE_PIXELS as u32) as usize;
                     table.cover(&forms, (start, count), width);
-                    let values = table.get(start, count).expect("made");
+                    let values = table.get(start, count, 0).expect("made");
                     assert_eq!(
                         Some(table.least),
                         values.iter().min().map(|&x| i32::from(x))
@@ -443,7 +476,7 @@ mod tests {
         let a = random_form(&mut random);
         let narrow = AForms::new(&a, (240, 100)).expect("fits");
         let mut table = AColumns::default();
-        assert_eq!(table.get(0, 1), None);
+        assert_eq!(table.get(0, 1, 0), None);
         table.cover(&narrow, (100, 10), 240);
         assert_eq!((table.start, table.len), (0, 240));
         let wide = AForms::new(&a, (1000, 100)).expect("fits");
@@ -458,29 +491,72 @@ mod tests {
         ] {
             table.cover(&wide, run, 1000);
             assert_eq!((table.start, table.len), window, "{run:?}");
-            let values = table.get(run.0, run.1).expect("covered");
+            let values = table.get(run.0, run.1, 0).expect("covered");
             assert_eq!(values.len(), run.1);
         }
-        assert_eq!(table.get(320, 1), None);
+        assert_eq!(table.get(320, 1, 0), None);
         // The values are the walk's from wherever the window starts.
         let mut other = AColumns::default();
         other.cover(&wide, (5, 1), 1000);
         table.cover(&wide, (330, 10), 1000);
-        assert_eq!(other.get(250, 10), table.get(250, 10));
+        assert_eq!(other.get(250, 10, 0), table.get(250, 10, 0));
         // A window that cannot be made leaves none: no stale values.
         let mut huge = wide;
         huge.cols.c = 1 << 69; // 2⁵ in value: no Q30 `i32` holds it
         table.cover(&huge, (900, 10), 1000);
-        assert_eq!(table.get(900, 10), None);
-        assert_eq!(table.get(0, 1), None);
-        assert_eq!(table.get(330, 10), None);
+        assert_eq!(table.get(900, 10, 0), None);
+        assert_eq!(table.get(0, 1, 0), None);
+        assert_eq!(table.get(330, 10, 0), None);
         // Nor does one with a value outside `u16` in Q15 (here below 0).
         let mut negative = wide;
         negative.cols.c = -(1 << 64);
         table.cover(&wide, (330, 10), 1000);
-        assert!(table.get(330, 10).is_some());
+        assert!(table.get(330, 10, 0).is_some());
         table.cover(&negative, (900, 10), 1000);
-        assert_eq!(table.get(900, 10), None);
-        assert_eq!(table.get(330, 10), None);
+        assert_eq!(table.get(900, 10, 0), None);
+        assert_eq!(table.get(330, 10, 0), None);
+    }
+
+    /// A run is given its columns' parts only where `A = P(u) + q_row` is
+    /// under the limit at both its ends; a column whose `P` leaves `u16`
+    /// is kept past the limit on a frame whose `P` stays under 32.
+    #[test]
+    fn runs_past_the_limit_get_no_parts() {
+        // A = 1 + u²/2·239⁻² + v²/2·99⁻²: 1.5 at the side edges.
+        let a = Conic {
+            uu: (1 << 63) / (239 * 239),
+            uv: 0,
+            vv: (1 << 63) / (99 * 99),
+            u: 0,
+            v: 0,
+            c: 1 << 64,
+        };
+        let forms = AForms::new(&a, (240, 100)).expect("fits");
+        let mut table = AColumns::default();
+        table.cover(&forms, (0, 240), 240);
+        let values = table.get(0, 240, 0).expect("covered").to_vec();
+        for (first, len) in [(0, 240), (10, 1), (100, 37)] {
+            let ends = [values[first], values[first + len - 1]];
+            let most = i32::from(ends[0].max(ends[1]));
+            let under = A_LIMIT_Q15 - 1 - most;
+            assert!(table.get(first as u32, len, under).is_some());
+            assert_eq!(table.get(first as u32, len, under + 1), None);
+        }
+        // P over 2 from some column on: those columns saturate.
+        // Raised so that half way between its least and largest, P is 2.
+        let (least, most) = (values.iter().min(), values.iter().max());
+        let (least, most) = (*least.expect("made"), *most.expect("made"));
+        assert!(most - least > 100, "{least} {most}");
+        let middle = (i32::from(least) + i32::from(most)) / 2;
+        let mut over = a;
+        over.c += i128::from((1 << 16) - middle) << 49;
+        let wide = AForms::new(&over, (240, 100)).expect("fits");
+        assert!(wide.saturates);
+        let mut table = AColumns::default();
+        table.cover(&wide, (0, 240), 240);
+        let saturated = (0..240)
+            .filter(|&col| table.get(col, 1, 0).is_none())
+            .count();
+        assert!(saturated > 0 && saturated < 240, "{saturated}");
     }
 }

@@ -9,8 +9,11 @@
 //! pixels are runs of one colour, and only pixels inside a silhouette are
 //! shaded one by one.
 //!
-//! A frame the fast path does not cover is traced per pixel by the exact
-//! path, so every validated scene renders: see [`Renderer::is_fast`].
+//! Pixels the stepped forms cannot decide (a sphere that meets another,
+//! that another can shadow, or that crosses the table's plane) are traced
+//! per pixel by the exact path, and a frame the fast path does not cover
+//! at all (a sphere straddling the plane of the eye), every pixel: see
+//! [`Renderer::is_fast`] and [`Renderer::traced_pixels`].
 
 mod pixel_loop;
 mod row_setup;
@@ -19,7 +22,7 @@ mod row_walk;
 use self::pixel_loop::shades_rgb565;
 use self::row_walk::{trace_cols, Paint, RowWalk};
 use crate::arith::root::isqrt_u128_top_fast;
-use crate::arith::wide::{checked_mul_i128_i32, checked_mul_i64_i32, mul_i64_wide, mul_q32_wide};
+use crate::arith::wide::{checked_mul_i64_i32, mul_i64_wide, mul_q32_wide};
 use crate::display::color::{QuickShade, Scaled255};
 use crate::display::draw::{DrawDithered, DrawRows};
 use crate::display::scanline::send_row;
@@ -34,7 +37,7 @@ use crate::scan::sphere_row::{PolyRows, SphereForms};
 use crate::scan::table_row::{LevelRows, LinesForm, TableForms};
 use crate::trace::exact::ExactRenderer;
 use core::ops::Range;
-use embedded_graphics_core::pixelcolor::{BinaryColor, Rgb888};
+use embedded_graphics_core::pixelcolor::{BinaryColor, Rgb565, Rgb888};
 use embedded_graphics_core::prelude::*;
 use embedded_graphics_core::primitives::Rectangle;
 use fixed::types::I32F32;
@@ -75,6 +78,10 @@ struct Fast<const N: usize> {
     table: Option<TableForms>,
     /// `A = D·D` as a column's part plus a row's ([`column_a`](crate::scan::column_a)).
     a_parts: AForms,
+    /// Each sphere whose shadow on the table is traced per pixel: one
+    /// that reaches below the table's plane, where the light's line
+    /// through a table point may meet it on the far side of the table.
+    traced_shadows: [bool; N],
 }
 
 /// A sphere in front of the eye, as forms over the pixel grid.
@@ -99,10 +106,11 @@ impl<const N: usize> Renderer<N> {
     }
 
     /// Whether this frame takes the scanline-coherent path. It does unless
-    /// a sphere straddles the plane of the eye, two spheres intersect, a
-    /// sphere can shadow another, a sphere crosses the table plane, or a
-    /// form does not fit the fast path's formats; then every pixel is traced
-    /// by [`ExactRenderer`] (the same picture, slower).
+    /// a sphere straddles the plane of the eye or a frame form does not
+    /// fit the fast path's formats; then every pixel is traced by
+    /// [`ExactRenderer`] (the same picture, slower). On the scanline path,
+    /// what the stepped forms cannot decide is traced per pixel too, and
+    /// only there: [`traced_pixels`](Self::traced_pixels) counts it.
     pub fn is_fast(&self) -> bool {
         self.fast.is_some()
     }
@@ -111,13 +119,14 @@ impl<const N: usize> Renderer<N> {
     /// `D::Color::from`, so it ignores the position (a run of one colour is
     /// converted once), and an `Rgb565` sphere pixel may be shaded straight
     /// to its bits.
+    /// Returns how many pixels were traced per pixel by the exact path.
     fn draw_rows_mapped<D, F>(
         &self,
         display: &mut D,
         rows: Range<u32>,
         colour_ignores_position: bool,
         colour: F,
-    ) -> Result<(), D::Error>
+    ) -> Result<u32, D::Error>
     where
         D: DrawTarget,
         D::Color: 'static,
@@ -165,11 +174,37 @@ impl<const N: usize> Renderer<N> {
                 if fast_row {
                     walk.fill(self, cols, row, buffer, &paint, &colour)
                 } else {
+                    walk.traced = walk.traced.saturating_add(cols.len() as u32);
                     trace_cols(&self.exact, cols, row, buffer, &colour)
                 }
             })?;
         }
-        Ok(())
+        Ok(walk.traced)
+    }
+
+    /// How many pixels of the frame the exact path traces one by one
+    /// (those the stepped forms cannot decide; every pixel where
+    /// [`is_fast`](Self::is_fast) is false), counted by drawing the frame
+    /// into a target that keeps nothing.
+    ///
+    /// ```
+    /// # use embedded_graphics::prelude::*;
+    /// let scene = fixray::scenes::table();
+    /// let renderer = fixray::Renderer::new(&scene, Size::new(96, 96))?;
+    /// assert_eq!(renderer.traced_pixels(), 0);
+    /// let scene = fixray::scenes::SUNK;
+    /// let renderer = fixray::Renderer::new(&scene, Size::new(96, 96))?;
+    /// assert!(renderer.is_fast() && renderer.traced_pixels() > 0);
+    /// # Ok::<(), fixray::SceneError>(())
+    /// ```
+    pub fn traced_pixels(&self) -> u32 {
+        let mut discard = Discard(self.exact.size);
+        let rows = 0..self.exact.size.height;
+        let colour = |rgb, _, _| Rgb565::from(rgb);
+        match self.draw_rows_mapped(&mut discard, rows, true, colour) {
+            Ok(traced) => traced,
+            Err(never) => match never {},
+        }
     }
 }
 
@@ -189,6 +224,7 @@ impl<const N: usize> DrawRows for Renderer<N> {
         D::Color: From<Rgb888> + 'static,
     {
         self.draw_rows_mapped(display, rows, true, |rgb, _, _| D::Color::from(rgb))
+            .map(|_| ())
     }
 }
 
@@ -198,6 +234,29 @@ impl<const N: usize> DrawDithered for Renderer<N> {
         D: DrawTarget<Color = BinaryColor>,
     {
         self.draw_rows_mapped(display, rows, false, crate::display::dither::dither)
+            .map(|_| ())
+    }
+}
+
+/// A draw target of `Rgb565` pixels that keeps none, for
+/// [`Renderer::traced_pixels`].
+struct Discard(Size);
+
+impl OriginDimensions for Discard {
+    fn size(&self) -> Size {
+        self.0
+    }
+}
+
+impl DrawTarget for Discard {
+    type Color = Rgb565;
+    type Error = core::convert::Infallible;
+
+    fn draw_iter<I>(&mut self, _: I) -> Result<(), Self::Error>
+    where
+        I: IntoIterator<Item = Pixel<Rgb565>>,
+    {
+        Ok(())
     }
 }
 
@@ -213,41 +272,37 @@ impl<const N: usize> Fast<N> {
                 .add(&d[2].scale(bits(v.z))?)
         };
         let a = a_form(&d)?;
-        // The pixel loop keeps A = D·D in [1, 2) (its 1/A table), with 2⁻¹²
-        // to spare: A·n·L and the chord stay under 2 in size though each is
-        // within 1.1·10⁻⁴ (sphere_row.rs). A is convex, so its largest
-        // value is at a corner.
-        // (Checked products by the corner's coordinates, from 32-bit
-        // pieces: Rust's i128 products are library calls on a M0. |u|,
-        // |v| < 2¹³, so u·v fits an i32.)
-        let (w, h) = (exact.size.width as i32, exact.size.height as i32);
-        for (u, v) in [
-            (1 - w, 1 - h),
-            (1 - w, h - 1),
-            (w - 1, 1 - h),
-            (w - 1, h - 1),
-        ] {
-            let at = [
-                checked_mul_i128_i32(a.uu, u * u)?,
-                checked_mul_i128_i32(a.uv, u * v)?,
-                checked_mul_i128_i32(a.vv, v * v)?,
-                checked_mul_i128_i32(a.u, u)?,
-                checked_mul_i128_i32(a.v, v)?,
-            ]
-            .into_iter()
-            .try_fold(a.c, i128::checked_add)?;
-            if at >= (2 << 64) - (1 << 52) {
-                return None;
-            }
-        }
+        // `A = D·D` may leave the pixel loop's [1, 2) on a wide frame:
+        // each run of sphere pixels is checked where its `A` is taken
+        // ([`AColumns::get_below_two`](crate::scan::column_a::AColumns)).
+        let w = exact.size.width as i32;
         let light = exact.light;
         let margin = I32F32::from_bits(1 << 24);
         let table = exact.table.as_ref();
 
         let mut silhouettes = [None; N];
+        // Each sphere (by index) whose pixels the stepped forms cannot
+        // decide: it meets another sphere, another can shadow it, or it
+        // crosses the table's plane. Its columns on each row are traced
+        // per pixel (`SphereForms::traced`); the rest of the frame is not.
+        let mut traced = [false; N];
+        let mut traced_shadows = [false; N];
         let ambient = scene.light().ambient;
         let prepared = exact.spheres.iter().zip(scene.spheres());
-        for (slot, (sphere, spec)) in silhouettes.iter_mut().zip(prepared) {
+        for (index, (slot, (sphere, spec))) in silhouettes.iter_mut().zip(prepared).enumerate() {
+            if let (Some(table), Some(traced)) = (table, traced.get_mut(index)) {
+                // The table may hide part of it: the pixels where its hit
+                // is beyond the table's plane.
+                let (bottom, top) = (
+                    sphere.centre.y - sphere.radius,
+                    sphere.centre.y + sphere.radius,
+                );
+                *traced = if table.offset > I32F32::ZERO {
+                    bottom < table.height
+                } else {
+                    top > table.height
+                };
+            }
             let albedo = spec.albedo;
             let radius = sphere.radius;
             // (centre − eye)·F: where the sphere is along the view.
@@ -257,17 +312,6 @@ impl<const N: usize> Fast<N> {
             }
             if ahead <= radius + margin {
                 return None; // straddles the plane of the eye
-            }
-            if let Some(table) = table {
-                let (bottom, top) = (sphere.centre.y - radius, sphere.centre.y + radius);
-                let same_side = if table.offset > I32F32::ZERO {
-                    bottom >= table.height
-                } else {
-                    top <= table.height
-                };
-                if !same_side {
-                    return None; // the table may hide part of it
-                }
             }
             let b = dot_lin(sphere.oc)?;
             let d_l = dot_lin(light)?;
@@ -296,29 +340,45 @@ impl<const N: usize> Fast<N> {
                     },
                     sigma_over_r,
                     second: PolyRows::second_q30(&g),
+                    traced: false,
                 },
                 colour: QuickShade::new(albedo, ambient),
             });
         }
 
-        // Disjoint spheres (touching allowed), none able to shadow another.
-        for (i, one) in exact.spheres.iter().enumerate() {
-            for other in &exact.spheres[i + 1..] {
+        // Spheres that meet (touching allowed) or that one can shadow
+        // are traced per pixel.
+        let spheres = &exact.spheres;
+        for (i, one) in spheres.iter().enumerate() {
+            for (j, other) in spheres.iter().enumerate().skip(i + 1) {
                 let gap = one.centre.sub(other.centre);
                 let reach = one.radius + other.radius;
                 let dist_sq = mul_q32_wide(gap.x, gap.x)
                     + mul_q32_wide(gap.y, gap.y)
                     + mul_q32_wide(gap.z, gap.z);
-                if dist_sq < mul_q32_wide(reach, reach) {
-                    return None;
-                }
+                let meet = dist_sq < mul_q32_wide(reach, reach);
                 // The other's shadow cylinder (along ±L) reaching this one.
                 let along = gap.dot(light);
                 let perp_sq = dist_sq - mul_q32_wide(along, along);
                 let reach = reach + margin;
-                if perp_sq < mul_q32_wide(reach, reach) {
-                    return None;
+                let cylinder = perp_sq < mul_q32_wide(reach, reach);
+                // `one` is shaded by `other` only if `other` is toward the
+                // light from it (`L` is a unit vector), and the other way.
+                let shaded = [
+                    (i, meet || (cylinder && along < reach)),
+                    (j, meet || (cylinder && along > -reach)),
+                ];
+                for (k, shaded) in shaded {
+                    if let (true, Some(slot)) = (shaded, traced.get_mut(k)) {
+                        *slot = true;
+                    }
                 }
+            }
+        }
+
+        for (silhouette, &traced) in silhouettes.iter_mut().zip(&traced) {
+            if let Some(silhouette) = silhouette {
+                silhouette.forms.traced = traced;
             }
         }
 
@@ -333,10 +393,10 @@ impl<const N: usize> Fast<N> {
                 };
                 let offset = bits(table.offset);
                 if light.y > I32F32::ZERO {
-                    for (slot, sphere) in shadows.iter_mut().zip(&exact.spheres) {
-                        if sphere.centre.y - sphere.radius < table.height {
-                            return None; // its line test would count rays below
-                        }
+                    let each = shadows.iter_mut().zip(&exact.spheres);
+                    for ((slot, sphere), traced) in each.zip(&mut traced_shadows) {
+                        // Its line test would count rays below the table.
+                        *traced = sphere.centre.y - sphere.radius < table.height;
                         // P − centre = q/w with q = w·oc + offset·D.
                         let oc = [sphere.oc.x, sphere.oc.y, sphere.oc.z];
                         let mut q = [Lin::default(); 3];
@@ -403,6 +463,7 @@ impl<const N: usize> Fast<N> {
             shadows,
             table,
             a_parts: AForms::new(&a, (exact.size.width, exact.size.height))?,
+            traced_shadows,
         })
     }
 }

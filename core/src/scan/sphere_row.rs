@@ -84,6 +84,9 @@ pub(crate) struct SphereForms {
     /// The second difference of `g` along a row, Q30
     /// ([`PolyRows::second_q30`]); `None`: outside the pixel loop's format.
     pub second: Option<i32>,
+    /// Whether the sphere's pixels are traced per pixel instead (the
+    /// stepped forms cannot decide them: see the renderer's `Fast`).
+    pub traced: bool,
 }
 
 /// [`SIGNED_BIAS_Q30`] in Q28: what [`SphereStep`] keeps added to `s`.

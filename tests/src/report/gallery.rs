@@ -28,6 +28,9 @@ pub struct HostFrame {
     pub frame: FrameBuffer<Rgb565>,
     /// `Renderer::is_fast()`: false when every pixel was traced.
     pub fast: bool,
+    /// `Renderer::traced_pixels()`: the pixels traced one by one by the
+    /// exact path (every pixel where `fast` is false).
+    pub traced: u32,
 }
 
 impl HostFrame {
@@ -36,17 +39,9 @@ impl HostFrame {
         frame_checksum(&self.frame)
     }
 
-    /// Pixels traced one by one by the exact path, as far as fixray tells:
-    /// the whole frame when it falls back (`is_fast()` false), else 0.
-    /// The scanline path's own fallbacks (a row it gives up on, a run of
-    /// columns with a value outside its formats) are not counted: fixray
-    /// does not report them yet.
+    /// Pixels traced one by one by the exact path (`traced_pixels()`).
     pub fn traced_per_pixel(&self) -> u64 {
-        if self.fast {
-            0
-        } else {
-            u64::from(self.frame.width()) * u64::from(self.frame.height())
-        }
+        u64::from(self.traced)
     }
 }
 
@@ -58,7 +53,7 @@ struct Draw {
 }
 
 impl Visit for Draw {
-    type Output = (usize, FrameBuffer<Rgb565>, bool, Option<RefFrame>);
+    type Output = (usize, FrameBuffer<Rgb565>, (bool, u32), Option<RefFrame>);
 
     fn scene<const N: usize>(self, scene: &Scene<N>) -> Self::Output {
         let Size { width, height } = self.size;
@@ -72,13 +67,14 @@ impl Visit for Draw {
         let reference = self
             .reference
             .then(|| render_reference(&ref_scene(scene), width, height));
-        (N, frame, renderer.is_fast(), reference)
+        let path = (renderer.is_fast(), renderer.traced_pixels());
+        (N, frame, path, reference)
     }
 }
 
 /// `entry` drawn by `fixray::Renderer` at `width` × `height`.
 pub fn render(entry: Gallery, (width, height): (u32, u32)) -> HostFrame {
-    let (spheres, frame, fast, _) = entry.visit(Draw {
+    let (spheres, frame, (fast, traced), _) = entry.visit(Draw {
         size: Size::new(width, height),
         reference: false,
     });
@@ -87,6 +83,7 @@ pub fn render(entry: Gallery, (width, height): (u32, u32)) -> HostFrame {
         spheres,
         frame,
         fast,
+        traced,
     }
 }
 
@@ -111,7 +108,7 @@ pub struct HostFigures {
 
 /// Draws `entry` and its reference at `width` × `height` and compares them.
 pub fn measure(entry: Gallery, (width, height): (u32, u32)) -> HostFigures {
-    let (spheres, frame, fast, reference) = entry.visit(Draw {
+    let (spheres, frame, (fast, traced), reference) = entry.visit(Draw {
         size: Size::new(width, height),
         reference: true,
     });
@@ -121,6 +118,7 @@ pub fn measure(entry: Gallery, (width, height): (u32, u32)) -> HostFigures {
         spheres,
         frame,
         fast,
+        traced,
     };
     HostFigures {
         entry,
@@ -192,15 +190,16 @@ mod tests {
     }
 
     #[test]
-    fn a_frame_that_falls_back_counts_every_pixel() {
-        let frame = |fast| HostFrame {
-            entry: Gallery::Snowman,
-            spheres: 4,
-            frame: FrameBuffer::new(24, 18, Rgb565::BLACK),
-            fast,
-        };
-        assert_eq!(frame(false).traced_per_pixel(), 24 * 18);
-        assert_eq!(frame(true).traced_per_pixel(), 0);
+    fn traced_pixels_are_counted_where_the_forms_cannot_decide() {
+        // `sunk` crosses the table: its sunk ball's columns are traced,
+        // not the frame; `beside` straddles the eye's plane: all of it.
+        let sunk = render(Gallery::Sunk, (48, 36));
+        assert!(sunk.fast);
+        let traced = sunk.traced_per_pixel();
+        assert!(traced > 0 && traced < 48 * 36 / 2, "{traced}");
+        let beside = render(Gallery::Beside, (48, 36));
+        assert!(!beside.fast);
+        assert_eq!(beside.traced_per_pixel(), 48 * 36);
     }
 
     #[test]

@@ -162,8 +162,8 @@ pub fn gallery_cells(row: &gallery::Row) -> Vec<String> {
         row.on(target)
             .map_or_else(|| MISSING.to_owned(), |line| format!("{:.1}", line.per_px))
     };
-    let traced = if host.traced_per_pixel == 0 {
-        "0".to_owned()
+    let traced = if host.fast {
+        thousands(host.traced_per_pixel)
     } else {
         format!("{} (all)", thousands(host.traced_per_pixel))
     };
@@ -274,12 +274,11 @@ fn gallery_section(rows: &[gallery::Row], context: &Context) -> String {
          it against the host's): \"scanline\" where the frame takes the \
          scanline path, \"per-pixel frame\" where it falls back and every \
          pixel is traced by the exact path.\n\
-         - **pixels traced per pixel** is what follows from that: all \
-         {pixels} for a per-pixel frame, 0 for a scanline one. Where the \
-         scanline path itself traces pixels exactly (a row it gives up on, \
-         or a run of columns with a value outside its formats), they are \
-         **not counted yet**: fixray does not report them, so a scanline \
-         row's 0 is a lower bound.\n\
+         - **pixels traced per pixel** is `Renderer::traced_pixels()`: all \
+         {pixels} for a per-pixel frame; on the scanline path, the pixels \
+         its stepped forms cannot decide (a sphere that meets or is shaded \
+         by another, or crosses the table, and its shadow then; a row it \
+         gives up on; a run with a value outside its formats).\n\
          - **checksum** compares the firmware's CRC-32 of each frame on M0 \
          and M4F with the host's, as for the variants.\n",
         qemu = context.qemu,
@@ -505,13 +504,11 @@ mod tests {
         let cells = gallery_cells(&row);
         assert_eq!(cells.len(), GALLERY_HEADERS.len());
         assert_eq!(&cells[..5], ["`sunk`", "2", "2.3", "—", "2,000 / —"]);
-        let (path, traced) = if fast {
-            ("scanline", "0")
-        } else {
-            ("per-pixel frame", "432 (all)")
-        };
-        assert_eq!(cells[8], path);
-        assert_eq!(cells[9], traced);
+        // `sunk`'s sunk ball is traced, not the frame.
+        assert!(fast);
+        assert_eq!(cells[8], "scanline");
+        let traced: u64 = cells[9].replace(',', "").parse().expect("a count");
+        assert!(traced > 0 && traced < 24 * 18 / 2, "{}", cells[9]);
         assert!(cells[10].starts_with("— (no M4F line"), "{}", cells[10]);
         assert_eq!(gallery_table(&[row]).lines().count(), 3);
     }

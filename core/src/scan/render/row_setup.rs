@@ -103,16 +103,20 @@ impl<const N: usize> Fast<N> {
         }
         // The row's shadow spans, the empty ones left out.
         walk.shadow_count = 0;
-        for (shadow, stepper) in self.shadows.iter().zip(&mut steppers.shadows) {
+        let shadows = self.shadows.iter().zip(&mut steppers.shadows);
+        for (index, (shadow, stepper)) in shadows.enumerate() {
             if shadow.is_none() {
                 continue;
             }
             match stepper.as_mut().map_err(|e| *e).and_then(SpanRows::next) {
                 Ok(Some(span)) => {
                     let cols = span.cols(size.width, 0);
-                    if let (true, Some(slot)) =
-                        (cols.0 < cols.1, walk.shadows.get_mut(walk.shadow_count))
-                    {
+                    if cols.0 >= cols.1 {
+                        continue;
+                    }
+                    if self.traced_shadows.get(index) == Some(&true) {
+                        walk.trace_shadow(index, cols);
+                    } else if let Some(slot) = walk.shadows.get_mut(walk.shadow_count) {
                         *slot = cols;
                         walk.shadow_count += 1;
                     }
@@ -185,6 +189,10 @@ pub(super) fn sphere_row_state(
         end,
         step: Err(Overflow),
     };
+    if forms.traced {
+        polys.skip();
+        return Some(padded);
+    }
     let Ok(found) = SphereStep::new(forms, polys, span, run, q_row) else {
         return Some(padded);
     };

@@ -20,7 +20,8 @@ use embedded_graphics_core::prelude::*;
 pub(super) struct SphereRow {
     pub(super) index: usize,
     /// The columns inside the silhouette; with `step` an `Err`, the padded
-    /// span's.
+    /// span's (for a sphere traced per pixel, with its shadow's on the
+    /// table where that is traced too).
     pub(super) first: u32,
     pub(super) end: u32,
     /// `Err`: a value outside the fast formats; the exact path traces
@@ -77,6 +78,8 @@ pub(super) struct RowWalk<const N: usize> {
     /// `shadow_count` of them (each a sphere's, none empty).
     pub(super) shadows: [(u32, u32); N],
     pub(super) shadow_count: usize,
+    /// Pixels traced per pixel so far in the draw.
+    pub(super) traced: u32,
     pub(super) table: Option<TableRow>,
     pub(super) width: u32,
     /// Each sphere's (by index) colours as `Rgb565` steps, made for a draw
@@ -104,6 +107,7 @@ impl<const N: usize> RowWalk<N> {
             spheres: [None; N],
             shadows: [(0, 0); N],
             shadow_count: 0,
+            traced: 0,
             table: None,
             width,
             ramps: [Ramp565::default(); N],
@@ -268,6 +272,51 @@ impl<const N: usize> RowWalk<N> {
         (cover, end)
     }
 
+    /// Sphere `index`'s shadow on the table, columns `first..end` of this
+    /// row, traced per pixel: the sphere's own columns (traced too, see
+    /// [`Fast::traced`]) widened to hold them.
+    #[cold]
+    pub(super) fn trace_shadow(&mut self, index: usize, (first, end): (u32, u32)) {
+        let slot = self
+            .spheres
+            .iter_mut()
+            .find(|slot| slot.is_some_and(|s| s.index == index));
+        match slot {
+            Some(Some(sphere)) => {
+                (sphere.first, sphere.end) = (sphere.first.min(first), sphere.end.max(end));
+            }
+            _ => {
+                // Not on this row: a slot of its own (the spheres' slots
+                // are as many as the spheres, and this one has none).
+                if let Some(free) = self.spheres.iter_mut().find(|slot| slot.is_none()) {
+                    *free = Some(SphereRow {
+                        index,
+                        first,
+                        end,
+                        step: Err(Overflow),
+                    });
+                }
+            }
+        }
+    }
+
+    /// `pixels` from `col` on traced per pixel, and every sphere whose
+    /// columns hold them stepped over them.
+    fn trace<C, F>(
+        &mut self,
+        renderer: &Renderer<N>,
+        (col, row): (u32, u32),
+        pixels: &mut [C],
+        colour: &F,
+    ) where
+        F: Fn(Rgb888, u32, u32) -> C,
+    {
+        let count = pixels.len() as u32;
+        trace_cols(&renderer.exact, col..col + count, row, pixels, colour);
+        self.skip_spheres(col, count);
+        self.traced = self.traced.saturating_add(count);
+    }
+
     /// Pixels from `col` on, inside the columns of one or more spheres
     /// (the same ones for all of them): each pixel takes the first sphere,
     /// in power order, whose silhouette holds it. Every sphere whose
@@ -294,10 +343,9 @@ impl<const N: usize> RowWalk<N> {
             if sphere.first <= col && col < sphere.end {
                 let fits = matches!(fast.silhouettes.get(sphere.index), Some(Some(_)));
                 if sphere.step.is_err() || !fits {
-                    // A value outside the fast formats: trace these exactly.
-                    let cols = col..col + pixels.len() as u32;
-                    trace_cols(&renderer.exact, cols, row, pixels, colour);
-                    self.skip_spheres(col, pixels.len() as u32);
+                    // A value outside the fast formats, or a sphere the
+                    // stepped forms do not decide: trace these exactly.
+                    self.trace(renderer, (col, row), pixels, colour);
                     return;
                 }
                 if let Some(active) = active.get_mut(count) {
@@ -314,13 +362,19 @@ impl<const N: usize> RowWalk<N> {
         {
             return;
         }
-        let cols = col..col + pixels.len() as u32;
         // (Should a value not fit, no sphere pixel finds its part of `A`,
         // and these are traced exactly.)
         self.a_cols.cover(a_parts, (col, pixels.len()), self.width);
-        let Some(a_cols) = self.a_cols.get(col, pixels.len()) else {
-            trace_cols(&renderer.exact, cols, row, pixels, colour);
-            self.skip_spheres(col, pixels.len() as u32);
+        // Every active sphere's state has the row's part of `A`.
+        let q_row = active
+            .first()
+            .and_then(|&slot| match self.spheres.get(slot) {
+                Some(Some(SphereRow { step: Ok(step), .. })) => Some(step.q_row()),
+                _ => None,
+            });
+        let a_cols = q_row.and_then(|q_row| self.a_cols.get(col, pixels.len(), q_row));
+        let Some(a_cols) = a_cols else {
+            self.trace(renderer, (col, row), pixels, colour);
             return;
         };
         if count == 1 {
@@ -358,13 +412,16 @@ impl<const N: usize> RowWalk<N> {
                 Some(rgb) => *pixel = colour(rgb, c, row),
                 // Not reached: the columns are inside every active
                 // sphere's silhouette. Were they not, the pixel is traced.
-                None => trace_cols(
-                    &renderer.exact,
-                    c..c + 1,
-                    row,
-                    slice::from_mut(pixel),
-                    colour,
-                ),
+                None => {
+                    trace_cols(
+                        &renderer.exact,
+                        c..c + 1,
+                        row,
+                        slice::from_mut(pixel),
+                        colour,
+                    );
+                    self.traced = self.traced.saturating_add(1);
+                }
             }
         }
     }
@@ -390,7 +447,7 @@ impl<const N: usize> RowWalk<N> {
             return false;
         };
         self.a_cols.cover(a_parts, (col, pixels.len()), self.width);
-        let a_cols = self.a_cols.get(col, pixels.len());
+        let a_cols = self.a_cols.get(col, pixels.len(), step.q_row());
         let index = *index;
         match (self.ramps.get(index), self.ramp_at.get_mut(index), a_cols) {
             (Some(ramp), Some(at), Some(a_cols)) => {
