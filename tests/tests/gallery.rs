@@ -57,3 +57,32 @@ fn names_are_unique_and_round_trip() {
     assert_eq!(Gallery::ALL[0], Gallery::Table);
     assert_eq!(Gallery::from_name("teapot"), None);
 }
+
+/// What the stepped forms decide today, scene by scene at 240×240: a
+/// scene whose spheres only shade one another (shadow tests from the
+/// stepped normal) or see through a wide lens traces no pixel; one with
+/// spheres that meet or cross the table traces those spheres' columns,
+/// not the frame; one with a sphere straddling the eye's plane, all of it.
+#[test]
+fn pixels_are_traced_only_where_the_forms_cannot_decide() {
+    use fixray_tests::report::gallery::render;
+    let (width, height) = (240, 240);
+    let frame = u64::from(width * height);
+    for entry in Gallery::ALL {
+        let host = render(entry, (width, height));
+        let traced = host.traced_per_pixel();
+        match entry {
+            Gallery::Beside => assert_eq!(traced, frame, "{}", entry.name()),
+            Gallery::Snowman | Gallery::Sunk => {
+                assert!(
+                    traced > 0 && traced < frame / 4,
+                    "{}: {traced}",
+                    entry.name()
+                )
+            }
+            // `floating` traces a few rim pixels whose state leaves the
+            // fast formats.
+            _ => assert!(traced < frame / 1000, "{}: {traced}", entry.name()),
+        }
+    }
+}

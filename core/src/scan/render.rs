@@ -33,9 +33,11 @@ use crate::model::vec3::V3;
 use crate::scan::column_a::{a_form, directions, AForms};
 use crate::scan::conic::{Conic, Lin, Spans};
 use crate::scan::row_axis::CellForm;
+use crate::scan::shadow_test::{Caster, Receiver, MAX_CASTERS};
 use crate::scan::sphere_row::{PolyRows, SphereForms};
 use crate::scan::table_row::{LevelRows, LinesForm, TableForms};
 use crate::trace::exact::ExactRenderer;
+use crate::trace::exact::PreparedSphere;
 use core::ops::Range;
 use embedded_graphics_core::pixelcolor::{BinaryColor, Rgb565, Rgb888};
 use embedded_graphics_core::prelude::*;
@@ -78,6 +80,8 @@ struct Fast<const N: usize> {
     table: Option<TableForms>,
     /// `A = D·D` as a column's part plus a row's ([`column_a`](crate::scan::column_a)).
     a_parts: AForms,
+    /// How many spheres have shadow tests (`Silhouette::receiver`).
+    receivers: usize,
     /// Each sphere whose shadow on the table is traced per pixel: one
     /// that reaches below the table's plane, where the light's line
     /// through a table point may meet it on the far side of the table.
@@ -92,6 +96,9 @@ struct Silhouette {
     /// What [`SphereStep`](crate::scan::sphere_row::SphereStep) needs.
     forms: SphereForms,
     colour: QuickShade,
+    /// Its shadow tests, if another sphere can shadow it
+    /// ([`shadow_test`](crate::scan::shadow_test)).
+    receiver: Option<Receiver>,
 }
 
 impl<const N: usize> Renderer<N> {
@@ -274,11 +281,33 @@ impl<const N: usize> Fast<N> {
         let a = a_form(&d)?;
         // `A = D·D` may leave the pixel loop's [1, 2) on a wide frame:
         // each run of sphere pixels is checked where its `A` is taken
-        // ([`AColumns::get_below_two`](crate::scan::column_a::AColumns)).
+        // (`AColumns::get`).
         let w = exact.size.width as i32;
         let light = exact.light;
         let margin = I32F32::from_bits(1 << 24);
         let table = exact.table.as_ref();
+
+        // A sphere's forms for `n·X` along a unit vector `X` (the pixel
+        // loop's `n·L`, or a shadow test's axis): `g = G/r` with
+        // `G = A·(oc·X) − B·(D·X)`, and `D·X` with its constant part taken
+        // at column 0 (`u = 1 − W`).
+        let along = |sphere: &PreparedSphere<I32F32>, b: &Lin, sigma_over_r, x: V3<I32F32>| {
+            let d_x = dot_lin(x)?;
+            let mut g = a.scale(bits(sphere.oc.dot(x)))?;
+            g.sub_assign(&Conic::product(b, &d_x)?)?;
+            g.scale_assign(bits(sphere.inv_radius))?;
+            PolyRows::fits(&g).then_some(())?;
+            Some(SphereForms {
+                g,
+                d_l: Lin {
+                    c: d_x.c.checked_add(checked_mul_i64_i32(d_x.u, 1 - w)?)?,
+                    ..d_x
+                },
+                sigma_over_r,
+                second: PolyRows::second_q30(&g),
+                traced: false,
+            })
+        };
 
         let mut silhouettes = [None; N];
         // Each sphere (by index) whose pixels the stepped forms cannot
@@ -314,41 +343,26 @@ impl<const N: usize> Fast<N> {
                 return None; // straddles the plane of the eye
             }
             let b = dot_lin(sphere.oc)?;
-            let d_l = dot_lin(light)?;
             let mut disc = Conic::square(&b)?;
             disc.sub_assign(&a.scale(bits(sphere.c))?)?;
             let spans = disc.spans()?;
             let (sigma, _) = isqrt_u128_top_fast(spans.scale as u128);
-            // g = G/r, G = A·(oc·L) − B·(D·L).
-            let mut g = a.scale(bits(sphere.oc.dot(light)))?;
-            g.sub_assign(&Conic::product(&b, &d_l)?)?;
-            g.scale_assign(bits(sphere.inv_radius))?;
-            if !PolyRows::fits(&g) {
-                return None;
-            }
             let sigma = i64::try_from(sigma).ok()?;
             let sigma_over_r =
                 i64::try_from(mul_i64_wide(sigma, bits(sphere.inv_radius)) >> 32).ok()?;
             *slot = Some(Silhouette {
                 spans,
-                forms: SphereForms {
-                    g,
-                    // D·L's constant part taken at column 0 (u = 1 − W).
-                    d_l: Lin {
-                        c: d_l.c.checked_add(checked_mul_i64_i32(d_l.u, 1 - w)?)?,
-                        ..d_l
-                    },
-                    sigma_over_r,
-                    second: PolyRows::second_q30(&g),
-                    traced: false,
-                },
+                forms: along(sphere, &b, sigma_over_r, light)?,
                 colour: QuickShade::new(albedo, ambient),
+                receiver: None,
             });
         }
 
-        // Spheres that meet (touching allowed) or that one can shadow
-        // are traced per pixel.
+        // Spheres that meet (touching allowed) are traced per pixel; the
+        // spheres that can shadow each sphere are its casters.
         let spheres = &exact.spheres;
+        let mut casters = [[0usize; MAX_CASTERS]; N];
+        let mut caster_count = [0usize; N];
         for (i, one) in spheres.iter().enumerate() {
             for (j, other) in spheres.iter().enumerate().skip(i + 1) {
                 let gap = one.centre.sub(other.centre);
@@ -365,20 +379,98 @@ impl<const N: usize> Fast<N> {
                 // `one` is shaded by `other` only if `other` is toward the
                 // light from it (`L` is a unit vector), and the other way.
                 let shaded = [
-                    (i, meet || (cylinder && along < reach)),
-                    (j, meet || (cylinder && along > -reach)),
+                    (i, j, cylinder && along < reach),
+                    (j, i, cylinder && along > -reach),
                 ];
-                for (k, shaded) in shaded {
-                    if let (true, Some(slot)) = (shaded, traced.get_mut(k)) {
-                        *slot = true;
+                for (receiver, caster, shaded) in shaded {
+                    if meet {
+                        if let Some(slot) = traced.get_mut(receiver) {
+                            *slot = true;
+                        }
+                    } else if shaded {
+                        let (Some(list), Some(count)) =
+                            (casters.get_mut(receiver), caster_count.get_mut(receiver))
+                        else {
+                            continue;
+                        };
+                        match list.get_mut(*count) {
+                            Some(slot) => *slot = caster,
+                            // More than the pixel loop tests: traced.
+                            None => {
+                                if let Some(slot) = traced.get_mut(receiver) {
+                                    *slot = true;
+                                }
+                            }
+                        }
+                        *count += 1;
                     }
                 }
             }
         }
 
-        for (silhouette, &traced) in silhouettes.iter_mut().zip(&traced) {
-            if let Some(silhouette) = silhouette {
-                silhouette.forms.traced = traced;
+        // The shadow tests' axes across the light (any two unit vectors
+        // square to it and to each other).
+        let axis = match light.y.abs() < I32F32::from_bits(3 << 30) {
+            true => V3::new(I32F32::ZERO, I32F32::ONE, I32F32::ZERO),
+            false => V3::new(I32F32::ONE, I32F32::ZERO, I32F32::ZERO),
+        };
+        // (Made only for a frame with shadow tests.)
+        let (e1, e2) = match caster_count.iter().any(|&count| count > 0) {
+            true => {
+                let e1 = light.cross(axis).normalized()?;
+                (e1, light.cross(e1))
+            }
+            false => (axis, axis),
+        };
+        for (index, silhouette) in silhouettes.iter_mut().enumerate() {
+            let Some(silhouette) = silhouette else {
+                continue;
+            };
+            let is_traced = traced.get(index).copied().unwrap_or(true);
+            let count = caster_count.get(index).copied().unwrap_or(0);
+            silhouette.forms.traced = is_traced;
+            if is_traced || count == 0 {
+                continue;
+            }
+            let receiver = spheres.get(index).and_then(|sphere| {
+                let b = dot_lin(sphere.oc)?;
+                let sigma_over_r = silhouette.forms.sigma_over_r;
+                let axes = [
+                    along(sphere, &b, sigma_over_r, e1)?,
+                    along(sphere, &b, sigma_over_r, e2)?,
+                ];
+                let mut receiver = Receiver {
+                    axes,
+                    casters: [Caster::default(); MAX_CASTERS],
+                    count: 0,
+                    slot: 0,
+                };
+                let list = casters.get(index)?.get(..count)?;
+                for &caster in list {
+                    let other = spheres.get(caster)?;
+                    let over_r = |x: I32F32| x.checked_mul(sphere.inv_radius).map(bits);
+                    let gap = other.centre.sub(sphere.centre);
+                    let made = Caster::new(
+                        (
+                            over_r(gap.dot(e1))?,
+                            over_r(gap.dot(e2))?,
+                            over_r(gap.dot(light))?,
+                        ),
+                        over_r(other.radius)?,
+                    );
+                    // (`None`: it cannot reach, after all.)
+                    if let (Some(made), Some(slot)) =
+                        (made, receiver.casters.get_mut(receiver.count))
+                    {
+                        *slot = made;
+                        receiver.count += 1;
+                    }
+                }
+                Some(receiver)
+            });
+            match receiver {
+                Some(receiver) => silhouette.receiver = Some(receiver),
+                None => silhouette.forms.traced = true,
             }
         }
 
@@ -457,13 +549,27 @@ impl<const N: usize> Fast<N> {
             *slot = index;
         }
         order.sort_unstable_by_key(|&index| exact.spheres[index].c);
+        for (slot, &index) in order.iter().enumerate() {
+            if let Some(Some(Silhouette {
+                receiver: Some(receiver),
+                ..
+            })) = silhouettes.get_mut(index)
+            {
+                receiver.slot = slot;
+            }
+        }
         Some(Self {
             order,
-            silhouettes,
             shadows,
             table,
             a_parts: AForms::new(&a, (exact.size.width, exact.size.height))?,
             traced_shadows,
+            receivers: silhouettes
+                .iter()
+                .flatten()
+                .filter(|silhouette| silhouette.receiver.is_some())
+                .count(),
+            silhouettes,
         })
     }
 }

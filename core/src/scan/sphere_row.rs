@@ -501,6 +501,24 @@ impl SphereStep {
         step.map(|step| (step, lo..hi)).map(Some).ok_or(Overflow)
     }
 
+    /// The state of `n·X` for another unit vector's forms (`forms`, walked
+    /// by `rows`) at this state's pixel, the row's first inside (column
+    /// `col`, pixel coordinate `u`, on row `v`; `pixels` of them inside):
+    /// the same `ξ`, so the same pixels inside and the same root. Steps
+    /// `rows` to the next row; `None` outside the fast formats.
+    pub fn beside(
+        &self,
+        forms: &SphereForms,
+        rows: &mut SphereRows,
+        span: &RowSpan,
+        (v, u, col, pixels): (i32, i32, u32, u32),
+    ) -> Option<Self> {
+        let g = rows.g.next(u);
+        let d_x = forms.d_l.row_after(v, &mut rows.d_l)?;
+        let xi = (self.xi, self.d_xi);
+        Self::try_new(forms, (g, d_x), xi, span, (col, pixels), self.q_row)
+    }
+
     /// `s = ξ·33/32` at pixel coordinate `u` (biased) and its step, alone.
     fn xi_at(span: &RowSpan, u: i32) -> Option<Self> {
         if span.rho < 1 << 31 {
@@ -527,6 +545,7 @@ impl SphereStep {
     /// The rest of the state at column `col` (the first pixel inside), for
     /// `pixels` steps, from `g` there, `D·L` at column 0 on the row, `ξ`
     /// (biased) with its step, and `A`'s part for the row.
+    #[inline(always)]
     fn try_new(
         forms: &SphereForms,
         ((g, d_g), d_l): ((i64, i64), i64),

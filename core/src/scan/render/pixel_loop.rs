@@ -2,7 +2,8 @@
 //! `Rgb565` bits through its ramp or to any colour through `Rgb888`.
 
 use crate::display::color::QuickShade;
-use crate::scan::ramp::{is_rgb565, Ramp565};
+use crate::scan::ramp::{is_rgb565, key, Ramp565};
+use crate::scan::shadow_test::Receiver;
 use crate::scan::sphere_row::SphereStep;
 use core::any::Any;
 use embedded_graphics_core::pixelcolor::raw::RawU16;
@@ -147,4 +148,62 @@ pub(super) fn shade_run<C, F>(
         *pixel = colour(shade.rgb(state.next_inside(a_col.into())), c, row);
     }
     *step = state;
+}
+
+/// The pixel loop of a sphere others can shadow, to `Rgb565` bits through
+/// its ramp (`*at` its step at the last pixel): each pixel's `n·L`, and
+/// its two axes' values, decide its shadow tests
+/// ([`Receiver::shadowed`]); a shadowed pixel takes the colour of
+/// `n·L = 0`, the ambient term alone, as the exact path shades it.
+#[inline(never)]
+pub(super) fn shade_tested_rgb565<C: 'static>(
+    step: &mut SphereStep,
+    (axes, receiver): (&mut [SphereStep; 2], &Receiver),
+    (ramp, at): (&Ramp565, &mut usize),
+    (pixels, a_cols): (&mut [C], &[u16]),
+) {
+    let [one, two] = axes;
+    for (pixel, &a_col) in pixels.iter_mut().zip(a_cols) {
+        let a_col = i32::from(a_col);
+        let (num, a) = step.next_ratio(a_col);
+        let (n1, _) = one.next_ratio(a_col);
+        let (n2, _) = two.next_ratio(a_col);
+        let num = if receiver.shadowed(num, (n1, n2), a) {
+            0
+        } else {
+            num
+        };
+        let bits = ramp.bits((num, a), at);
+        if let Some(pixel) = (pixel as &mut dyn Any).downcast_mut::<Rgb565>() {
+            *pixel = Rgb565::from(RawU16::new(bits));
+        }
+    }
+}
+
+/// [`shade_tested_rgb565`] for any colour, through `colour` (from column
+/// `col` of row `row`), as [`shade_run`] shades.
+#[inline(never)]
+pub(super) fn shade_tested<C, F>(
+    step: &mut SphereStep,
+    (axes, receiver): (&mut [SphereStep; 2], &Receiver),
+    shade: &QuickShade,
+    (pixels, a_cols): (&mut [C], &[u16]),
+    (col, row): (u32, u32),
+    colour: &F,
+) where
+    F: Fn(Rgb888, u32, u32) -> C,
+{
+    let [one, two] = axes;
+    for ((pixel, c), &a_col) in pixels.iter_mut().zip(col..).zip(a_cols) {
+        let a_col = i32::from(a_col);
+        let (num, a) = step.next_ratio(a_col);
+        let (n1, _) = one.next_ratio(a_col);
+        let (n2, _) = two.next_ratio(a_col);
+        let num = if receiver.shadowed(num, (n1, n2), a) {
+            0
+        } else {
+            num
+        };
+        *pixel = colour(shade.rgb((key(num, a) << 15) as i32), c, row);
+    }
 }

@@ -2,9 +2,10 @@
 //! sphere's span solved and its pixel state made, the table's row walk.
 
 use super::row_walk::{RowWalk, SphereRow};
-use super::Fast;
+use super::{Fast, Silhouette};
 use crate::scan::column_a::row_part;
 use crate::scan::conic::{Overflow, RowSpan, SpanRows};
+use crate::scan::shadow_test::Receiver;
 use crate::scan::sky::SkyRows;
 use crate::scan::sphere_row::{PaddedRun, PolyRows, SphereForms, SphereRows, SphereStep};
 use crate::scan::table_row::TableRow;
@@ -23,14 +24,21 @@ impl<const N: usize> Fast<N> {
             sky: SkyRows::new(exact.zenith, exact.horizon, exact.size.height, row),
             silhouettes: [Ok(SpanRows::default()); N],
             polys: [SphereRows::default(); N],
+            axis_polys: [[SphereRows::default(); 2]; N],
             a_rows: self.a_parts.rows(v0),
             shadows: [Ok(SpanRows::default()); N],
         };
         let spheres = steppers.silhouettes.iter_mut().zip(&mut steppers.polys);
-        for ((slot, polys), silhouette) in spheres.zip(&self.silhouettes) {
+        let spheres = spheres.zip(&mut steppers.axis_polys);
+        for (((slot, polys), axis_polys), silhouette) in spheres.zip(&self.silhouettes) {
             if let Some(silhouette) = silhouette {
                 *slot = silhouette.spans.rows(v0, exact.size.height);
                 *polys = SphereRows::new(&silhouette.forms, (u0, v0));
+                if let Some(receiver) = &silhouette.receiver {
+                    for (rows, forms) in axis_polys.iter_mut().zip(&receiver.axes) {
+                        *rows = SphereRows::new(forms, (u0, v0));
+                    }
+                }
             }
         }
         for (slot, shadow) in steppers.shadows.iter_mut().zip(&self.shadows) {
@@ -57,47 +65,11 @@ impl<const N: usize> Fast<N> {
         // Every conic steps to the next row, whatever happens to this one
         // (each sphere index is in `order` once): a failed one sends the
         // row to the exact path only after all have stepped.
-        let mut failed = false;
-        // A's part for the row, taken when a sphere first needs it.
-        let mut q_row = None;
-        for (slot, &index) in walk.spheres.iter_mut().zip(&self.order) {
-            *slot = None;
-            let (Some(Some(silhouette)), Some(Ok(stepper)), Some(polys)) = (
-                self.silhouettes.get(index),
-                steppers.silhouettes.get_mut(index),
-                steppers.polys.get_mut(index),
-            ) else {
-                // A sphere not in view, or whose rows could not be set up
-                // (then every row is traced per pixel).
-                failed |= matches!(self.silhouettes.get(index), Some(Some(_)));
-                continue;
-            };
-            // A span that could not be stepped: this row is traced per
-            // pixel, but the forms still step (rows below need them).
-            match stepper.next() {
-                Ok(Some(span)) => {
-                    let q = *q_row.get_or_insert_with(|| row_part(&mut steppers.a_rows));
-                    let Some(q) = q else {
-                        failed = true;
-                        polys.skip();
-                        continue;
-                    };
-                    sphere_row(
-                        slot,
-                        index,
-                        &silhouette.forms,
-                        polys,
-                        &span,
-                        (v, size.width, q),
-                    );
-                }
-                Ok(None) => polys.skip(),
-                Err(_) => {
-                    failed = true;
-                    polys.skip();
-                }
-            }
-        }
+        // (A frame without shadow tests takes a loop without them.)
+        let (mut failed, q_row) = match self.receivers {
+            0 => self.sphere_rows::<false>(v, size.width, steppers, walk),
+            _ => self.sphere_rows::<true>(v, size.width, steppers, walk),
+        };
         if q_row.is_none() {
             steppers.a_rows.skip();
         }
@@ -139,6 +111,75 @@ impl<const N: usize> Fast<N> {
             walk.sky = steppers.sky.last_skipped();
         }
         Some(())
+    }
+    /// [`row`](Self::row)'s spheres: each one's state on row `v` into its
+    /// slot of `walk`, every walk stepped to the next row; whether the row
+    /// must be traced per pixel, and `A`'s part for the row if a sphere
+    /// took it. `TESTS`: whether any sphere has shadow tests.
+    #[inline(always)]
+    fn sphere_rows<const TESTS: bool>(
+        &self,
+        v: i32,
+        width: u32,
+        steppers: &mut Steppers<N>,
+        walk: &mut RowWalk<N>,
+    ) -> (bool, Option<Option<i32>>) {
+        let mut failed = false;
+        // A's part for the row, taken when a sphere first needs it.
+        let mut q_row = None;
+        for (slot, &index) in walk.spheres.iter_mut().zip(&self.order) {
+            *slot = None;
+            let (Some(Some(silhouette)), Some(Ok(stepper)), Some(polys)) = (
+                self.silhouettes.get(index),
+                steppers.silhouettes.get_mut(index),
+                steppers.polys.get_mut(index),
+            ) else {
+                // A sphere not in view, or whose rows could not be set up
+                // (then every row is traced per pixel).
+                failed |= matches!(self.silhouettes.get(index), Some(Some(_)));
+                continue;
+            };
+            if let (true, Some(receiver)) = (TESTS, &silhouette.receiver) {
+                // A sphere others can shadow: its axes too, out of line.
+                let (Some(axes), Some(axis_polys)) = (
+                    walk.axes.get_mut(receiver.slot),
+                    steppers.axis_polys.get_mut(index),
+                ) else {
+                    continue;
+                };
+                let a_rows = &mut steppers.a_rows;
+                let walks = (stepper, polys, axis_polys);
+                failed |= receiver_row(
+                    (slot, axes),
+                    index,
+                    silhouette,
+                    receiver,
+                    walks,
+                    (a_rows, &mut q_row),
+                    (v, width),
+                );
+                continue;
+            }
+            // A span that could not be stepped: this row is traced per
+            // pixel, but the forms still step (rows below need them).
+            match stepper.next() {
+                Ok(Some(span)) => {
+                    let q = *q_row.get_or_insert_with(|| row_part(&mut steppers.a_rows));
+                    let Some(q) = q else {
+                        failed = true;
+                        polys.skip();
+                        continue;
+                    };
+                    sphere_row(slot, index, &silhouette.forms, polys, &span, (v, width, q));
+                }
+                Ok(None) => polys.skip(),
+                Err(_) => {
+                    failed = true;
+                    polys.skip();
+                }
+            }
+        }
+        (failed, q_row)
     }
 }
 
@@ -205,6 +246,92 @@ pub(super) fn sphere_row_state(
     })
 }
 
+/// [`Fast::row`]'s set-up of one sphere that others can shadow: its span,
+/// its state into `slot` and its axes' into `axes` ([`axes_row`]), every
+/// walk stepped to the next row; `true` if the row must be traced per
+/// pixel. `q_row` is `A`'s part for the row, taken from `a_rows` if no
+/// sphere has yet.
+#[inline(never)]
+#[allow(clippy::too_many_arguments)]
+fn receiver_row(
+    (slot, axes): (&mut Option<SphereRow>, &mut Option<[SphereStep; 3]>),
+    index: usize,
+    silhouette: &Silhouette,
+    receiver: &Receiver,
+    (stepper, polys, axis_polys): (&mut SpanRows, &mut SphereRows, &mut [SphereRows; 2]),
+    (a_rows, q_row): (&mut PolyRows, &mut Option<Option<i32>>),
+    (v, width): (i32, u32),
+) -> bool {
+    *axes = None;
+    let skip = |polys: &mut SphereRows, axis_polys: &mut [SphereRows; 2]| {
+        polys.skip();
+        axis_polys.iter_mut().for_each(SphereRows::skip);
+    };
+    match stepper.next() {
+        Ok(Some(span)) => {
+            let Some(q) = *q_row.get_or_insert_with(|| row_part(a_rows)) else {
+                skip(polys, axis_polys);
+                return true;
+            };
+            sphere_row(slot, index, &silhouette.forms, polys, &span, (v, width, q));
+            axes_row((slot, axes), receiver, axis_polys, &span, (v, width));
+            false
+        }
+        Ok(None) => {
+            skip(polys, axis_polys);
+            false
+        }
+        Err(_) => {
+            skip(polys, axis_polys);
+            true
+        }
+    }
+}
+
+/// A receiver's axis states on the row ([`shadow_test`](crate::scan::shadow_test)),
+/// beside its own ([`SphereStep::beside`]), all three into `axes` (the
+/// slot's state left an `Err`); steps `polys` to the next row. Where
+/// either cannot be made in the fast formats, the sphere's padded columns
+/// are traced per pixel instead. Out of line, as [`sphere_row`] is.
+#[inline(never)]
+pub(super) fn axes_row(
+    (slot, axes): (&mut Option<SphereRow>, &mut Option<[SphereStep; 3]>),
+    receiver: &Receiver,
+    polys: &mut [SphereRows; 2],
+    span: &RowSpan,
+    (v, width): (i32, u32),
+) {
+    *axes = None;
+    let Some(SphereRow {
+        first,
+        end,
+        step: Ok(step),
+        ..
+    }) = *slot
+    else {
+        polys.iter_mut().for_each(SphereRows::skip);
+        return;
+    };
+    let at = (v, 2 * first as i32 + 1 - width as i32, first, end - first);
+    let [one, two] = polys;
+    let [x1, x2] = &receiver.axes;
+    // (Both made, so that both walks step.)
+    let made = (
+        step.beside(x1, one, span, at),
+        step.beside(x2, two, span, at),
+    );
+    let Some(sphere) = slot else {
+        return;
+    };
+    // The sphere's own state moves beside its axes': its slot's is an
+    // `Err`, which the row walk's common paths pass by.
+    sphere.step = Err(Overflow);
+    match made {
+        (Some(one), Some(two)) => *axes = Some([step, one, two]),
+        _ => (sphere.first, sphere.end) = span.cols(width, 1),
+    }
+}
+
 /// Every conic's row-to-row state during one `draw_rows` call.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Steppers<const N: usize> {
@@ -212,6 +339,8 @@ pub(super) struct Steppers<const N: usize> {
     pub(super) silhouettes: [Result<SpanRows, Overflow>; N],
     /// Each silhouette's `g` and `D·L` along the rows.
     pub(super) polys: [SphereRows; N],
+    /// A receiver's `g` and `D·X` for its two shadow-test axes.
+    pub(super) axis_polys: [[SphereRows; 2]; N],
     /// `A`'s part for each row ([`column_a`](crate::scan::column_a)).
     pub(super) a_rows: PolyRows,
     pub(super) shadows: [Result<SpanRows, Overflow>; N],

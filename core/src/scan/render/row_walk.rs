@@ -1,7 +1,10 @@
 //! One row walked left to right: runs of sky and table filled, sphere
 //! pixels handed to the pixel loops.
 
-use super::pixel_loop::{shade_first_rgb565, shade_run, shade_run_rgb565, shades_rgb565};
+use super::pixel_loop::{
+    shade_first_rgb565, shade_run, shade_run_rgb565, shade_tested, shade_tested_rgb565,
+    shades_rgb565,
+};
 use super::{Fast, Renderer};
 use crate::display::scanline::{coverage, fill_run};
 use crate::scan::column_a::{AColumns, AForms};
@@ -97,6 +100,11 @@ pub(super) struct RowWalk<const N: usize> {
     pub(super) ramp_first: [usize; N],
     /// `A`'s part for each column of the chunk being filled.
     pub(super) a_cols: AColumns,
+    /// For each slot of `spheres` whose sphere others can shadow, its own
+    /// state on the row and those of its two shadow-test axes
+    /// ([`shadow_test`](crate::scan::shadow_test)), stepped together (its
+    /// slot's `step` is then an `Err`, and its columns those inside).
+    pub(super) axes: [Option<[SphereStep; 3]>; N],
 }
 
 impl<const N: usize> RowWalk<N> {
@@ -105,6 +113,7 @@ impl<const N: usize> RowWalk<N> {
         Self {
             sky: Rgb888::BLACK,
             spheres: [None; N],
+            axes: [None; N],
             shadows: [(0, 0); N],
             shadow_count: 0,
             traced: 0,
@@ -338,11 +347,15 @@ impl<const N: usize> RowWalk<N> {
         // The spheres whose columns these are, in power order.
         let mut active = [0; N];
         let mut count = 0;
+        let mut any_tested = false;
         for (slot, sphere) in self.spheres.iter().enumerate() {
             let Some(sphere) = sphere else { continue };
             if sphere.first <= col && col < sphere.end {
                 let fits = matches!(fast.silhouettes.get(sphere.index), Some(Some(_)));
-                if sphere.step.is_err() || !fits {
+                let tested =
+                    sphere.step.is_err() && self.axes.get(slot).is_some_and(Option::is_some);
+                any_tested |= tested;
+                if (sphere.step.is_err() && !tested) || !fits {
                     // A value outside the fast formats, or a sphere the
                     // stepped forms do not decide: trace these exactly.
                     self.trace(renderer, (col, row), pixels, colour);
@@ -353,6 +366,24 @@ impl<const N: usize> RowWalk<N> {
                     count += 1;
                 }
             }
+        }
+        if any_tested {
+            // One shadow-tested sphere is shaded with its tests; with
+            // others on the same pixels, the run is traced.
+            if let (1, Some(&slot)) = (count, active.first()) {
+                if self.shade_tested(
+                    fast,
+                    slot,
+                    (col, row),
+                    pixels,
+                    colour_ignores_position,
+                    colour,
+                ) {
+                    return;
+                }
+            }
+            self.trace(renderer, (col, row), pixels, colour);
+            return;
         }
         // The common case: one sphere, its state in locals.
         let a_parts = &fast.a_parts;
@@ -475,12 +506,73 @@ impl<const N: usize> RowWalk<N> {
         }
     }
 
+    /// Shades `pixels` from column `col` of the shadow-tested sphere in
+    /// slot `slot` (its own step and its axes'), through its ramp for an
+    /// `Rgb565` draw, else through `colour`; `false`, with nothing
+    /// written, if its state or `A` is outside the fast formats.
+    #[cold]
+    #[inline(never)]
+    fn shade_tested<C, F>(
+        &mut self,
+        fast: &Fast<N>,
+        slot: usize,
+        (col, row): (u32, u32),
+        pixels: &mut [C],
+        colour_ignores_position: bool,
+        colour: &F,
+    ) -> bool
+    where
+        C: 'static,
+        F: Fn(Rgb888, u32, u32) -> C,
+    {
+        let (Some(Some(sphere)), Some(Some([step, axes @ ..]))) =
+            (self.spheres.get_mut(slot), self.axes.get_mut(slot))
+        else {
+            return false;
+        };
+        let Some(Some(silhouette)) = fast.silhouettes.get(sphere.index) else {
+            return false;
+        };
+        let Some(receiver) = &silhouette.receiver else {
+            return false;
+        };
+        self.a_cols
+            .cover(&fast.a_parts, (col, pixels.len()), self.width);
+        let Some(a_cols) = self.a_cols.get(col, pixels.len(), step.q_row()) else {
+            return false;
+        };
+        let tests = (axes, receiver);
+        let index = sphere.index;
+        match (
+            shades_rgb565::<C>(colour_ignores_position),
+            self.ramps.get(index),
+            self.ramp_at.get_mut(index),
+        ) {
+            (true, Some(ramp), Some(at)) => {
+                shade_tested_rgb565(step, tests, (ramp, at), (pixels, a_cols));
+            }
+            _ => shade_tested(
+                step,
+                tests,
+                &silhouette.colour,
+                (pixels, a_cols),
+                (col, row),
+                colour,
+            ),
+        }
+        true
+    }
+
     /// Steps the spheres whose columns hold `col` over `count` pixels that
     /// were traced exactly.
     pub(super) fn skip_spheres(&mut self, col: u32, count: u32) {
-        for sphere in self.spheres.iter_mut().flatten() {
+        for (sphere, axes) in self.spheres.iter_mut().zip(&mut self.axes) {
+            let Some(sphere) = sphere else { continue };
             if sphere.first <= col && col < sphere.end {
                 if let Ok(step) = &mut sphere.step {
+                    step.skip(count);
+                }
+                for step in axes.iter_mut().flatten() {
                     step.skip(count);
                 }
             }

@@ -1,0 +1,194 @@
+//! A sphere's shadow on another, decided per pixel from the stepped
+//! normal: no ray is traced.
+//!
+//! The receiver's normal `n` at a pixel is stepped in the basis
+//! `(e₁, e₂, L)`, `e₁` and `e₂` unit vectors across the light: `n·L` is the
+//! pixel loop's own value, and `n·e₁`, `n·e₂` come from two more steppers
+//! of the same kind ([`SphereStep`](crate::scan::sphere_row::SphereStep),
+//! whose `n·X = (g_X − √(1 − ξ²)·k_X)/A` holds for any unit `X`). Each is a
+//! numerator over the pixel's `A`.
+//!
+//! The hit point `P = c_j + r_j·n` of receiver `j` is in caster `i`'s
+//! shadow iff the ray `P + s·L` meets sphere `i` at some `s > 0`: with
+//! `w = c_i − P`, iff `w·L > 0` and `|w|² − (w·L)² < r_i²` (the reference's
+//! `light_blocked`, for a `P` outside sphere `i`: receivers that meet a
+//! caster are traced instead). Over `r_j`, with `δ = (c_i − c_j)/r_j` and
+//! `ρ = r_i/r_j`, in the basis: `δ_L − n·L > 0` and
+//! `(δ₁ − n·e₁)² + (δ₂ − n·e₂)² < ρ²`, times `A` (so that no numerator is
+//! divided):
+//!
+//! `δ_L·A − N_L > 0` and `(δ₁·A − N₁)² + (δ₂·A − N₂)² < (ρ·A)²`
+//!
+//! (`N_X = A·(n·X)`), only where `n·L > 0` (elsewhere the pixel is unlit
+//! anyway, as the reference's `facing > 0` test has it).
+//!
+//! # Error
+//! Each term is cut to `Q(15 − s)` ([`Caster::shift`], `s` chosen per pair
+//! so that the squares' sum stays under 2³¹: `2^(s − 1.5) ≥ ρ + 4`, so
+//! `s ≥ 4`): each of `δ·A` and `N` within one unit of it, `2^(s − 15)`,
+//! besides the stepped `n`'s own error (about `2.6·10⁻⁴` a component away
+//! from the rim: [`sphere_row`](crate::scan::sphere_row)). So the test
+//! decides as the exact geometry does wherever `P` is farther than about
+//! `(2.6·10⁻⁴ + 2^(s − 14))·(ρ + 3)·r_j` from the shadow's edge in the
+//! cylinder's cross-section (for `table`-sized pairs, `ρ ≈ 1`, `s = 4`:
+//! under `3.7·10⁻³·r_j`, a small fraction of a pixel for any sphere under
+//! a hundred pixels across); nearer, the pixel is on a shadow boundary,
+//! which the accuracy bar's edge rule covers. [`tests`] checks the integer
+//! test against the real one over random normals.
+
+use crate::scan::sphere_row::SphereForms;
+
+/// The most casters a receiver is tested against per pixel; a sphere that
+/// more can shadow is traced per pixel instead.
+pub(crate) const MAX_CASTERS: usize = 4;
+
+/// One caster of a shadow on one receiver, over the receiver's radius,
+/// each in `Q(15 − s)` with `s = shift − 15`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) struct Caster {
+    /// `δ₁`, `δ₂`: the caster's centre across the light, at most
+    /// `ρ + 1.5` in size (else it cannot shadow the receiver).
+    pub d1: i32,
+    pub d2: i32,
+    /// `δ_L`, clamped to `[−2, 2]` (only its sign against `n·L`, at most
+    /// 1 in size, matters).
+    pub d_l: i32,
+    /// `ρ = r_i/r_j`.
+    pub rho: i32,
+    /// `15 + s`: a Q30 numerator shifted right by this is in `Q(15 − s)`.
+    pub shift: u32,
+}
+
+impl Caster {
+    /// From the caster's centre relative to the receiver's, over its
+    /// radius (`δ₁`, `δ₂`, `δ_L` in Q32), and `ρ` in Q32; `None` where it
+    /// cannot shadow the receiver (`|δ₁|` or `|δ₂|` over `ρ + 1.5`) or `ρ`
+    /// is over 2¹².
+    pub fn new((d1, d2, d_l): (i64, i64, i64), rho: i64) -> Option<Self> {
+        let one = 1i64 << 32;
+        if !(0..one << 12).contains(&rho) {
+            return None;
+        }
+        let reach = rho + one + one / 2;
+        if d1.abs() > reach || d2.abs() > reach {
+            return None;
+        }
+        // The least s with 2^(s − 1.5) ≥ ρ + 4: 2^(2s − 3) ≥ (ρ + 4)².
+        let limit = (rho + 4 * one) as u128;
+        let limit_sq = limit * limit; // Q64
+        let mut s = 4u32;
+        while (1u128 << (2 * s - 3 + 64)) < limit_sq {
+            s += 1;
+        }
+        let to_q = |x: i64| i32::try_from(x >> (17 + s)).ok();
+        let d_l = d_l.clamp(-2 * one, 2 * one);
+        Some(Self {
+            d1: to_q(d1)?,
+            d2: to_q(d2)?,
+            d_l: to_q(d_l)?,
+            rho: to_q(rho)?,
+            shift: 15 + s,
+        })
+    }
+
+    /// Whether the pixel whose numerators are `n_l`, `n1`, `n2` (Q30) over
+    /// `a15` (`A` in Q15, in [1, 2)) is in this caster's shadow.
+    #[inline(always)]
+    pub fn shades(&self, n_l: i32, (n1, n2): (i32, i32), a15: i32) -> bool {
+        // |δ·A| < 2^(s − 1)·2^(16 − s) = 2¹⁵ and |N| ≤ 2^(16 − s), so each
+        // difference is under (ρ + 4)·2^(16 − s) ≤ 2^14.5 in size: the
+        // squares' sum is under 2³¹ (wrapping only so that no overflow
+        // test is compiled in).
+        let times_a = |x: i32| x.wrapping_mul(a15) >> 15;
+        let ahead = times_a(self.d_l) > n_l >> self.shift;
+        let x1 = times_a(self.d1).wrapping_sub(n1 >> self.shift);
+        let x2 = times_a(self.d2).wrapping_sub(n2 >> self.shift);
+        let r = times_a(self.rho);
+        let inside = x1.wrapping_mul(x1).wrapping_add(x2.wrapping_mul(x2)) < r.wrapping_mul(r);
+        ahead && inside
+    }
+}
+
+/// A receiver's forms: `n·e₁` and `n·e₂` as the pixel loop steps `n·L`,
+/// and the spheres that can shadow it.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Receiver {
+    pub axes: [SphereForms; 2],
+    pub casters: [Caster; MAX_CASTERS],
+    pub count: usize,
+    /// The sphere's slot in the renderer's power order (where the row
+    /// walk keeps its state).
+    pub slot: usize,
+}
+
+impl Receiver {
+    /// Whether a pixel with these numerators (Q30: `n·L`, `n·e₁`, `n·e₂`
+    /// times `A`) over `a15` is in a shadow of another sphere.
+    #[inline(always)]
+    pub fn shadowed(&self, n_l: i32, n: (i32, i32), a15: i32) -> bool {
+        if n_l <= 0 {
+            return false; // unlit anyway
+        }
+        let casters = self.casters.get(..self.count).unwrap_or(&[]);
+        casters.iter().any(|caster| caster.shades(n_l, n, a15))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Caster;
+    use crate::xorshift::xorshift64;
+
+    /// Against the real test on random geometry: wherever the hit point
+    /// is farther from the shadow's edge than the cuts' bound, the integer
+    /// test agrees.
+    #[test]
+    fn the_integer_test_is_the_real_one_away_from_the_edge() {
+        let mut random = xorshift64(21);
+        let mut unit = || (random() >> 11) as f64 / (1u64 << 53) as f64;
+        let (mut decided, mut near) = (0, 0);
+        for _ in 0..200_000 {
+            let rho = 0.05 + 4.0 * unit();
+            let reach = rho + 1.5;
+            let (d1, d2) = ((2.0 * unit() - 1.0) * reach, (2.0 * unit() - 1.0) * reach);
+            let d_l = (2.0 * unit() - 1.0) * 6.0;
+            let q32 = |x: f64| (x * (1u64 << 32) as f64) as i64;
+            let caster = Caster::new((q32(d1), q32(d2), q32(d_l)), q32(rho)).expect("in range");
+            // A random unit normal and A in [1, 2).
+            let (theta, z) = (unit() * core::f64::consts::TAU, 2.0 * unit() - 1.0);
+            let across = (1.0 - z * z).sqrt();
+            let n = [across * theta.cos(), across * theta.sin(), z];
+            let a = 1.0 + unit() * 0.999;
+            let num = |x: f64| (x * a * (1u64 << 30) as f64).round() as i32;
+            let a15 = (a * (1u64 << 15) as f64) as i32;
+            let got = caster.shades(num(n[2]), (num(n[0]), num(n[1])), a15);
+            let (x1, x2) = (d1 - n[0], d2 - n[1]);
+            let dist = (x1 * x1 + x2 * x2).sqrt();
+            let ahead = d_l - n[2];
+            let real = ahead > 0.0 && dist < rho;
+            let s = caster.shift - 15;
+            let bound = 2f64.powi(s as i32 - 14) * (rho + 3.0);
+            if (dist - rho).abs() > bound && ahead.abs() > bound {
+                assert_eq!(got, real, "rho {rho} d {d1} {d2} {d_l} n {n:?} a {a}");
+                decided += 1;
+            } else {
+                near += 1;
+            }
+        }
+        // The bound leaves most cases decided: it is not so wide as to
+        // test nothing.
+        assert!(decided > 150_000, "{decided} decided, {near} near the edge");
+    }
+
+    #[test]
+    fn far_casters_and_huge_ratios_are_refused() {
+        let one = 1i64 << 32;
+        assert!(Caster::new((3 * one, 0, 0), one).is_none());
+        assert!(Caster::new((0, -3 * one, 0), one).is_none());
+        assert!(Caster::new((0, 0, 0), one << 13).is_none());
+        let near = Caster::new((one, one, 1000 * one), one).expect("in range");
+        assert_eq!(near.shift, 15 + 4);
+        // δ_L clamped to 2: far along the light is still ahead.
+        assert_eq!(near.d_l, 2 << (15 - 4));
+    }
+}
