@@ -59,10 +59,11 @@ fn names_are_unique_and_round_trip() {
 }
 
 /// What the stepped forms decide today, scene by scene at 240×240: a
-/// scene whose spheres only shade one another (shadow tests from the
-/// stepped normal) or see through a wide lens traces no pixel; one with
-/// spheres that meet or cross the table traces those spheres' columns,
-/// not the frame; one with a sphere straddling the eye's plane, all of it.
+/// scene whose spheres shade one another or cross the table (tests from
+/// the stepped normal) or that is seen through a wide lens traces no
+/// pixel; one with spheres that meet traces the pixels both cover (where
+/// the nearer surface is to be found), not the frame; one with a sphere
+/// straddling the eye's plane, all of it.
 #[test]
 fn pixels_are_traced_only_where_the_forms_cannot_decide() {
     use fixray_tests::report::gallery::render;
@@ -73,9 +74,9 @@ fn pixels_are_traced_only_where_the_forms_cannot_decide() {
         let traced = host.traced_per_pixel();
         match entry {
             Gallery::Beside => assert_eq!(traced, frame, "{}", entry.name()),
-            Gallery::Snowman | Gallery::Sunk => {
+            Gallery::Snowman => {
                 assert!(
-                    traced > 0 && traced < frame / 4,
+                    traced > 0 && traced < frame / 50,
                     "{}: {traced}",
                     entry.name()
                 )

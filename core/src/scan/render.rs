@@ -9,11 +9,14 @@
 //! pixels are runs of one colour, and only pixels inside a silhouette are
 //! shaded one by one.
 //!
-//! Pixels the stepped forms cannot decide (a sphere that meets another,
-//! that another can shadow, or that crosses the table's plane) are traced
-//! per pixel by the exact path, and a frame the fast path does not cover
-//! at all (a sphere straddling the plane of the eye), every pixel: see
-//! [`Renderer::is_fast`] and [`Renderer::traced_pixels`].
+//! A sphere that others can shadow, or that crosses the table's plane,
+//! tests each pixel from its stepped normal
+//! ([`shadow_test`](crate::scan::shadow_test)). Pixels the stepped forms
+//! cannot decide (those two spheres that meet both cover, a run outside
+//! the fast formats) are traced per pixel by the exact path, and a frame
+//! the fast path does not cover at all (a sphere straddling the plane of
+//! the eye), every pixel: see [`Renderer::is_fast`] and
+//! [`Renderer::traced_pixels`].
 
 mod pixel_loop;
 mod row_setup;
@@ -33,7 +36,7 @@ use crate::model::vec3::V3;
 use crate::scan::column_a::{a_form, directions, AForms};
 use crate::scan::conic::{Conic, Lin, Spans};
 use crate::scan::row_axis::CellForm;
-use crate::scan::shadow_test::{Caster, Receiver, MAX_CASTERS};
+use crate::scan::shadow_test::{Caster, Plane, Receiver, TableSide, MAX_CASTERS};
 use crate::scan::sphere_row::{PolyRows, SphereForms};
 use crate::scan::table_row::{LevelRows, LinesForm, TableForms};
 use crate::trace::exact::ExactRenderer;
@@ -82,10 +85,11 @@ struct Fast<const N: usize> {
     a_parts: AForms,
     /// How many spheres have shadow tests (`Silhouette::receiver`).
     receivers: usize,
-    /// Each sphere whose shadow on the table is traced per pixel: one
-    /// that reaches below the table's plane, where the light's line
-    /// through a table point may meet it on the far side of the table.
-    traced_shadows: [bool; N],
+    /// For each sphere that reaches below the table's plane, the side of
+    /// its shadow's columns that it shadows ([`TableSide`]).
+    shadow_sides: [Option<TableSide>; N],
+    /// Whether any of `shadow_sides` is `Some` (most frames have none).
+    any_side: bool,
 }
 
 /// A sphere in front of the eye, as forms over the pixel grid.
@@ -199,9 +203,11 @@ impl<const N: usize> Renderer<N> {
     /// let scene = fixray::scenes::table();
     /// let renderer = fixray::Renderer::new(&scene, Size::new(96, 96))?;
     /// assert_eq!(renderer.traced_pixels(), 0);
-    /// let scene = fixray::scenes::SUNK;
+    /// // The snowman's spheres meet: where two cover a pixel, it is traced.
+    /// let scene = fixray::scenes::SNOWMAN;
     /// let renderer = fixray::Renderer::new(&scene, Size::new(96, 96))?;
-    /// assert!(renderer.is_fast() && renderer.traced_pixels() > 0);
+    /// let traced = renderer.traced_pixels();
+    /// assert!(renderer.is_fast() && traced > 0 && traced < 96 * 96 / 50);
     /// # Ok::<(), fixray::SceneError>(())
     /// ```
     pub fn traced_pixels(&self) -> u32 {
@@ -311,22 +317,26 @@ impl<const N: usize> Fast<N> {
 
         let mut silhouettes = [None; N];
         // Each sphere (by index) whose pixels the stepped forms cannot
-        // decide: it meets another sphere, another can shadow it, or it
-        // crosses the table's plane. Its columns on each row are traced
-        // per pixel (`SphereForms::traced`); the rest of the frame is not.
+        // decide: more spheres can shadow it than the tests take, or its
+        // tests' forms do not fit. Its columns on each row are traced per
+        // pixel (`SphereForms::traced`); the rest of the frame is not.
         let mut traced = [false; N];
-        let mut traced_shadows = [false; N];
+        // Each sphere that reaches past the table's plane (from the eye's
+        // side): a receiver whose pixels test which side of the plane
+        // their hit is on.
+        let mut crossing = [false; N];
+        let mut shadow_sides = [None; N];
         let ambient = scene.light().ambient;
         let prepared = exact.spheres.iter().zip(scene.spheres());
         for (index, (slot, (sphere, spec))) in silhouettes.iter_mut().zip(prepared).enumerate() {
-            if let (Some(table), Some(traced)) = (table, traced.get_mut(index)) {
+            if let (Some(table), Some(crossing)) = (table, crossing.get_mut(index)) {
                 // The table may hide part of it: the pixels where its hit
                 // is beyond the table's plane.
                 let (bottom, top) = (
                     sphere.centre.y - sphere.radius,
                     sphere.centre.y + sphere.radius,
                 );
-                *traced = if table.offset > I32F32::ZERO {
+                *crossing = if table.offset > I32F32::ZERO {
                     bottom < table.height
                 } else {
                     top > table.height
@@ -358,8 +368,8 @@ impl<const N: usize> Fast<N> {
             });
         }
 
-        // Spheres that meet (touching allowed) are traced per pixel; the
-        // spheres that can shadow each sphere are its casters.
+        // The spheres that can shadow each sphere, or that meet it
+        // (touching allowed), are its casters.
         let spheres = &exact.spheres;
         let mut casters = [[0usize; MAX_CASTERS]; N];
         let mut caster_count = [0usize; N];
@@ -383,11 +393,12 @@ impl<const N: usize> Fast<N> {
                     (j, i, cylinder && along > -reach),
                 ];
                 for (receiver, caster, shaded) in shaded {
-                    if meet {
-                        if let Some(slot) = traced.get_mut(receiver) {
-                            *slot = true;
-                        }
-                    } else if shaded {
+                    // Spheres that meet test each other, whichever way the
+                    // light falls: so each is a receiver, and a run of
+                    // pixels that both cover (where the nearer surface is
+                    // to be found) is traced per pixel. On a pixel one
+                    // covers alone, its hit is outside the other.
+                    if meet || shaded {
                         let (Some(list), Some(count)) =
                             (casters.get_mut(receiver), caster_count.get_mut(receiver))
                         else {
@@ -415,7 +426,11 @@ impl<const N: usize> Fast<N> {
             false => V3::new(I32F32::ONE, I32F32::ZERO, I32F32::ZERO),
         };
         // (Made only for a frame with shadow tests.)
-        let (e1, e2) = match caster_count.iter().any(|&count| count > 0) {
+        let tests = caster_count.iter().zip(&crossing);
+        let (e1, e2) = match tests
+            .clone()
+            .any(|(&count, &crossing)| count > 0 || crossing)
+        {
             true => {
                 let e1 = light.cross(axis).normalized()?;
                 (e1, light.cross(e1))
@@ -428,8 +443,9 @@ impl<const N: usize> Fast<N> {
             };
             let is_traced = traced.get(index).copied().unwrap_or(true);
             let count = caster_count.get(index).copied().unwrap_or(0);
+            let crosses = crossing.get(index).copied().unwrap_or(false);
             silhouette.forms.traced = is_traced;
-            if is_traced || count == 0 {
+            if is_traced || (count == 0 && !crosses) {
                 continue;
             }
             let receiver = spheres.get(index).and_then(|sphere| {
@@ -439,11 +455,26 @@ impl<const N: usize> Fast<N> {
                     along(sphere, &b, sigma_over_r, e1)?,
                     along(sphere, &b, sigma_over_r, e2)?,
                 ];
+                // Which side of the table's plane the hit is on, from
+                // `n·ŷ` in the tests' basis.
+                let plane = match (crosses, table) {
+                    (true, Some(table)) => {
+                        let over_r = table.height - sphere.centre.y;
+                        let eta = over_r.checked_mul(sphere.inv_radius)?;
+                        Some(Plane::new(
+                            [light.y, e1.y, e2.y].map(bits),
+                            bits(eta),
+                            table.offset > I32F32::ZERO,
+                        )?)
+                    }
+                    _ => None,
+                };
                 let mut receiver = Receiver {
                     axes,
                     casters: [Caster::default(); MAX_CASTERS],
                     count: 0,
                     slot: 0,
+                    plane,
                 };
                 let list = casters.get(index)?.get(..count)?;
                 for &caster in list {
@@ -486,9 +517,7 @@ impl<const N: usize> Fast<N> {
                 let offset = bits(table.offset);
                 if light.y > I32F32::ZERO {
                     let each = shadows.iter_mut().zip(&exact.spheres);
-                    for ((slot, sphere), traced) in each.zip(&mut traced_shadows) {
-                        // Its line test would count rays below the table.
-                        *traced = sphere.centre.y - sphere.radius < table.height;
+                    for ((slot, sphere), side) in each.zip(&mut shadow_sides) {
                         // P − centre = q/w with q = w·oc + offset·D.
                         let oc = [sphere.oc.x, sphere.oc.y, sphere.oc.z];
                         let mut q = [Lin::default(); 3];
@@ -499,6 +528,11 @@ impl<const N: usize> Fast<N> {
                             .scale(bits(light.x))?
                             .add(&q[1].scale(bits(light.y))?)?
                             .add(&q[2].scale(bits(light.z))?)?;
+                        // Its line test would count rays below the table:
+                        // only one side of it is shadowed.
+                        if sphere.centre.y - sphere.radius < table.height {
+                            *side = Some(TableSide::new(&l_q, offset > 0)?);
+                        }
                         // |q|² − w²·r², times |L|², from (L·q)²; in place,
                         // as returned forms are copied.
                         let mut far = Conic::sum_of_squares(&q)?;
@@ -563,7 +597,8 @@ impl<const N: usize> Fast<N> {
             shadows,
             table,
             a_parts: AForms::new(&a, (exact.size.width, exact.size.height))?,
-            traced_shadows,
+            any_side: shadow_sides.iter().any(Option::is_some),
+            shadow_sides,
             receivers: silhouettes
                 .iter()
                 .flatten()

@@ -36,6 +36,8 @@
 //! which the accuracy bar's edge rule covers. [`tests`] checks the integer
 //! test against the real one over random normals.
 
+use crate::arith::div::checked_ratio_q32;
+use crate::scan::conic::Lin;
 use crate::scan::sphere_row::SphereForms;
 
 /// The most casters a receiver is tested against per pixel; a sphere that
@@ -119,6 +121,60 @@ pub(crate) struct Receiver {
     /// The sphere's slot in the renderer's power order (where the row
     /// walk keeps its state).
     pub slot: usize,
+    /// For a sphere that reaches past the table's plane, the test of
+    /// which side of it a hit is on.
+    pub plane: Option<Plane>,
+}
+
+/// Whether a receiver's hit `P = c + r·n` is beyond the table's plane
+/// `y = h` from the eye, where the table, if it extends there, hides it:
+/// `n·ŷ < η = (h − c_y)/r` for an eye above the plane (`>` below), with
+/// `n·ŷ = L_y·(n·L) + e₁_y·(n·e₁) + e₂_y·(n·e₂)` in the tests' basis.
+/// Times `A`, in Q29: `N_y = Σ (N_X >> 16)·X_y` with each `X_y` in Q15,
+/// against `(η·A) >> 1`. Each product is within `2⁻¹⁵` of its value (the
+/// cuts), so `n·ŷ` within `3·2⁻¹⁵` plus the stepped `n`'s own error: a hit
+/// within about `(3·2⁻¹⁵ + 2.6·10⁻⁴·√3)·r` of the plane may be put on the
+/// wrong side, where the sphere meets the table (a boundary).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Plane {
+    /// `L_y`, `e₁_y`, `e₂_y`, Q15.
+    y: [i32; 3],
+    /// `η`, Q15, in `[−1, 1]`.
+    eta: i32,
+    /// Whether the eye is above the plane.
+    above: bool,
+}
+
+impl Plane {
+    /// From `L_y`, `e₁_y`, `e₂_y` and `η` in Q32; `None` for an `η` outside
+    /// `[−1, 1]` (the sphere does not reach the plane).
+    pub fn new(y: [i64; 3], eta: i64, above: bool) -> Option<Self> {
+        let q15 = |x: i64| i32::try_from(x >> 17).ok().filter(|x| x.abs() <= 1 << 15);
+        Some(Self {
+            y: [q15(y[0])?, q15(y[1])?, q15(y[2])?],
+            eta: q15(eta)?,
+            above,
+        })
+    }
+
+    /// Whether the pixel with these numerators (Q30: `n·L`, `n·e₁`,
+    /// `n·e₂` times `A`) over `a15` has its hit beyond the plane.
+    #[inline(always)]
+    pub fn beyond(&self, n_l: i32, (n1, n2): (i32, i32), a15: i32) -> bool {
+        // Each product under 2³⁰ in size (a numerator under 2 in Q14
+        // times a Q15 component at most 1); their sum, `A·n_y` in Q29, is
+        // under 2³⁰ too, so the wrapping sums reach it.
+        let term = |n: i32, y: i32| (n >> 16).wrapping_mul(y);
+        let [l, one, two] = self.y;
+        let n_y = term(n_l, l)
+            .wrapping_add(term(n1, one))
+            .wrapping_add(term(n2, two));
+        let eta_a = self.eta.wrapping_mul(a15) >> 1;
+        match self.above {
+            true => n_y < eta_a,
+            false => n_y > eta_a,
+        }
+    }
 }
 
 impl Receiver {
@@ -131,6 +187,78 @@ impl Receiver {
         }
         let casters = self.casters.get(..self.count).unwrap_or(&[]);
         casters.iter().any(|caster| caster.shades(n_l, n, a15))
+    }
+}
+
+/// The side of a table point from which a sphere that reaches below the
+/// table's plane can shadow it: the shadow conic holds every table point
+/// whose line along `L` meets the sphere, and one whose light ray meets
+/// it only behind (`s < 0`, through the part below the plane) is lit. The
+/// point `Q` is shadowed only if `(c − Q)·L > 0`, which on the table is
+/// `sign(offset)·(L·q)(u, v) < 0` (`q = w·oc + offset·D`, `Q − c = q/w`,
+/// `w` of the offset's sign where the table shows): a linear form, so on
+/// each row the columns on one side of `u* = α + β·v` (or, where it does
+/// not depend on `u`, the whole row or none).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum TableSide {
+    /// Columns with `u < u*` (`before`) or `u > u*`; `α`, `β` Q32, each
+    /// within one unit of its ratio, so `u*` within `2⁻³²·(1 + |v|)`:
+    /// only a pixel within that of the line can take the other side.
+    Cols { alpha: i64, beta: i64, before: bool },
+    /// Rows where `(c + v_·v)·sign` is negative (Q32 parts).
+    Rows { c: i64, v: i64, negative: bool },
+}
+
+impl TableSide {
+    /// From the form `L·q` (Q32) and whether the eye is above the plane;
+    /// `None` where a ratio does not fit.
+    pub fn new(l_q: &Lin, above: bool) -> Option<Self> {
+        let negative = above; // keep sign(offset)·(L·q) < 0
+        if l_q.u == 0 {
+            return Some(Self::Rows {
+                c: l_q.c,
+                v: l_q.v,
+                negative,
+            });
+        }
+        Some(Self::Cols {
+            alpha: checked_ratio_q32(-i128::from(l_q.c), i128::from(l_q.u))?,
+            beta: checked_ratio_q32(-i128::from(l_q.v), i128::from(l_q.u))?,
+            // sign(offset)·(L·q) = sign(offset)·L_u·(u − u*) < 0.
+            before: (l_q.u > 0) == negative,
+        })
+    }
+
+    /// The columns of `first..end` (a shadow span on the row of
+    /// coordinate `v`, of a `width`-pixel frame) on the shadowed side.
+    pub fn clip(&self, (first, end): (u32, u32), v: i32, width: u32) -> (u32, u32) {
+        match *self {
+            Self::Rows { c, v: v_, negative } => {
+                // |v| < 2¹³: the product fits an i128 with room.
+                let at = i128::from(c) + i128::from(v_) * i128::from(v);
+                match (at < 0) == negative && at != 0 {
+                    true => (first, end),
+                    false => (first, first),
+                }
+            }
+            Self::Cols {
+                alpha,
+                beta,
+                before,
+            } => {
+                // (Saturated far past the frame, where only the side
+                // matters.) u = 2·col + 1 − W: col = (u + W − 1)/2.
+                let u_star = alpha.saturating_add(beta.saturating_mul(i64::from(v)));
+                let x = u_star.saturating_add((i64::from(width) - 1) << 32) >> 1;
+                let col = |x: i64| x.clamp(0, i64::from(width)) as u32;
+                match before {
+                    // u < u*: col < ⌈x⌉.
+                    true => (first, end.min(col(x.saturating_add((1 << 32) - 1) >> 32))),
+                    // u > u*: col ≥ ⌊x⌋ + 1.
+                    false => (first.max(col((x >> 32) + 1)), end),
+                }
+            }
+        }
     }
 }
 

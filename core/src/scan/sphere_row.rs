@@ -207,7 +207,10 @@ pub(crate) struct SphereRows {
 }
 
 impl SphereRows {
-    /// At pixel coordinate `u0` of row coordinate `v0`.
+    /// At pixel coordinate `u0` of row coordinate `v0`. (Out of line:
+    /// once a draw for each form, and inlined, its wide products would be
+    /// made again in code for each.)
+    #[inline(never)]
     pub fn new(forms: &SphereForms, at: (i32, i32)) -> Self {
         Self {
             g: PolyRows::new(&forms.g, at),

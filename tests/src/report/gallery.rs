@@ -191,11 +191,12 @@ mod tests {
 
     #[test]
     fn traced_pixels_are_counted_where_the_forms_cannot_decide() {
-        // `sunk` crosses the table: its sunk ball's columns are traced,
-        // not the frame; `beside` straddles the eye's plane: all of it.
-        let sunk = render(Gallery::Sunk, (48, 36));
-        assert!(sunk.fast);
-        let traced = sunk.traced_per_pixel();
+        // `snowman`'s spheres meet: the pixels two of them cover are
+        // traced, not the frame; `beside` straddles the eye's plane: all
+        // of it.
+        let snowman = render(Gallery::Snowman, (48, 36));
+        assert!(snowman.fast);
+        let traced = snowman.traced_per_pixel();
         assert!(traced > 0 && traced < 48 * 36 / 2, "{traced}");
         let beside = render(Gallery::Beside, (48, 36));
         assert!(!beside.fast);

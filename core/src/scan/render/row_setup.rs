@@ -29,15 +29,24 @@ impl<const N: usize> Fast<N> {
             shadows: [Ok(SpanRows::default()); N],
         };
         let spheres = steppers.silhouettes.iter_mut().zip(&mut steppers.polys);
-        let spheres = spheres.zip(&mut steppers.axis_polys);
-        for (((slot, polys), axis_polys), silhouette) in spheres.zip(&self.silhouettes) {
+        for ((slot, polys), silhouette) in spheres.zip(&self.silhouettes) {
             if let Some(silhouette) = silhouette {
                 *slot = silhouette.spans.rows(v0, exact.size.height);
                 *polys = SphereRows::new(&silhouette.forms, (u0, v0));
-                if let Some(receiver) = &silhouette.receiver {
-                    for (rows, forms) in axis_polys.iter_mut().zip(&receiver.axes) {
-                        *rows = SphereRows::new(forms, (u0, v0));
-                    }
+            }
+        }
+        if self.receivers > 0 {
+            let receivers = self.silhouettes.iter().zip(&mut steppers.axis_polys);
+            for (silhouette, axis_polys) in receivers {
+                let Some(Silhouette {
+                    receiver: Some(receiver),
+                    ..
+                }) = silhouette
+                else {
+                    continue;
+                };
+                for (rows, forms) in axis_polys.iter_mut().zip(&receiver.axes) {
+                    *rows = SphereRows::new(forms, (u0, v0));
                 }
             }
         }
@@ -82,13 +91,15 @@ impl<const N: usize> Fast<N> {
             }
             match stepper.as_mut().map_err(|e| *e).and_then(SpanRows::next) {
                 Ok(Some(span)) => {
-                    let cols = span.cols(size.width, 0);
+                    let mut cols = span.cols(size.width, 0);
+                    if let (true, Some(Some(side))) = (self.any_side, self.shadow_sides.get(index))
+                    {
+                        cols = side.clip(cols, v, size.width);
+                    }
                     if cols.0 >= cols.1 {
                         continue;
                     }
-                    if self.traced_shadows.get(index) == Some(&true) {
-                        walk.trace_shadow(index, cols);
-                    } else if let Some(slot) = walk.shadows.get_mut(walk.shadow_count) {
+                    if let Some(slot) = walk.shadows.get_mut(walk.shadow_count) {
                         *slot = cols;
                         walk.shadow_count += 1;
                     }

@@ -9,7 +9,7 @@ use super::{Fast, Renderer};
 use crate::display::scanline::{coverage, fill_run};
 use crate::scan::column_a::{AColumns, AForms};
 use crate::scan::conic::Overflow;
-use crate::scan::ramp::Ramp565;
+use crate::scan::ramp::{key, Ramp565};
 use crate::scan::sphere_row::SphereStep;
 use crate::scan::table_row::TableRow;
 use crate::trace::exact::ExactRenderer;
@@ -238,23 +238,8 @@ impl<const N: usize> RowWalk<N> {
     /// What shows at `col` outside the spheres, the sky or a table cell,
     /// and the first column after it where that may change.
     pub(super) fn background(&mut self, col: u32) -> Background {
-        let Some(table) = self.table.as_mut() else {
-            return Background {
-                cell: None,
-                end: self.width,
-            };
-        };
-        let (parity, end) = table.at(col);
-        let Some(parity) = parity else {
-            return Background { cell: None, end };
-        };
         let shadows = self.shadows.get(..self.shadow_count).unwrap_or(&[]);
-        let (shadowed, end) = coverage(shadows.iter().copied(), col, end);
-        let lit = usize::from(!shadowed);
-        Background {
-            cell: Some(TableCell { parity, lit }),
-            end,
-        }
+        background_at(&mut self.table, shadows, self.width, col)
     }
 
     /// Which silhouettes' columns cover `col`, and the first column after
@@ -279,34 +264,6 @@ impl<const N: usize> RowWalk<N> {
             }
         }
         (cover, end)
-    }
-
-    /// Sphere `index`'s shadow on the table, columns `first..end` of this
-    /// row, traced per pixel: the sphere's own columns (traced too, see
-    /// [`Fast::traced`]) widened to hold them.
-    #[cold]
-    pub(super) fn trace_shadow(&mut self, index: usize, (first, end): (u32, u32)) {
-        let slot = self
-            .spheres
-            .iter_mut()
-            .find(|slot| slot.is_some_and(|s| s.index == index));
-        match slot {
-            Some(Some(sphere)) => {
-                (sphere.first, sphere.end) = (sphere.first.min(first), sphere.end.max(end));
-            }
-            _ => {
-                // Not on this row: a slot of its own (the spheres' slots
-                // are as many as the spheres, and this one has none).
-                if let Some(free) = self.spheres.iter_mut().find(|slot| slot.is_none()) {
-                    *free = Some(SphereRow {
-                        index,
-                        first,
-                        end,
-                        step: Err(Overflow),
-                    });
-                }
-            }
-        }
     }
 
     /// `pixels` from `col` on traced per pixel, and every sphere whose
@@ -541,6 +498,40 @@ impl<const N: usize> RowWalk<N> {
         let Some(a_cols) = self.a_cols.get(col, pixels.len(), step.q_row()) else {
             return false;
         };
+        if let Some(plane) = &receiver.plane {
+            // Where its hit is beyond the table's plane, the table shows
+            // if it extends there.
+            let shadows = self.shadows.get(..self.shadow_count).unwrap_or(&[]);
+            let (table, width) = (&mut self.table, self.width);
+            let mut background = Background {
+                cell: None,
+                end: col,
+            };
+            let [one, two] = axes;
+            let pixels = pixels.iter_mut().zip(col..).zip(a_cols);
+            for ((pixel, c), &a_col) in pixels {
+                let a_col = i32::from(a_col);
+                let (num, a) = step.next_ratio(a_col);
+                let n = (one.next_ratio(a_col).0, two.next_ratio(a_col).0);
+                if plane.beyond(num, n, a) {
+                    if c >= background.end {
+                        background = background_at(table, shadows, width, c);
+                    }
+                    let colours = table.as_ref().map(|table| table.colours);
+                    let cell = background.cell.zip(colours);
+                    let rgb = cell.and_then(|(TableCell { parity, lit }, colours)| {
+                        colours.get(parity).and_then(|pair| pair.get(lit)).copied()
+                    });
+                    if let Some(rgb) = rgb {
+                        *pixel = colour(rgb, c, row);
+                        continue;
+                    }
+                }
+                let num = if receiver.shadowed(num, n, a) { 0 } else { num };
+                *pixel = colour(silhouette.colour.rgb((key(num, a) << 15) as i32), c, row);
+            }
+            return true;
+        }
         let tests = (axes, receiver);
         let index = sphere.index;
         match (
@@ -577,6 +568,33 @@ impl<const N: usize> RowWalk<N> {
                 }
             }
         }
+    }
+}
+
+/// [`RowWalk::background`] from the walk's parts: the table's row walk
+/// (`None`: no table), the row's shadow columns and its width.
+#[inline(always)]
+fn background_at(
+    table: &mut Option<TableRow>,
+    shadows: &[(u32, u32)],
+    width: u32,
+    col: u32,
+) -> Background {
+    let Some(table) = table.as_mut() else {
+        return Background {
+            cell: None,
+            end: width,
+        };
+    };
+    let (parity, end) = table.at(col);
+    let Some(parity) = parity else {
+        return Background { cell: None, end };
+    };
+    let (shadowed, end) = coverage(shadows.iter().copied(), col, end);
+    let lit = usize::from(!shadowed);
+    Background {
+        cell: Some(TableCell { parity, lit }),
+        end,
     }
 }
 
