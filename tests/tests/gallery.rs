@@ -58,12 +58,11 @@ fn names_are_unique_and_round_trip() {
     assert_eq!(Gallery::from_name("teapot"), None);
 }
 
-/// What the stepped forms decide today, scene by scene at 240×240: a
-/// scene whose spheres shade one another or cross the table (tests from
-/// the stepped normal) or that is seen through a wide lens traces no
-/// pixel; one with spheres that meet traces the pixels both cover (where
-/// the nearer surface is to be found), not the frame; one with a sphere
-/// straddling the eye's plane, all of it.
+/// What the stepped forms decide today, scene by scene at 240×240: every
+/// scene traces (almost) no pixel (spheres that shade one another, meet or
+/// cross the table are tested from the stepped normal, a wide lens is
+/// checked per run) but one with a sphere straddling the eye's plane,
+/// which traces all of them.
 #[test]
 fn pixels_are_traced_only_where_the_forms_cannot_decide() {
     use fixray_tests::report::gallery::render;
@@ -74,13 +73,6 @@ fn pixels_are_traced_only_where_the_forms_cannot_decide() {
         let traced = host.traced_per_pixel();
         match entry {
             Gallery::Beside => assert_eq!(traced, frame, "{}", entry.name()),
-            Gallery::Snowman => {
-                assert!(
-                    traced > 0 && traced < frame / 50,
-                    "{}: {traced}",
-                    entry.name()
-                )
-            }
             // `floating` traces a few rim pixels whose state leaves the
             // fast formats.
             _ => assert!(traced < frame / 1000, "{}: {traced}", entry.name()),

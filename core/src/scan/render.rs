@@ -203,11 +203,10 @@ impl<const N: usize> Renderer<N> {
     /// let scene = fixray::scenes::table();
     /// let renderer = fixray::Renderer::new(&scene, Size::new(96, 96))?;
     /// assert_eq!(renderer.traced_pixels(), 0);
-    /// // The snowman's spheres meet: where two cover a pixel, it is traced.
-    /// let scene = fixray::scenes::SNOWMAN;
+    /// // A sphere straddles the eye's plane: every pixel is traced.
+    /// let scene = fixray::scenes::BESIDE;
     /// let renderer = fixray::Renderer::new(&scene, Size::new(96, 96))?;
-    /// let traced = renderer.traced_pixels();
-    /// assert!(renderer.is_fast() && traced > 0 && traced < 96 * 96 / 50);
+    /// assert!(!renderer.is_fast() && renderer.traced_pixels() == 96 * 96);
     /// # Ok::<(), fixray::SceneError>(())
     /// ```
     pub fn traced_pixels(&self) -> u32 {
@@ -481,6 +480,11 @@ impl<const N: usize> Fast<N> {
                     let other = spheres.get(caster)?;
                     let over_r = |x: I32F32| x.checked_mul(sphere.inv_radius).map(bits);
                     let gap = other.centre.sub(sphere.centre);
+                    let reach = other.radius + sphere.radius;
+                    let dist_sq = mul_q32_wide(gap.x, gap.x)
+                        + mul_q32_wide(gap.y, gap.y)
+                        + mul_q32_wide(gap.z, gap.z);
+                    let meets = dist_sq < mul_q32_wide(reach, reach);
                     let made = Caster::new(
                         (
                             over_r(gap.dot(e1))?,
@@ -488,7 +492,13 @@ impl<const N: usize> Fast<N> {
                             over_r(gap.dot(light))?,
                         ),
                         over_r(other.radius)?,
-                    );
+                        meets,
+                    )
+                    .map(|made| Caster {
+                        index: caster,
+                        order: dot_lin(gap),
+                        ..made
+                    });
                     // (`None`: it cannot reach, after all.)
                     if let (Some(made), Some(slot)) =
                         (made, receiver.casters.get_mut(receiver.count))

@@ -59,6 +59,17 @@ pub(crate) struct Caster {
     pub rho: i32,
     /// `15 + s`: a Q30 numerator shifted right by this is in `Q(15 − s)`.
     pub shift: u32,
+    /// The caster's sphere index.
+    pub index: usize,
+    /// Whether the caster meets the receiver: `δ_L` is then kept whole
+    /// (at most `ρ + 1` in size), for [`inside`](Self::inside), and the
+    /// two are ordered along a ray by `order`.
+    pub meets: bool,
+    /// `D·(c_i − c_j)` (Q32): where a ray's chords through the two are
+    /// apart, the caster's comes first iff this is negative (its chord's
+    /// middle, `D·(c − e)/A`, is nearer). `None`: not made (the pixels
+    /// both cover are traced).
+    pub order: Option<Lin>,
 }
 
 impl Caster {
@@ -66,13 +77,13 @@ impl Caster {
     /// radius (`δ₁`, `δ₂`, `δ_L` in Q32), and `ρ` in Q32; `None` where it
     /// cannot shadow the receiver (`|δ₁|` or `|δ₂|` over `ρ + 1.5`) or `ρ`
     /// is over 2¹².
-    pub fn new((d1, d2, d_l): (i64, i64, i64), rho: i64) -> Option<Self> {
+    pub fn new((d1, d2, d_l): (i64, i64, i64), rho: i64, meets: bool) -> Option<Self> {
         let one = 1i64 << 32;
         if !(0..one << 12).contains(&rho) {
             return None;
         }
         let reach = rho + one + one / 2;
-        if d1.abs() > reach || d2.abs() > reach {
+        if d1.abs() > reach || d2.abs() > reach || (meets && d_l.abs() > reach) {
             return None;
         }
         // The least s with 2^(s − 1.5) ≥ ρ + 4: 2^(2s − 3) ≥ (ρ + 4)².
@@ -83,14 +94,35 @@ impl Caster {
             s += 1;
         }
         let to_q = |x: i64| i32::try_from(x >> (17 + s)).ok();
-        let d_l = d_l.clamp(-2 * one, 2 * one);
+        let d_l = match meets {
+            true => d_l,
+            false => d_l.clamp(-2 * one, 2 * one),
+        };
         Some(Self {
             d1: to_q(d1)?,
             d2: to_q(d2)?,
             d_l: to_q(d_l)?,
             rho: to_q(rho)?,
             shift: 15 + s,
+            meets,
+            ..Self::default()
         })
+    }
+
+    /// For a caster that [`meets`](Self::meets) the receiver: whether the
+    /// receiver's hit at this pixel is inside the caster's sphere,
+    /// `(δ₁·A − N₁)² + (δ₂·A − N₂)² + (δ_L·A − N_L)² < (ρ·A)²` (each
+    /// square under 2²⁹, as in [`shades`](Self::shades), so the sum
+    /// fits), with the same cuts.
+    #[inline(always)]
+    pub fn inside(&self, n_l: i32, (n1, n2): (i32, i32), a15: i32) -> bool {
+        let times_a = |x: i32| x.wrapping_mul(a15) >> 15;
+        let x1 = times_a(self.d1).wrapping_sub(n1 >> self.shift);
+        let x2 = times_a(self.d2).wrapping_sub(n2 >> self.shift);
+        let x_l = times_a(self.d_l).wrapping_sub(n_l >> self.shift);
+        let r = times_a(self.rho);
+        let sum = x1.wrapping_mul(x1).wrapping_add(x2.wrapping_mul(x2));
+        sum.wrapping_add(x_l.wrapping_mul(x_l)) < r.wrapping_mul(r)
     }
 
     /// Whether the pixel whose numerators are `n_l`, `n1`, `n2` (Q30) over
@@ -281,7 +313,8 @@ mod tests {
             let (d1, d2) = ((2.0 * unit() - 1.0) * reach, (2.0 * unit() - 1.0) * reach);
             let d_l = (2.0 * unit() - 1.0) * 6.0;
             let q32 = |x: f64| (x * (1u64 << 32) as f64) as i64;
-            let caster = Caster::new((q32(d1), q32(d2), q32(d_l)), q32(rho)).expect("in range");
+            let caster =
+                Caster::new((q32(d1), q32(d2), q32(d_l)), q32(rho), false).expect("in range");
             // A random unit normal and A in [1, 2).
             let (theta, z) = (unit() * core::f64::consts::TAU, 2.0 * unit() - 1.0);
             let across = (1.0 - z * z).sqrt();
@@ -311,10 +344,11 @@ mod tests {
     #[test]
     fn far_casters_and_huge_ratios_are_refused() {
         let one = 1i64 << 32;
-        assert!(Caster::new((3 * one, 0, 0), one).is_none());
-        assert!(Caster::new((0, -3 * one, 0), one).is_none());
-        assert!(Caster::new((0, 0, 0), one << 13).is_none());
-        let near = Caster::new((one, one, 1000 * one), one).expect("in range");
+        assert!(Caster::new((3 * one, 0, 0), one, false).is_none());
+        assert!(Caster::new((0, -3 * one, 0), one, false).is_none());
+        assert!(Caster::new((0, 0, 0), one << 13, false).is_none());
+        assert!(Caster::new((0, 0, 3 * one), one, true).is_none());
+        let near = Caster::new((one, one, 1000 * one), one, false).expect("in range");
         assert_eq!(near.shift, 15 + 4);
         // δ_L clamped to 2: far along the light is still ahead.
         assert_eq!(near.d_l, 2 << (15 - 4));

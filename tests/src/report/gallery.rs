@@ -191,13 +191,12 @@ mod tests {
 
     #[test]
     fn traced_pixels_are_counted_where_the_forms_cannot_decide() {
-        // `snowman`'s spheres meet: the pixels two of them cover are
-        // traced, not the frame; `beside` straddles the eye's plane: all
-        // of it.
+        // `snowman`'s spheres meet, shade one another and stand on the
+        // table: its stepped tests decide every pixel; `beside` straddles
+        // the eye's plane: the whole frame is traced.
         let snowman = render(Gallery::Snowman, (48, 36));
         assert!(snowman.fast);
-        let traced = snowman.traced_per_pixel();
-        assert!(traced > 0 && traced < 48 * 36 / 2, "{traced}");
+        assert_eq!(snowman.traced_per_pixel(), 0);
         let beside = render(Gallery::Beside, (48, 36));
         assert!(!beside.fast);
         assert_eq!(beside.traced_per_pixel(), 48 * 36);

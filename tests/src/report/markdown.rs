@@ -485,10 +485,10 @@ mod tests {
         use crate::report::gallery::{measure, Row};
         use crate::report::qemu::GalleryLine;
         use fixray::scenes::Gallery;
-        let host = measure(Gallery::Snowman, (48, 36));
+        let host = measure(Gallery::Beside, (48, 36));
         let fast = host.fast;
         let m0 = GalleryLine {
-            scene: "snowman".into(),
+            scene: "beside".into(),
             size: (48, 36),
             instructions: 1000,
             per_px: 2.3,
@@ -503,12 +503,11 @@ mod tests {
         };
         let cells = gallery_cells(&row);
         assert_eq!(cells.len(), GALLERY_HEADERS.len());
-        assert_eq!(&cells[..5], ["`snowman`", "4", "2.3", "—", "2,000 / —"]);
-        // Where `snowman`'s spheres overlap is traced, not the frame.
-        assert!(fast);
-        assert_eq!(cells[8], "scanline");
-        let traced: u64 = cells[9].replace(',', "").parse().expect("a count");
-        assert!(traced > 0 && traced < 48 * 36 / 2, "{}", cells[9]);
+        assert_eq!(&cells[..5], ["`beside`", "3", "2.3", "—", "2,000 / —"]);
+        // `beside` straddles the eye's plane: the whole frame is traced.
+        assert!(!fast);
+        assert_eq!(cells[8], "per-pixel frame");
+        assert_eq!(cells[9], "1,728 (all)");
         assert!(cells[10].starts_with("— (no M4F line"), "{}", cells[10]);
         assert_eq!(gallery_table(&[row]).lines().count(), 3);
     }

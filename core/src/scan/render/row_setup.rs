@@ -36,19 +36,7 @@ impl<const N: usize> Fast<N> {
             }
         }
         if self.receivers > 0 {
-            let receivers = self.silhouettes.iter().zip(&mut steppers.axis_polys);
-            for (silhouette, axis_polys) in receivers {
-                let Some(Silhouette {
-                    receiver: Some(receiver),
-                    ..
-                }) = silhouette
-                else {
-                    continue;
-                };
-                for (rows, forms) in axis_polys.iter_mut().zip(&receiver.axes) {
-                    *rows = SphereRows::new(forms, (u0, v0));
-                }
-            }
+            self.axis_walks(&mut steppers.axis_polys, (u0, v0));
         }
         for (slot, shadow) in steppers.shadows.iter_mut().zip(&self.shadows) {
             if let Some(spans) = shadow {
@@ -56,6 +44,25 @@ impl<const N: usize> Fast<N> {
             }
         }
         Some(steppers)
+    }
+
+    /// The receivers' axis walks ([`Steppers::axis_polys`]) from pixel
+    /// coordinate `u0` of row coordinate `v0`. (Out of line: once a draw,
+    /// and unrolled into [`steppers`](Self::steppers) it took 5 KB.)
+    #[inline(never)]
+    fn axis_walks(&self, axis_polys: &mut [[SphereRows; 2]; N], at: (i32, i32)) {
+        for (silhouette, axis_polys) in self.silhouettes.iter().zip(axis_polys) {
+            let Some(Silhouette {
+                receiver: Some(receiver),
+                ..
+            }) = silhouette
+            else {
+                continue;
+            };
+            for (rows, forms) in axis_polys.iter_mut().zip(&receiver.axes) {
+                *rows = SphereRows::new(forms, at);
+            }
+        }
     }
 
     /// Row `row`'s spans and table walk into `walk`, or `None` to trace

@@ -5,11 +5,12 @@ use super::pixel_loop::{
     shade_first_rgb565, shade_run, shade_run_rgb565, shade_tested, shade_tested_rgb565,
     shades_rgb565,
 };
-use super::{Fast, Renderer};
+use super::{Fast, Renderer, Silhouette};
 use crate::display::scanline::{coverage, fill_run};
 use crate::scan::column_a::{AColumns, AForms};
 use crate::scan::conic::Overflow;
 use crate::scan::ramp::{key, Ramp565};
+use crate::scan::shadow_test::Receiver;
 use crate::scan::sphere_row::SphereStep;
 use crate::scan::table_row::TableRow;
 use crate::trace::exact::ExactRenderer;
@@ -325,8 +326,15 @@ impl<const N: usize> RowWalk<N> {
             }
         }
         if any_tested {
-            // One shadow-tested sphere is shaded with its tests; with
-            // others on the same pixels, the run is traced.
+            // One shadow-tested sphere is shaded with its tests, two that
+            // meet by which is in front; with others on the same pixels,
+            // the run is traced.
+            if let (2, [first, second, ..]) = (count, active.as_slice()) {
+                let height = renderer.exact.size.height;
+                if self.shade_pair(fast, (*first, *second), (col, row, height), pixels, colour) {
+                    return;
+                }
+            }
             if let (1, Some(&slot)) = (count, active.first()) {
                 if self.shade_tested(
                     fast,
@@ -514,15 +522,7 @@ impl<const N: usize> RowWalk<N> {
                 let (num, a) = step.next_ratio(a_col);
                 let n = (one.next_ratio(a_col).0, two.next_ratio(a_col).0);
                 if plane.beyond(num, n, a) {
-                    if c >= background.end {
-                        background = background_at(table, shadows, width, c);
-                    }
-                    let colours = table.as_ref().map(|table| table.colours);
-                    let cell = background.cell.zip(colours);
-                    let rgb = cell.and_then(|(TableCell { parity, lit }, colours)| {
-                        colours.get(parity).and_then(|pair| pair.get(lit)).copied()
-                    });
-                    if let Some(rgb) = rgb {
+                    if let Some(rgb) = table_at(table, shadows, width, &mut background, c) {
                         *pixel = colour(rgb, c, row);
                         continue;
                     }
@@ -550,6 +550,130 @@ impl<const N: usize> RowWalk<N> {
                 (col, row),
                 colour,
             ),
+        }
+        true
+    }
+
+    /// Shades `pixels` from column `col` of row `row` (of `height`), all
+    /// inside the silhouettes of the
+    /// two spheres in slots `slots`, which meet: each pixel shows the one
+    /// in front, found from their stepped normals
+    /// ([`Caster::inside`](crate::scan::shadow_test::Caster::inside)): if
+    /// one's hit is inside the other, the other's is nearer; if neither's
+    /// is, the chords are apart and the one whose middle is nearer comes
+    /// first. That one is shaded with its shadow tests (its hit is outside
+    /// the other). `false`, with nothing written, where either is not a
+    /// receiver that tests the other, or `A` is outside the fast formats.
+    #[cold]
+    #[inline(never)]
+    fn shade_pair<C, F>(
+        &mut self,
+        fast: &Fast<N>,
+        (one, two): (usize, usize),
+        (col, row, height): (u32, u32, u32),
+        pixels: &mut [C],
+        colour: &F,
+    ) -> bool
+    where
+        F: Fn(Rgb888, u32, u32) -> C,
+    {
+        let sphere_of = |slot: usize| -> Option<(usize, &Silhouette, &Receiver)> {
+            let index = self.spheres.get(slot)?.as_ref()?.index;
+            let silhouette = fast.silhouettes.get(index)?.as_ref()?;
+            Some((index, silhouette, silhouette.receiver.as_ref()?))
+        };
+        let (Some((index_a, sil_a, rec_a)), Some((index_b, sil_b, rec_b))) =
+            (sphere_of(one), sphere_of(two))
+        else {
+            return false;
+        };
+        let caster = |receiver: &Receiver, index: usize| {
+            let casters = receiver.casters.get(..receiver.count).unwrap_or(&[]);
+            casters
+                .iter()
+                .find(|caster| caster.index == index && caster.meets)
+                .copied()
+        };
+        // `b` from `a`'s side, `a` from `b`'s, and the order of their
+        // chords' middles (`D·(c_b − c_a)`, Q32).
+        let (Some(b_of_a), Some(a_of_b)) = (caster(rec_a, index_b), caster(rec_b, index_a)) else {
+            return false;
+        };
+        let Some(order) = b_of_a.order else {
+            return false;
+        };
+        let (Some(Some(steps_a)), Some(Some(steps_b))) = (self.axes.get(one), self.axes.get(two))
+        else {
+            return false;
+        };
+        let (mut steps_a, mut steps_b) = (*steps_a, *steps_b);
+        self.a_cols
+            .cover(&fast.a_parts, (col, pixels.len()), self.width);
+        let Some(a_cols) = self.a_cols.get(col, pixels.len(), steps_a[0].q_row()) else {
+            return false;
+        };
+        let (u0, v) = (
+            2 * col as i32 + 1 - self.width as i32,
+            height as i32 - 2 * row as i32 - 1,
+        );
+        // The order's form along the row, stepped by 2 in `u` a pixel:
+        // |D·Δ| < 2⁴⁸ and each part's step under 2⁴⁹ in Q32 for scenes in
+        // range, so the wrapping sums reach its values.
+        let mut at = order
+            .c
+            .wrapping_add(order.u.wrapping_mul(i64::from(u0)))
+            .wrapping_add(order.v.wrapping_mul(i64::from(v)));
+        let step_u = order.u.wrapping_mul(2);
+        let shadows = self.shadows.get(..self.shadow_count).unwrap_or(&[]);
+        let (table, width) = (&mut self.table, self.width);
+        let mut background = Background {
+            cell: None,
+            end: col,
+        };
+        let normal = |steps: &mut [SphereStep; 3], a_col: i32| {
+            let [main, e1, e2] = steps;
+            let (n_l, a) = main.next_ratio(a_col);
+            (n_l, (e1.next_ratio(a_col).0, e2.next_ratio(a_col).0), a)
+        };
+        for ((pixel, c), &a_col) in pixels.iter_mut().zip(col..).zip(a_cols) {
+            let a_col = i32::from(a_col);
+            let (n_a, axes_a, a) = normal(&mut steps_a, a_col);
+            let (n_b, axes_b, _) = normal(&mut steps_b, a_col);
+            let b_first = if b_of_a.inside(n_a, axes_a, a) {
+                true
+            } else if a_of_b.inside(n_b, axes_b, a) {
+                false
+            } else {
+                at < 0
+            };
+            at = at.wrapping_add(step_u);
+            let (n_l, axes, silhouette, receiver) = match b_first {
+                true => (n_b, axes_b, sil_b, rec_b),
+                false => (n_a, axes_a, sil_a, rec_a),
+            };
+            // The nearer hit beyond the table's plane: the table, if it
+            // extends there, is nearer still.
+            if receiver
+                .plane
+                .is_some_and(|plane| plane.beyond(n_l, axes, a))
+            {
+                if let Some(rgb) = table_at(table, shadows, width, &mut background, c) {
+                    *pixel = colour(rgb, c, row);
+                    continue;
+                }
+            }
+            let n_l = if receiver.shadowed(n_l, axes, a) {
+                0
+            } else {
+                n_l
+            };
+            *pixel = colour(silhouette.colour.rgb((key(n_l, a) << 15) as i32), c, row);
+        }
+        if let Some(Some(steps)) = self.axes.get_mut(one) {
+            *steps = steps_a;
+        }
+        if let Some(Some(steps)) = self.axes.get_mut(two) {
+            *steps = steps_b;
         }
         true
     }
@@ -596,6 +720,25 @@ fn background_at(
         cell: Some(TableCell { parity, lit }),
         end,
     }
+}
+
+/// The table's colour at column `col` (`None`: the table does not extend
+/// there), for a sphere pixel whose hit is beyond the table's plane;
+/// `background` is the last one looked up, taken again from `col` on
+/// only where it may have changed (columns rise along the row).
+fn table_at(
+    table: &mut Option<TableRow>,
+    shadows: &[(u32, u32)],
+    width: u32,
+    background: &mut Background,
+    col: u32,
+) -> Option<Rgb888> {
+    if col >= background.end {
+        *background = background_at(table, shadows, width, col);
+    }
+    let colours = table.as_ref()?.colours;
+    let TableCell { parity, lit } = background.cell?;
+    colours.get(parity).and_then(|pair| pair.get(lit)).copied()
 }
 
 /// [`ExactRenderer::fill_cols`] for what the fast path does not cover, out
