@@ -139,3 +139,46 @@ proptest! {
         prop_assert!(fast.holds_bar(), "traced {traced}\nexact:\n{exact}\ndefault renderer:\n{fast}");
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(96))]
+
+    /// A sphere across the plane of the eye, beside it (the eye outside):
+    /// the frame takes the scanline path, the sphere's columns are traced
+    /// (not the frame), and where the exact renderer holds the bar so does
+    /// the default one.
+    #[test]
+    fn a_sphere_across_the_eye_plane_is_traced_alone(
+        (side, ahead, lift) in (1.6..3.0f64, -0.9..0.9f64, -0.5..0.5f64),
+        radius in 0.8..1.4f64,
+        fov in 60.0..150.0f64,
+        (width, height_px) in prop_oneof![Just((48u32, 48u32)), Just((64, 32))],
+        left in proptest::bool::ANY,
+    ) {
+        let base = scenes::table();
+        let eye = (0.0, 1.5, -5.0);
+        let camera = Camera::new(v3(eye.0, eye.1, eye.2), v3(0.0, 0.8, 0.0), v3(0.0, 1.0, 0.0), q16(fov));
+        let x = if left { -side } else { side };
+        let spheres = [
+            Sphere::new(v3(0.0, 1.0, 0.0), q16(1.0), base.spheres()[0].albedo),
+            Sphere::new(v3(x, eye.1 + lift, eye.2 + ahead), q16(radius), base.spheres()[2].albedo),
+        ];
+        let Ok(scene) = Scene::new(camera, base.table().copied(), spheres, *base.light(), *base.sky()) else {
+            return Ok(());
+        };
+        let Ok(renderer) = Renderer::new(&scene, Size::new(width, height_px)) else {
+            return Ok(());
+        };
+        // side > radius + 0.2: the eye is outside the sphere.
+        prop_assume!(side > radius + 0.2);
+        prop_assert!(renderer.is_fast());
+        prop_assert!(renderer.traced_pixels() < width * height_px);
+        let reference = render_reference(&ref_scene(&scene), width, height_px);
+        let exact = compare_rgb565(&frame_of(&scene, false, width, height_px), &reference);
+        if !exact.holds_bar() {
+            return Ok(());
+        }
+        let fast = compare_rgb565(&frame_of(&scene, true, width, height_px), &reference);
+        prop_assert!(fast.holds_bar(), "exact:\n{exact}\ndefault renderer:\n{fast}");
+    }
+}

@@ -58,11 +58,11 @@ fn names_are_unique_and_round_trip() {
     assert_eq!(Gallery::from_name("teapot"), None);
 }
 
-/// What the stepped forms decide today, scene by scene at 240×240: every
-/// scene traces (almost) no pixel (spheres that shade one another, meet or
-/// cross the table are tested from the stepped normal, a wide lens is
-/// checked per run) but one with a sphere straddling the eye's plane,
-/// which traces all of them.
+/// What the stepped forms decide, scene by scene at 240×240: spheres that
+/// shade one another, meet or cross the table are tested from the stepped
+/// normal, a wide lens is checked per run, a sphere across the eye's plane
+/// is traced only where it shows (`beside`'s is out of the frame): no
+/// gallery scene traces more than a few pixels.
 #[test]
 fn pixels_are_traced_only_where_the_forms_cannot_decide() {
     use fixray_tests::report::gallery::render;
@@ -70,12 +70,10 @@ fn pixels_are_traced_only_where_the_forms_cannot_decide() {
     let frame = u64::from(width * height);
     for entry in Gallery::ALL {
         let host = render(entry, (width, height));
+        assert!(host.fast, "{}", entry.name());
+        // `floating` traces a few rim pixels whose state leaves the fast
+        // formats.
         let traced = host.traced_per_pixel();
-        match entry {
-            Gallery::Beside => assert_eq!(traced, frame, "{}", entry.name()),
-            // `floating` traces a few rim pixels whose state leaves the
-            // fast formats.
-            _ => assert!(traced < frame / 1000, "{}: {traced}", entry.name()),
-        }
+        assert!(traced < frame / 1000, "{}: {traced}", entry.name());
     }
 }

@@ -3,8 +3,9 @@
 //! ([`conic`]), `A = D·D`'s column part ([`column_a`]), a sphere's pixels
 //! stepped along a row ([`sphere_row`]), the table on a row
 //! ([`table_row`], its axes walked by [`lines`], [`row_axis`] and
-//! [`checker`]), a sphere's shadow on another ([`shadow_test`]), the sky
-//! ([`sky`]) and the colour ramps ([`ramp`]). Next
+//! [`checker`]), a sphere's shadow on another ([`shadow_test`]), a sphere
+//! across the eye's plane ([`straddle`]), the sky ([`sky`]) and the colour
+//! ramps ([`ramp`]). Next
 //! to them, `scan_f32`: the same algorithm in `f32`, for comparison. A
 //! frame (or a run of pixels) outside its formats is traced by the
 //! per-pixel path instead.
@@ -23,4 +24,5 @@ pub mod scan_f32;
 pub(crate) mod shadow_test;
 pub(crate) mod sky;
 pub(crate) mod sphere_row;
+pub(crate) mod straddle;
 pub(crate) mod table_row;

@@ -12,10 +12,10 @@
 //! A sphere that others can shadow, or that crosses the table's plane,
 //! tests each pixel from its stepped normal
 //! ([`shadow_test`](crate::scan::shadow_test)). Pixels the stepped forms
-//! cannot decide (those two spheres that meet both cover, a run outside
-//! the fast formats) are traced per pixel by the exact path, and a frame
-//! the fast path does not cover at all (a sphere straddling the plane of
-//! the eye), every pixel: see [`Renderer::is_fast`] and
+//! cannot decide (a sphere across the plane of the eye, three spheres on
+//! one pixel, a run outside the fast formats) are traced per pixel by the
+//! exact path, and a frame the fast path does not cover at all (the eye
+//! inside a sphere), every pixel: see [`Renderer::is_fast`] and
 //! [`Renderer::traced_pixels`].
 
 mod pixel_loop;
@@ -38,6 +38,7 @@ use crate::scan::conic::{Conic, Lin, Spans};
 use crate::scan::row_axis::CellForm;
 use crate::scan::shadow_test::{Caster, Plane, Receiver, TableSide, MAX_CASTERS};
 use crate::scan::sphere_row::{PolyRows, SphereForms};
+use crate::scan::straddle::Straddle;
 use crate::scan::table_row::{LevelRows, LinesForm, TableForms};
 use crate::trace::exact::ExactRenderer;
 use crate::trace::exact::PreparedSphere;
@@ -90,6 +91,10 @@ struct Fast<const N: usize> {
     shadow_sides: [Option<TableSide>; N],
     /// Whether any of `shadow_sides` is `Some` (most frames have none).
     any_side: bool,
+    /// Each sphere across the plane of the eye, whose columns are traced
+    /// ([`straddle`](crate::scan::straddle)); it has no silhouette.
+    straddlers: [Option<Straddle>; N],
+    any_straddler: bool,
 }
 
 /// A sphere in front of the eye, as forms over the pixel grid.
@@ -117,11 +122,11 @@ impl<const N: usize> Renderer<N> {
     }
 
     /// Whether this frame takes the scanline-coherent path. It does unless
-    /// a sphere straddles the plane of the eye or a frame form does not
-    /// fit the fast path's formats; then every pixel is traced by
-    /// [`ExactRenderer`] (the same picture, slower). On the scanline path,
-    /// what the stepped forms cannot decide is traced per pixel too, and
-    /// only there: [`traced_pixels`](Self::traced_pixels) counts it.
+    /// the eye is inside a sphere or a frame form does not fit the fast
+    /// path's formats; then every pixel is traced by [`ExactRenderer`]
+    /// (the same picture, slower). On the scanline path, what the stepped
+    /// forms cannot decide is traced per pixel too, and only there:
+    /// [`traced_pixels`](Self::traced_pixels) counts it.
     pub fn is_fast(&self) -> bool {
         self.fast.is_some()
     }
@@ -203,10 +208,10 @@ impl<const N: usize> Renderer<N> {
     /// let scene = fixray::scenes::table();
     /// let renderer = fixray::Renderer::new(&scene, Size::new(96, 96))?;
     /// assert_eq!(renderer.traced_pixels(), 0);
-    /// // A sphere straddles the eye's plane: every pixel is traced.
+    /// // `beside`'s sphere across the eye's plane is out of the frame.
     /// let scene = fixray::scenes::BESIDE;
     /// let renderer = fixray::Renderer::new(&scene, Size::new(96, 96))?;
-    /// assert!(!renderer.is_fast() && renderer.traced_pixels() == 96 * 96);
+    /// assert!(renderer.is_fast() && renderer.traced_pixels() == 0);
     /// # Ok::<(), fixray::SceneError>(())
     /// ```
     pub fn traced_pixels(&self) -> u32 {
@@ -325,6 +330,7 @@ impl<const N: usize> Fast<N> {
         // their hit is on.
         let mut crossing = [false; N];
         let mut shadow_sides = [None; N];
+        let mut straddlers: [Option<Straddle>; N] = [None; N];
         let ambient = scene.light().ambient;
         let prepared = exact.spheres.iter().zip(scene.spheres());
         for (index, (slot, (sphere, spec))) in silhouettes.iter_mut().zip(prepared).enumerate() {
@@ -348,12 +354,20 @@ impl<const N: usize> Fast<N> {
             if ahead < -radius - margin {
                 continue; // entirely behind the eye: never seen
             }
-            if ahead <= radius + margin {
-                return None; // straddles the plane of the eye
-            }
             let b = dot_lin(sphere.oc)?;
             let mut disc = Conic::square(&b)?;
             disc.sub_assign(&a.scale(bits(sphere.c))?)?;
+            if ahead <= radius + margin {
+                // Across the plane of the eye: its columns are traced
+                // (with the eye inside it, every pixel: the frame).
+                if sphere.c <= I32F32::ZERO {
+                    return None;
+                }
+                if let Some(slot) = straddlers.get_mut(index) {
+                    *slot = Some(Straddle::new(&disc, b, index)?);
+                }
+                continue;
+            }
             let spans = disc.spans()?;
             let (sigma, _) = isqrt_u128_top_fast(spans.scale as u128);
             let sigma = i64::try_from(sigma).ok()?;
@@ -494,10 +508,14 @@ impl<const N: usize> Fast<N> {
                         over_r(other.radius)?,
                         meets,
                     )
-                    .map(|made| Caster {
-                        index: caster,
-                        order: dot_lin(gap),
-                        ..made
+                    .and_then(|made| {
+                        let order = dot_lin(gap);
+                        Some(Caster {
+                            index: u8::try_from(caster).ok()?,
+                            ordered: order.is_some(),
+                            order: order.unwrap_or_default(),
+                            ..made
+                        })
                     });
                     // (`None`: it cannot reach, after all.)
                     if let (Some(made), Some(slot)) =
@@ -601,6 +619,9 @@ impl<const N: usize> Fast<N> {
             {
                 receiver.slot = slot;
             }
+            if let Some(Some(straddle)) = straddlers.get_mut(index) {
+                straddle.slot = slot;
+            }
         }
         Some(Self {
             order,
@@ -608,6 +629,8 @@ impl<const N: usize> Fast<N> {
             table,
             a_parts: AForms::new(&a, (exact.size.width, exact.size.height))?,
             any_side: shadow_sides.iter().any(Option::is_some),
+            any_straddler: straddlers.iter().any(Option::is_some),
+            straddlers,
             shadow_sides,
             receivers: silhouettes
                 .iter()

@@ -49,27 +49,30 @@ pub(crate) const MAX_CASTERS: usize = 4;
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub(crate) struct Caster {
     /// `δ₁`, `δ₂`: the caster's centre across the light, at most
-    /// `ρ + 1.5` in size (else it cannot shadow the receiver).
-    pub d1: i32,
-    pub d2: i32,
+    /// `ρ + 1.5` in size (else it cannot shadow the receiver), so under
+    /// 2¹⁴ in `Q(15 − s)`.
+    pub d1: i16,
+    pub d2: i16,
     /// `δ_L`, clamped to `[−2, 2]` (only its sign against `n·L`, at most
-    /// 1 in size, matters).
-    pub d_l: i32,
+    /// 1 in size, matters) unless the two meet.
+    pub d_l: i16,
     /// `ρ = r_i/r_j`.
-    pub rho: i32,
+    pub rho: i16,
     /// `15 + s`: a Q30 numerator shifted right by this is in `Q(15 − s)`.
-    pub shift: u32,
+    pub shift: u8,
     /// The caster's sphere index.
-    pub index: usize,
+    pub index: u8,
     /// Whether the caster meets the receiver: `δ_L` is then kept whole
-    /// (at most `ρ + 1` in size), for [`inside`](Self::inside), and the
+    /// (at most `ρ + 1.5` in size), for [`inside`](Self::inside), and the
     /// two are ordered along a ray by `order`.
     pub meets: bool,
+    /// Whether `order` was made (where not, the pixels both cover are
+    /// traced).
+    pub ordered: bool,
     /// `D·(c_i − c_j)` (Q32): where a ray's chords through the two are
     /// apart, the caster's comes first iff this is negative (its chord's
-    /// middle, `D·(c − e)/A`, is nearer). `None`: not made (the pixels
-    /// both cover are traced).
-    pub order: Option<Lin>,
+    /// middle, `D·(c − e)/A`, is nearer).
+    pub order: Lin,
 }
 
 impl Caster {
@@ -93,7 +96,7 @@ impl Caster {
         while (1u128 << (2 * s - 3 + 64)) < limit_sq {
             s += 1;
         }
-        let to_q = |x: i64| i32::try_from(x >> (17 + s)).ok();
+        let to_q = |x: i64| i16::try_from(x >> (17 + s)).ok();
         let d_l = match meets {
             true => d_l,
             false => d_l.clamp(-2 * one, 2 * one),
@@ -103,7 +106,7 @@ impl Caster {
             d2: to_q(d2)?,
             d_l: to_q(d_l)?,
             rho: to_q(rho)?,
-            shift: 15 + s,
+            shift: 15 + s as u8,
             meets,
             ..Self::default()
         })
@@ -116,10 +119,10 @@ impl Caster {
     /// fits), with the same cuts.
     #[inline(always)]
     pub fn inside(&self, n_l: i32, (n1, n2): (i32, i32), a15: i32) -> bool {
-        let times_a = |x: i32| x.wrapping_mul(a15) >> 15;
-        let x1 = times_a(self.d1).wrapping_sub(n1 >> self.shift);
-        let x2 = times_a(self.d2).wrapping_sub(n2 >> self.shift);
-        let x_l = times_a(self.d_l).wrapping_sub(n_l >> self.shift);
+        let times_a = |x: i16| i32::from(x).wrapping_mul(a15) >> 15;
+        let x1 = times_a(self.d1).wrapping_sub(n1 >> u32::from(self.shift));
+        let x2 = times_a(self.d2).wrapping_sub(n2 >> u32::from(self.shift));
+        let x_l = times_a(self.d_l).wrapping_sub(n_l >> u32::from(self.shift));
         let r = times_a(self.rho);
         let sum = x1.wrapping_mul(x1).wrapping_add(x2.wrapping_mul(x2));
         sum.wrapping_add(x_l.wrapping_mul(x_l)) < r.wrapping_mul(r)
@@ -133,10 +136,10 @@ impl Caster {
         // difference is under (ρ + 4)·2^(16 − s) ≤ 2^14.5 in size: the
         // squares' sum is under 2³¹ (wrapping only so that no overflow
         // test is compiled in).
-        let times_a = |x: i32| x.wrapping_mul(a15) >> 15;
-        let ahead = times_a(self.d_l) > n_l >> self.shift;
-        let x1 = times_a(self.d1).wrapping_sub(n1 >> self.shift);
-        let x2 = times_a(self.d2).wrapping_sub(n2 >> self.shift);
+        let times_a = |x: i16| i32::from(x).wrapping_mul(a15) >> 15;
+        let ahead = times_a(self.d_l) > n_l >> u32::from(self.shift);
+        let x1 = times_a(self.d1).wrapping_sub(n1 >> u32::from(self.shift));
+        let x2 = times_a(self.d2).wrapping_sub(n2 >> u32::from(self.shift));
         let r = times_a(self.rho);
         let inside = x1.wrapping_mul(x1).wrapping_add(x2.wrapping_mul(x2)) < r.wrapping_mul(r);
         ahead && inside
@@ -327,7 +330,7 @@ mod tests {
             let dist = (x1 * x1 + x2 * x2).sqrt();
             let ahead = d_l - n[2];
             let real = ahead > 0.0 && dist < rho;
-            let s = caster.shift - 15;
+            let s = u32::from(caster.shift) - 15;
             let bound = 2f64.powi(s as i32 - 14) * (rho + 3.0);
             if (dist - rho).abs() > bound && ahead.abs() > bound {
                 assert_eq!(got, real, "rho {rho} d {d1} {d2} {d_l} n {n:?} a {a}");

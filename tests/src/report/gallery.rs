@@ -192,14 +192,22 @@ mod tests {
     #[test]
     fn traced_pixels_are_counted_where_the_forms_cannot_decide() {
         // `snowman`'s spheres meet, shade one another and stand on the
-        // table: its stepped tests decide every pixel; `beside` straddles
-        // the eye's plane: the whole frame is traced.
-        let snowman = render(Gallery::Snowman, (48, 36));
-        assert!(snowman.fast);
-        assert_eq!(snowman.traced_per_pixel(), 0);
-        let beside = render(Gallery::Beside, (48, 36));
-        assert!(!beside.fast);
-        assert_eq!(beside.traced_per_pixel(), 48 * 36);
+        // table, `beside`'s crosses the eye's plane out of the frame:
+        // their stepped tests decide every pixel.
+        for entry in [Gallery::Snowman, Gallery::Beside] {
+            let host = render(entry, (48, 36));
+            assert!(host.fast, "{}", entry.name());
+            assert_eq!(host.traced_per_pixel(), 0, "{}", entry.name());
+        }
+        // A per-pixel frame counts what the renderer said.
+        let frame = HostFrame {
+            entry: Gallery::Snowman,
+            spheres: 4,
+            frame: FrameBuffer::new(24, 18, Rgb565::BLACK),
+            fast: false,
+            traced: 24 * 18,
+        };
+        assert_eq!(frame.traced_per_pixel(), 24 * 18);
     }
 
     #[test]

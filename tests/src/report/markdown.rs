@@ -485,10 +485,10 @@ mod tests {
         use crate::report::gallery::{measure, Row};
         use crate::report::qemu::GalleryLine;
         use fixray::scenes::Gallery;
-        let host = measure(Gallery::Beside, (48, 36));
+        let host = measure(Gallery::Snowman, (48, 36));
         let fast = host.fast;
         let m0 = GalleryLine {
-            scene: "beside".into(),
+            scene: "snowman".into(),
             size: (48, 36),
             instructions: 1000,
             per_px: 2.3,
@@ -496,16 +496,21 @@ mod tests {
             stack_bytes: Some(2000),
             fast,
         };
-        let row = Row {
+        let mut row = Row {
             host,
             m0: Some(m0),
             m4f: None,
         };
         let cells = gallery_cells(&row);
         assert_eq!(cells.len(), GALLERY_HEADERS.len());
-        assert_eq!(&cells[..5], ["`beside`", "3", "2.3", "—", "2,000 / —"]);
-        // `beside` straddles the eye's plane: the whole frame is traced.
-        assert!(!fast);
+        assert_eq!(&cells[..5], ["`snowman`", "4", "2.3", "—", "2,000 / —"]);
+        // `snowman`'s pixels are all decided by the stepped tests.
+        assert!(fast);
+        assert_eq!(cells[8], "scanline");
+        assert_eq!(cells[9], "0");
+        // A frame traced whole says so.
+        (row.host.fast, row.host.traced_per_pixel) = (false, 48 * 36);
+        let cells = gallery_cells(&row);
         assert_eq!(cells[8], "per-pixel frame");
         assert_eq!(cells[9], "1,728 (all)");
         assert!(cells[10].starts_with("— (no M4F line"), "{}", cells[10]);

@@ -46,6 +46,22 @@ impl<const N: usize> Fast<N> {
         Some(steppers)
     }
 
+    /// Each sphere across the plane of the eye on row `v`: its columns,
+    /// to be traced, into its slot of `walk`.
+    #[inline(never)]
+    fn straddle_rows(&self, v: i32, width: u32, walk: &mut RowWalk<N>) {
+        for straddle in self.straddlers.iter().flatten() {
+            if let Some(slot) = walk.spheres.get_mut(straddle.slot) {
+                *slot = straddle.cols(v, width).map(|(first, end)| SphereRow {
+                    index: straddle.index,
+                    first,
+                    end,
+                    step: Err(Overflow),
+                });
+            }
+        }
+    }
+
     /// The receivers' axis walks ([`Steppers::axis_polys`]) from pixel
     /// coordinate `u0` of row coordinate `v0`. (Out of line: once a draw,
     /// and unrolled into [`steppers`](Self::steppers) it took 5 KB.)
@@ -88,6 +104,9 @@ impl<const N: usize> Fast<N> {
         };
         if q_row.is_none() {
             steppers.a_rows.skip();
+        }
+        if self.any_straddler {
+            self.straddle_rows(v, size.width, walk);
         }
         // The row's shadow spans, the empty ones left out.
         walk.shadow_count = 0;

@@ -591,7 +591,7 @@ impl<const N: usize> RowWalk<N> {
             let casters = receiver.casters.get(..receiver.count).unwrap_or(&[]);
             casters
                 .iter()
-                .find(|caster| caster.index == index && caster.meets)
+                .find(|caster| usize::from(caster.index) == index && caster.meets)
                 .copied()
         };
         // `b` from `a`'s side, `a` from `b`'s, and the order of their
@@ -599,7 +599,7 @@ impl<const N: usize> RowWalk<N> {
         let (Some(b_of_a), Some(a_of_b)) = (caster(rec_a, index_b), caster(rec_b, index_a)) else {
             return false;
         };
-        let Some(order) = b_of_a.order else {
+        let (true, order) = (b_of_a.ordered, b_of_a.order) else {
             return false;
         };
         let (Some(Some(steps_a)), Some(Some(steps_b))) = (self.axes.get(one), self.axes.get(two))
