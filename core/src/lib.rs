@@ -63,6 +63,7 @@ pub use trace::{interval, plane, sphere, variants};
 
 pub use arith::real::Real;
 pub use display::scanline::LINE_PIXELS;
+pub use display::sink::RowSink;
 pub use fixed::types::{I16F16, I32F32, U1F31};
 pub use model::camera::Camera;
 pub use model::error::{Field, SceneError};

@@ -1,6 +1,9 @@
 //! Sending one row: the line buffer, filled [`LINE_PIXELS`] columns at a
-//! time, each chunk one `fill_contiguous` of a 1-pixel-high rectangle.
+//! time, each chunk one `fill_contiguous` of a 1-pixel-high rectangle; or
+//! the buffers a [`RowSink`] lends, filled in place. [`Rows`] is what a
+//! renderer's row loop writes to, either way.
 
+use super::sink::RowSink;
 use core::ops::Range;
 use embedded_graphics_core::prelude::*;
 use embedded_graphics_core::primitives::Rectangle;
@@ -41,6 +44,100 @@ where
         col_start += count;
     }
     Ok(())
+}
+
+/// Where a renderer's row loop sends its rows: a `DrawTarget` through the
+/// line buffer ([`Lined`]), or a [`RowSink`]'s own buffers ([`Lent`]).
+pub(crate) trait Rows {
+    /// The colour of the pixels.
+    type Color: Copy;
+    /// The target's error.
+    type Error;
+
+    /// Row `row`, `width` pixels, all `colour`.
+    fn solid(&mut self, row: u32, width: u32, colour: Self::Color) -> Result<(), Self::Error>;
+
+    /// Row `row`, `width` pixels, in pieces of at most [`LINE_PIXELS`]
+    /// columns in column order: `fill(cols, buffer)` writes each piece's
+    /// colours into `buffer`, which is `cols.len()` long.
+    fn row<F>(&mut self, row: u32, width: u32, fill: F) -> Result<(), Self::Error>
+    where
+        F: FnMut(Range<u32>, &mut [Self::Color]);
+}
+
+/// A `DrawTarget` and the line buffer its rows are filled in: a row is one
+/// `fill_contiguous` per piece ([`send_row`]), a row of one colour one
+/// `fill_solid`.
+pub(crate) struct Lined<'a, D: DrawTarget> {
+    display: &'a mut D,
+    line: [D::Color; LINE_PIXELS],
+}
+
+impl<'a, D: DrawTarget> Lined<'a, D> {
+    /// `display`, with a line buffer of `blank`.
+    #[inline(always)]
+    pub(crate) fn new(display: &'a mut D, blank: D::Color) -> Self {
+        Self {
+            display,
+            line: [blank; LINE_PIXELS],
+        }
+    }
+}
+
+impl<D: DrawTarget> Rows for Lined<'_, D> {
+    type Color = D::Color;
+    type Error = D::Error;
+
+    #[inline(always)]
+    fn solid(&mut self, row: u32, width: u32, colour: D::Color) -> Result<(), D::Error> {
+        let area = Rectangle::new(Point::new(0, row as i32), Size::new(width, 1));
+        self.display.fill_solid(&area, colour)
+    }
+
+    #[inline(always)]
+    fn row<F>(&mut self, row: u32, width: u32, fill: F) -> Result<(), D::Error>
+    where
+        F: FnMut(Range<u32>, &mut [D::Color]),
+    {
+        send_row(self.display, &mut self.line, row, width, fill)
+    }
+}
+
+/// A [`RowSink`], its rows rendered into the buffers it lends, as its
+/// contract says.
+pub(crate) struct Lent<'a, S>(pub(crate) &'a mut S);
+
+impl<S: RowSink> Rows for Lent<'_, S> {
+    type Color = S::Color;
+    type Error = S::Error;
+
+    #[inline(always)]
+    fn solid(&mut self, row: u32, width: u32, colour: S::Color) -> Result<(), S::Error> {
+        self.0.solid_row(row, 0..width, colour)
+    }
+
+    #[inline(always)]
+    fn row<F>(&mut self, row: u32, width: u32, mut fill: F) -> Result<(), S::Error>
+    where
+        F: FnMut(Range<u32>, &mut [S::Color]),
+    {
+        let mut col = 0;
+        while col < width {
+            let end = width.min(col.saturating_add(LINE_PIXELS as u32));
+            let buffer = self.0.row_buffer(row, col..end)?;
+            let count = buffer.len().min((end - col) as usize);
+            // (`count` is at most the buffer's length: never `None`.)
+            let Some(pixels) = buffer.get_mut(..count).filter(|_| count > 0) else {
+                // Lent nothing: the sink ends the row here.
+                return Ok(());
+            };
+            let done = col..col + count as u32;
+            fill(done.clone(), pixels);
+            self.0.row_done(row, done)?;
+            col += count as u32;
+        }
+        Ok(())
+    }
 }
 
 /// `pixels.fill(colour)`, four pixels per loop step: the loop's counter

@@ -28,8 +28,8 @@ use crate::arith::root::isqrt_u128_top_fast;
 use crate::arith::wide::{checked_mul_i64_i32, mul_i64_wide, mul_q32_wide};
 use crate::display::color::{QuickShade, Scaled255};
 use crate::display::draw::{DrawDithered, DrawRows};
-use crate::display::scanline::send_row;
-use crate::display::scanline::LINE_PIXELS;
+use crate::display::scanline::{Lent, Lined, Rows};
+use crate::display::sink::RowSink;
 use crate::model::error::SceneError;
 use crate::model::scene::Scene;
 use crate::model::vec3::V3;
@@ -44,7 +44,6 @@ use crate::trace::exact::PreparedSphere;
 use core::ops::Range;
 use embedded_graphics_core::pixelcolor::{BinaryColor, Rgb565, Rgb888};
 use embedded_graphics_core::prelude::*;
-use embedded_graphics_core::primitives::Rectangle;
 use fixed::types::I32F32;
 
 /// The scanline-coherent renderer of a scene for one frame size.
@@ -139,11 +138,10 @@ impl<const N: usize> Renderer<N> {
         colour: F,
     ) -> Result<u32, D::Error>
     where
-        D: DrawTarget,
+        D: Rows,
         D::Color: 'static,
         F: Fn(Rgb888, u32, u32) -> D::Color,
     {
-        let mut line = [colour(Rgb888::BLACK, 0, 0); LINE_PIXELS];
         let size = self.exact.size;
         let mut steppers = self
             .fast
@@ -175,13 +173,12 @@ impl<const N: usize> Renderer<N> {
                 _ => false,
             };
             // A row of sky alone is one colour: the display fills it, and
-            // the line buffer is not written.
+            // no buffer is written.
             if let (true, true, Some(sky)) = (fast_row, colour_ignores_position, walk.sky_only()) {
-                let area = Rectangle::new(Point::new(0, row as i32), Size::new(size.width, 1));
-                display.fill_solid(&area, colour(sky, 0, row))?;
+                display.solid(row, size.width, colour(sky, 0, row))?;
                 continue;
             }
-            send_row(display, &mut line, row, size.width, |cols, buffer| {
+            display.row(row, size.width, |cols, buffer| {
                 if fast_row {
                     walk.fill(self, cols, row, buffer, &paint, &colour)
                 } else {
@@ -214,10 +211,77 @@ impl<const N: usize> Renderer<N> {
         let mut discard = Discard(self.exact.size);
         let rows = 0..self.exact.size.height;
         let colour = |rgb, _, _| Rgb565::from(rgb);
-        match self.draw_rows_mapped(&mut discard, rows, true, colour) {
+        let mut lined = Lined::new(&mut discard, Rgb565::BLACK);
+        match self.draw_rows_mapped(&mut lined, rows, true, colour) {
             Ok(traced) => traced,
             Err(never) => match never {},
         }
+    }
+
+    /// Draws rows `rows` (clipped to the frame) into the buffers `sink`
+    /// lends, top to bottom, as [`RowSink`] says: the pixels
+    /// [`draw_rows`](DrawRows::draw_rows) gives a `DrawTarget` of the same
+    /// colour, with no line buffer between, and a row of sky alone as one
+    /// [`solid_row`](RowSink::solid_row). Fails only with the sink's
+    /// first error.
+    ///
+    /// ```
+    /// # use embedded_graphics::{pixelcolor::Rgb565, prelude::*};
+    /// use core::ops::Range;
+    /// use fixray::RowSink;
+    ///
+    /// /// Counts the frame's rows, keeping one row's pixels at a time.
+    /// struct Rows {
+    ///     line: [Rgb565; 40],
+    ///     rendered: u32,
+    ///     solid: u32,
+    /// }
+    ///
+    /// impl RowSink for Rows {
+    ///     type Color = Rgb565;
+    ///     type Error = core::convert::Infallible;
+    ///
+    ///     fn row_buffer(&mut self, _: u32, cols: Range<u32>) -> Result<&mut [Rgb565], Self::Error> {
+    ///         Ok(self.line.get_mut(cols.start as usize..).unwrap_or(&mut []))
+    ///     }
+    ///
+    ///     fn row_done(&mut self, _: u32, cols: Range<u32>) -> Result<(), Self::Error> {
+    ///         self.rendered += u32::from(cols.end == 40);
+    ///         Ok(())
+    ///     }
+    ///
+    ///     fn solid_row(&mut self, _: u32, _: Range<u32>, _: Rgb565) -> Result<(), Self::Error> {
+    ///         self.solid += 1;
+    ///         Ok(())
+    ///     }
+    /// }
+    ///
+    /// let renderer = fixray::Renderer::new(&fixray::scenes::table(), Size::new(40, 30))?;
+    /// let mut rows = Rows { line: [Rgb565::BLACK; 40], rendered: 0, solid: 0 };
+    /// let Ok(()) = renderer.draw_rows_into(&mut rows, 0..30);
+    /// // The top rows are sky alone; every row is one or the other.
+    /// assert!(rows.solid > 0 && rows.rendered > 0);
+    /// assert_eq!(rows.solid + rows.rendered, 30);
+    /// # Ok::<(), fixray::SceneError>(())
+    /// ```
+    pub fn draw_rows_into<S>(&self, sink: &mut S, rows: Range<u32>) -> Result<(), S::Error>
+    where
+        S: RowSink,
+        S::Color: From<Rgb888> + 'static,
+    {
+        let colour = |rgb, _, _| S::Color::from(rgb);
+        self.draw_rows_mapped(&mut Lent(sink), rows, true, colour)
+            .map(|_| ())
+    }
+
+    /// Draws the whole frame into `sink`:
+    /// [`draw_rows_into`](Self::draw_rows_into) over every row.
+    pub fn draw_into<S>(&self, sink: &mut S) -> Result<(), S::Error>
+    where
+        S: RowSink,
+        S::Color: From<Rgb888> + 'static,
+    {
+        self.draw_rows_into(sink, 0..self.exact.size.height)
     }
 }
 
@@ -236,7 +300,9 @@ impl<const N: usize> DrawRows for Renderer<N> {
         D: DrawTarget,
         D::Color: From<Rgb888> + 'static,
     {
-        self.draw_rows_mapped(display, rows, true, |rgb, _, _| D::Color::from(rgb))
+        let colour = |rgb, _, _| D::Color::from(rgb);
+        let mut lined = Lined::new(display, colour(Rgb888::BLACK, 0, 0));
+        self.draw_rows_mapped(&mut lined, rows, true, colour)
             .map(|_| ())
     }
 }
@@ -246,7 +312,9 @@ impl<const N: usize> DrawDithered for Renderer<N> {
     where
         D: DrawTarget<Color = BinaryColor>,
     {
-        self.draw_rows_mapped(display, rows, false, crate::display::dither::dither)
+        let colour = crate::display::dither::dither;
+        let mut lined = Lined::new(display, colour(Rgb888::BLACK, 0, 0));
+        self.draw_rows_mapped(&mut lined, rows, false, colour)
             .map(|_| ())
     }
 }
