@@ -1,8 +1,8 @@
 //! fixray on a Raspberry Pi Pico: the standard scene `table`, its camera
 //! orbiting the target, traced row by row into a 240×240 ST7789 over SPI.
-//! No framebuffer: each row is copied from fixray's line buffer into a
-//! ring of line buffers, which DMA sends to the panel while the next rows
-//! are traced (`panel`). Each frame is timed with the RP2040's 1 MHz timer
+//! No framebuffer: each row is traced straight into a ring of line
+//! buffers, which DMA sends to the panel while the next rows are traced
+//! (`panel`). Each frame is timed with the RP2040's 1 MHz timer
 //! and its fps drawn in the bottom-left corner. One core: the emulator the
 //! firmware is measured in (tests/emulator) runs core 0 only.
 //!
@@ -14,7 +14,6 @@ use embedded_graphics::{pixelcolor::Rgb565, prelude::*};
 use embedded_hal::{digital::OutputPin, spi::MODE_3};
 use embedded_hal_bus::spi::ExclusiveDevice;
 use fixray::orbit::Orbit;
-use fixray::prelude::*;
 use fixray_demo::{label, renderer_at_step};
 use fugit::RateExtU32;
 use mipidsi::{interface::SpiInterface, models::ST7789, options::ColorInversion, Builder};
@@ -165,7 +164,8 @@ fn main() -> ! {
         SPI_MODE,
     );
     let dma = pac.DMA.split(&mut pac.RESETS);
-    let ring = cortex_m::singleton!(: [u16; RING_PIXELS] = [0; RING_PIXELS]).unwrap();
+    let ring =
+        cortex_m::singleton!(: [Rgb565; RING_PIXELS] = [Rgb565::BLACK; RING_PIXELS]).unwrap();
     let mut panel = Panel::new(
         (dma.ch0, dma.ch1),
         spi_bus,
@@ -199,7 +199,7 @@ fn main() -> ! {
         };
         // A DMA error or timeout skips the frame too (the panel opens a
         // new window for the next one).
-        if renderer.draw(&mut panel).is_err() {
+        if renderer.draw_into(&mut panel).is_err() {
             continue;
         }
         let frame_us = match previous {

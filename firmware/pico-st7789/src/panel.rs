@@ -6,9 +6,10 @@
 //!   bottom) opens a window from its row to the panel's bottom (`CASET`,
 //!   `RASET`, `RAMWR`); the rows after it go on in the same window with no
 //!   command in between.
-//! - **Rows by DMA.** A row's colours are written straight into a ring of
-//!   line buffers (`u16` Rgb565, as `into_storage` gives them); a row of
-//!   one colour is that colour once, which the DMA repeats. What is queued
+//! - **Rows by DMA.** fixray renders each row straight into a ring of
+//!   line buffers (`Rgb565`, which the DMA reads as the `u16` of its bits),
+//!   lent through [`RowSink`]; a row of one colour is that colour once,
+//!   which the DMA repeats. A `DrawTarget` call's colours are copied in. What is queued
 //!   goes out as *runs*: consecutive rows merge into one run, which is one
 //!   DMA transfer paced by SPI1's TX DREQ. A run is handed to the DMA once
 //!   it holds [`BATCH_ROWS`] rows or another run follows it (a transfer
@@ -18,7 +19,7 @@
 //!   the firmware is away preparing the next frame ([`Panel::kick`]).
 //! - **16-bit SPI frames.** A halfword goes out most significant byte
 //!   first, so the panel receives big-endian Rgb565 with no byte swap on
-//!   the CPU (a copy loop, not a conversion). A command goes out as
+//!   the CPU. A command goes out as
 //!   `[NOP, command]` (the ST7789's `NOP`, 0x00, does nothing), and
 //!   `CASET`/`RASET`'s four bytes as two frames.
 //! - **Windows wait in the queue.** A window is a mark on the run that
@@ -38,10 +39,12 @@
 
 use core::convert::Infallible;
 use core::mem;
+use core::ops::Range;
 
 use embedded_graphics::{pixelcolor::Rgb565, prelude::*, primitives::Rectangle};
 use embedded_hal::digital::OutputPin;
 use embedded_hal_nb::spi::FullDuplex;
+use fixray::RowSink;
 use rp2040_hal::{
     dma::{double_buffer, ReadTarget, SingleChannel},
     spi::{Enabled, Spi, SpiDevice, ValidSpiPinout},
@@ -81,6 +84,15 @@ pub enum PanelError {
     Dma,
 }
 
+// The ring is `Rgb565`, which the DMA reads as halfwords: `Rgb565` is a
+// struct of one field, `RawU16`, itself a struct of one `u16`. A struct
+// as large as its only field has no padding, so that field is at offset 0
+// and the `Rgb565`'s bytes are its `u16`'s, `into_storage()`.
+const _: () = assert!(
+    mem::size_of::<Rgb565>() == mem::size_of::<u16>()
+        && mem::align_of::<Rgb565>() == mem::align_of::<u16>()
+);
+
 /// What one DMA transfer reads: `len` halfwords from `ptr`, or the
 /// halfword at `ptr` `len` times.
 pub struct Span {
@@ -90,8 +102,9 @@ pub struct Span {
 }
 
 // SAFETY: `Span`s are made only by `Panel::span`, from a run in the ring, a
-// `&'static mut [u16]` that the panel owns (so the memory is never freed):
-// `len` halfwords from `ptr` if `increment`, else the one at `ptr`. A run's
+// `&'static mut [Rgb565]` that the panel owns (so the memory is never
+// freed), each pixel one halfword (the assertion above): `len` halfwords
+// from `ptr` if `increment`, else the one at `ptr`. A run's
 // ring pixels stay out of the ring's free part, which is all the panel
 // writes to, until the run is popped, and a run is popped only when its
 // transfer is done (a failed draw drops only runs that no transfer holds).
@@ -234,7 +247,7 @@ where
     link: Link<C1, C2, D, P>,
     dc: DC,
     cs: CS,
-    ring: &'static mut [u16],
+    ring: &'static mut [Rgb565],
     /// The first ring pixel a queued run holds.
     tail: usize,
     /// Ring pixels the queued runs hold, from `tail`.
@@ -242,6 +255,8 @@ where
     /// Where the next pixel is written: `tail + used`, around the ring.
     head: usize,
     runs: Runs,
+    /// Pixels at `head` lent by [`RowSink::row_buffer`], not yet queued.
+    lent: usize,
     /// Pixels a run gathers before it is sent, unless it is followed.
     batch: usize,
     /// Send runs however short they are (while waiting for the wire).
@@ -273,7 +288,7 @@ where
         spi: Bus<D, P>,
         dc: DC,
         cs: CS,
-        ring: &'static mut [u16],
+        ring: &'static mut [Rgb565],
         size: (u16, u16),
         offset: (u16, u16),
     ) -> Self {
@@ -288,6 +303,7 @@ where
             used: 0,
             head: 0,
             runs: Runs::new(),
+            lent: 0,
             // At most half the ring, so that a batch can gather while the
             // other half goes out.
             batch: BATCH_ROWS.min(ring_rows / 2).max(1) * usize::from(width),
@@ -405,7 +421,7 @@ where
 
     /// The transfer for queued run `n`, which is then loaded.
     fn span(&mut self, n: usize) -> Span {
-        let ring = self.ring.as_ptr();
+        let ring = self.ring.as_ptr().cast::<u16>();
         let Some(run) = self.runs.get_mut(n) else {
             // Never: `pump` asks only for runs it has found.
             return Span {
@@ -593,7 +609,7 @@ where
     /// `count` pixels of `color`: they join the last run if it is the same
     /// colour, else the colour is written once at `head` and starts a run.
     #[inline(never)]
-    fn queue_solid(&mut self, color: u16, count: usize) -> Result<(), PanelError> {
+    fn queue_solid(&mut self, color: Rgb565, count: usize) -> Result<(), PanelError> {
         let opening = self.opening;
         let ring = &self.ring;
         if let Some(run) = self.runs.back_mut() {
@@ -698,12 +714,12 @@ where
         self.at_row(row);
         self.room(width)?;
         let head = self.head;
-        // A zip of two slice iterators (fixray hands over its line
-        // buffer's): a copy loop, as the colours' bits are the frames'.
+        // A zip of two slice iterators where the colours come from a
+        // slice: a copy loop.
         let written = self.ring[head..head + width]
             .iter_mut()
             .zip(colors)
-            .map(|(frame, color)| *frame = color.into_storage())
+            .map(|(pixel, color)| *pixel = color)
             .count();
         if written < width {
             // Fewer colours than the row: the panel's pointer is inside it.
@@ -734,7 +750,7 @@ where
             let written = self.ring[head..head + piece]
                 .iter_mut()
                 .zip(&mut colors)
-                .map(|(frame, color)| *frame = color.into_storage())
+                .map(|(pixel, color)| *pixel = color)
                 .count();
             self.queue_copied(written)?;
             count += written;
@@ -797,9 +813,7 @@ where
             }
             self.room(len)?;
             let head = self.head;
-            for (frame, color) in self.ring[head..head + len].iter_mut().zip(row) {
-                *frame = color.into_storage();
-            }
+            self.ring[head..head + len].copy_from_slice(&row[..len]);
             self.queue_copied(len)?;
         }
         Ok(())
@@ -852,7 +866,7 @@ where
             let area = Rectangle::new(point, Size::new(1, 1));
             if let Some(visible) = self.visible(&area) {
                 self.window_of(&visible);
-                self.queue_solid(color.into_storage(), 1)?;
+                self.queue_solid(color, 1)?;
             }
         }
         Ok(())
@@ -896,7 +910,7 @@ where
         if let Some(rows) = self.full_rows(area) {
             for row in rows {
                 self.at_row(row);
-                self.queue_solid(color.into_storage(), self.width.into())?;
+                self.queue_solid(color, self.width.into())?;
             }
             return Ok(());
         }
@@ -905,6 +919,72 @@ where
         };
         self.window_of(&visible);
         let count = visible.size.width as usize * visible.size.height as usize;
-        self.queue_solid(color.into_storage(), count)
+        self.queue_solid(color, count)
+    }
+}
+
+/// fixray's rows rendered in the ring ([`fixray::Renderer::draw_into`]): a
+/// full-width row is lent as the ring's next `width` pixels, in the frame's
+/// window (as [`DrawTarget::fill_contiguous`] would queue it, with no
+/// copy); a row of one colour is [`DrawTarget::fill_solid`]'s. Columns
+/// that are not a whole row get a window of their own, and nothing is lent
+/// off the panel (the renderer then ends the row).
+impl<C1, C2, D, P, DC, CS> RowSink for Panel<C1, C2, D, P, DC, CS>
+where
+    C1: SingleChannel,
+    C2: SingleChannel,
+    D: SpiDevice,
+    P: ValidSpiPinout<D>,
+    DC: OutputPin<Error = Infallible>,
+    CS: OutputPin<Error = Infallible>,
+{
+    type Color = Rgb565;
+    type Error = PanelError;
+
+    /// Not inlined, as [`Panel::row`] is not, for the same reason.
+    #[inline(never)]
+    fn row_buffer(&mut self, row: u32, cols: Range<u32>) -> Result<&mut [Rgb565], PanelError> {
+        self.lent = 0;
+        let end = cols.end.min(self.width.into());
+        if row >= u32::from(self.height) || cols.start >= end {
+            return Ok(&mut []);
+        }
+        // On the panel: `row` and the columns fit in u16.
+        let len = ((end - cols.start) as usize).min(self.ring.len());
+        if cols.start == 0 && len == usize::from(self.width) {
+            self.at_row(row as u16);
+        } else {
+            let x = cols.start as u16;
+            self.window = Window::Other;
+            self.window_for(x, row as u16, x + (len - 1) as u16, row as u16);
+        }
+        self.room(len)?;
+        self.lent = len;
+        let head = self.head;
+        Ok(&mut self.ring[head..head + len])
+    }
+
+    #[inline(never)]
+    fn row_done(&mut self, _row: u32, cols: Range<u32>) -> Result<(), PanelError> {
+        let lent = mem::take(&mut self.lent);
+        let len = cols.len().min(lent);
+        if len < lent {
+            // Fewer pixels than the window was opened for: the panel's
+            // pointer is inside it.
+            self.window = Window::Other;
+        }
+        if len == 0 {
+            return Ok(());
+        }
+        self.queue_copied(len)
+    }
+
+    fn solid_row(&mut self, row: u32, cols: Range<u32>, colour: Rgb565) -> Result<(), PanelError> {
+        self.lent = 0;
+        let area = Rectangle::new(
+            Point::new(cols.start as i32, row as i32),
+            Size::new(cols.len() as u32, 1),
+        );
+        self.fill_solid(&area, colour)
     }
 }
