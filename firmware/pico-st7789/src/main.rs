@@ -84,6 +84,21 @@ const RING_ROWS: usize = 64;
 const RING_PIXELS: usize = RING_ROWS * WIDTH as usize;
 /// The bottom rows kept in RAM for the fps label.
 const BAND_PIXELS: usize = WIDTH as usize * band::ROWS;
+/// The order a frame's rows are traced in: from `SPLIT` down to the
+/// label's band, then from the top down to `SPLIT`, then the band. The
+/// sky at the top is traced far faster than the wire sends it, and the
+/// spheres below it far slower, while the table is traced at about the
+/// wire's pace. Starting on the table keeps the wire busy from the frame's
+/// start; the sky then queues up and goes out while the spheres are
+/// traced, so that little is left queued when the last row is traced (top
+/// to bottom, the table's rows come last and some twenty of them are
+/// still queued then). The band comes last so that the fps label, drawn
+/// after the frame, stays on screen until the next frame's last rows.
+const ROW_ORDER: [core::ops::Range<u32>; 3] = {
+    let (height, band) = (HEIGHT as u32, band::ROWS as u32);
+    const SPLIT: u32 = HEIGHT as u32 * 2 / 3;
+    [SPLIT..height - band, 0..SPLIT, height - band..height]
+};
 
 /// The second-stage bootloader for the Pico's W25Q16JV flash, at the start
 /// of flash (`.boot2` in memory.x).
@@ -198,8 +213,14 @@ fn main() -> ! {
             continue;
         };
         // A DMA error or timeout skips the frame too (the panel opens a
-        // new window for the next one).
-        if renderer.draw_into(&mut panel).is_err() {
+        // new window for the next one). Each part of the order opens a
+        // window of its own.
+        let [first, second, third] = ROW_ORDER;
+        let drawn = renderer
+            .draw_rows_into(&mut panel, first)
+            .and_then(|()| renderer.draw_rows_into(&mut panel, second))
+            .and_then(|()| renderer.draw_rows_into(&mut panel, third));
+        if drawn.is_err() {
             continue;
         }
         let frame_us = match previous {
