@@ -1,9 +1,8 @@
 //! Sending one row: the line buffer, filled [`LINE_PIXELS`] columns at a
-//! time, each chunk one `fill_contiguous` of a 1-pixel-high rectangle; or
-//! the buffers a [`RowSink`] lends, filled in place. [`Rows`] is what a
-//! renderer's row loop writes to, either way.
+//! time, each chunk one `fill_contiguous` of a 1-pixel-high rectangle.
+//! [`Rows`] is what a renderer's row loop writes to: this, or the buffers
+//! a `RowSink` lends (`sink::Lent`).
 
-use super::sink::RowSink;
 use core::ops::Range;
 use embedded_graphics_core::prelude::*;
 use embedded_graphics_core::primitives::Rectangle;
@@ -47,7 +46,7 @@ where
 }
 
 /// Where a renderer's row loop sends its rows: a `DrawTarget` through the
-/// line buffer ([`Lined`]), or a [`RowSink`]'s own buffers ([`Lent`]).
+/// line buffer ([`Lined`]), or a `RowSink`'s own buffers (`sink::Lent`).
 pub(crate) trait Rows {
     /// The colour of the pixels.
     type Color: Copy;
@@ -100,43 +99,6 @@ impl<D: DrawTarget> Rows for Lined<'_, D> {
         F: FnMut(Range<u32>, &mut [D::Color]),
     {
         send_row(self.display, &mut self.line, row, width, fill)
-    }
-}
-
-/// A [`RowSink`], its rows rendered into the buffers it lends, as its
-/// contract says.
-pub(crate) struct Lent<'a, S>(pub(crate) &'a mut S);
-
-impl<S: RowSink> Rows for Lent<'_, S> {
-    type Color = S::Color;
-    type Error = S::Error;
-
-    #[inline(always)]
-    fn solid(&mut self, row: u32, width: u32, colour: S::Color) -> Result<(), S::Error> {
-        self.0.solid_row(row, 0..width, colour)
-    }
-
-    #[inline(always)]
-    fn row<F>(&mut self, row: u32, width: u32, mut fill: F) -> Result<(), S::Error>
-    where
-        F: FnMut(Range<u32>, &mut [S::Color]),
-    {
-        let mut col = 0;
-        while col < width {
-            let end = width.min(col.saturating_add(LINE_PIXELS as u32));
-            let buffer = self.0.row_buffer(row, col..end)?;
-            let count = buffer.len().min((end - col) as usize);
-            // (`count` is at most the buffer's length: never `None`.)
-            let Some(pixels) = buffer.get_mut(..count).filter(|_| count > 0) else {
-                // Lent nothing: the sink ends the row here.
-                return Ok(());
-            };
-            let done = col..col + count as u32;
-            fill(done.clone(), pixels);
-            self.0.row_done(row, done)?;
-            col += count as u32;
-        }
-        Ok(())
     }
 }
 

@@ -5,7 +5,7 @@
 //!
 //! [`Renderer::draw_rows_into`]: crate::Renderer::draw_rows_into
 
-use super::scanline::LINE_PIXELS;
+use super::scanline::{Rows, LINE_PIXELS};
 use core::ops::Range;
 use embedded_graphics_core::pixelcolor::PixelColor;
 
@@ -129,6 +129,43 @@ pub trait RowSink {
             }
             let done = col..col + count as u32;
             self.row_done(row, done)?;
+            col += count as u32;
+        }
+        Ok(())
+    }
+}
+
+/// A [`RowSink`], its rows rendered into the buffers it lends, as its
+/// contract says.
+pub(crate) struct Lent<'a, S>(pub(crate) &'a mut S);
+
+impl<S: RowSink> Rows for Lent<'_, S> {
+    type Color = S::Color;
+    type Error = S::Error;
+
+    #[inline(always)]
+    fn solid(&mut self, row: u32, width: u32, colour: S::Color) -> Result<(), S::Error> {
+        self.0.solid_row(row, 0..width, colour)
+    }
+
+    #[inline(always)]
+    fn row<F>(&mut self, row: u32, width: u32, mut fill: F) -> Result<(), S::Error>
+    where
+        F: FnMut(Range<u32>, &mut [S::Color]),
+    {
+        let mut col = 0;
+        while col < width {
+            let end = width.min(col.saturating_add(LINE_PIXELS as u32));
+            let buffer = self.0.row_buffer(row, col..end)?;
+            let count = buffer.len().min((end - col) as usize);
+            // (`count` is at most the buffer's length: never `None`.)
+            let Some(pixels) = buffer.get_mut(..count).filter(|_| count > 0) else {
+                // Lent nothing: the sink ends the row here.
+                return Ok(());
+            };
+            let done = col..col + count as u32;
+            fill(done.clone(), pixels);
+            self.0.row_done(row, done)?;
             col += count as u32;
         }
         Ok(())
