@@ -1,5 +1,7 @@
 //! Sending one row: the line buffer, filled [`LINE_PIXELS`] columns at a
 //! time, each chunk one `fill_contiguous` of a 1-pixel-high rectangle.
+//! [`Rows`] is what a renderer's row loop writes to: this, or the buffers
+//! a `RowSink` lends (`sink::Lent`).
 
 use core::ops::Range;
 use embedded_graphics_core::prelude::*;
@@ -41,6 +43,63 @@ where
         col_start += count;
     }
     Ok(())
+}
+
+/// Where a renderer's row loop sends its rows: a `DrawTarget` through the
+/// line buffer ([`Lined`]), or a `RowSink`'s own buffers (`sink::Lent`).
+pub(crate) trait Rows {
+    /// The colour of the pixels.
+    type Color: Copy;
+    /// The target's error.
+    type Error;
+
+    /// Row `row`, `width` pixels, all `colour`.
+    fn solid(&mut self, row: u32, width: u32, colour: Self::Color) -> Result<(), Self::Error>;
+
+    /// Row `row`, `width` pixels, in pieces of at most [`LINE_PIXELS`]
+    /// columns in column order: `fill(cols, buffer)` writes each piece's
+    /// colours into `buffer`, which is `cols.len()` long.
+    fn row<F>(&mut self, row: u32, width: u32, fill: F) -> Result<(), Self::Error>
+    where
+        F: FnMut(Range<u32>, &mut [Self::Color]);
+}
+
+/// A `DrawTarget` and the line buffer its rows are filled in: a row is one
+/// `fill_contiguous` per piece ([`send_row`]), a row of one colour one
+/// `fill_solid`.
+pub(crate) struct Lined<'a, D: DrawTarget> {
+    display: &'a mut D,
+    line: [D::Color; LINE_PIXELS],
+}
+
+impl<'a, D: DrawTarget> Lined<'a, D> {
+    /// `display`, with a line buffer of `blank`.
+    #[inline(always)]
+    pub(crate) fn new(display: &'a mut D, blank: D::Color) -> Self {
+        Self {
+            display,
+            line: [blank; LINE_PIXELS],
+        }
+    }
+}
+
+impl<D: DrawTarget> Rows for Lined<'_, D> {
+    type Color = D::Color;
+    type Error = D::Error;
+
+    #[inline(always)]
+    fn solid(&mut self, row: u32, width: u32, colour: D::Color) -> Result<(), D::Error> {
+        let area = Rectangle::new(Point::new(0, row as i32), Size::new(width, 1));
+        self.display.fill_solid(&area, colour)
+    }
+
+    #[inline(always)]
+    fn row<F>(&mut self, row: u32, width: u32, fill: F) -> Result<(), D::Error>
+    where
+        F: FnMut(Range<u32>, &mut [D::Color]),
+    {
+        send_row(self.display, &mut self.line, row, width, fill)
+    }
 }
 
 /// `pixels.fill(colour)`, four pixels per loop step: the loop's counter
