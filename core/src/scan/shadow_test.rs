@@ -299,7 +299,8 @@ impl TableSide {
 
 #[cfg(test)]
 mod tests {
-    use super::Caster;
+    use super::{Caster, Plane, TableSide};
+    use crate::scan::conic::Lin;
     use crate::xorshift::xorshift64;
 
     /// Against the real test on random geometry: wherever the hit point
@@ -355,5 +356,136 @@ mod tests {
         assert_eq!(near.shift, 15 + 4);
         // δ_L clamped to 2: far along the light is still ahead.
         assert_eq!(near.d_l, 2 << (15 - 4));
+    }
+
+    /// `(N_L, (N₁, N₂), a15)`: a pixel's numerators over its `A` in Q15.
+    type Numerators = (i32, (i32, i32), i32);
+
+    /// A random unit normal (`(n·e₁, n·e₂, n·L)`) and an `A` in [1, 2), as
+    /// the numerators the pixel loop has.
+    fn random_pixel(unit: &mut impl FnMut() -> f64) -> ([f64; 3], Numerators) {
+        let (theta, z) = (unit() * core::f64::consts::TAU, 2.0 * unit() - 1.0);
+        let across = (1.0 - z * z).sqrt();
+        // (e₁, e₂, L) components.
+        let n = [across * theta.cos(), across * theta.sin(), z];
+        let a = 1.0 + unit() * 0.999;
+        let num = |x: f64| (x * a * (1u64 << 30) as f64).round() as i32;
+        let a15 = (a * (1u64 << 15) as f64) as i32;
+        (n, (num(n[2]), (num(n[0]), num(n[1])), a15))
+    }
+
+    /// `inside` against the real test, `|δ − n| < ρ` in all three
+    /// components, away from the sphere's surface by the cuts' bound.
+    #[test]
+    fn inside_is_the_real_test_away_from_the_surface() {
+        let mut random = xorshift64(23);
+        let mut unit = || (random() >> 11) as f64 / (1u64 << 53) as f64;
+        let (mut decided, mut near) = (0, 0);
+        for _ in 0..200_000 {
+            let rho = 0.05 + 4.0 * unit();
+            let reach = rho + 1.0;
+            let d = [0, 1, 2].map(|_| (2.0 * unit() - 1.0) * reach);
+            let q32 = |x: f64| (x * (1u64 << 32) as f64) as i64;
+            let caster =
+                Caster::new((q32(d[0]), q32(d[1]), q32(d[2])), q32(rho), true).expect("in range");
+            let (n, (n_l, axes, a15)) = random_pixel(&mut unit);
+            let dist =
+                ((d[0] - n[0]).powi(2) + (d[1] - n[1]).powi(2) + (d[2] - n[2]).powi(2)).sqrt();
+            let s = u32::from(caster.shift) - 15;
+            let bound = 2f64.powi(s as i32 - 14) * (rho + 3.0) * 1.8;
+            if (dist - rho).abs() > bound {
+                assert_eq!(
+                    caster.inside(n_l, axes, a15),
+                    dist < rho,
+                    "rho {rho} d {d:?} n {n:?}"
+                );
+                decided += 1;
+            } else {
+                near += 1;
+            }
+        }
+        assert!(
+            decided > 150_000,
+            "{decided} decided, {near} near the surface"
+        );
+    }
+
+    /// `beyond` against `n·ŷ < η` (eye above) or `>` (below), for random
+    /// axes `(e₁, e₂, L)` given by their `y` parts, away from the plane by
+    /// its stated bound.
+    #[test]
+    fn beyond_is_the_real_side_away_from_the_plane() {
+        let mut random = xorshift64(29);
+        let mut unit = || (random() >> 11) as f64 / (1u64 << 53) as f64;
+        let q32 = |x: f64| (x * (1u64 << 32) as f64) as i64;
+        let mut decided = 0;
+        for _ in 0..200_000 {
+            // A unit `ŷ` in the basis: its components are the axes' y parts.
+            let (theta, z) = (unit() * core::f64::consts::TAU, 2.0 * unit() - 1.0);
+            let across = (1.0 - z * z).sqrt();
+            let y = [across * theta.cos(), across * theta.sin(), z];
+            let eta = 2.0 * unit() - 1.0;
+            let above = unit() < 0.5;
+            let plane =
+                Plane::new([q32(y[2]), q32(y[0]), q32(y[1])], q32(eta), above).expect("in range");
+            let (n, (n_l, axes, a15)) = random_pixel(&mut unit);
+            let n_y = y[0] * n[0] + y[1] * n[1] + y[2] * n[2];
+            let real = if above { n_y < eta } else { n_y > eta };
+            if (n_y - eta).abs() > 5.0 * 2f64.powi(-15) {
+                assert_eq!(
+                    plane.beyond(n_l, axes, a15),
+                    real,
+                    "y {y:?} eta {eta} n {n:?}"
+                );
+                decided += 1;
+            }
+        }
+        assert!(decided > 190_000, "{decided}");
+        // η outside [−1, 1]: the sphere does not reach the plane.
+        assert!(Plane::new([0, 0, 1 << 32], 3 << 31, true).is_none());
+    }
+
+    /// `clip` keeps the columns whose `u` is on the shadowed side of the
+    /// line, against the form evaluated at each column's centre (away from
+    /// the line by a pixel's thousandth), and whole rows where the form has
+    /// no `u` part.
+    #[test]
+    fn clip_keeps_the_shadowed_side() {
+        let mut random = xorshift64(31);
+        let mut unit = || (random() >> 11) as f64 / (1u64 << 53) as f64;
+        let width = 97u32;
+        for _ in 0..2_000 {
+            let lin = Lin {
+                c: ((2.0 * unit() - 1.0) * 2f64.powi(40)) as i64,
+                u: ((2.0 * unit() - 1.0) * 2f64.powi(38)) as i64,
+                v: ((2.0 * unit() - 1.0) * 2f64.powi(38)) as i64,
+            };
+            let above = unit() < 0.5;
+            let side = TableSide::new(&lin, above).expect("fits");
+            let v = (unit() * 200.0) as i32 - 100;
+            let (first, end) = side.clip((0, width), v, width);
+            for col in 0..width {
+                let u = 2 * col as i32 + 1 - width as i32;
+                let at = lin.c as f64 + lin.u as f64 * f64::from(u) + lin.v as f64 * f64::from(v);
+                if at.abs() < lin.u.unsigned_abs() as f64 * 2e-3 {
+                    continue;
+                }
+                let shadowed = if above { at < 0.0 } else { at > 0.0 };
+                assert_eq!(
+                    (first..end).contains(&col),
+                    shadowed,
+                    "{lin:?} {above} v {v} col {col}"
+                );
+            }
+        }
+        // No `u` part: all of the row or none.
+        let flat = Lin {
+            c: -5 << 32,
+            u: 0,
+            v: 1 << 32,
+        };
+        let side = TableSide::new(&flat, true).expect("fits");
+        assert_eq!(side.clip((3, 40), 1, width), (3, 40)); // −4 < 0
+        assert_eq!(side.clip((3, 40), 9, width), (3, 3)); // 4 > 0
     }
 }
