@@ -383,7 +383,6 @@ impl<const N: usize> Fast<N> {
                 },
                 sigma_over_r,
                 second: PolyRows::second_q30(&g),
-                traced: false,
             })
         };
 
@@ -391,7 +390,7 @@ impl<const N: usize> Fast<N> {
         // Each sphere (by index) whose pixels the stepped forms cannot
         // decide: more spheres can shadow it than the tests take, or its
         // tests' forms do not fit. Its columns on each row are traced per
-        // pixel (`SphereForms::traced`); the rest of the frame is not.
+        // pixel (`SphereForms::second` made `None`); the rest of the frame is not.
         let mut traced = [false; N];
         // Each sphere that reaches past the table's plane (from the eye's
         // side): a receiver whose pixels test which side of the plane
@@ -525,7 +524,9 @@ impl<const N: usize> Fast<N> {
             let is_traced = traced.get(index).copied().unwrap_or(true);
             let count = caster_count.get(index).copied().unwrap_or(0);
             let crosses = crossing.get(index).copied().unwrap_or(false);
-            silhouette.forms.traced = is_traced;
+            if is_traced {
+                silhouette.forms.second = None; // traced: see `SphereForms::second`
+            }
             if is_traced || (count == 0 && !crosses) {
                 continue;
             }
@@ -577,11 +578,8 @@ impl<const N: usize> Fast<N> {
                         meets,
                     )
                     .and_then(|made| {
-                        let order = dot_lin(gap);
                         Some(Caster {
                             index: u8::try_from(caster).ok()?,
-                            ordered: order.is_some(),
-                            order: order.unwrap_or_default(),
                             ..made
                         })
                     });
@@ -597,7 +595,7 @@ impl<const N: usize> Fast<N> {
             });
             match receiver {
                 Some(receiver) => silhouette.receiver = Some(receiver),
-                None => silhouette.forms.traced = true,
+                None => silhouette.forms.second = None,
             }
         }
 

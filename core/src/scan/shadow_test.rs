@@ -63,16 +63,8 @@ pub(crate) struct Caster {
     /// The caster's sphere index.
     pub index: u8,
     /// Whether the caster meets the receiver: `δ_L` is then kept whole
-    /// (at most `ρ + 1.5` in size), for [`inside`](Self::inside), and the
-    /// two are ordered along a ray by `order`.
+    /// (at most `ρ + 1.5` in size), for [`inside`](Self::inside).
     pub meets: bool,
-    /// Whether `order` was made (where not, the pixels both cover are
-    /// traced).
-    pub ordered: bool,
-    /// `D·(c_i − c_j)` (Q32): where a ray's chords through the two are
-    /// apart, the caster's comes first iff this is negative (its chord's
-    /// middle, `D·(c − e)/A`, is nearer).
-    pub order: Lin,
 }
 
 impl Caster {

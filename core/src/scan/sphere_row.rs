@@ -82,11 +82,11 @@ pub(crate) struct SphereForms {
     /// `σ/r`, with `σ = √|uu|` of the discriminant, Q32.
     pub sigma_over_r: i64,
     /// The second difference of `g` along a row, Q30
-    /// ([`PolyRows::second_q30`]); `None`: outside the pixel loop's format.
+    /// ([`PolyRows::second_q30`]); `None`: outside the pixel loop's format,
+    /// or a sphere whose pixels are traced per pixel instead (the stepped
+    /// forms cannot decide them: see the renderer's `Fast`), so that no
+    /// state is made on any row and its padded span is traced.
     pub second: Option<i32>,
-    /// Whether the sphere's pixels are traced per pixel instead (the
-    /// stepped forms cannot decide them: see the renderer's `Fast`).
-    pub traced: bool,
 }
 
 /// [`SIGNED_BIAS_Q30`] in Q28: what [`SphereStep`] keeps added to `s`.
@@ -507,19 +507,25 @@ impl SphereStep {
     /// The state of `n·X` for another unit vector's forms (`forms`, walked
     /// by `rows`) at this state's pixel, the row's first inside (column
     /// `col`, pixel coordinate `u`, on row `v`; `pixels` of them inside):
-    /// the same `ξ`, so the same pixels inside and the same root. Steps
-    /// `rows` to the next row; `None` outside the fast formats.
+    /// `g_X` and `k_X` alone, as it shares this state's `ξ`, so its pixels
+    /// inside and its root ([`next_ratio_root`](Self::next_ratio_root)).
+    /// Steps `rows` to the next row; `None` outside the fast formats.
     pub fn beside(
         &self,
         forms: &SphereForms,
         rows: &mut SphereRows,
         span: &RowSpan,
         (v, u, col, pixels): (i32, i32, u32, u32),
-    ) -> Option<Self> {
+    ) -> Option<Beside> {
         let g = rows.g.next(u);
         let d_x = forms.d_l.row_after(v, &mut rows.d_l)?;
         let xi = (self.xi, self.d_xi);
-        Self::try_new(forms, (g, d_x), xi, span, (col, pixels), self.q_row)
+        let step = Self::try_new(forms, (g, d_x), xi, span, (col, pixels), self.q_row)?;
+        Some(Beside {
+            k: step.k,
+            d_k: step.d_k,
+            g: step.g,
+        })
     }
 
     /// `s = ξ·33/32` at pixel coordinate `u` (biased) and its step, alone.
@@ -669,6 +675,27 @@ impl SphereStep {
     /// `num/A`, `num` in Q30 (`|num| < 2`) and `A` in Q15 (in [1, 2)), for
     /// a caller that only compares `n·L` with given values
     /// ([`Ramp565::bits`](crate::scan::ramp::Ramp565::bits)).
+    /// [`next_ratio`](Self::next_ratio) with the root it took (Q15), for
+    /// the [`Beside`] steps of the same pixel. (A copy, so that the pixel
+    /// loops' own stays as it is.)
+    #[inline(always)]
+    pub fn next_ratio_root(&mut self, a_col: i32) -> (i32, i32, i32) {
+        let biased = self.xi;
+        self.xi = biased.wrapping_add(self.d_xi);
+        let xi = biased.wrapping_sub(XI_BIAS);
+        let biased = biased << 2;
+        let root = if biased >= 0 {
+            signed_circle(biased as u32)
+        } else {
+            rim_root(xi.unsigned_abs() << 2) >> 15
+        } as i32;
+        let k = self.k;
+        self.k = k.wrapping_add(self.d_k);
+        let chord = (k >> 14).wrapping_mul(root);
+        let num = self.g.step().wrapping_sub(chord);
+        (num, self.q_row.wrapping_add(a_col), root)
+    }
+
     #[inline(always)]
     pub fn next_ratio(&mut self, a_col: i32) -> (i32, i32) {
         // Each stepped value is taken and stepped where it is used, which
@@ -696,6 +723,35 @@ impl SphereStep {
         let chord = (k >> 14).wrapping_mul(root as i32);
         let num = self.g.step().wrapping_sub(chord);
         (num, self.q_row.wrapping_add(a_col))
+    }
+}
+
+/// `n·X` for a unit `X` stepped beside a [`SphereStep`], which gives it
+/// the root: `g_X` and `k_X` with the same formats and drift as its own
+/// `g` and `k` (stated there).
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Beside {
+    k: i32,
+    d_k: i32,
+    g: Quad,
+}
+
+impl Beside {
+    /// `n·X` as `num/A` at the current pixel, `num` in Q30, from the
+    /// root (Q15) the sphere's own step took there, then one step.
+    #[inline(always)]
+    pub fn next(&mut self, root: i32) -> i32 {
+        let k = self.k;
+        self.k = k.wrapping_add(self.d_k);
+        let chord = (k >> 14).wrapping_mul(root);
+        self.g.step().wrapping_sub(chord)
+    }
+
+    /// Steps over `count` pixels at once, as [`SphereStep::skip`].
+    pub fn skip(&mut self, count: u32) {
+        let count = count as i32;
+        self.g.skip(count);
+        self.k = self.k.wrapping_add(self.d_k.wrapping_mul(count));
     }
 }
 

@@ -4,7 +4,7 @@
 use crate::display::color::QuickShade;
 use crate::scan::ramp::{is_rgb565, key, Ramp565};
 use crate::scan::shadow_test::Receiver;
-use crate::scan::sphere_row::SphereStep;
+use crate::scan::sphere_row::{Beside, SphereStep};
 use core::any::Any;
 use embedded_graphics_core::pixelcolor::raw::RawU16;
 use embedded_graphics_core::pixelcolor::{Rgb565, Rgb888};
@@ -158,16 +158,15 @@ pub(super) fn shade_run<C, F>(
 #[inline(never)]
 pub(super) fn shade_tested_rgb565<C: 'static>(
     step: &mut SphereStep,
-    (axes, receiver): (&mut [SphereStep; 2], &Receiver),
+    (axes, receiver): (&mut [Beside; 2], &Receiver),
     (ramp, at): (&Ramp565, &mut usize),
     (pixels, a_cols): (&mut [C], &[u16]),
 ) {
     let [one, two] = axes;
     for (pixel, &a_col) in pixels.iter_mut().zip(a_cols) {
         let a_col = i32::from(a_col);
-        let (num, a) = step.next_ratio(a_col);
-        let (n1, _) = one.next_ratio(a_col);
-        let (n2, _) = two.next_ratio(a_col);
+        let (num, a, root) = step.next_ratio_root(a_col);
+        let (n1, n2) = (one.next(root), two.next(root));
         let num = if receiver.shadowed(num, (n1, n2), a) {
             0
         } else {
@@ -185,7 +184,7 @@ pub(super) fn shade_tested_rgb565<C: 'static>(
 #[inline(never)]
 pub(super) fn shade_tested<C, F>(
     step: &mut SphereStep,
-    (axes, receiver): (&mut [SphereStep; 2], &Receiver),
+    (axes, receiver): (&mut [Beside; 2], &Receiver),
     shade: &QuickShade,
     (pixels, a_cols): (&mut [C], &[u16]),
     (col, row): (u32, u32),
@@ -196,9 +195,8 @@ pub(super) fn shade_tested<C, F>(
     let [one, two] = axes;
     for ((pixel, c), &a_col) in pixels.iter_mut().zip(col..).zip(a_cols) {
         let a_col = i32::from(a_col);
-        let (num, a) = step.next_ratio(a_col);
-        let (n1, _) = one.next_ratio(a_col);
-        let (n2, _) = two.next_ratio(a_col);
+        let (num, a, root) = step.next_ratio_root(a_col);
+        let (n1, n2) = (one.next(root), two.next(root));
         let num = if receiver.shadowed(num, (n1, n2), a) {
             0
         } else {

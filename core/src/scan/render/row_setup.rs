@@ -7,7 +7,7 @@ use crate::scan::column_a::row_part;
 use crate::scan::conic::{Overflow, RowSpan, SpanRows};
 use crate::scan::shadow_test::Receiver;
 use crate::scan::sky::SkyRows;
-use crate::scan::sphere_row::{PaddedRun, PolyRows, SphereForms, SphereRows, SphereStep};
+use crate::scan::sphere_row::{Beside, PaddedRun, PolyRows, SphereForms, SphereRows, SphereStep};
 use crate::scan::table_row::TableRow;
 use crate::trace::exact::ExactRenderer;
 
@@ -267,10 +267,6 @@ pub(super) fn sphere_row_state(
         end,
         step: Err(Overflow),
     };
-    if forms.traced {
-        polys.skip();
-        return Some(padded);
-    }
     let Ok(found) = SphereStep::new(forms, polys, span, run, q_row) else {
         return Some(padded);
     };
@@ -291,7 +287,10 @@ pub(super) fn sphere_row_state(
 #[inline(never)]
 #[allow(clippy::too_many_arguments)]
 fn receiver_row(
-    (slot, axes): (&mut Option<SphereRow>, &mut Option<[SphereStep; 3]>),
+    (slot, axes): (
+        &mut Option<SphereRow>,
+        &mut Option<(SphereStep, [Beside; 2])>,
+    ),
     index: usize,
     silhouette: &Silhouette,
     receiver: &Receiver,
@@ -332,7 +331,10 @@ fn receiver_row(
 /// are traced per pixel instead. Out of line, as [`sphere_row`] is.
 #[inline(never)]
 pub(super) fn axes_row(
-    (slot, axes): (&mut Option<SphereRow>, &mut Option<[SphereStep; 3]>),
+    (slot, axes): (
+        &mut Option<SphereRow>,
+        &mut Option<(SphereStep, [Beside; 2])>,
+    ),
     receiver: &Receiver,
     polys: &mut [SphereRows; 2],
     span: &RowSpan,
@@ -364,7 +366,7 @@ pub(super) fn axes_row(
     // `Err`, which the row walk's common paths pass by.
     sphere.step = Err(Overflow);
     match made {
-        (Some(one), Some(two)) => *axes = Some([step, one, two]),
+        (Some(one), Some(two)) => *axes = Some((step, [one, two])),
         _ => (sphere.first, sphere.end) = span.cols(width, 1),
     }
 }

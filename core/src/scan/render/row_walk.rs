@@ -7,17 +7,20 @@ use super::pixel_loop::{
 };
 use super::{Fast, Renderer, Silhouette};
 use crate::display::scanline::{coverage, fill_run};
-use crate::scan::column_a::{AColumns, AForms};
+use crate::model::vec3::V3;
+use crate::scan::column_a::{directions, AColumns, AForms};
+use crate::scan::conic::Lin;
 use crate::scan::conic::Overflow;
 use crate::scan::ramp::{key, Ramp565};
 use crate::scan::shadow_test::Receiver;
-use crate::scan::sphere_row::SphereStep;
+use crate::scan::sphere_row::{Beside, SphereStep};
 use crate::scan::table_row::TableRow;
 use crate::trace::exact::ExactRenderer;
 use core::ops::Range;
 use core::slice;
 use embedded_graphics_core::pixelcolor::Rgb888;
 use embedded_graphics_core::prelude::*;
+use fixed::types::I32F32;
 
 /// A sphere on one row: its columns and its stepped state.
 #[derive(Clone, Copy, Debug)]
@@ -105,7 +108,7 @@ pub(super) struct RowWalk<const N: usize> {
     /// state on the row and those of its two shadow-test axes
     /// ([`shadow_test`](crate::scan::shadow_test)), stepped together (its
     /// slot's `step` is then an `Err`, and its columns those inside).
-    pub(super) axes: [Option<[SphereStep; 3]>; N],
+    pub(super) axes: [Option<(SphereStep, [Beside; 2])>; N],
 }
 
 impl<const N: usize> RowWalk<N> {
@@ -330,8 +333,8 @@ impl<const N: usize> RowWalk<N> {
             // meet by which is in front; with others on the same pixels,
             // the run is traced.
             if let (2, [first, second, ..]) = (count, active.as_slice()) {
-                let height = renderer.exact.size.height;
-                if self.shade_pair(fast, (*first, *second), (col, row, height), pixels, colour) {
+                let exact = &renderer.exact;
+                if self.shade_pair((exact, fast), (*first, *second), (col, row), pixels, colour) {
                     return;
                 }
             }
@@ -490,7 +493,7 @@ impl<const N: usize> RowWalk<N> {
         C: 'static,
         F: Fn(Rgb888, u32, u32) -> C,
     {
-        let (Some(Some(sphere)), Some(Some([step, axes @ ..]))) =
+        let (Some(Some(sphere)), Some(Some((step, axes)))) =
             (self.spheres.get_mut(slot), self.axes.get_mut(slot))
         else {
             return false;
@@ -519,8 +522,8 @@ impl<const N: usize> RowWalk<N> {
             let pixels = pixels.iter_mut().zip(col..).zip(a_cols);
             for ((pixel, c), &a_col) in pixels {
                 let a_col = i32::from(a_col);
-                let (num, a) = step.next_ratio(a_col);
-                let n = (one.next_ratio(a_col).0, two.next_ratio(a_col).0);
+                let (num, a, root) = step.next_ratio_root(a_col);
+                let n = (one.next(root), two.next(root));
                 if plane.beyond(num, n, a) {
                     if let Some(rgb) = table_at(table, shadows, width, &mut background, c) {
                         *pixel = colour(rgb, c, row);
@@ -568,9 +571,9 @@ impl<const N: usize> RowWalk<N> {
     #[inline(never)]
     fn shade_pair<C, F>(
         &mut self,
-        fast: &Fast<N>,
+        (exact, fast): (&ExactRenderer<N>, &Fast<N>),
         (one, two): (usize, usize),
-        (col, row, height): (u32, u32, u32),
+        (col, row): (u32, u32),
         pixels: &mut [C],
         colour: &F,
     ) -> bool
@@ -599,9 +602,14 @@ impl<const N: usize> RowWalk<N> {
         let (Some(b_of_a), Some(a_of_b)) = (caster(rec_a, index_b), caster(rec_b, index_a)) else {
             return false;
         };
-        let (true, order) = (b_of_a.ordered, b_of_a.order) else {
+        // (Made here, not kept per caster: a pair's runs are a few a row.)
+        let (Some(a), Some(b)) = (exact.spheres.get(index_a), exact.spheres.get(index_b)) else {
             return false;
         };
+        let Some(order) = order_form(&directions(&exact.basis), b.centre.sub(a.centre)) else {
+            return false;
+        };
+        let height = exact.size.height;
         let (Some(Some(steps_a)), Some(Some(steps_b))) = (self.axes.get(one), self.axes.get(two))
         else {
             return false;
@@ -609,7 +617,7 @@ impl<const N: usize> RowWalk<N> {
         let (mut steps_a, mut steps_b) = (*steps_a, *steps_b);
         self.a_cols
             .cover(&fast.a_parts, (col, pixels.len()), self.width);
-        let Some(a_cols) = self.a_cols.get(col, pixels.len(), steps_a[0].q_row()) else {
+        let Some(a_cols) = self.a_cols.get(col, pixels.len(), steps_a.0.q_row()) else {
             return false;
         };
         let (u0, v) = (
@@ -630,10 +638,9 @@ impl<const N: usize> RowWalk<N> {
             cell: None,
             end: col,
         };
-        let normal = |steps: &mut [SphereStep; 3], a_col: i32| {
-            let [main, e1, e2] = steps;
-            let (n_l, a) = main.next_ratio(a_col);
-            (n_l, (e1.next_ratio(a_col).0, e2.next_ratio(a_col).0), a)
+        let normal = |(main, [e1, e2]): &mut (SphereStep, [Beside; 2]), a_col: i32| {
+            let (n_l, a, root) = main.next_ratio_root(a_col);
+            (n_l, (e1.next(root), e2.next(root)), a)
         };
         for ((pixel, c), &a_col) in pixels.iter_mut().zip(col..).zip(a_cols) {
             let a_col = i32::from(a_col);
@@ -687,8 +694,9 @@ impl<const N: usize> RowWalk<N> {
                 if let Ok(step) = &mut sphere.step {
                     step.skip(count);
                 }
-                for step in axes.iter_mut().flatten() {
-                    step.skip(count);
+                if let Some((main, beside)) = axes {
+                    main.skip(count);
+                    beside.iter_mut().for_each(|step| step.skip(count));
                 }
             }
         }
@@ -720,6 +728,15 @@ fn background_at(
         cell: Some(TableCell { parity, lit }),
         end,
     }
+}
+
+/// `D·gap` as a linear form of the pixel (Q32), from the ray direction's
+/// components `d`; `None` where a part does not fit.
+fn order_form(d: &[Lin; 3], gap: V3<I32F32>) -> Option<Lin> {
+    let bits = |x: I32F32| x.to_bits();
+    d[0].scale(bits(gap.x))?
+        .add(&d[1].scale(bits(gap.y))?)?
+        .add(&d[2].scale(bits(gap.z))?)
 }
 
 /// The table's colour at column `col` (`None`: the table does not extend
