@@ -747,7 +747,9 @@ impl Beside {
         self.g.step().wrapping_sub(chord)
     }
 
-    /// Steps over `count` pixels at once, as [`SphereStep::skip`].
+    /// Steps over `count` pixels at once, as [`SphereStep::skip`]. (Out of
+    /// line: a traced run's, rare.)
+    #[inline(never)]
     pub fn skip(&mut self, count: u32) {
         let count = count as i32;
         self.g.skip(count);

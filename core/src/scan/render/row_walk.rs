@@ -16,9 +16,11 @@ use crate::scan::shadow_test::Receiver;
 use crate::scan::sphere_row::{Beside, SphereStep};
 use crate::scan::table_row::TableRow;
 use crate::trace::exact::ExactRenderer;
+use core::any::Any;
 use core::ops::Range;
 use core::slice;
-use embedded_graphics_core::pixelcolor::Rgb888;
+use embedded_graphics_core::pixelcolor::raw::RawU16;
+use embedded_graphics_core::pixelcolor::{Rgb565, Rgb888};
 use embedded_graphics_core::prelude::*;
 use fixed::types::I32F32;
 
@@ -519,6 +521,13 @@ impl<const N: usize> RowWalk<N> {
                 end: col,
             };
             let [one, two] = axes;
+            // The sphere's own pixels through its ramp where the draw
+            // shades straight to `Rgb565` (the same colours).
+            let index = sphere.index;
+            let mut ramp = match shades_rgb565::<C>(colour_ignores_position) {
+                true => self.ramps.get(index).zip(self.ramp_at.get_mut(index)),
+                false => None,
+            };
             let pixels = pixels.iter_mut().zip(col..).zip(a_cols);
             for ((pixel, c), &a_col) in pixels {
                 let a_col = i32::from(a_col);
@@ -531,7 +540,18 @@ impl<const N: usize> RowWalk<N> {
                     }
                 }
                 let num = if receiver.shadowed(num, n, a) { 0 } else { num };
-                *pixel = colour(silhouette.colour.rgb((key(num, a) << 15) as i32), c, row);
+                match (
+                    ramp.as_mut(),
+                    (pixel as &mut dyn Any).downcast_mut::<Rgb565>(),
+                ) {
+                    (Some((ramp, at)), Some(pixel)) => {
+                        *pixel = Rgb565::from(RawU16::new(ramp.bits((num, a), at)));
+                    }
+                    _ => {
+                        let rgb = silhouette.colour.rgb((key(num, a) << 15) as i32);
+                        *pixel = colour(rgb, c, row);
+                    }
+                }
             }
             return true;
         }
@@ -742,7 +762,9 @@ fn order_form(d: &[Lin; 3], gap: V3<I32F32>) -> Option<Lin> {
 /// The table's colour at column `col` (`None`: the table does not extend
 /// there), for a sphere pixel whose hit is beyond the table's plane;
 /// `background` is the last one looked up, taken again from `col` on
-/// only where it may have changed (columns rise along the row).
+/// only where it may have changed (columns rise along the row). (Out of
+/// line: a few pixels a row at most, one copy for both its callers.)
+#[inline(never)]
 fn table_at(
     table: &mut Option<TableRow>,
     shadows: &[(u32, u32)],
