@@ -45,7 +45,7 @@ use crate::trace::exact::PreparedSphere;
 use core::ops::Range;
 use embedded_graphics_core::pixelcolor::{BinaryColor, Rgb565, Rgb888};
 use embedded_graphics_core::prelude::*;
-use fixed::types::I32F32;
+use fixed::types::{I32F32, U32F32};
 
 /// The scanline-coherent renderer of a scene for one frame size.
 ///
@@ -501,7 +501,7 @@ impl<const N: usize> Fast<N> {
 
         // The shadow tests' axes across the light (any two unit vectors
         // square to it and to each other).
-        let axis = match light.y.abs() < I32F32::from_bits(3 << 30) {
+        let axis = match light.y.unsigned_abs() < U32F32::from_bits(3 << 30) {
             true => V3::new(I32F32::ZERO, I32F32::ONE, I32F32::ZERO),
             false => V3::new(I32F32::ONE, I32F32::ZERO, I32F32::ZERO),
         };

@@ -78,7 +78,10 @@ impl Caster {
             return None;
         }
         let reach = rho + one + one / 2;
-        if d1.abs() > reach || d2.abs() > reach || (meets && d_l.abs() > reach) {
+        // (`unsigned_abs`: no overflow at `i64::MIN`; `reach` is positive.)
+        let reach = reach as u64;
+        let far = |x: i64| x.unsigned_abs() > reach;
+        if far(d1) || far(d2) || (meets && far(d_l)) {
             return None;
         }
         // The least s with 2^(s − 1.5) ≥ ρ + 4: 2^(2s − 3) ≥ (ρ + 4)².
@@ -176,7 +179,11 @@ impl Plane {
     /// From `L_y`, `e₁_y`, `e₂_y` and `η` in Q32; `None` for an `η` outside
     /// `[−1, 1]` (the sphere does not reach the plane).
     pub fn new(y: [i64; 3], eta: i64, above: bool) -> Option<Self> {
-        let q15 = |x: i64| i32::try_from(x >> 17).ok().filter(|x| x.abs() <= 1 << 15);
+        let q15 = |x: i64| {
+            i32::try_from(x >> 17)
+                .ok()
+                .filter(|x| x.unsigned_abs() <= 1 << 15)
+        };
         Some(Self {
             y: [q15(y[0])?, q15(y[1])?, q15(y[2])?],
             eta: q15(eta)?,
@@ -344,6 +351,8 @@ mod tests {
         assert!(Caster::new((0, -3 * one, 0), one, false).is_none());
         assert!(Caster::new((0, 0, 0), one << 13, false).is_none());
         assert!(Caster::new((0, 0, 3 * one), one, true).is_none());
+        assert!(Caster::new((i64::MIN, 0, 0), one, false).is_none());
+        assert!(Caster::new((0, 0, i64::MIN), one, true).is_none());
         let near = Caster::new((one, one, 1000 * one), one, false).expect("in range");
         assert_eq!(near.shift, 15 + 4);
         // δ_L clamped to 2: far along the light is still ahead.
@@ -433,8 +442,11 @@ mod tests {
             }
         }
         assert!(decided > 190_000, "{decided}");
-        // η outside [−1, 1]: the sphere does not reach the plane.
+        // η outside [−1, 1]: the sphere does not reach the plane; one
+        // that cuts to `i32::MIN` too (found by the fuzzer: no panic).
         assert!(Plane::new([0, 0, 1 << 32], 3 << 31, true).is_none());
+        assert!(Plane::new([0, 0, 1 << 32], -(1 << 48), true).is_none());
+        assert!(Plane::new([i64::MIN, 0, 0], 0, true).is_none());
     }
 
     /// `clip` keeps the columns whose `u` is on the shadowed side of the
