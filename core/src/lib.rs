@@ -68,6 +68,7 @@ pub use fixed::types::{I16F16, I32F32, U1F31};
 pub use model::camera::Camera;
 pub use model::error::{Field, SceneError};
 pub use model::light::{Light, Sky};
+pub use model::material::Material;
 pub use model::rgb::Rgb;
 pub use model::scene::Scene;
 pub use model::sphere::Sphere;

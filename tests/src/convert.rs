@@ -5,12 +5,20 @@
 //! exactly, and the light direction is normalised here in f64. No tracing
 //! code is shared.
 
-use crate::reference::{RefCamera, RefScene, RefSky, RefSphere, RefTable};
+use crate::reference::{RefCamera, RefMaterial, RefScene, RefSky, RefSphere, RefTable};
 use crate::Vec3;
-use fixray::{Rgb, Scene};
+use fixray::{Material, Rgb, Scene};
 
 fn vec3(v: fixray::Vec3) -> Vec3 {
     Vec3::new(v.x.to_num(), v.y.to_num(), v.z.to_num())
+}
+
+fn material(m: Material) -> RefMaterial {
+    RefMaterial {
+        specular: m.specular.to_num(),
+        shininess: i32::from(m.shininess),
+        mirror: m.mirror.to_num(),
+    }
 }
 
 fn rgb(c: Rgb) -> Vec3 {
@@ -33,6 +41,7 @@ pub fn ref_scene<const N: usize>(scene: &Scene<N>) -> RefScene {
             half_size_z: table.half_extent.to_num(),
             even_albedo: rgb(table.even),
             odd_albedo: rgb(table.odd),
+            material: material(table.material),
         }),
         spheres: scene
             .spheres()
@@ -41,6 +50,7 @@ pub fn ref_scene<const N: usize>(scene: &Scene<N>) -> RefScene {
                 centre: vec3(sphere.centre),
                 radius: sphere.radius.to_num(),
                 albedo: rgb(sphere.albedo),
+                material: material(sphere.material),
             })
             .collect(),
         to_light: vec3(scene.light().toward).normalized(),

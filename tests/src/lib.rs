@@ -26,5 +26,7 @@ pub mod vec3;
 pub use compare::{compare_rgb565, compare_rgb888, Comparison, ErrorUnit, EXACT_PERCENT_MIN};
 pub use convert::ref_scene;
 pub use framebuffer::{DrawCalls, FrameBuffer};
-pub use reference::{render_reference, PixelId, RefFrame, RefPixel, RefScene, Surface};
+pub use reference::{
+    render_reference, PixelId, RefFrame, RefMaterial, RefPixel, RefScene, Surface,
+};
 pub use vec3::Vec3;

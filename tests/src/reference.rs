@@ -51,6 +51,29 @@ pub struct RefTable {
     pub even_albedo: Vec3,
     /// Albedo where floor(x) + floor(z) is odd.
     pub odd_albedo: Vec3,
+    /// Its highlight and mirror.
+    pub material: RefMaterial,
+}
+
+/// A surface's highlight and mirror, as the spec defines them (see
+/// [`RefScene::shade_local`] and [`RefScene::trace_pixel`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RefMaterial {
+    /// The highlight's strength k_s.
+    pub specular: f64,
+    /// The highlight's exponent p.
+    pub shininess: i32,
+    /// The mirror's reflectance k_r.
+    pub mirror: f64,
+}
+
+impl RefMaterial {
+    /// No highlight, no mirror.
+    pub const PLAIN: Self = Self {
+        specular: 0.0,
+        shininess: 1,
+        mirror: 0.0,
+    };
 }
 
 /// A sphere.
@@ -62,6 +85,8 @@ pub struct RefSphere {
     pub radius: f64,
     /// Albedo (linear RGB, 0..1).
     pub albedo: Vec3,
+    /// Its highlight and mirror.
+    pub material: RefMaterial,
 }
 
 /// The sky's vertical gradient, by frame row.
@@ -106,22 +131,26 @@ impl RefScene {
                 half_size_z: 10.0,
                 even_albedo: Vec3::new(0.9, 0.9, 0.9),
                 odd_albedo: Vec3::new(0.2, 0.2, 0.2),
+                material: RefMaterial::PLAIN,
             }),
             spheres: vec![
                 RefSphere {
                     centre: Vec3::new(0.0, 1.0, 0.0),
                     radius: 1.0,
                     albedo: Vec3::new(0.85, 0.20, 0.15),
+                    material: RefMaterial::PLAIN,
                 },
                 RefSphere {
                     centre: Vec3::new(1.9, 0.5, -0.8),
                     radius: 0.5,
                     albedo: Vec3::new(0.20, 0.45, 0.85),
+                    material: RefMaterial::PLAIN,
                 },
                 RefSphere {
                     centre: Vec3::new(-1.7, 0.6, 0.9),
                     radius: 0.6,
                     albedo: Vec3::new(0.30, 0.80, 0.30),
+                    material: RefMaterial::PLAIN,
                 },
             ],
             to_light: Vec3::new(-1.0, 2.0, -1.5).normalized(),
@@ -159,6 +188,10 @@ pub struct PixelId {
     /// not tested and this stays false; the shadow edge then carries no
     /// colour step and must not count as a boundary.
     pub shadowed: bool,
+    /// On a mirror (k_r > 0): what its reflected ray shows, the surface and
+    /// its shadow flag, so that an edge seen in the reflection is a
+    /// boundary too. `None` elsewhere.
+    pub reflected: Option<(Surface, bool)>,
 }
 
 /// The nearest intersection of a ray with the scene.
@@ -211,9 +244,19 @@ pub fn checker_is_even(x: f64, z: f64) -> bool {
 impl RefScene {
     /// The nearest hit with t > 0 (strictly) of the ray origin + t·dir.
     pub fn nearest_hit(&self, origin: Vec3, dir: Vec3) -> Option<Hit> {
+        self.nearest_hit_but(origin, dir, |_| false)
+    }
+
+    /// [`RefScene::nearest_hit`] of the surfaces for which `skip` is false.
+    fn nearest_hit_but(
+        &self,
+        origin: Vec3,
+        dir: Vec3,
+        skip: impl Fn(Surface) -> bool,
+    ) -> Option<Hit> {
         let mut nearest: Option<Hit> = None;
         let mut keep_if_nearer = |hit: Hit| {
-            if nearest.is_none_or(|best| hit.t < best.t) {
+            if !skip(hit.surface) && nearest.is_none_or(|best| hit.t < best.t) {
                 nearest = Some(hit);
             }
         };
@@ -287,6 +330,52 @@ impl RefScene {
         (hit.albedo * intensity, shadowed)
     }
 
+    /// The material of `surface` (plain for the sky).
+    pub fn material(&self, surface: Surface) -> RefMaterial {
+        match surface {
+            Surface::Sky => RefMaterial::PLAIN,
+            Surface::TableEven | Surface::TableOdd => self
+                .table
+                .as_ref()
+                .map_or(RefMaterial::PLAIN, |table| table.material),
+            Surface::Sphere(index) => self.spheres[index].material,
+        }
+    }
+
+    /// The spec's local colour of a hit seen along `dir`: the diffuse term
+    /// of [`RefScene::shade`], and the highlight k_s·s·max(0, R·V)^p with
+    /// R = 2(n·L)n − L, V = −dir/|dir|, zero where n·L ≤ 0. Also whether
+    /// it is shadowed, as [`RefScene::shade`] says.
+    pub fn shade_local(&self, hit: &Hit, dir: Vec3) -> (Vec3, f64, bool) {
+        let (diffuse, shadowed) = self.shade(hit);
+        let material = self.material(hit.surface);
+        let n_dot_l = hit.normal.dot(self.to_light);
+        let mut highlight = 0.0;
+        if material.specular > 0.0 && n_dot_l > 0.0 && !shadowed {
+            let reflected = hit.normal * (2.0 * n_dot_l) - self.to_light;
+            let view = dir * (-1.0 / dir.dot(dir).sqrt());
+            highlight = material.specular * reflected.dot(view).max(0.0).powi(material.shininess);
+        }
+        (diffuse, highlight, shadowed)
+    }
+
+    /// The nearest hit with t > 0 along origin + t·dir of any surface but
+    /// `leaving` (a reflected ray never meets the mirror it leaves: a
+    /// sphere's goes outward, and a plane is met once).
+    pub fn nearest_hit_leaving(&self, origin: Vec3, dir: Vec3, leaving: Surface) -> Option<Hit> {
+        let from_table = matches!(leaving, Surface::TableEven | Surface::TableOdd);
+        self.nearest_hit_but(origin, dir, |surface| match surface {
+            Surface::TableEven | Surface::TableOdd => from_table,
+            other => other == leaving,
+        })
+    }
+
+    /// The sky seen along `dir`: horizon + (zenith − horizon)·max(0, ŷ).
+    pub fn sky_along(&self, dir: Vec3) -> Vec3 {
+        let up = (dir.y / dir.dot(dir).sqrt()).clamp(0.0, 1.0);
+        self.sky.horizon + (self.sky.zenith - self.sky.horizon) * up
+    }
+
     /// Sky colour of frame row `row` of `height` rows. A one-row frame shows
     /// the zenith (the spec's j/(H−1) is 0/0 there).
     pub fn sky_colour(&self, row: u32, height: u32) -> Vec3 {
@@ -303,12 +392,36 @@ impl RefScene {
         let dir = self.camera.primary_ray_dir(col, row, width, height);
         match self.nearest_hit(self.camera.eye, dir) {
             Some(hit) => {
-                let (colour, shadowed) = self.shade(&hit);
+                let (diffuse, highlight, shadowed) = self.shade_local(&hit, dir);
+                let material = self.material(hit.surface);
+                let white = |h: f64| Vec3::new(h, h, h);
+                let mut colour = diffuse + white(highlight);
+                let mut reflected = None;
+                if material.mirror > 0.0 {
+                    // One bounce: D − 2(D·n)n, shaded locally where it lands.
+                    let bounce = dir - hit.normal * (2.0 * dir.dot(hit.normal));
+                    let (seen, id) = match self.nearest_hit_leaving(hit.point, bounce, hit.surface)
+                    {
+                        Some(far) => {
+                            let (seen, glint, shadowed) = self.shade_local(&far, bounce);
+                            let seen = seen + white(glint);
+                            let clamped =
+                                Vec3::new(seen.x.min(1.0), seen.y.min(1.0), seen.z.min(1.0));
+                            (clamped, (far.surface, shadowed))
+                        }
+                        None => (self.sky_along(bounce), (Surface::Sky, false)),
+                    };
+                    colour = diffuse * (1.0 - material.mirror)
+                        + white(highlight)
+                        + seen * material.mirror;
+                    reflected = Some(id);
+                }
                 RefPixel {
                     rgb: quantize(colour),
                     id: PixelId {
                         surface: hit.surface,
                         shadowed,
+                        reflected,
                     },
                     t: Some(hit.t),
                 }
@@ -318,6 +431,7 @@ impl RefScene {
                 id: PixelId {
                     surface: Surface::Sky,
                     shadowed: false,
+                    reflected: None,
                 },
                 t: None,
             },

@@ -6,8 +6,9 @@
 //! Run with `cargo test -p fixray-tests --test gallery -- --nocapture` to
 //! see the figures, and which scenes the scanline path covers today.
 
-use fixray::scenes::Gallery;
+use fixray::scenes::{Gallery, Visit};
 use fixray_tests::report::gallery::measure;
+use fixray_tests::{ref_scene, render_reference, RefMaterial};
 
 /// Draws `entry` with the default renderer and its f64 reference at
 /// `width` × `height` (the report's [`measure`]) and holds it to the bar.
@@ -62,7 +63,8 @@ fn names_are_unique_and_round_trip() {
 /// shade one another, meet or cross the table are tested from the stepped
 /// normal, a wide lens is checked per run, a sphere across the eye's plane
 /// is traced only where it shows (`beside`'s is out of the frame): no
-/// gallery scene traces more than a few pixels.
+/// gallery scene traces more than a few pixels, besides the surfaces with
+/// a highlight or a mirror, which are traced with their bounce.
 #[test]
 fn pixels_are_traced_only_where_the_forms_cannot_decide() {
     use fixray_tests::report::gallery::render;
@@ -74,6 +76,36 @@ fn pixels_are_traced_only_where_the_forms_cannot_decide() {
         // `floating` traces a few rim pixels whose state leaves the fast
         // formats.
         let traced = host.traced_per_pixel();
-        assert!(traced < frame / 1000, "{}: {traced}", entry.name());
+        let finished = entry.visit(Finished((width, height)));
+        // A traced sphere's columns are its padded span's, one pixel
+        // beyond its silhouette each side of each row (`SphereRow`).
+        let margin = frame / 1000 + 2 * u64::from(height) * finished.1;
+        assert!(
+            traced <= finished.0 + margin,
+            "{}: {traced} traced, {} with a material",
+            entry.name(),
+            finished.0
+        );
+    }
+}
+
+/// How many pixels of the reference frame show a surface with a material
+/// that is not plain, and how many spheres have one.
+struct Finished((u32, u32));
+
+impl Visit for Finished {
+    type Output = (u64, u64);
+
+    fn scene<const N: usize>(self, scene: &fixray::Scene<N>) -> (u64, u64) {
+        let (width, height) = self.0;
+        let reference = ref_scene(scene);
+        let frame = render_reference(&reference, width, height);
+        let shown = frame
+            .pixels()
+            .iter()
+            .filter(|pixel| reference.material(pixel.id.surface) != RefMaterial::PLAIN)
+            .count();
+        let spheres = scene.spheres().iter().filter(|s| !s.material.is_plain());
+        (shown as u64, spheres.count() as u64)
     }
 }

@@ -4,7 +4,7 @@
 use embedded_graphics::pixelcolor::Rgb888;
 use fixray_tests::{
     reference::{quantize, sphere_roots, RefSphere},
-    render_reference, RefScene, Surface, Vec3,
+    render_reference, RefMaterial, RefScene, Surface, Vec3,
 };
 
 /// Tolerance for f64 results of a handful of operations on values of order
@@ -23,6 +23,7 @@ fn unit_sphere_scene() -> RefScene {
             centre: Vec3::new(0.0, 0.0, 0.0),
             radius: 1.0,
             albedo: Vec3::new(1.0, 1.0, 1.0),
+            material: RefMaterial::PLAIN,
         }],
         ..RefScene::table()
     }

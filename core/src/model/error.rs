@@ -19,12 +19,24 @@ pub enum Field {
     TableHalfExtent,
     /// `table.even` or `table.odd`.
     TableAlbedo,
+    /// `table.material.specular`.
+    TableSpecular,
+    /// `table.material.shininess`.
+    TableShininess,
+    /// `table.material.mirror`.
+    TableMirror,
     /// `spheres[i].centre`.
     SphereCentre(usize),
     /// `spheres[i].radius`.
     SphereRadius(usize),
     /// `spheres[i].albedo`.
     SphereAlbedo(usize),
+    /// `spheres[i].material.specular`.
+    SphereSpecular(usize),
+    /// `spheres[i].material.shininess`.
+    SphereShininess(usize),
+    /// `spheres[i].material.mirror`.
+    SphereMirror(usize),
     /// `light.toward`.
     LightToward,
     /// `light.ambient`.
@@ -47,9 +59,15 @@ impl fmt::Display for Field {
             Field::TableHeight => out.write_str("table.height"),
             Field::TableHalfExtent => out.write_str("table.half_extent"),
             Field::TableAlbedo => out.write_str("table albedo"),
+            Field::TableSpecular => out.write_str("table.material.specular"),
+            Field::TableShininess => out.write_str("table.material.shininess"),
+            Field::TableMirror => out.write_str("table.material.mirror"),
             Field::SphereCentre(i) => write!(out, "spheres[{i}].centre"),
             Field::SphereRadius(i) => write!(out, "spheres[{i}].radius"),
             Field::SphereAlbedo(i) => write!(out, "spheres[{i}].albedo"),
+            Field::SphereSpecular(i) => write!(out, "spheres[{i}].material.specular"),
+            Field::SphereShininess(i) => write!(out, "spheres[{i}].material.shininess"),
+            Field::SphereMirror(i) => write!(out, "spheres[{i}].material.mirror"),
             Field::LightToward => out.write_str("light.toward"),
             Field::LightAmbient => out.write_str("light.ambient"),
             Field::Sky => out.write_str("sky"),

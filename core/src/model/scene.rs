@@ -29,6 +29,7 @@ use crate::model::camera::check_point;
 use crate::model::camera::Camera;
 use crate::model::error::{Field, SceneError};
 use crate::model::light::{Light, Sky};
+use crate::model::material::Part;
 use crate::model::sphere::Sphere;
 use crate::model::table::Table;
 use crate::{COORD_MAX, RADIUS_MAX, RADIUS_MIN};
@@ -99,6 +100,22 @@ impl<const N: usize> Scene<N> {
                     limit: "each channel ≤ 1",
                 });
             }
+            if let Err(part) = table.material.check() {
+                return Err(match part {
+                    Part::Specular(limit) => SceneError::OutOfRange {
+                        field: Field::TableSpecular,
+                        limit,
+                    },
+                    Part::Shininess(limit) => SceneError::OutOfRange {
+                        field: Field::TableShininess,
+                        limit,
+                    },
+                    Part::Mirror(limit) => SceneError::OutOfRange {
+                        field: Field::TableMirror,
+                        limit,
+                    },
+                });
+            }
         }
         let mut i = 0;
         while i < N {
@@ -122,6 +139,22 @@ impl<const N: usize> Scene<N> {
                 return Err(SceneError::OutOfRange {
                     field: Field::SphereAlbedo(i),
                     limit: "each channel ≤ 1",
+                });
+            }
+            if let Err(part) = sphere.material.check() {
+                return Err(match part {
+                    Part::Specular(limit) => SceneError::OutOfRange {
+                        field: Field::SphereSpecular(i),
+                        limit,
+                    },
+                    Part::Shininess(limit) => SceneError::OutOfRange {
+                        field: Field::SphereShininess(i),
+                        limit,
+                    },
+                    Part::Mirror(limit) => SceneError::OutOfRange {
+                        field: Field::SphereMirror(i),
+                        limit,
+                    },
                 });
             }
             i += 1;

@@ -3,6 +3,8 @@
 use crate::model::camera::Camera;
 use crate::model::error::SceneError;
 use crate::model::light::{Light, Sky};
+#[cfg(feature = "materials")]
+use crate::model::material::Material;
 use crate::model::rgb::Rgb;
 use crate::model::scene::Scene;
 use crate::model::sphere::Sphere;
@@ -263,6 +265,44 @@ pub const BESIDE: Scene<3> = valid(Scene::new(
     SKY,
 ));
 
+/// `chrome` (feature `materials`): a chrome ball with a highlight, a gold
+/// mirror and a plain red ball on the checkered table.
+#[cfg(feature = "materials")]
+pub const CHROME: Scene<3> = valid(Scene::new(
+    *TABLE.camera(),
+    Some(CHECKER),
+    [
+        Sphere::new(
+            Vec3::lit("0", "1", "0"),
+            I16F16::lit("1"),
+            Rgb::lit("0.15", "0.15", "0.15"),
+        )
+        .with_material(Material::new(U1F31::lit("0.7"), 60, U1F31::lit("0.8"))),
+        Sphere::new(Vec3::lit("1.9", "0.5", "-0.8"), I16F16::lit("0.5"), RED),
+        Sphere::new(Vec3::lit("-1.7", "0.6", "0.9"), I16F16::lit("0.6"), GOLD)
+            .with_material(Material::new(U1F31::ZERO, 1, U1F31::lit("0.5"))),
+    ],
+    LIGHT,
+    SKY,
+));
+
+/// `glossy-table` (feature `materials`): [`TABLE`]'s spheres, the red one
+/// with a highlight, on a table that reflects them.
+#[cfg(feature = "materials")]
+pub const GLOSSY_TABLE: Scene<3> =
+    valid(Scene::new(
+        *TABLE.camera(),
+        Some(CHECKER.with_material(Material::new(U1F31::ZERO, 1, U1F31::lit("0.35")))),
+        [
+            Sphere::new(Vec3::lit("0", "1", "0"), I16F16::lit("1"), RED)
+                .with_material(Material::new(U1F31::lit("0.5"), 30, U1F31::ZERO)),
+            Sphere::new(Vec3::lit("1.9", "0.5", "-0.8"), I16F16::lit("0.5"), BLUE),
+            Sphere::new(Vec3::lit("-1.7", "0.6", "0.9"), I16F16::lit("0.6"), GREEN),
+        ],
+        LIGHT,
+        SKY,
+    ));
+
 /// The gallery: every named scene, for the simulator (`--scene NAME`), the
 /// accuracy tests and the benchmarks. Each entry's scene has its own
 /// sphere count, so a scene is reached through [`Gallery::visit`].
@@ -304,7 +344,22 @@ pub enum Gallery {
     Dozen,
     /// [`BESIDE`].
     Beside,
+    /// [`CHROME`].
+    #[cfg(feature = "materials")]
+    Chrome,
+    /// [`GLOSSY_TABLE`].
+    #[cfg(feature = "materials")]
+    GlossyTable,
 }
+
+/// How many scenes the gallery has: 12, and 2 more with feature
+/// `materials`.
+#[cfg(not(feature = "materials"))]
+pub const GALLERY_LEN: usize = 12;
+/// How many scenes the gallery has: 12, and 2 more with feature
+/// `materials`.
+#[cfg(feature = "materials")]
+pub const GALLERY_LEN: usize = 14;
 
 /// What to do with a gallery scene, whatever its sphere count.
 pub trait Visit {
@@ -316,7 +371,7 @@ pub trait Visit {
 
 impl Gallery {
     /// Every entry, [`Gallery::Table`] first.
-    pub const ALL: [Gallery; 12] = [
+    pub const ALL: [Gallery; GALLERY_LEN] = [
         Gallery::Table,
         Gallery::Snowman,
         Gallery::ShadowRow,
@@ -329,6 +384,10 @@ impl Gallery {
         Gallery::CloseUp,
         Gallery::Dozen,
         Gallery::Beside,
+        #[cfg(feature = "materials")]
+        Gallery::Chrome,
+        #[cfg(feature = "materials")]
+        Gallery::GlossyTable,
     ];
 
     /// The entry's name, lower case with hyphens (`shadow-row`).
@@ -346,6 +405,10 @@ impl Gallery {
             Gallery::CloseUp => "close-up",
             Gallery::Dozen => "dozen",
             Gallery::Beside => "beside",
+            #[cfg(feature = "materials")]
+            Gallery::Chrome => "chrome",
+            #[cfg(feature = "materials")]
+            Gallery::GlossyTable => "glossy-table",
         }
     }
 
@@ -364,6 +427,10 @@ impl Gallery {
             Gallery::CloseUp => "one sphere filling the frame",
             Gallery::Dozen => "twelve small balls on the table",
             Gallery::Beside => "a sphere level with the eye, half behind it",
+            #[cfg(feature = "materials")]
+            Gallery::Chrome => "mirror balls, one with a highlight, on the table",
+            #[cfg(feature = "materials")]
+            Gallery::GlossyTable => "a table that reflects the spheres",
         }
     }
 
@@ -387,6 +454,10 @@ impl Gallery {
             Gallery::CloseUp => visit.scene(&CLOSE_UP),
             Gallery::Dozen => visit.scene(&DOZEN),
             Gallery::Beside => visit.scene(&BESIDE),
+            #[cfg(feature = "materials")]
+            Gallery::Chrome => visit.scene(&CHROME),
+            #[cfg(feature = "materials")]
+            Gallery::GlossyTable => visit.scene(&GLOSSY_TABLE),
         }
     }
 }

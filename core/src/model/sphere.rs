@@ -1,6 +1,7 @@
-//! A sphere of the scene: where it is, how large, and its colour. (How a
-//! ray meets it is [`crate::sphere`].)
+//! A sphere of the scene: where it is, how large, its colour and its
+//! material. (How a ray meets it is [`crate::sphere`].)
 
+use crate::model::material::Material;
 use crate::model::rgb::Rgb;
 use crate::model::vec3::Vec3;
 use fixed::types::I16F16;
@@ -24,15 +25,23 @@ pub struct Sphere {
     pub radius: I16F16,
     /// The diffuse albedo.
     pub albedo: Rgb,
+    /// Its highlight and mirror ([`Material::PLAIN`]: none).
+    pub material: Material,
 }
 
 impl Sphere {
-    /// A sphere from its centre, radius and albedo.
+    /// A plain sphere from its centre, radius and albedo.
     pub const fn new(centre: Vec3, radius: I16F16, albedo: Rgb) -> Self {
         Self {
             centre,
             radius,
             albedo,
+            material: Material::PLAIN,
         }
+    }
+
+    /// The same sphere with `material`.
+    pub const fn with_material(self, material: Material) -> Self {
+        Self { material, ..self }
     }
 }

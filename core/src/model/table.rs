@@ -1,5 +1,6 @@
 //! The checkered table: a bounded horizontal plane.
 
+use crate::model::material::Material;
 use crate::model::rgb::Rgb;
 use crate::model::vec3::Vec3;
 use fixed::types::I16F16;
@@ -28,17 +29,25 @@ pub struct Table {
     pub even: Rgb,
     /// The albedo of the other squares.
     pub odd: Rgb,
+    /// Its highlight and mirror ([`Material::PLAIN`]: none).
+    pub material: Material,
 }
 
 impl Table {
-    /// A table from its height, half side and two albedos.
+    /// A plain table from its height, half side and two albedos.
     pub const fn new(height: I16F16, half_extent: I16F16, even: Rgb, odd: Rgb) -> Self {
         Self {
             height,
             half_extent,
             even,
             odd,
+            material: Material::PLAIN,
         }
+    }
+
+    /// The same table with `material`.
+    pub const fn with_material(self, material: Material) -> Self {
+        Self { material, ..self }
     }
 
     /// The table's normal, `(0, 1, 0)`.

@@ -94,6 +94,10 @@ struct Fast<const N: usize> {
     /// ([`straddle`](crate::scan::straddle)); it has no silhouette.
     straddlers: [Option<Straddle>; N],
     any_straddler: bool,
+    /// Whether the table has a highlight or a mirror: its pixels are
+    /// traced per pixel, with their bounce.
+    #[cfg(feature = "materials")]
+    table_traced: bool,
 }
 
 /// A sphere in front of the eye, as forms over the pixel grid.
@@ -522,6 +526,10 @@ impl<const N: usize> Fast<N> {
                 continue;
             };
             let is_traced = traced.get(index).copied().unwrap_or(true);
+            // A highlight or a mirror is traced per pixel, with its bounce.
+            #[cfg(feature = "materials")]
+            let is_traced = is_traced
+                || (scene.spheres().get(index)).is_none_or(|sphere| !sphere.material.is_plain());
             let count = caster_count.get(index).copied().unwrap_or(0);
             let crosses = crossing.get(index).copied().unwrap_or(false);
             if is_traced {
@@ -696,6 +704,10 @@ impl<const N: usize> Fast<N> {
             a_parts: AForms::new(&a, (exact.size.width, exact.size.height))?,
             any_side: shadow_sides.iter().any(Option::is_some),
             any_straddler: straddlers.iter().any(Option::is_some),
+            #[cfg(feature = "materials")]
+            table_traced: scene
+                .table()
+                .is_some_and(|table| !table.material.is_plain()),
             straddlers,
             shadow_sides,
             receivers: silhouettes

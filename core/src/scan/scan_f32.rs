@@ -36,7 +36,7 @@
 //!
 //! Frames outside the scanline path (a sphere straddling the plane of the
 //! eye, intersecting spheres, a sphere that can shadow another or crosses
-//! the table plane, a rolled camera over a table) are traced per pixel by
+//! the table plane, a rolled camera over a table, a material) are traced per pixel by
 //! [`ExactRenderer`] in [`F32Libm`](crate::variants::F32Libm)'s arithmetic (a twin type of it, so
 //! that the `f32-libm` benchmark's tracer keeps one caller):
 //! [`ScanF32Renderer::is_fast`].
@@ -354,6 +354,12 @@ impl<const N: usize> Frame<N> {
         let table = exact.table.as_ref();
         if table.is_some() && step_col[1] != 0.0 {
             return None; // roll: the table's depth varies along a row
+        }
+        #[cfg(feature = "materials")]
+        if scene.spheres().iter().any(|s| !s.material.is_plain())
+            || scene.table().is_some_and(|t| !t.material.is_plain())
+        {
+            return None; // a highlight or a mirror: traced, with its bounce
         }
         let margin = 1.0 / 256.0;
         let ambient: f32 = scene.light().ambient.to_num();

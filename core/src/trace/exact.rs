@@ -24,6 +24,9 @@ use embedded_graphics_core::pixelcolor::{BinaryColor, Rgb888};
 use embedded_graphics_core::prelude::*;
 use fixed::types::{I32F32, U1F31};
 
+#[cfg(feature = "materials")]
+mod material;
+
 /// A sphere with everything that does not change during a frame.
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct PreparedSphere<T> {
@@ -91,6 +94,9 @@ pub struct ExactRenderer<const N: usize, T = I32F32> {
     pub(crate) zenith: Rgb,
     pub(crate) horizon: Rgb,
     pub(crate) size: Size,
+    /// The surfaces' highlights and mirrors, if any is not plain.
+    #[cfg(feature = "materials")]
+    materials: Option<material::Materials<N, T>>,
 }
 
 impl<const N: usize> ExactRenderer<N> {
@@ -189,6 +195,8 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
             zenith: scene.sky().zenith,
             horizon: scene.sky().horizon,
             size,
+            #[cfg(feature = "materials")]
+            materials: material::Materials::new(scene),
         })
     }
 
@@ -276,7 +284,17 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
 
     /// The shaded colour of the nearest hit along `dir`, or `None` for sky.
     fn trace(&self, dir: V3<T>) -> Option<Rgb888> {
-        match self.nearest(dir)? {
+        #[cfg(feature = "materials")]
+        if let Some(materials) = &self.materials {
+            return self.trace_materials(materials, dir);
+        }
+        self.shade_hit(dir, self.nearest(dir)?)
+    }
+
+    /// The diffuse colour of `hit`, the nearest hit along `dir`.
+    #[inline(always)]
+    fn shade_hit(&self, dir: V3<T>, hit: Hit<T>) -> Option<Rgb888> {
+        match hit {
             Hit::Sphere { index, t } => {
                 let sphere = &self.spheres[index];
                 let step = dir.scale(t);

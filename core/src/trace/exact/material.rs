@@ -1,0 +1,324 @@
+//! Highlights and mirrors ([`Material`]), traced per pixel: the local
+//! colour with its Phong term, and one bounce. Only a frame whose scene
+//! has a material that is not plain comes here; every other pixel is
+//! shaded as before, bit for bit.
+//!
+//! The colour is computed per channel in the tracer's format `T`, linear in
+//! [0, 1], and rounded once to 255 levels. In `I32F32` each product rounds
+//! within one `DELTA` (2⁻³²), `1/|D|` and the power `cᵖ` stay within
+//! `p + 4` `DELTA` of their values from the rounded `n`, `L` and `D`: far
+//! below the half unit (2⁻⁹) that would move a channel's rounding, except
+//! where the exact value lies that close to a threshold.
+
+use super::{ExactRenderer, Hit};
+use crate::arith::real::Real;
+use crate::model::material::Material;
+use crate::model::rgb::Rgb;
+use crate::model::scene::Scene;
+use crate::model::vec3::V3;
+use crate::trace::interval::Interval;
+use crate::trace::{plane, sphere};
+use embedded_graphics_core::pixelcolor::Rgb888;
+use fixed::types::{I32F32, U1F31};
+
+/// A surface's [`Material`] in the tracer's format.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Finish<T> {
+    /// `k_s`.
+    specular: T,
+    /// `p`.
+    shininess: u8,
+    /// `k_r`.
+    mirror: T,
+    /// `1 − k_r`.
+    keep: T,
+}
+
+/// Every surface's linear colours and finish, for a frame with materials.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Materials<const N: usize, T> {
+    /// Each sphere's albedo, linear, per channel.
+    albedos: [[T; 3]; N],
+    /// Each sphere's finish (`None`: plain).
+    finishes: [Option<Finish<T>>; N],
+    /// The table's albedos, `[even, odd]`.
+    table_albedos: [[T; 3]; 2],
+    table_finish: Option<Finish<T>>,
+    zenith: [T; 3],
+    horizon: [T; 3],
+}
+
+/// Which surface a bounce leaves from: the one it must not meet.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Leaving {
+    Sphere(usize),
+    Table,
+}
+
+/// A hit with what shading it takes: the point, the unit normal, the
+/// albedo, the finish and the surface.
+struct Surface<T> {
+    point: V3<T>,
+    normal: V3<T>,
+    albedo: [T; 3],
+    finish: Option<Finish<T>>,
+    from: Leaving,
+}
+
+fn unit<T: Real>(x: U1F31) -> T {
+    T::from_i32f32(I32F32::from_bits((x.to_bits() as i64) << 1))
+}
+
+fn channels<T: Real>(rgb: Rgb) -> [T; 3] {
+    [unit(rgb.r), unit(rgb.g), unit(rgb.b)]
+}
+
+impl<T: Real> Finish<T> {
+    /// `None` for a plain material.
+    fn new(material: &Material) -> Option<Self> {
+        (!material.is_plain()).then(|| {
+            let mirror = unit(material.mirror);
+            Finish {
+                specular: unit(material.specular),
+                shininess: material.shininess,
+                mirror,
+                keep: T::ONE - mirror,
+            }
+        })
+    }
+}
+
+impl<const N: usize, T: Real + Default> Materials<N, T> {
+    /// The scene's materials, or `None` if every surface is plain.
+    pub(crate) fn new(scene: &Scene<N>) -> Option<Self> {
+        let plain = scene.spheres().iter().all(|s| s.material.is_plain())
+            && scene.table().is_none_or(|t| t.material.is_plain());
+        if plain {
+            return None;
+        }
+        let mut albedos = [[T::ZERO; 3]; N];
+        let mut finishes = [None; N];
+        for ((albedo, finish), sphere) in albedos.iter_mut().zip(&mut finishes).zip(scene.spheres())
+        {
+            *albedo = channels(sphere.albedo);
+            *finish = Finish::new(&sphere.material);
+        }
+        let table = scene.table();
+        Some(Self {
+            albedos,
+            finishes,
+            table_albedos: table.map_or([[T::ZERO; 3]; 2], |t| [channels(t.even), channels(t.odd)]),
+            table_finish: table.and_then(|t| Finish::new(&t.material)),
+            zenith: channels(scene.sky().zenith),
+            horizon: channels(scene.sky().horizon),
+        })
+    }
+}
+
+/// `√x` for `x ≥ 0`, as the discriminant `0² − (−1)·x` (the format's own
+/// root).
+fn root<T: Real>(x: T) -> Option<T> {
+    T::root_disc(-T::ONE, T::ZERO, x)
+}
+
+/// `x` clamped to [0, 1].
+fn clamp_unit<T: Real>(x: T) -> T {
+    if x < T::ZERO {
+        T::ZERO
+    } else if x > T::ONE {
+        T::ONE
+    } else {
+        x
+    }
+}
+
+/// `xᵖ` by squaring, for `x` in [0, 1] (each product rounds once; the
+/// result drifts at most `p` `DELTA` from the exact power of `x`).
+fn power<T: Real>(x: T, p: u8) -> T {
+    let (mut base, mut p, mut out) = (x, p, T::ONE);
+    while p > 0 {
+        if p & 1 == 1 {
+            out = out * base;
+        }
+        base = base * base;
+        p >>= 1;
+    }
+    out
+}
+
+impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
+    /// The pixel along `dir` in a frame with materials (`None`: the sky).
+    /// A plain surface is shaded by [`ExactRenderer::shade_hit`], as in a
+    /// frame without.
+    pub(super) fn trace_materials(
+        &self,
+        materials: &Materials<N, T>,
+        dir: V3<T>,
+    ) -> Option<Rgb888> {
+        let hit = self.nearest(dir)?;
+        let eye = self.basis.eye;
+        let surface = self.surface(materials, eye, dir, hit);
+        let Some(finish) = surface.as_ref().and_then(|s| s.finish) else {
+            return self.shade_hit(dir, hit);
+        };
+        let surface = surface?;
+        let inv_len = T::ONE.checked_div(root(dir.dot(dir))?)?;
+        let (diffuse, highlight) = self.local(&surface, &finish, dir, inv_len);
+        let mut colour = diffuse.map(|c| c + highlight);
+        if finish.mirror > T::ZERO {
+            let n = surface.normal;
+            let bounce_dir = dir.sub(n.scale((dir.dot(n)).mul_int(2)));
+            let bounce = self.bounce(materials, &surface, bounce_dir, inv_len);
+            for ((c, d), b) in colour.iter_mut().zip(diffuse).zip(bounce) {
+                *c = finish.keep * d + highlight + finish.mirror * b;
+            }
+        }
+        let level = |c: T| {
+            let q31 = u64::from(clamp_unit(c).to_unit_q31());
+            ((q31 * 255 + (1 << 30)) >> 31) as u8
+        };
+        Some(Rgb888::new(
+            level(colour[0]),
+            level(colour[1]),
+            level(colour[2]),
+        ))
+    }
+
+    /// The colour the reflected ray from `from` along `dir` (as long as
+    /// the primary ray: `1/|dir|` is `inv_len`) brings back: the local
+    /// colour of what it meets first, or the sky in its direction.
+    fn bounce(
+        &self,
+        materials: &Materials<N, T>,
+        from: &Surface<T>,
+        dir: V3<T>,
+        inv_len: T,
+    ) -> [T; 3] {
+        let seen = self
+            .nearest_from(from.point, dir, from.from)
+            .and_then(|hit| self.surface(materials, from.point, dir, hit));
+        match seen {
+            Some(surface) => {
+                let finish = surface.finish.unwrap_or_default();
+                let (diffuse, highlight) = self.local(&surface, &finish, dir, inv_len);
+                diffuse.map(|c| clamp_unit(c + highlight))
+            }
+            None => {
+                let up = clamp_unit(dir.y * inv_len);
+                let mut sky = materials.horizon;
+                for (s, z) in sky.iter_mut().zip(materials.zenith) {
+                    *s = *s + (z - *s) * up;
+                }
+                sky
+            }
+        }
+    }
+
+    /// The diffuse term `albedo·(k_a + (1 − k_a)·max(0, n·L)·s)` per
+    /// channel, and the highlight `k_s·s·max(0, R·V)ᵖ`, seen along `dir`
+    /// (`1/|dir|` is `inv_len`).
+    fn local(
+        &self,
+        surface: &Surface<T>,
+        finish: &Finish<T>,
+        dir: V3<T>,
+        inv_len: T,
+    ) -> ([T; 3], T) {
+        let n = surface.normal;
+        let n_dot_l = n.dot(self.light);
+        let lit = n_dot_l > T::ZERO && !self.shadowed(surface.point, surface.except());
+        let mut k = self.ambient;
+        let mut highlight = T::ZERO;
+        if lit {
+            k = k + self.diffuse * clamp_unit(n_dot_l);
+            if finish.specular > T::ZERO {
+                // R·V = (L·D − 2(n·L)(n·D))/|D|, R = 2(n·L)n − L, V = −D/|D|.
+                let r_dot_v = (self.light.dot(dir) - (n_dot_l * n.dot(dir)).mul_int(2)) * inv_len;
+                if r_dot_v > T::ZERO {
+                    highlight = finish.specular * power(clamp_unit(r_dot_v), finish.shininess);
+                }
+            }
+        }
+        (surface.albedo.map(|a| a * k), highlight)
+    }
+
+    /// The nearest hit along `origin + t·dir`, `t > 0`, of any surface but
+    /// `except` (the one the ray leaves).
+    fn nearest_from(&self, origin: V3<T>, dir: V3<T>, except: Leaving) -> Option<Hit<T>> {
+        let a = dir.dot(dir);
+        let mut range = Interval::primary();
+        let mut hit = None;
+        for (index, sphere) in self.spheres.iter().enumerate() {
+            if except == Leaving::Sphere(index) {
+                continue;
+            }
+            let oc = origin.sub(sphere.centre);
+            let c = oc.dot(oc) - sphere.radius_sq;
+            if let Some(t) = sphere::intersect(a, dir.dot(oc), c, range) {
+                range.max = t;
+                hit = Some(Hit::Sphere { index, t });
+            }
+        }
+        if let (Some(table), false) = (&self.table, except == Leaving::Table) {
+            if let Some(t) = plane::intersect(origin.y - table.height, dir.y, range) {
+                let x = origin.x + t * dir.x;
+                let z = origin.z + t * dir.z;
+                if x.abs() <= table.half_extent && z.abs() <= table.half_extent {
+                    hit = Some(Hit::Table {
+                        t,
+                        x,
+                        z,
+                        colour: table.even,
+                    });
+                }
+            }
+        }
+        hit
+    }
+
+    /// What `hit` (along `origin + t·dir`) shades with.
+    fn surface(
+        &self,
+        materials: &Materials<N, T>,
+        origin: V3<T>,
+        dir: V3<T>,
+        hit: Hit<T>,
+    ) -> Option<Surface<T>> {
+        Some(match hit {
+            Hit::Sphere { index, t } => {
+                let sphere = self.spheres.get(index)?;
+                let step = dir.scale(t);
+                // P − centre = (origin − centre) + t·D.
+                let offset = origin.sub(sphere.centre).add(step);
+                Surface {
+                    point: origin.add(step),
+                    normal: offset.scale(sphere.inv_radius),
+                    albedo: *materials.albedos.get(index)?,
+                    finish: *materials.finishes.get(index)?,
+                    from: Leaving::Sphere(index),
+                }
+            }
+            Hit::Table { x, z, .. } => {
+                let table = self.table.as_ref()?;
+                let odd = (x.floor_i32() + z.floor_i32()) & 1;
+                Surface {
+                    point: V3::new(x, table.height, z),
+                    normal: V3::new(T::ZERO, T::ONE, T::ZERO),
+                    albedo: *materials.table_albedos.get(odd as usize)?,
+                    finish: materials.table_finish,
+                    from: Leaving::Table,
+                }
+            }
+        })
+    }
+}
+
+impl<T> Surface<T> {
+    /// The sphere its shadow test leaves out (the table casts none).
+    fn except(&self) -> Option<usize> {
+        match self.from {
+            Leaving::Sphere(index) => Some(index),
+            Leaving::Table => None,
+        }
+    }
+}

@@ -1,0 +1,219 @@
+//! Highlights and mirrors (`fixray::Material`, feature `materials`) held
+//! to the f64 reference: both renderers, on `chrome` and `glossy-table`
+//! and on hard cases, with the bar of `accuracy.rs`. A pixel on a mirror
+//! carries what its reflection shows in its reference id, so an edge seen
+//! in the reflection (object, checker parity or shadow) is a boundary too.
+//!
+//! Run with `cargo test -p fixray-tests --test materials -- --nocapture`
+//! for the figures.
+
+use embedded_graphics::pixelcolor::{Rgb565, RgbColor};
+use embedded_graphics::prelude::*;
+use fixray::prelude::*;
+use fixray::{
+    scenes, Camera, ExactRenderer, Field, Light, Material, Renderer, Rgb, Scene, SceneError, Sky,
+    Sphere, Table, Vec3, I16F16, U1F31,
+};
+use fixray_tests::{
+    compare_rgb565, ref_scene, render_reference, Comparison, FrameBuffer, RefFrame, Surface,
+};
+
+fn draw<const N: usize>(
+    scene: &Scene<N>,
+    (width, height): (u32, u32),
+    exact: bool,
+) -> FrameBuffer<Rgb565> {
+    let size = Size::new(width, height);
+    let mut frame = FrameBuffer::new(width, height, Rgb565::BLACK);
+    let drawn = if exact {
+        ExactRenderer::new(scene, size).unwrap().draw(&mut frame)
+    } else {
+        Renderer::new(scene, size).unwrap().draw(&mut frame)
+    };
+    drawn.unwrap_or_else(|never| match never {});
+    frame
+}
+
+/// Both renderers against the reference; returns the reference frame.
+fn check<const N: usize>(what: &str, scene: &Scene<N>, size: (u32, u32)) -> RefFrame {
+    let reference = render_reference(&ref_scene(scene), size.0, size.1);
+    for exact in [true, false] {
+        let comparison: Comparison = compare_rgb565(&draw(scene, size, exact), &reference);
+        let label = format!(
+            "{what} {}x{} ({})",
+            size.0,
+            size.1,
+            if exact { "exact" } else { "default" }
+        );
+        println!("{label}\n{comparison}");
+        comparison.assert_holds_bar(&label);
+    }
+    reference
+}
+
+#[test]
+fn chrome_and_glossy_table_hold_the_bar() {
+    for size in [(240, 240), (160, 80)] {
+        let chrome = check("chrome", &scenes::CHROME, size);
+        // The mirrors show the table, the other spheres and the sky.
+        let seen: Vec<_> = chrome
+            .pixels()
+            .iter()
+            .filter_map(|pixel| pixel.id.reflected)
+            .map(|(surface, _)| surface)
+            .collect();
+        for surface in [
+            Surface::Sky,
+            Surface::TableEven,
+            Surface::TableOdd,
+            Surface::Sphere(1),
+            Surface::Sphere(2),
+        ] {
+            assert!(seen.contains(&surface), "chrome's mirrors miss {surface:?}");
+        }
+        let glossy = check("glossy-table", &scenes::GLOSSY_TABLE, size);
+        let reflects_a_sphere = glossy.pixels().iter().any(|pixel| {
+            matches!(pixel.id.surface, Surface::TableEven | Surface::TableOdd)
+                && matches!(pixel.id.reflected, Some((Surface::Sphere(_), _)))
+        });
+        assert!(reflects_a_sphere, "the glossy table reflects no sphere");
+    }
+}
+
+/// A scene of plain spheres draws the same frame whatever the feature:
+/// every surface plain is the diffuse path, bit for bit, and `table`'s
+/// checksum is the one `golden.rs` holds. Here: a sphere with a material
+/// whose terms are zero is plain, and draws as the plain sphere does.
+#[test]
+fn a_zero_material_is_plain() {
+    let zero = Material::new(U1F31::ZERO, 200, U1F31::ZERO);
+    assert!(zero.is_plain());
+    let plain = scenes::TABLE;
+    let mut spheres = *plain.spheres();
+    spheres[0] = spheres[0].with_material(zero);
+    let same = Scene::new(
+        *plain.camera(),
+        plain.table().copied(),
+        spheres,
+        *plain.light(),
+        *plain.sky(),
+    )
+    .unwrap();
+    for exact in [true, false] {
+        assert_eq!(
+            draw(&same, (96, 96), exact).pixels(),
+            draw(&plain, (96, 96), exact).pixels()
+        );
+    }
+}
+
+fn one_sphere(material: Material, table: Option<Material>) -> Result<Scene<2>, SceneError> {
+    Scene::new(
+        Camera::new(
+            Vec3::lit("0", "1.5", "-5"),
+            Vec3::lit("0", "0.8", "0"),
+            Vec3::lit("0", "1", "0"),
+            I16F16::lit("40"),
+        ),
+        table.map(|material| {
+            Table::new(
+                I16F16::ZERO,
+                I16F16::lit("6"),
+                Rgb::lit("0.9", "0.9", "0.9"),
+                Rgb::lit("0.1", "0.1", "0.1"),
+            )
+            .with_material(material)
+        }),
+        [
+            Sphere::new(
+                Vec3::lit("0", "1", "0"),
+                I16F16::lit("1"),
+                Rgb::lit("0.3", "0.3", "0.35"),
+            )
+            .with_material(material),
+            Sphere::new(
+                Vec3::lit("1.6", "0.4", "-0.9"),
+                I16F16::lit("0.4"),
+                Rgb::lit("0.9", "0.2", "0.1"),
+            ),
+        ],
+        Light::new(Vec3::lit("-1", "2", "-1.5"), U1F31::lit("0.15")),
+        Sky::new(Rgb::lit("0.3", "0.5", "0.9"), Rgb::lit("0.85", "0.9", "1")),
+    )
+}
+
+#[test]
+fn a_material_out_of_range_names_its_field() {
+    let cases = [
+        (
+            Material::new(U1F31::lit("1.5"), 8, U1F31::ZERO),
+            Field::SphereSpecular(0),
+        ),
+        (
+            Material::new(U1F31::lit("0.5"), 0, U1F31::ZERO),
+            Field::SphereShininess(0),
+        ),
+        (
+            Material::new(U1F31::ZERO, 8, U1F31::lit("1.01")),
+            Field::SphereMirror(0),
+        ),
+    ];
+    for (material, field) in cases {
+        let err = one_sphere(material, None).unwrap_err();
+        assert_eq!(err.field(), field, "{err}");
+    }
+    let table = Material::new(U1F31::ZERO, 1, U1F31::lit("1.25"));
+    let err = one_sphere(Material::PLAIN, Some(table)).unwrap_err();
+    assert_eq!(err.field(), Field::TableMirror);
+    assert_eq!(
+        err.to_string(),
+        "table.material.mirror out of range: must be mirror ≤ 1"
+    );
+}
+
+/// The hard cases: a perfect mirror (`k_r = 1`) touching a mirror table
+/// (the bounce leaves each for the other, and grazes at the contact); the
+/// sharpest highlight (`p = 255`) at full strength; a mirror seen from
+/// inside a wide lens on a wide panel, where the reflected rays run
+/// nearly along the surface at the rim.
+#[test]
+fn hard_cases_hold_the_bar() {
+    let mirror = Material::new(U1F31::ZERO, 1, U1F31::ONE);
+    let table = Material::new(U1F31::lit("0.8"), 12, U1F31::lit("0.6"));
+    check(
+        "mirror on a mirror table",
+        &one_sphere(mirror, Some(table)).unwrap(),
+        (240, 240),
+    );
+    let sharp = Material::new(U1F31::ONE, 255, U1F31::ZERO);
+    check(
+        "p = 255",
+        &one_sphere(sharp, Some(Material::PLAIN)).unwrap(),
+        (240, 240),
+    );
+    let both = Material::new(U1F31::ONE, 3, U1F31::lit("0.9"));
+    let scene = one_sphere(both, Some(mirror)).unwrap();
+    let mut camera = *scene.camera();
+    camera.fov_deg = I16F16::lit("120");
+    check("wide lens", &scene.with_camera(camera).unwrap(), (320, 80));
+}
+
+/// A highlight is where the spec puts it: on `chrome`'s chrome ball, the
+/// brightest pixel of the reference is the core's brightest too, and is
+/// white (every channel saturated by the highlight).
+#[test]
+fn the_highlight_is_white_and_where_the_reference_has_it() {
+    let size = (240, 240);
+    let reference = render_reference(&ref_scene(&scenes::CHROME), size.0, size.1);
+    let core = draw(&scenes::CHROME, size, false);
+    let sum = |c: Rgb565| u32::from(c.r()) * 2 + u32::from(c.g()) + u32::from(c.b()) * 2;
+    let on_ball = |col: u32, row: u32| reference.get(col, row).id.surface == Surface::Sphere(0);
+    let brightest = (0..size.1)
+        .flat_map(|row| (0..size.0).map(move |col| (col, row)))
+        .filter(|&(col, row)| on_ball(col, row))
+        .max_by_key(|&(col, row)| sum(reference.get(col, row).rgb565()))
+        .unwrap();
+    let peak = core.get(brightest.0, brightest.1).unwrap();
+    assert_eq!(peak, Rgb565::WHITE, "at {brightest:?}");
+    assert_eq!(peak, reference.get(brightest.0, brightest.1).rgb565());
+}
