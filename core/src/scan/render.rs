@@ -39,6 +39,8 @@ use crate::scan::row_axis::CellForm;
 use crate::scan::shadow_test::{Caster, Plane, Receiver, TableSide, MAX_CASTERS};
 use crate::scan::sphere_row::{PolyRows, SphereForms};
 use crate::scan::straddle::Straddle;
+#[cfg(feature = "materials")]
+use crate::scan::table_row::TableRow;
 use crate::scan::table_row::{LevelRows, LinesForm, TableForms};
 use crate::trace::exact::ExactRenderer;
 use crate::trace::exact::PreparedSphere;
@@ -94,8 +96,8 @@ struct Fast<const N: usize> {
     /// ([`straddle`](crate::scan::straddle)); it has no silhouette.
     straddlers: [Option<Straddle>; N],
     any_straddler: bool,
-    /// Whether the table has a highlight or a mirror: its pixels are
-    /// traced per pixel, with their bounce.
+    /// Whether the table has a highlight or a mirror: the rows that show
+    /// it are traced per pixel, with their bounces.
     #[cfg(feature = "materials")]
     table_traced: bool,
 }
@@ -174,6 +176,8 @@ impl<const N: usize> Renderer<N> {
             colour_ignores_position,
             table: table_colours.map(|pair| pair.map(|rgb| colour(rgb, 0, 0))),
         };
+        #[cfg(feature = "materials")]
+        let table_traced = self.fast.as_ref().is_some_and(|fast| fast.table_traced);
         for row in rows.start..rows.end.min(size.height) {
             let fast_row = match (self.fast.as_ref(), steppers.as_mut()) {
                 (Some(fast), Some(steppers)) => {
@@ -181,6 +185,11 @@ impl<const N: usize> Renderer<N> {
                 }
                 _ => false,
             };
+            // A row that shows a table with a highlight or a mirror is
+            // traced, with each bounce.
+            #[cfg(feature = "materials")]
+            let fast_row =
+                fast_row && !(table_traced && walk.table.as_ref().is_some_and(TableRow::shows));
             // A row of sky alone is one colour: the display fills it, and
             // no buffer is written.
             if let (true, true, Some(sky)) = (fast_row, colour_ignores_position, walk.sky_only()) {

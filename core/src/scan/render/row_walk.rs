@@ -210,15 +210,6 @@ impl<const N: usize> RowWalk<N> {
                 return;
             };
             rest = tail;
-            #[cfg(feature = "materials")]
-            if let (Some(_), Some(true)) = (
-                background.cell,
-                renderer.fast.as_ref().map(|fast| fast.table_traced),
-            ) {
-                self.trace(renderer, (col, row), pixels, colour);
-                col = end;
-                continue;
-            }
             if colour_ignores_position {
                 // The sky's colour made where it shows (ignoring the
                 // position, the same at any column), not once a row: most
