@@ -141,6 +141,8 @@ fn run_with_timeout(mut command: Command, limit: Duration) -> Result<Finished, S
 struct Builds {
     emulator: PathBuf,
     bench_renderer: PathBuf,
+    /// `--features emulator,chrome`: the gallery's `chrome`.
+    chrome: PathBuf,
 }
 
 fn builds() -> &'static Builds {
@@ -167,7 +169,7 @@ fn builds() -> &'static Builds {
                 ));
             }
             let elf = firmware.join("target/thumbv6m-none-eabi/release/pico-st7789");
-            let copy = out.join(format!("pico-st7789-{feature}"));
+            let copy = out.join(format!("pico-st7789-{}", feature.replace(',', "-")));
             fs::copy(&elf, &copy).map_err(|err| format!("{}: {err}", elf.display()))?;
             say(&format!(
                 "built pico-st7789 --features {feature} in {:.1} s\n",
@@ -179,9 +181,11 @@ fn builds() -> &'static Builds {
         // target directory is the one `node tests/emulator/run.mjs` runs
         // by default.
         let bench_renderer = build("bench-renderer")?;
+        let chrome = build("emulator,chrome")?;
         Ok(Builds {
             emulator: build("emulator")?,
             bench_renderer,
+            chrome,
         })
     });
     match built {
@@ -365,6 +369,46 @@ fn the_firmware_draws_the_hosts_frames_in_the_emulator() {
         "frame 0 is not the host's --checksum frame"
     );
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// `chrome` (feature `chrome`: mirror balls and a highlight, traced per
+/// pixel) draws the host's frame too: one frame, some 530 million cycles.
+#[test]
+fn the_firmware_draws_chrome_as_the_host_does() {
+    let Some(node) = node() else { return };
+    let elf = builds().chrome.to_string_lossy().into_owned();
+    let done = harness(
+        &node,
+        &[
+            "--elf",
+            &elf,
+            "--board",
+            "pico-st7789",
+            "--frames",
+            "1",
+            "--budget",
+            "2G",
+        ],
+    );
+    assert!(
+        done.status.success(),
+        "the harness failed ({}):\n{}",
+        done.status,
+        done.stderr
+    );
+    let frames: Vec<Line> = lines(&done.stdout)
+        .into_iter()
+        .filter(|line| line.get("frame").is_some())
+        .collect();
+    assert_eq!(frames.len(), 1, "expected 1 frame line:\n{}", done.stdout);
+    let host = host_checksum(&fixray::scenes::CHROME);
+    say(&format!(
+        "chrome in the emulator: {} cycles, {} fps at 125 MHz, crc {} (host {host:08X})\n",
+        frames[0].get("cycles").unwrap_or("?"),
+        frames[0].get("fps").unwrap_or("?"),
+        frames[0].get("crc").unwrap_or("?"),
+    ));
+    assert_eq!(frames[0].get("crc"), Some(format!("{host:08X}").as_str()));
 }
 
 #[test]

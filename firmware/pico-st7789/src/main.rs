@@ -70,6 +70,13 @@ const INVERSION: ColorInversion = ColorInversion::Inverted;
 /// The Pico's crystal.
 const XTAL_FREQ_HZ: u32 = 12_000_000;
 /// The frame, which is the whole panel.
+/// The scene it draws: `table`, or with feature `chrome` the gallery's
+/// `chrome` (mirror balls and a highlight: fixray's feature `materials`).
+#[cfg(not(feature = "chrome"))]
+const SCENE: fixray::Scene<3> = fixray::scenes::TABLE;
+#[cfg(feature = "chrome")]
+const SCENE: fixray::Scene<3> = fixray::scenes::CHROME;
+
 const WIDTH: u16 = 240;
 const HEIGHT: u16 = 240;
 /// Frames per turn of the orbit (4° a frame). A step per frame, not per
@@ -194,7 +201,7 @@ fn main() -> ! {
         cortex_m::singleton!(: [Rgb565; BAND_PIXELS] = [Rgb565::BLACK; BAND_PIXELS]).unwrap();
     let mut band = Band::new(band_pixels, WIDTH, HEIGHT);
 
-    let scene = fixray::scenes::table();
+    let scene = SCENE;
     let orbit = Orbit::new(*scene.camera());
     let size = Size::new(WIDTH.into(), HEIGHT.into());
     let mut step = 0;
@@ -318,7 +325,7 @@ mod bench {
     }
 
     pub fn run(mut marker: Pin<Gpio25, FunctionSioOutput, PullNone>) -> ! {
-        let scene = fixray::scenes::table();
+        let scene = super::SCENE;
         let orbit = Orbit::new(*scene.camera());
         let mut target = Discard;
         let size = target.size();

@@ -10,8 +10,8 @@ use embedded_graphics_core::pixelcolor::Rgb565;
 use embedded_graphics_core::prelude::*;
 use fixray::prelude::*;
 use fixray::{
-    plane, sphere, Camera, ExactRenderer, Interval, Light, Renderer, Rgb, Scene, Sky, Sphere, Table, Vec3, I16F16,
-    I32F32, U1F31,
+    plane, sphere, Camera, ExactRenderer, Interval, Light, Material, Renderer, Rgb, Scene, Sky, Sphere, Table,
+    Vec3, I16F16, I32F32, U1F31,
 };
 use libfuzzer_sys::fuzz_target;
 
@@ -23,6 +23,9 @@ struct Input {
     spheres: [([i32; 3], i32, [u32; 3]); 3],
     light: ([i32; 3], u32),
     sky: [[u32; 3]; 2],
+    /// Each sphere's material, then the table's: highlight, exponent,
+    /// mirror.
+    materials: [(u32, u8, u32); 4],
     width: u8,
     height: u8,
     kernel: [i64; 5],
@@ -80,6 +83,12 @@ fuzz_target!(|input: Input| {
         (1 << 16) + input.fov_bits.rem_euclid(149 << 16)
     };
     let unit = |c: [u32; 3]| if shift == 0 { c } else { c.map(|b| b >> 1) };
+    // In range with a shift (terms < 1; an exponent of 0 is refused).
+    let material = |(specular, shininess, mirror): (u32, u8, u32)| {
+        let term = |b: u32| U1F31::from_bits(if shift == 0 { b } else { b >> 1 });
+        let shininess = if shift == 0 { shininess } else { shininess.max(1) };
+        Material::new(term(specular), shininess, term(mirror))
+    };
     let camera = Camera::new(
         vec3(input.camera[0], shift),
         vec3(input.camera[1], shift),
@@ -99,7 +108,9 @@ fuzz_target!(|input: Input| {
             rgb(even),
             rgb(odd),
         )
+        .with_material(material(input.materials[3]))
     });
+    let mut finishes = input.materials.into_iter();
     let spheres = input.spheres.map(|(centre, radius, albedo)| {
         let radius = if shift == 0 {
             radius
@@ -111,6 +122,7 @@ fuzz_target!(|input: Input| {
             I16F16::from_bits(radius),
             rgb(unit(albedo)),
         )
+        .with_material(finishes.next().map_or(Material::PLAIN, material))
     });
     let light = Light::new(
         vec3(input.light.0, shift),
