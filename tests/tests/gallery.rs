@@ -8,7 +8,7 @@
 
 use fixray::scenes::{Gallery, Visit};
 use fixray_tests::report::gallery::measure;
-use fixray_tests::{ref_scene, render_reference, RefMaterial};
+use fixray_tests::{ref_scene, render_reference, RefMaterial, Surface};
 
 /// Draws `entry` with the default renderer and its f64 reference at
 /// `width` × `height` (the report's [`measure`]) and holds it to the bar.
@@ -82,15 +82,17 @@ fn pixels_are_traced_only_where_the_forms_cannot_decide() {
         let margin = frame / 1000 + 2 * u64::from(height) * finished.1;
         assert!(
             traced <= finished.0 + margin,
-            "{}: {traced} traced, {} with a material",
+            "{}: {traced} traced, {} for materials",
             entry.name(),
             finished.0
         );
     }
 }
 
-/// How many pixels of the reference frame show a surface with a material
-/// that is not plain, and how many spheres have one.
+/// How many pixels the renderer traces for materials at most, by the
+/// reference frame: those that show a surface with a material that is not
+/// plain, or, where the table has one, every pixel of a row that shows the
+/// table (such rows are traced whole); and how many spheres have one.
 struct Finished((u32, u32));
 
 impl Visit for Finished {
@@ -100,12 +102,21 @@ impl Visit for Finished {
         let (width, height) = self.0;
         let reference = ref_scene(scene);
         let frame = render_reference(&reference, width, height);
-        let shown = frame
-            .pixels()
-            .iter()
-            .filter(|pixel| reference.material(pixel.id.surface) != RefMaterial::PLAIN)
-            .count();
+        let table_finished = scene.table().is_some_and(|t| !t.material.is_plain());
+        let mut allowed = 0;
+        for row in 0..height {
+            let ids = (0..width).map(|col| frame.get(col, row).id.surface);
+            let shows_table = ids
+                .clone()
+                .any(|surface| matches!(surface, Surface::TableEven | Surface::TableOdd));
+            allowed += if table_finished && shows_table {
+                u64::from(width)
+            } else {
+                ids.filter(|&surface| reference.material(surface) != RefMaterial::PLAIN)
+                    .count() as u64
+            };
+        }
         let spheres = scene.spheres().iter().filter(|s| !s.material.is_plain());
-        (shown as u64, spheres.count() as u64)
+        (allowed, spheres.count() as u64)
     }
 }

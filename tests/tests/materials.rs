@@ -217,3 +217,63 @@ fn the_highlight_is_white_and_where_the_reference_has_it() {
     assert_eq!(peak, Rgb565::WHITE, "at {brightest:?}");
     assert_eq!(peak, reference.get(brightest.0, brightest.1).rgb565());
 }
+
+/// Found by `cargo fuzz` (`tests/fuzz`): a mirror of radius 2·2⁻¹⁶ seen
+/// from 430 units, whose hit's normal came out several times too long,
+/// so that its bounce left at many times `|D|` and the highlight's
+/// product overflowed. The normal is made unit, or the pixel plain where
+/// it is off by more than its length. Here (with overflow checks on, as
+/// `cargo test` builds) both renderers draw every pixel without a panic.
+#[test]
+fn a_mirror_of_a_few_delta_draws_without_overflow() {
+    let v = |bits: [i32; 3]| {
+        let c = |b: i32| I16F16::from_bits(b >> 6);
+        Vec3::new(c(bits[0]), c(bits[1]), c(bits[2]))
+    };
+    let rgb = |bits: [u32; 3]| {
+        let c = |b: u32| U1F31::from_bits(b >> 1);
+        Rgb::new(c(bits[0]), c(bits[1]), c(bits[2]))
+    };
+    let material = |(s, p, m): (u32, u8, u32)| {
+        Material::new(U1F31::from_bits(s >> 1), p.max(1), U1F31::from_bits(m >> 1))
+    };
+    let radius = |bits: i32| I16F16::from_bits((bits >> 6).max(1).abs());
+    let camera = Camera::new(
+        v([-1819045110, -1819044973, 64403]),
+        v([0, -1819045120, -1819044973]),
+        v([-1819044973, -1819044973, -1823058346]),
+        I16F16::from_bits((1 << 16) + 274093654i32.rem_euclid(149 << 16)),
+    );
+    let spheres = [
+        Sphere::new(
+            v([0, -1819082752, -1819044973]),
+            radius(-1819044973),
+            rgb([2475922323, 2475922323, 4294929041]),
+        )
+        .with_material(material((0, 10, 147))),
+        Sphere::new(
+            v([-1819044865, -1819044973, -1819044973]),
+            radius(147),
+            rgb([0, 0, 2475884544]),
+        )
+        .with_material(material((2686976, 0, 9633792))),
+        Sphere::new(
+            v([-1819044973, -1819044973, -1819071085]),
+            radius(-1819044973),
+            rgb([1448498774, 1448498774, 1448498688]),
+        )
+        .with_material(material((0, 0, 1448476672))),
+    ];
+    let scene = Scene::new(
+        camera,
+        None,
+        spheres,
+        Light::new(v([1448498774; 3]), U1F31::from_bits(1448482390 >> 1)),
+        Sky::new(rgb([1448498774, 1448498774, 1448498747]), rgb([0, 0, 0])),
+    )
+    .expect("the fuzzer's scene is valid");
+    for exact in [true, false] {
+        let frame = draw(&scene, (15, 17), exact);
+        assert_eq!(frame.pixels().len(), 15 * 17);
+    }
+}

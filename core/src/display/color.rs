@@ -33,6 +33,16 @@ impl Scaled255 {
         }
     }
 
+    /// Each channel's albedo in Q32, from its Q24 value on the 0–255 scale
+    /// (`⌊q24·2⁸/255⌋`): within `2⁻²⁴/255 + 2⁻³²` below the albedo.
+    #[cfg(feature = "materials")]
+    pub fn linear_q32(&self) -> [i64; 3] {
+        // ⌊256·x/255⌋ = x + ⌊x/255⌋, and ⌊x/255⌋ = (x·0x8080_8081) >> 39
+        // for every 32-bit x (the reciprocal's error stays under 1/255).
+        self.channels
+            .map(|q24| q24 as i64 + ((q24 as u64 * 0x8080_8081) >> 39) as i64)
+    }
+
     /// `round(channel · 255 · k)` for each channel, with `k` in Q31 in
     /// [0, 1]: the spec's `round(clamp(c, 0, 1) · 255)` with `c = albedo·k`.
     ///
@@ -152,6 +162,8 @@ pub(crate) const fn scale_channel(value: u32, max: u32) -> u32 {
 
 #[cfg(test)]
 mod tests {
+    #[cfg(feature = "materials")]
+    use super::Scaled255;
     use super::{scale_channel, QuickShade, Rgb, LAYOUT_565, LEVEL_STARTS_565};
     use embedded_graphics_core::pixelcolor::{Rgb565, Rgb888};
     use embedded_graphics_core::prelude::*;
@@ -217,6 +229,27 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    #[cfg(feature = "materials")]
+    fn linear_q32_is_the_floor_of_the_quotient() {
+        // The reciprocal's product against the division, at the ends, on
+        // every multiple of 255 and its neighbours, and on a stride.
+        let check = |x: u32| {
+            let scaled = Scaled255 {
+                channels: [x, x, x],
+            };
+            assert_eq!(scaled.linear_q32()[0], ((x as i64) << 8) / 255, "{x}");
+        };
+        for k in 0..=(u32::MAX / 255) {
+            let x = k * 255;
+            check(x);
+            check(x.saturating_sub(1));
+            check(x.saturating_add(1));
+        }
+        (0..=u32::MAX).step_by(4093).for_each(check);
+        check(u32::MAX);
     }
 
     #[test]

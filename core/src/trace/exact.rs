@@ -96,7 +96,7 @@ pub struct ExactRenderer<const N: usize, T = I32F32> {
     pub(crate) size: Size,
     /// The surfaces' highlights and mirrors, if any is not plain.
     #[cfg(feature = "materials")]
-    materials: Option<material::Materials<N, T>>,
+    materials: Option<material::Materials<N>>,
 }
 
 impl<const N: usize> ExactRenderer<N> {

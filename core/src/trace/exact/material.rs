@@ -12,6 +12,7 @@
 
 use super::{ExactRenderer, Hit};
 use crate::arith::real::Real;
+use crate::display::color::Scaled255;
 use crate::model::material::Material;
 use crate::model::rgb::Rgb;
 use crate::model::scene::Scene;
@@ -21,9 +22,10 @@ use crate::trace::{plane, sphere};
 use embedded_graphics_core::pixelcolor::Rgb888;
 use fixed::types::{I32F32, U1F31};
 
-/// A surface's [`Material`] in the tracer's format.
+/// A surface's [`Material`] in the tracer's format, made where a pixel
+/// needs it.
 #[derive(Clone, Copy, Debug, Default)]
-pub(crate) struct Finish<T> {
+struct Finish<T> {
     /// `k_s`.
     specular: T,
     /// `p`.
@@ -34,18 +36,12 @@ pub(crate) struct Finish<T> {
     keep: T,
 }
 
-/// Every surface's linear colours and finish, for a frame with materials.
+/// Every surface's material (the albedos are the frame's `Scaled255`
+/// colours), for a frame with materials.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Materials<const N: usize, T> {
-    /// Each sphere's albedo, linear, per channel.
-    albedos: [[T; 3]; N],
-    /// Each sphere's finish (`None`: plain).
-    finishes: [Option<Finish<T>>; N],
-    /// The table's albedos, `[even, odd]`.
-    table_albedos: [[T; 3]; 2],
-    table_finish: Option<Finish<T>>,
-    zenith: [T; 3],
-    horizon: [T; 3],
+pub(crate) struct Materials<const N: usize> {
+    spheres: [Material; N],
+    table: Material,
 }
 
 /// Which surface a bounce leaves from: the one it must not meet.
@@ -73,6 +69,13 @@ fn channels<T: Real>(rgb: Rgb) -> [T; 3] {
     [unit(rgb.r), unit(rgb.g), unit(rgb.b)]
 }
 
+/// A frame colour's albedo, linear ([`Scaled255::linear_q32`]).
+fn linear<T: Real>(colour: &Scaled255) -> [T; 3] {
+    colour
+        .linear_q32()
+        .map(|q32| T::from_i32f32(I32F32::from_bits(q32)))
+}
+
 impl<T: Real> Finish<T> {
     /// `None` for a plain material.
     fn new(material: &Material) -> Option<Self> {
@@ -88,30 +91,13 @@ impl<T: Real> Finish<T> {
     }
 }
 
-impl<const N: usize, T: Real + Default> Materials<N, T> {
+impl<const N: usize> Materials<N> {
     /// The scene's materials, or `None` if every surface is plain.
     pub(crate) fn new(scene: &Scene<N>) -> Option<Self> {
-        let plain = scene.spheres().iter().all(|s| s.material.is_plain())
-            && scene.table().is_none_or(|t| t.material.is_plain());
-        if plain {
-            return None;
-        }
-        let mut albedos = [[T::ZERO; 3]; N];
-        let mut finishes = [None; N];
-        for ((albedo, finish), sphere) in albedos.iter_mut().zip(&mut finishes).zip(scene.spheres())
-        {
-            *albedo = channels(sphere.albedo);
-            *finish = Finish::new(&sphere.material);
-        }
-        let table = scene.table();
-        Some(Self {
-            albedos,
-            finishes,
-            table_albedos: table.map_or([[T::ZERO; 3]; 2], |t| [channels(t.even), channels(t.odd)]),
-            table_finish: table.and_then(|t| Finish::new(&t.material)),
-            zenith: channels(scene.sky().zenith),
-            horizon: channels(scene.sky().horizon),
-        })
+        let table = scene.table().map_or(Material::PLAIN, |t| t.material);
+        let spheres = scene.spheres().map(|sphere| sphere.material);
+        let plain = table.is_plain() && spheres.iter().all(Material::is_plain);
+        (!plain).then_some(Self { spheres, table })
     }
 }
 
@@ -119,6 +105,30 @@ impl<const N: usize, T: Real + Default> Materials<N, T> {
 /// root).
 fn root<T: Real>(x: T) -> Option<T> {
     T::root_disc(-T::ONE, T::ZERO, x)
+}
+
+/// `n` made unit, each component then clamped to [−1, 1] (what a unit
+/// vector's are), so that every product with it stays in range. `None`
+/// for a normal off by more than its own length (a component beyond 2:
+/// a ray grazing a sphere of a few `DELTA`, whose hit is that far off):
+/// such a pixel is shaded plain, and a bounce that meets it shows the sky.
+fn unit_normal<T: Real>(n: V3<T>) -> Option<V3<T>> {
+    let two = T::ONE.mul_int(2);
+    if n.x.abs() > two || n.y.abs() > two || n.z.abs() > two {
+        return None;
+    }
+    let inv = T::ONE.checked_div(root(n.dot(n))?)?;
+    let unit = |x: T| {
+        let x = x * inv;
+        if x > T::ONE {
+            T::ONE
+        } else if x < -T::ONE {
+            -T::ONE
+        } else {
+            x
+        }
+    };
+    Some(V3::new(unit(n.x), unit(n.y), unit(n.z)))
 }
 
 /// `x` clamped to [0, 1].
@@ -150,11 +160,7 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
     /// The pixel along `dir` in a frame with materials (`None`: the sky).
     /// A plain surface is shaded by [`ExactRenderer::shade_hit`], as in a
     /// frame without.
-    pub(super) fn trace_materials(
-        &self,
-        materials: &Materials<N, T>,
-        dir: V3<T>,
-    ) -> Option<Rgb888> {
+    pub(super) fn trace_materials(&self, materials: &Materials<N>, dir: V3<T>) -> Option<Rgb888> {
         let hit = self.nearest(dir)?;
         let eye = self.basis.eye;
         let surface = self.surface(materials, eye, dir, hit);
@@ -189,7 +195,7 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
     /// colour of what it meets first, or the sky in its direction.
     fn bounce(
         &self,
-        materials: &Materials<N, T>,
+        materials: &Materials<N>,
         from: &Surface<T>,
         dir: V3<T>,
         inv_len: T,
@@ -205,8 +211,9 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
             }
             None => {
                 let up = clamp_unit(dir.y * inv_len);
-                let mut sky = materials.horizon;
-                for (s, z) in sky.iter_mut().zip(materials.zenith) {
+                let (zenith, horizon) = (channels::<T>(self.zenith), channels::<T>(self.horizon));
+                let mut sky = horizon;
+                for (s, z) in sky.iter_mut().zip(zenith) {
                     *s = *s + (z - *s) * up;
                 }
                 sky
@@ -279,7 +286,7 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
     /// What `hit` (along `origin + t·dir`) shades with.
     fn surface(
         &self,
-        materials: &Materials<N, T>,
+        materials: &Materials<N>,
         origin: V3<T>,
         dir: V3<T>,
         hit: Hit<T>,
@@ -292,20 +299,20 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
                 let offset = origin.sub(sphere.centre).add(step);
                 Surface {
                     point: origin.add(step),
-                    normal: offset.scale(sphere.inv_radius),
-                    albedo: *materials.albedos.get(index)?,
-                    finish: *materials.finishes.get(index)?,
+                    normal: unit_normal(offset.scale(sphere.inv_radius))?,
+                    albedo: linear(&sphere.colour),
+                    finish: Finish::new(materials.spheres.get(index)?),
                     from: Leaving::Sphere(index),
                 }
             }
             Hit::Table { x, z, .. } => {
                 let table = self.table.as_ref()?;
-                let odd = (x.floor_i32() + z.floor_i32()) & 1;
+                let even = (x.floor_i32() + z.floor_i32()) & 1 == 0;
                 Surface {
                     point: V3::new(x, table.height, z),
                     normal: V3::new(T::ZERO, T::ONE, T::ZERO),
-                    albedo: *materials.table_albedos.get(odd as usize)?,
-                    finish: materials.table_finish,
+                    albedo: linear(if even { &table.even } else { &table.odd }),
+                    finish: Finish::new(&materials.table),
                     from: Leaving::Table,
                 }
             }
