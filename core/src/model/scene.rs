@@ -226,3 +226,62 @@ impl<const N: usize> Scene<N> {
         &self.sky
     }
 }
+
+#[cfg(test)]
+mod material_tests {
+    use super::Scene;
+    use crate::model::camera::Camera;
+    use crate::model::error::{Field, SceneError};
+    use crate::model::light::{Light, Sky};
+    use crate::model::material::Material;
+    use crate::model::rgb::Rgb;
+    use crate::model::sphere::Sphere;
+    use crate::model::vec3::Vec3;
+    use fixed::types::{I16F16, U1F31};
+
+    /// A unit sphere with `material`, seen from 5 units.
+    fn with(material: Material) -> Result<Scene<1>, SceneError> {
+        let grey = Rgb::lit("0.5", "0.5", "0.5");
+        Scene::new(
+            Camera::new(
+                Vec3::lit("0", "0", "-5"),
+                Vec3::lit("0", "0", "0"),
+                Vec3::lit("0", "1", "0"),
+                I16F16::lit("40"),
+            ),
+            None,
+            [Sphere::new(Vec3::lit("0", "0", "0"), I16F16::ONE, grey).with_material(material)],
+            Light::new(Vec3::lit("0", "1", "-1"), U1F31::lit("0.1")),
+            Sky::new(grey, grey),
+        )
+    }
+
+    /// A highlight or a mirror is accepted with feature `materials`, and
+    /// refused, naming the field, without it (`cargo test -p fixray`
+    /// alone builds the core without it; the workspace's tests with it).
+    #[test]
+    fn a_material_needs_the_feature() {
+        let half = U1F31::lit("0.5");
+        for (material, field) in [
+            (
+                Material::new(half, 8, U1F31::ZERO),
+                Field::SphereSpecular(0),
+            ),
+            (Material::new(U1F31::ZERO, 8, half), Field::SphereMirror(0)),
+        ] {
+            let made = with(material);
+            if cfg!(feature = "materials") {
+                assert!(made.is_ok());
+            } else {
+                assert_eq!(made.map(|_| ()).map_err(|e| e.field()), Err(field));
+            }
+        }
+        // Plain, and out of range, whatever the features.
+        assert!(with(Material::new(U1F31::ZERO, 200, U1F31::ZERO)).is_ok());
+        let zero_p = with(Material::new(half, 0, U1F31::ZERO)).map(|_| ());
+        assert_eq!(
+            zero_p.map_err(|e| e.field()),
+            Err(Field::SphereShininess(0))
+        );
+    }
+}
