@@ -221,9 +221,10 @@ fn the_highlight_is_white_and_where_the_reference_has_it() {
 /// Found by `cargo fuzz` (`tests/fuzz`): a mirror of radius 2·2⁻¹⁶ seen
 /// from 430 units, whose hit's normal came out several times too long,
 /// so that its bounce left at many times `|D|` and the highlight's
-/// product overflowed. The normal is made unit, or the pixel plain where
-/// it is off by more than its length. Here (with overflow checks on, as
-/// `cargo test` builds) both renderers draw every pixel without a panic.
+/// product overflowed. The pixel is shaded plain where the normal is off by
+/// more than its length (a component beyond 2), and its products are
+/// bounded otherwise. Here (with overflow checks on, as `cargo test`
+/// builds) both renderers draw every pixel without a panic.
 #[test]
 fn a_mirror_of_a_few_delta_draws_without_overflow() {
     let v = |bits: [i32; 3]| {

@@ -303,6 +303,24 @@ pub const GLOSSY_TABLE: Scene<3> =
         SKY,
     ));
 
+/// `highlights` (feature `materials`): [`TABLE`] with a highlight on each
+/// sphere (exponents 12, 30 and 80) and no mirror.
+#[cfg(feature = "materials")]
+pub const HIGHLIGHTS: Scene<3> = valid(Scene::new(
+    *TABLE.camera(),
+    Some(CHECKER),
+    [
+        Sphere::new(Vec3::lit("0", "1", "0"), I16F16::lit("1"), RED)
+            .with_material(Material::new(U1F31::lit("0.5"), 30, U1F31::ZERO)),
+        Sphere::new(Vec3::lit("1.9", "0.5", "-0.8"), I16F16::lit("0.5"), BLUE)
+            .with_material(Material::new(U1F31::lit("0.8"), 80, U1F31::ZERO)),
+        Sphere::new(Vec3::lit("-1.7", "0.6", "0.9"), I16F16::lit("0.6"), GREEN)
+            .with_material(Material::new(U1F31::lit("0.3"), 12, U1F31::ZERO)),
+    ],
+    LIGHT,
+    SKY,
+));
+
 /// The gallery: every named scene, for the simulator (`--scene NAME`), the
 /// accuracy tests and the benchmarks. Each entry's scene has its own
 /// sphere count, so a scene is reached through [`Gallery::visit`].
@@ -350,16 +368,19 @@ pub enum Gallery {
     /// [`GLOSSY_TABLE`].
     #[cfg(feature = "materials")]
     GlossyTable,
+    /// [`HIGHLIGHTS`].
+    #[cfg(feature = "materials")]
+    Highlights,
 }
 
-/// How many scenes the gallery has: 12, and 2 more with feature
+/// How many scenes the gallery has: 12, and 3 more with feature
 /// `materials`.
 #[cfg(not(feature = "materials"))]
 pub const GALLERY_LEN: usize = 12;
-/// How many scenes the gallery has: 12, and 2 more with feature
+/// How many scenes the gallery has: 12, and 3 more with feature
 /// `materials`.
 #[cfg(feature = "materials")]
-pub const GALLERY_LEN: usize = 14;
+pub const GALLERY_LEN: usize = 15;
 
 /// What to do with a gallery scene, whatever its sphere count.
 pub trait Visit {
@@ -388,6 +409,8 @@ impl Gallery {
         Gallery::Chrome,
         #[cfg(feature = "materials")]
         Gallery::GlossyTable,
+        #[cfg(feature = "materials")]
+        Gallery::Highlights,
     ];
 
     /// The entry's name, lower case with hyphens (`shadow-row`).
@@ -409,6 +432,8 @@ impl Gallery {
             Gallery::Chrome => "chrome",
             #[cfg(feature = "materials")]
             Gallery::GlossyTable => "glossy-table",
+            #[cfg(feature = "materials")]
+            Gallery::Highlights => "highlights",
         }
     }
 
@@ -431,6 +456,8 @@ impl Gallery {
             Gallery::Chrome => "mirror balls, one with a highlight, on the table",
             #[cfg(feature = "materials")]
             Gallery::GlossyTable => "a table that reflects the spheres",
+            #[cfg(feature = "materials")]
+            Gallery::Highlights => "the table's spheres with highlights, no mirror",
         }
     }
 
@@ -458,6 +485,8 @@ impl Gallery {
             Gallery::Chrome => visit.scene(&CHROME),
             #[cfg(feature = "materials")]
             Gallery::GlossyTable => visit.scene(&GLOSSY_TABLE),
+            #[cfg(feature = "materials")]
+            Gallery::Highlights => visit.scene(&HIGHLIGHTS),
         }
     }
 }

@@ -107,28 +107,17 @@ fn root<T: Real>(x: T) -> Option<T> {
     T::root_disc(-T::ONE, T::ZERO, x)
 }
 
-/// `n` made unit, each component then clamped to [−1, 1] (what a unit
-/// vector's are), so that every product with it stays in range. `None`
-/// for a normal off by more than its own length (a component beyond 2:
-/// a ray grazing a sphere of a few `DELTA`, whose hit is that far off):
-/// such a pixel is shaded plain, and a bounce that meets it shows the sky.
-fn unit_normal<T: Real>(n: V3<T>) -> Option<V3<T>> {
+/// `n` if each component is within ±2, else `None`: a normal off by more
+/// than its own length (a ray grazing a sphere of a few `DELTA`, whose hit
+/// is that far off), whose pixel is shaded plain, and a bounce that meets
+/// it shows the sky. Within it, every product stays in range: `|n| < 2√3`,
+/// so a bounce leaves at under `(1 + 2|n|²)·|D|`, 25 times `|D|` (`A`
+/// under 2.3·10⁶, `B` under 2·10⁷, `B²` and `A·C` under 10¹⁵: inside
+/// `I32F32` and `I64F64`), and what it meets is still on a surface.
+fn bounded_normal<T: Real>(n: V3<T>) -> Option<V3<T>> {
     let two = T::ONE.mul_int(2);
-    if n.x.abs() > two || n.y.abs() > two || n.z.abs() > two {
-        return None;
-    }
-    let inv = T::ONE.checked_div(root(n.dot(n))?)?;
-    let unit = |x: T| {
-        let x = x * inv;
-        if x > T::ONE {
-            T::ONE
-        } else if x < -T::ONE {
-            -T::ONE
-        } else {
-            x
-        }
-    };
-    Some(V3::new(unit(n.x), unit(n.y), unit(n.z)))
+    let within = |x: T| x.abs() <= two;
+    (within(n.x) && within(n.y) && within(n.z)).then_some(n)
 }
 
 /// `x` clamped to [0, 1].
@@ -299,7 +288,7 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
                 let offset = origin.sub(sphere.centre).add(step);
                 Surface {
                     point: origin.add(step),
-                    normal: unit_normal(offset.scale(sphere.inv_radius))?,
+                    normal: bounded_normal(offset.scale(sphere.inv_radius))?,
                     albedo: linear(&sphere.colour),
                     finish: Finish::new(materials.spheres.get(index)?),
                     from: Leaving::Sphere(index),
