@@ -306,20 +306,21 @@ pub const GLOSSY_TABLE: Scene<3> =
 /// `highlights` (feature `materials`): [`TABLE`] with a highlight on each
 /// sphere (exponents 12, 30 and 80) and no mirror.
 #[cfg(feature = "materials")]
-pub const HIGHLIGHTS: Scene<3> = valid(Scene::new(
-    *TABLE.camera(),
-    Some(CHECKER),
-    [
-        Sphere::new(Vec3::lit("0", "1", "0"), I16F16::lit("1"), RED)
-            .with_material(Material::new(U1F31::lit("0.5"), 30, U1F31::ZERO)),
-        Sphere::new(Vec3::lit("1.9", "0.5", "-0.8"), I16F16::lit("0.5"), BLUE)
-            .with_material(Material::new(U1F31::lit("0.8"), 80, U1F31::ZERO)),
-        Sphere::new(Vec3::lit("-1.7", "0.6", "0.9"), I16F16::lit("0.6"), GREEN)
-            .with_material(Material::new(U1F31::lit("0.3"), 12, U1F31::ZERO)),
-    ],
-    LIGHT,
-    SKY,
-));
+pub const HIGHLIGHTS: Scene<3> =
+    valid(Scene::new(
+        *TABLE.camera(),
+        Some(CHECKER),
+        [
+            Sphere::new(Vec3::lit("0", "1", "0"), I16F16::lit("1"), RED)
+                .with_material(Material::new(U1F31::lit("0.5"), 30, U1F31::ZERO)),
+            Sphere::new(Vec3::lit("1.9", "0.5", "-0.8"), I16F16::lit("0.5"), BLUE)
+                .with_material(Material::new(U1F31::lit("0.8"), 80, U1F31::ZERO)),
+            Sphere::new(Vec3::lit("-1.7", "0.6", "0.9"), I16F16::lit("0.6"), GREEN)
+                .with_material(Material::new(U1F31::lit("0.3"), 12, U1F31::ZERO)),
+        ],
+        LIGHT,
+        SKY,
+    ));
 
 /// The gallery: every named scene, for the simulator (`--scene NAME`), the
 /// accuracy tests and the benchmarks. Each entry's scene has its own

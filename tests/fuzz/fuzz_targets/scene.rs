@@ -10,8 +10,8 @@ use embedded_graphics_core::pixelcolor::Rgb565;
 use embedded_graphics_core::prelude::*;
 use fixray::prelude::*;
 use fixray::{
-    plane, sphere, Camera, ExactRenderer, Interval, Light, Material, Renderer, Rgb, Scene, Sky, Sphere, Table,
-    Vec3, I16F16, I32F32, U1F31,
+    plane, sphere, Camera, ExactRenderer, Interval, Light, Material, Renderer, Rgb, Scene, Sky,
+    Sphere, Table, Vec3, I16F16, I32F32, U1F31,
 };
 use libfuzzer_sys::fuzz_target;
 
@@ -86,7 +86,11 @@ fuzz_target!(|input: Input| {
     // In range with a shift (terms < 1; an exponent of 0 is refused).
     let material = |(specular, shininess, mirror): (u32, u8, u32)| {
         let term = |b: u32| U1F31::from_bits(if shift == 0 { b } else { b >> 1 });
-        let shininess = if shift == 0 { shininess } else { shininess.max(1) };
+        let shininess = if shift == 0 {
+            shininess
+        } else {
+            shininess.max(1)
+        };
         Material::new(term(specular), shininess, term(mirror))
     };
     let camera = Camera::new(
