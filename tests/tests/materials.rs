@@ -278,3 +278,74 @@ fn a_mirror_of_a_few_delta_draws_without_overflow() {
         assert_eq!(frame.pixels().len(), 15 * 17);
     }
 }
+
+mod random {
+    //! Random scenes with random materials: the exact renderer holds the
+    //! bar against the f64 reference on each, and the default renderer
+    //! holds it wherever the exact one does. (Spheres that meet, shade one
+    //! another or sink into the table, on a table that may be a mirror,
+    //! seen through lenses of 25° to 100°.)
+
+    use super::draw;
+    use fixray::{scenes, Camera, Light, Material, Scene, Sphere, Table, Vec3, I16F16, U1F31};
+    use fixray_tests::{compare_rgb565, ref_scene, render_reference};
+    use proptest::prelude::*;
+
+    fn q16(x: f64) -> I16F16 {
+        I16F16::from_num(x)
+    }
+
+    fn v3(x: f64, y: f64, z: f64) -> Vec3 {
+        Vec3::new(q16(x), q16(y), q16(z))
+    }
+
+    prop_compose! {
+        fn material()(specular in 0.0..1.0f64, shininess in 1u8..=255, mirror in 0.0..1.0f64,
+                      has in 0u8..4) -> Material {
+            // A quarter of the surfaces plain, a quarter each with a
+            // highlight alone, a mirror alone, or both.
+            let specular = if has & 1 == 1 { specular } else { 0.0 };
+            let mirror = if has & 2 == 2 { mirror } else { 0.0 };
+            Material::new(U1F31::from_num(specular), shininess, U1F31::from_num(mirror))
+        }
+    }
+
+    prop_compose! {
+        fn sphere()(x in -3.0..3.0f64, z in -3.0..3.0f64, radius in 0.2..1.4f64,
+                    lift in -0.5..1.0f64, material in material()) -> (f64, f64, f64, f64, Material) {
+            (x, radius + lift, z, radius, material)
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(256))]
+
+        #[test]
+        fn both_renderers_hold_the_bar_with_materials(
+            spheres in [sphere(), sphere(), sphere()],
+            table in material(),
+            (distance, height, azimuth) in (4.0..12.0f64, 0.3..5.0f64, 0.0..std::f64::consts::TAU),
+            fov in 25.0..100.0f64,
+            (light_x, light_z) in (-2.0..2.0f64, -2.0..2.0f64),
+        ) {
+            let base = scenes::table();
+            let eye = v3(distance * azimuth.sin(), height, -distance * azimuth.cos());
+            let camera = Camera::new(eye, v3(0.0, 0.6, 0.0), v3(0.0, 1.0, 0.0), q16(fov));
+            let spheres = [0, 1, 2].map(|i| {
+                let (x, y, z, r, material) = spheres[i];
+                Sphere::new(v3(x, y, z), q16(r), base.spheres()[i].albedo).with_material(material)
+            });
+            let table: Option<Table> = base.table().map(|t| t.with_material(table));
+            let light = Light::new(v3(light_x, 2.0, light_z), base.light().ambient);
+            let scene = Scene::new(camera, table, spheres, light, *base.sky());
+            prop_assume!(scene.is_ok(), "refused: {:?}", scene);
+            let Ok(scene) = scene else { return Ok(()) };
+            let (width, height) = (64, 48);
+            let reference = render_reference(&ref_scene(&scene), width, height);
+            let exact = compare_rgb565(&draw(&scene, (width, height), true), &reference);
+            prop_assert!(exact.holds_bar(), "exact renderer:\n{exact}");
+            let fast = compare_rgb565(&draw(&scene, (width, height), false), &reference);
+            prop_assert!(fast.holds_bar(), "default renderer:\n{fast}");
+        }
+    }
+}
