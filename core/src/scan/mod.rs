@@ -4,8 +4,9 @@
 //! stepped along a row ([`sphere_row`]), the table on a row
 //! ([`table_row`], its axes walked by [`lines`], [`row_axis`] and
 //! [`checker`]), a sphere's shadow on another ([`shadow_test`]), a sphere
-//! across the eye's plane ([`straddle`]), the sky ([`sky`]) and the colour
-//! ramps ([`ramp`]). Next
+//! across the eye's plane ([`straddle`]), the sky ([`sky`]), the colour
+//! ramps ([`ramp`]) and, with feature `materials`, the bound that finds a
+//! highlight's pixels (`glint`). Next
 //! to them, `scan_f32`: the same algorithm in `f32`, for comparison. A
 //! frame (or a run of pixels) outside its formats is traced by the
 //! per-pixel path instead.
@@ -15,6 +16,8 @@
 pub(crate) mod checker;
 pub(crate) mod column_a;
 pub(crate) mod conic;
+#[cfg(feature = "materials")]
+pub(crate) mod glint;
 pub(crate) mod lines;
 pub(crate) mod ramp;
 pub(crate) mod render;

@@ -35,6 +35,8 @@ use crate::model::scene::Scene;
 use crate::model::vec3::V3;
 use crate::scan::column_a::{a_form, directions, AForms};
 use crate::scan::conic::{Conic, Lin, Spans};
+#[cfg(feature = "materials")]
+use crate::scan::glint;
 use crate::scan::row_axis::CellForm;
 use crate::scan::shadow_test::{Caster, Plane, Receiver, TableSide, MAX_CASTERS};
 use crate::scan::sphere_row::{PolyRows, SphereForms};
@@ -396,6 +398,8 @@ impl<const N: usize> Fast<N> {
                 },
                 sigma_over_r,
                 second: PolyRows::second_q30(&g),
+                #[cfg(feature = "materials")]
+                glint: None,
             })
         };
 
@@ -535,12 +539,20 @@ impl<const N: usize> Fast<N> {
                 continue;
             };
             let is_traced = traced.get(index).copied().unwrap_or(true);
-            // A highlight or a mirror is traced per pixel, with its bounce.
-            #[cfg(feature = "materials")]
-            let is_traced = is_traced
-                || (scene.spheres().get(index)).is_none_or(|sphere| !sphere.material.is_plain());
             let count = caster_count.get(index).copied().unwrap_or(0);
             let crosses = crossing.get(index).copied().unwrap_or(false);
+            // A highlight alone on a sphere without shadow tests is stepped,
+            // its pixels near the highlight traced (`glint`); any other
+            // material is traced per pixel, with its bounce.
+            #[cfg(feature = "materials")]
+            let is_traced = match scene.spheres().get(index).map(|sphere| sphere.material) {
+                Some(material) if material.is_plain() => is_traced,
+                Some(material) if !is_traced && count == 0 && !crosses => {
+                    silhouette.forms.glint = glint::threshold(&material);
+                    silhouette.forms.glint.is_none()
+                }
+                _ => true,
+            };
             if is_traced {
                 silhouette.forms.second = None; // traced: see `SphereForms::second`
             }

@@ -87,6 +87,10 @@ pub(crate) struct SphereForms {
     /// forms cannot decide them: see the renderer's `Fast`), so that no
     /// state is made on any row and its padded span is traced.
     pub second: Option<i32>,
+    /// For a sphere with a highlight alone, the bound of its pixels that
+    /// are traced ([`glint`](crate::scan::glint)), Q30.
+    #[cfg(feature = "materials")]
+    pub glint: Option<i32>,
 }
 
 /// [`SIGNED_BIAS_Q30`] in Q28: what [`SphereStep`] keeps added to `s`.

@@ -11,6 +11,8 @@ use crate::model::vec3::V3;
 use crate::scan::column_a::{directions, AColumns, AForms};
 use crate::scan::conic::Lin;
 use crate::scan::conic::Overflow;
+#[cfg(feature = "materials")]
+use crate::scan::glint::Glint;
 use crate::scan::ramp::{key, Ramp565};
 use crate::scan::shadow_test::Receiver;
 use crate::scan::sphere_row::{Beside, SphereStep};
@@ -36,6 +38,10 @@ pub(super) struct SphereRow {
     /// `Err`: a value outside the fast formats; the exact path traces
     /// these pixels.
     pub(super) step: Result<SphereStep, Overflow>,
+    /// For a sphere with a highlight alone, its bound on the row
+    /// ([`glint`](crate::scan::glint)), stepped with `step`.
+    #[cfg(feature = "materials")]
+    pub(super) glint: Option<Glint>,
 }
 
 /// Which spheres' columns hold a column.
@@ -184,6 +190,17 @@ impl<const N: usize> RowWalk<N> {
                     return;
                 };
                 rest = tail;
+                // A sphere with a highlight: stepped, and traced near it.
+                #[cfg(feature = "materials")]
+                if let (Cover::One(slot), Some(Some(SphereRow { glint: Some(_), .. }))) =
+                    (covered, self.spheres.get(slot_of(covered)))
+                {
+                    if !self.shade_glint(renderer, slot, (col, row), pixels, paint, colour) {
+                        self.trace(renderer, (col, row), pixels, colour);
+                    }
+                    col = end;
+                    continue;
+                }
                 // The common case, straight to the pixel loop: one sphere,
                 // in the fast formats, shaded to Rgb565 bits.
                 if let (Cover::One(slot), true, Some(fast)) = (covered, rgb565, &renderer.fast) {
@@ -318,6 +335,8 @@ impl<const N: usize> RowWalk<N> {
                 let tested =
                     sphere.step.is_err() && self.axes.get(slot).is_some_and(Option::is_some);
                 any_tested |= tested;
+                #[cfg(feature = "materials")]
+                let fits = fits && sphere.glint.is_none();
                 if (sphere.step.is_err() && !tested) || !fits {
                     // A value outside the fast formats, or a sphere the
                     // stepped forms do not decide: trace these exactly.
@@ -474,6 +493,77 @@ impl<const N: usize> RowWalk<N> {
             }
             _ => false,
         }
+    }
+
+    /// Shades `pixels` from column `col` of the sphere with a highlight in
+    /// slot `slot`: each pixel its [`Glint`] bound leaves out of the
+    /// highlight through the ramp (an `Rgb565` draw) or its quick shading,
+    /// each other one traced. `false`, with nothing written, if its state
+    /// or `A` is outside the fast formats.
+    #[cfg(feature = "materials")]
+    #[cold]
+    #[inline(never)]
+    fn shade_glint<C, F>(
+        &mut self,
+        renderer: &Renderer<N>,
+        slot: usize,
+        (col, row): (u32, u32),
+        pixels: &mut [C],
+        paint: &Paint<C>,
+        colour: &F,
+    ) -> bool
+    where
+        C: 'static,
+        F: Fn(Rgb888, u32, u32) -> C,
+    {
+        let Some(fast) = renderer.fast.as_ref() else {
+            return false;
+        };
+        let Some(Some(SphereRow {
+            index,
+            step: Ok(step),
+            glint: Some(glint),
+            ..
+        })) = self.spheres.get_mut(slot)
+        else {
+            return false;
+        };
+        let Some(Some(silhouette)) = fast.silhouettes.get(*index) else {
+            return false;
+        };
+        self.a_cols
+            .cover(&fast.a_parts, (col, pixels.len()), self.width);
+        let Some(a_cols) = self.a_cols.get(col, pixels.len(), step.q_row()) else {
+            return false;
+        };
+        let mut ramp = match shades_rgb565::<C>(paint.colour_ignores_position) {
+            true => self.ramps.get(*index).zip(self.ramp_at.get_mut(*index)),
+            false => None,
+        };
+        let mut traced = 0u32;
+        for ((pixel, c), &a_col) in pixels.iter_mut().zip(col..).zip(a_cols) {
+            let (num, a, root) = step.next_ratio_root(i32::from(a_col));
+            if glint.maybe((num, a, root)) {
+                let exact = &renderer.exact;
+                trace_cols(exact, c..c + 1, row, slice::from_mut(pixel), colour);
+                traced += 1;
+                continue;
+            }
+            match (
+                ramp.as_mut(),
+                (pixel as &mut dyn Any).downcast_mut::<Rgb565>(),
+            ) {
+                (Some((ramp, at)), Some(pixel)) => {
+                    *pixel = Rgb565::from(RawU16::new(ramp.bits((num, a), at)));
+                }
+                _ => {
+                    let rgb = silhouette.colour.rgb((key(num, a) << 15) as i32);
+                    *pixel = colour(rgb, c, row);
+                }
+            }
+        }
+        self.traced = self.traced.saturating_add(traced);
+        true
     }
 
     /// Shades `pixels` from column `col` of the shadow-tested sphere in
@@ -714,12 +804,25 @@ impl<const N: usize> RowWalk<N> {
                 if let Ok(step) = &mut sphere.step {
                     step.skip(count);
                 }
+                #[cfg(feature = "materials")]
+                if let Some(glint) = &mut sphere.glint {
+                    glint.skip(count);
+                }
                 if let Some((main, beside)) = axes {
                     main.skip(count);
                     beside.iter_mut().for_each(|step| step.skip(count));
                 }
             }
         }
+    }
+}
+
+/// The slot of a [`Cover::One`] (else one past any slot).
+#[cfg(feature = "materials")]
+fn slot_of(cover: Cover) -> usize {
+    match cover {
+        Cover::One(slot) => slot,
+        _ => usize::MAX,
     }
 }
 

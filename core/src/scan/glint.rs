@@ -1,0 +1,165 @@
+//! Where a sphere's highlight can show: a bound on `c = R·V` per pixel
+//! from the stepped state, so that only the pixels near the highlight are
+//! traced and the rest take the diffuse ramp.
+//!
+//! The highlight `h = k_s·cᵖ` (`Material`) is below `2⁻¹⁵`, a hundred-
+//! and-twenty-eighth of an 8-bit step, wherever `c < c₀` ([`threshold`]):
+//! leaving it out there moves a channel by less than that, within the
+//! pixel loop's own budget (`sphere_row.rs`). The pixel loop has
+//! `n·L = num/A`, and `n·D = −κ·√(1 − ξ²)` with `κ = ρσ/r` (the near hit:
+//! `(oc + t·D)·D = −√disc`), so
+//!
+//! `A·|D|·c = A·(D·L) + 2·num·κ·√(1 − ξ²)`
+//!
+//! (`c = (L·D − 2(n·L)(n·D))/|D|`). [`Glint::maybe`] takes it with `num`
+//! raised by 2⁻⁷ and the root by 2⁻⁸, more than their errors anywhere on
+//! the sphere, the rim included (`sphere_row.rs`: `n·L` within 2.6·10⁻⁴
+//! inside, the root within `√(2·e_ξ)` < 2.2·10⁻³ at the rim), so it is
+//! an upper bound; and since `|D| ≥ 1`, a pixel with `A·|D|·c` under
+//! `(c₀ − 2⁻¹⁰)·A` has `c < c₀`. Every other pixel is traced.
+
+use crate::arith::wide::mul_i32_wide;
+use crate::model::material::Material;
+use crate::scan::conic::RowSpan;
+use crate::scan::sphere_row::SphereForms;
+
+/// `2⁻¹⁵` in Q30: the highlight left out.
+const NEGLIGIBLE_Q30: i64 = 1 << 15;
+
+/// What the bound adds to `num` (Q30): 2⁻⁷.
+const NUM_UP: i32 = 1 << 23;
+
+/// What the bound adds to the root (Q15): 2⁻⁸.
+const ROOT_UP: i32 = 1 << 7;
+
+/// What the threshold keeps below `c₀` (Q30), for the rounding of `A`,
+/// `D·L` and `κ`: 2⁻¹⁰.
+const MARGIN_Q30: i32 = 1 << 20;
+
+/// `c₀ − 2⁻¹⁰` in Q30 for a highlight alone (`None`: a mirror, no
+/// highlight, or a highlight that shows almost everywhere, `c₀ ≤ 2⁻¹⁰`,
+/// which is traced). `c₀` is the least `c` (Q30) with `k_s·cᵖ ≥ 2⁻¹⁵`,
+/// by bisection on the power in Q30 (each product rounded down, so the
+/// power is at most `p` units low, and `c₀` at most `c₀·2⁻¹⁵` high, where
+/// `d(k_s·cᵖ)/dc = p·2⁻¹⁵/c₀`: inside the margin).
+pub(crate) fn threshold(material: &Material) -> Option<i32> {
+    let specular = i64::from(material.specular.to_bits() >> 1);
+    if material.mirror.to_bits() != 0 || specular == 0 {
+        return None;
+    }
+    let highlight = |c: i64| {
+        let (mut base, mut p, mut out) = (c, material.shininess, 1i64 << 30);
+        while p > 0 {
+            if p & 1 == 1 {
+                out = (out * base) >> 30;
+            }
+            base = (base * base) >> 30;
+            p >>= 1;
+        }
+        (specular * out) >> 30
+    };
+    // highlight(lo) < 2⁻¹⁵ ≤ highlight(hi), or hi = 1.
+    let (mut lo, mut hi) = (0i64, 1i64 << 30);
+    if highlight(hi) < NEGLIGIBLE_Q30 {
+        return None; // never shows: but shade it exactly all the same
+    }
+    while hi - lo > 1 {
+        let mid = (lo + hi) / 2;
+        if highlight(mid) < NEGLIGIBLE_Q30 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let bound = i32::try_from(hi).ok()?.checked_sub(MARGIN_Q30)?;
+    (bound > 0).then_some(bound)
+}
+
+/// A glint sphere's bound along one row: `κ` and `D·L`, stepped.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Glint {
+    /// `κ = ρσ/r`, Q30.
+    kappa: i32,
+    /// `D·L` at the current pixel, Q30, and its step per pixel.
+    d_l: i32,
+    d_d_l: i32,
+    /// `c₀ − 2⁻¹⁰`, Q30.
+    bound: i32,
+}
+
+impl Glint {
+    /// The bound on a row whose span is `span`, from `D·L` at its first
+    /// pixel and per pixel (Q30), with the sphere's `bound` ([`threshold`]).
+    pub(crate) fn new(
+        forms: &SphereForms,
+        span: &RowSpan,
+        (d_l, d_d_l): (i32, i32),
+        bound: i32,
+    ) -> Option<Self> {
+        // As `SphereStep`'s factor: ρ (Q32) times σ/r (Q32), to Q30.
+        let sigma_over_r = u32::try_from(forms.sigma_over_r).ok()?;
+        let kappa = (span.rho as i128 * i128::from(sigma_over_r)) >> 34;
+        Some(Self {
+            kappa: i32::try_from(kappa).ok()?,
+            d_l,
+            d_d_l,
+            bound,
+        })
+    }
+
+    /// Whether the highlight may show at the current pixel (`num` and `a`
+    /// its `n·L` as [`SphereStep::next_ratio_root`] gives it, `root` its
+    /// root in Q15), then one step.
+    ///
+    /// [`SphereStep::next_ratio_root`]: crate::scan::sphere_row::SphereStep::next_ratio_root
+    #[inline(always)]
+    pub(crate) fn maybe(&mut self, (num, a, root): (i32, i32, i32)) -> bool {
+        let d_l = self.d_l;
+        self.d_l = d_l.wrapping_add(self.d_d_l);
+        // Q15·Q30 → Q45, to Q30.
+        let along = mul_i32_wide(a, d_l) >> 15;
+        // (num + 2⁻⁷)·(root + 2⁻⁸): Q15·Q15 = Q30, under 2³² in size, so
+        // an i64; times κ (Q30), to Q30.
+        let num_up = i64::from(num.saturating_add(NUM_UP).max(0) >> 15);
+        let chord = num_up * i64::from(root + ROOT_UP);
+        let chord = (chord * i64::from(self.kappa)) >> 30;
+        let bound = mul_i32_wide(self.bound, a) >> 15;
+        along + 2 * chord >= bound
+    }
+}
+
+impl Glint {
+    /// Steps over `count` pixels at once (a traced run's).
+    pub(crate) fn skip(&mut self, count: u32) {
+        self.d_l = self.d_l.wrapping_add(self.d_d_l.wrapping_mul(count as i32));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{threshold, MARGIN_Q30};
+    use crate::model::material::Material;
+    use fixed::types::U1F31;
+
+    /// `c₀` is where `k_s·cᵖ` reaches 2⁻¹⁵ in f64, within `c₀·2⁻¹⁵` and
+    /// the bisection's unit.
+    #[test]
+    fn the_threshold_is_where_the_highlight_reaches_its_bound() {
+        for (k_s, p) in [("0.5", 30), ("0.8", 80), ("0.3", 12), ("1", 2), ("1", 255)] {
+            let material = Material::new(U1F31::lit(k_s), p, U1F31::ZERO);
+            let bound = threshold(&material).expect("a highlight");
+            let c0 = (2f64.powi(-15) / material.specular.to_num::<f64>()).powf(1.0 / f64::from(p));
+            let got = f64::from(bound + MARGIN_Q30) / 2f64.powi(30);
+            let within = c0 * 2f64.powi(-15) + 2f64.powi(-29);
+            assert!((got - c0).abs() <= within, "{k_s} {p}: {got} {c0}");
+        }
+        // A highlight that shows almost everywhere (c₀ = 2⁻¹⁵), a mirror,
+        // or no highlight: none.
+        assert_eq!(threshold(&Material::new(U1F31::ONE, 1, U1F31::ZERO)), None);
+        assert_eq!(
+            threshold(&Material::new(U1F31::ONE, 8, U1F31::lit("0.5"))),
+            None
+        );
+        assert_eq!(threshold(&Material::PLAIN), None);
+    }
+}
