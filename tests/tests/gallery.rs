@@ -15,13 +15,14 @@ use fixray_tests::{ref_scene, render_reference, RefMaterial, Surface};
 fn check(entry: Gallery, (width, height): (u32, u32)) {
     let figures = measure(entry, (width, height));
     let label = format!(
-        "{} {width}x{height} ({} path)",
+        "{} {width}x{height} ({} path, {} pixels traced)",
         entry.name(),
         if figures.fast {
             "scanline"
         } else {
             "per-pixel"
-        }
+        },
+        figures.traced_per_pixel
     );
     println!("{label}\n{}", figures.comparison);
     figures.comparison.assert_holds_bar(&label);

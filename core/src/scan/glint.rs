@@ -75,7 +75,7 @@ pub(crate) fn threshold(material: &Material) -> Option<i32> {
     (bound > 0).then_some(bound)
 }
 
-/// A glint sphere's bound along one row: `κ` and `D·L`, stepped.
+/// A glint sphere's bound along one run of a row: `κ` and `D·L`, stepped.
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct Glint {
     /// `κ = ρσ/r`, Q30.
@@ -87,24 +87,23 @@ pub(crate) struct Glint {
     bound: i32,
 }
 
+/// `κ = ρσ/r` (Q30) on a row whose span is `span`, as `SphereStep`'s
+/// factor: ρ (Q32) times σ/r (Q32), to Q30.
+pub(crate) fn kappa(forms: &SphereForms, span: &RowSpan) -> Option<i32> {
+    let sigma_over_r = u32::try_from(forms.sigma_over_r).ok()?;
+    i32::try_from((span.rho as i128 * i128::from(sigma_over_r)) >> 34).ok()
+}
+
 impl Glint {
-    /// The bound on a row whose span is `span`, from `D·L` at its first
-    /// pixel and per pixel (Q30), with the sphere's `bound` ([`threshold`]).
-    pub(crate) fn new(
-        forms: &SphereForms,
-        span: &RowSpan,
-        (d_l, d_d_l): (i32, i32),
-        bound: i32,
-    ) -> Option<Self> {
-        // As `SphereStep`'s factor: ρ (Q32) times σ/r (Q32), to Q30.
-        let sigma_over_r = u32::try_from(forms.sigma_over_r).ok()?;
-        let kappa = (span.rho as i128 * i128::from(sigma_over_r)) >> 34;
-        Some(Self {
-            kappa: i32::try_from(kappa).ok()?,
+    /// The bound on a run: `κ` of its row ([`kappa`]), `D·L` at its first
+    /// pixel and per pixel (Q30), and the sphere's `bound` ([`threshold`]).
+    pub(crate) fn new(kappa: i32, (d_l, d_d_l): (i32, i32), bound: i32) -> Self {
+        Self {
+            kappa,
             d_l,
             d_d_l,
             bound,
-        })
+        }
     }
 
     /// Whether the highlight may show at the current pixel (`num` and `a`
@@ -125,13 +124,6 @@ impl Glint {
         let chord = (chord * i64::from(self.kappa)) >> 30;
         let bound = mul_i32_wide(self.bound, a) >> 15;
         along + 2 * chord >= bound
-    }
-}
-
-impl Glint {
-    /// Steps over `count` pixels at once (a traced run's).
-    pub(crate) fn skip(&mut self, count: u32) {
-        self.d_l = self.d_l.wrapping_add(self.d_d_l.wrapping_mul(count as i32));
     }
 }
 

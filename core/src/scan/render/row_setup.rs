@@ -6,7 +6,7 @@ use super::{Fast, Silhouette};
 use crate::scan::column_a::row_part;
 use crate::scan::conic::{Overflow, RowSpan, SpanRows};
 #[cfg(feature = "materials")]
-use crate::scan::glint::Glint;
+use crate::scan::glint;
 use crate::scan::shadow_test::Receiver;
 use crate::scan::sky::SkyRows;
 use crate::scan::sphere_row::{Beside, PaddedRun, PolyRows, SphereForms, SphereRows, SphereStep};
@@ -278,24 +278,14 @@ pub(super) fn sphere_row_state(
     };
     let (step, inside) = found?;
     let first_inside = first + inside.start;
-    // A highlight's bound, from `D·L` at the first pixel inside; a row
-    // whose bound does not fit is traced.
+    // A highlight's `κ` on the row; a row where it does not fit is traced.
     #[cfg(feature = "materials")]
     let glint = match forms.glint {
         None => None,
-        Some(bound) => {
-            let d_l = forms.d_l.row(v).and_then(|(at_0, per_u)| {
-                let at = at_0.checked_add(per_u.checked_mul(2 * i64::from(first_inside))?)?;
-                Some((
-                    i32::try_from(at >> 2).ok()?,
-                    i32::try_from(per_u >> 1).ok()?,
-                ))
-            });
-            match d_l.and_then(|d_l| Glint::new(forms, span, d_l, bound)) {
-                Some(glint) => Some(glint),
-                None => return Some(padded),
-            }
-        }
+        Some(_) => match glint::kappa(forms, span) {
+            Some(kappa) => Some(kappa),
+            None => return Some(padded),
+        },
     };
     Some(SphereRow {
         index,

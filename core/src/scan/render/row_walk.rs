@@ -38,10 +38,10 @@ pub(super) struct SphereRow {
     /// `Err`: a value outside the fast formats; the exact path traces
     /// these pixels.
     pub(super) step: Result<SphereStep, Overflow>,
-    /// For a sphere with a highlight alone, its bound on the row
-    /// ([`glint`](crate::scan::glint)), stepped with `step`.
+    /// For a sphere with a highlight alone, `κ` on the row (Q30,
+    /// [`glint`](crate::scan::glint)).
     #[cfg(feature = "materials")]
-    pub(super) glint: Option<Glint>,
+    pub(super) glint: Option<i32>,
 }
 
 /// Which spheres' columns hold a column.
@@ -522,7 +522,7 @@ impl<const N: usize> RowWalk<N> {
         let Some(Some(SphereRow {
             index,
             step: Ok(step),
-            glint: Some(glint),
+            glint: Some(kappa),
             ..
         })) = self.spheres.get_mut(slot)
         else {
@@ -531,6 +531,21 @@ impl<const N: usize> RowWalk<N> {
         let Some(Some(silhouette)) = fast.silhouettes.get(*index) else {
             return false;
         };
+        let Some(bound) = silhouette.forms.glint else {
+            return false;
+        };
+        // `D·L` at the run's first pixel and per pixel, from the camera's
+        // basis (Q32 to Q30).
+        let exact = &renderer.exact;
+        let basis = &exact.basis;
+        let d_l = basis
+            .direction(basis.row_base(row as i32), col as i32)
+            .dot(exact.light);
+        let d_d_l = basis.step_col.dot(exact.light).to_bits() >> 1;
+        let (Ok(d_l), Ok(d_d_l)) = (i32::try_from(d_l.to_bits() >> 2), i32::try_from(d_d_l)) else {
+            return false;
+        };
+        let mut glint = Glint::new(*kappa, (d_l, d_d_l), bound);
         self.a_cols
             .cover(&fast.a_parts, (col, pixels.len()), self.width);
         let Some(a_cols) = self.a_cols.get(col, pixels.len(), step.q_row()) else {
@@ -544,7 +559,6 @@ impl<const N: usize> RowWalk<N> {
         for ((pixel, c), &a_col) in pixels.iter_mut().zip(col..).zip(a_cols) {
             let (num, a, root) = step.next_ratio_root(i32::from(a_col));
             if glint.maybe((num, a, root)) {
-                let exact = &renderer.exact;
                 trace_cols(exact, c..c + 1, row, slice::from_mut(pixel), colour);
                 traced += 1;
                 continue;
@@ -803,10 +817,6 @@ impl<const N: usize> RowWalk<N> {
             if sphere.first <= col && col < sphere.end {
                 if let Ok(step) = &mut sphere.step {
                     step.skip(count);
-                }
-                #[cfg(feature = "materials")]
-                if let Some(glint) = &mut sphere.glint {
-                    glint.skip(count);
                 }
                 if let Some((main, beside)) = axes {
                     main.skip(count);
