@@ -559,7 +559,10 @@ impl<const N: usize> RowWalk<N> {
         for ((pixel, c), &a_col) in pixels.iter_mut().zip(col..).zip(a_cols) {
             let (num, a, root) = step.next_ratio_root(i32::from(a_col));
             if glint.maybe((num, a, root)) {
-                trace_cols(exact, c..c + 1, row, slice::from_mut(pixel), colour);
+                match exact.glint_pixel(*index, (c, row)) {
+                    Some(rgb) => *pixel = colour(rgb, c, row),
+                    None => trace_cols(exact, c..c + 1, row, slice::from_mut(pixel), colour),
+                }
                 traced += 1;
                 continue;
             }

@@ -120,6 +120,15 @@ fn bounded_normal<T: Real>(n: V3<T>) -> Option<V3<T>> {
     (within(n.x) && within(n.y) && within(n.z)).then_some(n)
 }
 
+/// Each channel `round(clamp(c, 0, 1)·255)`.
+fn rgb888<T: Real>(colour: [T; 3]) -> Rgb888 {
+    let level = |c: T| {
+        let q31 = u64::from(clamp_unit(c).to_unit_q31());
+        ((q31 * 255 + (1 << 30)) >> 31) as u8
+    };
+    Rgb888::new(level(colour[0]), level(colour[1]), level(colour[2]))
+}
+
 /// `x` clamped to [0, 1].
 fn clamp_unit<T: Real>(x: T) -> T {
     if x < T::ZERO {
@@ -168,15 +177,30 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
                 *c = finish.keep * d + highlight + finish.mirror * b;
             }
         }
-        let level = |c: T| {
-            let q31 = u64::from(clamp_unit(c).to_unit_q31());
-            ((q31 * 255 + (1 << 30)) >> 31) as u8
-        };
-        Some(Rgb888::new(
-            level(colour[0]),
-            level(colour[1]),
-            level(colour[2]),
-        ))
+        Some(rgb888(colour))
+    }
+
+    /// Pixel `(col, row)` of a frame with materials, whose nearest hit is
+    /// sphere `index`, with a highlight alone, that no other sphere can
+    /// shadow (the default renderer's glint spheres, `scan/glint.rs`):
+    /// [`trace_materials`](Self::trace_materials)'s colour without the
+    /// other surfaces' intersections and the shadow ray, which cannot
+    /// change it. `None` if the ray misses the sphere (the caller traces
+    /// the pixel).
+    pub(crate) fn glint_pixel(&self, index: usize, (col, row): (u32, u32)) -> Option<Rgb888> {
+        let materials = self.materials.as_ref()?;
+        let dir = self
+            .basis
+            .direction(self.basis.row_base(row as i32), col as i32);
+        let sphere = self.spheres.get(index)?;
+        let a = dir.dot(dir);
+        let t = sphere::intersect(a, dir.dot(sphere.oc), sphere.c, Interval::primary())?;
+        let hit = Hit::Sphere { index, t };
+        let surface = self.surface(materials, self.basis.eye, dir, hit)?;
+        let finish = surface.finish?;
+        let inv_len = T::ONE.checked_div(root(a)?)?;
+        let (diffuse, highlight) = self.shade_local(&surface, &finish, dir, inv_len, false);
+        Some(rgb888(diffuse.map(|c| c + highlight)))
     }
 
     /// The colour the reflected ray from `from` along `dir` (as long as
@@ -220,9 +244,21 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
         dir: V3<T>,
         inv_len: T,
     ) -> ([T; 3], T) {
+        self.shade_local(surface, finish, dir, inv_len, true)
+    }
+
+    /// [`local`](Self::local), with its shadow ray only if `shadows`.
+    fn shade_local(
+        &self,
+        surface: &Surface<T>,
+        finish: &Finish<T>,
+        dir: V3<T>,
+        inv_len: T,
+        shadows: bool,
+    ) -> ([T; 3], T) {
         let n = surface.normal;
         let n_dot_l = n.dot(self.light);
-        let lit = n_dot_l > T::ZERO && !self.shadowed(surface.point, surface.except());
+        let lit = n_dot_l > T::ZERO && !(shadows && self.shadowed(surface.point, surface.except()));
         let mut k = self.ambient;
         let mut highlight = T::ZERO;
         if lit {
