@@ -16,7 +16,11 @@
 //! the sphere, the rim included (`sphere_row.rs`: `n·L` within 2.6·10⁻⁴
 //! inside, the root within `√(2·e_ξ)` < 2.2·10⁻³ at the rim), so it is
 //! an upper bound; and since `|D| ≥ 1`, a pixel with `A·|D|·c` under
-//! `(c₀ − 2⁻¹⁰)·A` has `c < c₀`. Every other pixel is traced.
+//! `(c₀ − 2⁻¹⁰)·A` has `c < c₀`. Every other pixel is traced, by
+//! `ExactRenderer::glint_pixel`: its own sphere alone, as nothing else is
+//! nearer on a run it covers alone and nothing can shadow it. A mirror
+//! without shadow tests takes the same route at every pixel (its bound
+//! is `i32::MIN`), its bounce traced in full.
 
 use crate::arith::wide::mul_i32_wide;
 use crate::model::material::Material;
@@ -36,15 +40,19 @@ const ROOT_UP: i32 = 1 << 7;
 /// `D·L` and `κ`: 2⁻¹⁰.
 const MARGIN_Q30: i32 = 1 << 20;
 
-/// `c₀ − 2⁻¹⁰` in Q30 for a highlight alone (`None`: a mirror, no
-/// highlight, or a highlight that shows almost everywhere, `c₀ ≤ 2⁻¹⁰`,
-/// which is traced). `c₀` is the least `c` (Q30) with `k_s·cᵖ ≥ 2⁻¹⁵`,
+/// `c₀ − 2⁻¹⁰` in Q30 for a highlight alone; for a mirror, `i32::MIN`:
+/// every pixel is traced, its own sphere alone and its bounce (`None`: no
+/// highlight nor mirror, or a highlight that shows almost everywhere,
+/// `c₀ ≤ 2⁻¹⁰`, whose sphere is traced). `c₀` is the least `c` (Q30) with `k_s·cᵖ ≥ 2⁻¹⁵`,
 /// by bisection on the power in Q30 (each product rounded down, so the
 /// power is at most `p` units low, and `c₀` at most `c₀·2⁻¹⁵` high, where
 /// `d(k_s·cᵖ)/dc = p·2⁻¹⁵/c₀`: inside the margin).
 pub(crate) fn threshold(material: &Material) -> Option<i32> {
     let specular = i64::from(material.specular.to_bits() >> 1);
-    if material.mirror.to_bits() != 0 || specular == 0 {
+    if material.mirror.to_bits() != 0 {
+        return Some(i32::MIN);
+    }
+    if specular == 0 {
         return None;
     }
     let highlight = |c: i64| {
@@ -145,13 +153,11 @@ mod tests {
             let within = c0 * 2f64.powi(-15) + 2f64.powi(-29);
             assert!((got - c0).abs() <= within, "{k_s} {p}: {got} {c0}");
         }
-        // A highlight that shows almost everywhere (c₀ = 2⁻¹⁵), a mirror,
-        // or no highlight: none.
+        // A highlight that shows almost everywhere (c₀ = 2⁻¹⁵), or none:
+        // none; a mirror: every pixel.
         assert_eq!(threshold(&Material::new(U1F31::ONE, 1, U1F31::ZERO)), None);
-        assert_eq!(
-            threshold(&Material::new(U1F31::ONE, 8, U1F31::lit("0.5"))),
-            None
-        );
         assert_eq!(threshold(&Material::PLAIN), None);
+        let mirror = Material::new(U1F31::ONE, 8, U1F31::lit("0.5"));
+        assert_eq!(threshold(&mirror), Some(i32::MIN));
     }
 }

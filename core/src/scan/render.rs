@@ -541,9 +541,10 @@ impl<const N: usize> Fast<N> {
             let is_traced = traced.get(index).copied().unwrap_or(true);
             let count = caster_count.get(index).copied().unwrap_or(0);
             let crosses = crossing.get(index).copied().unwrap_or(false);
-            // A highlight alone on a sphere without shadow tests is stepped,
-            // its pixels near the highlight traced (`glint`); any other
-            // material is traced per pixel, with its bounce.
+            // A sphere with a material and without shadow tests is stepped
+            // (`glint`): a highlight alone is traced only near its peak, a
+            // mirror at each pixel, its own sphere alone and its bounce.
+            // Any other is traced per pixel, with its bounce.
             #[cfg(feature = "materials")]
             let is_traced = match scene.spheres().get(index).map(|sphere| sphere.material) {
                 Some(material) if material.is_plain() => is_traced,

@@ -165,14 +165,26 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
         let Some(finish) = surface.as_ref().and_then(|s| s.finish) else {
             return self.shade_hit(dir, hit);
         };
-        let surface = surface?;
+        self.shade_surface(materials, &surface?, &finish, dir, true)
+    }
+
+    /// The colour of `surface`, the primary hit along `dir`, with its
+    /// highlight and its bounce; its shadow ray only if `shadows`.
+    fn shade_surface(
+        &self,
+        materials: &Materials<N>,
+        surface: &Surface<T>,
+        finish: &Finish<T>,
+        dir: V3<T>,
+        shadows: bool,
+    ) -> Option<Rgb888> {
         let inv_len = T::ONE.checked_div(root(dir.dot(dir))?)?;
-        let (diffuse, highlight) = self.local(&surface, &finish, dir, inv_len);
+        let (diffuse, highlight) = self.shade_local(surface, finish, dir, inv_len, shadows);
         let mut colour = diffuse.map(|c| c + highlight);
         if finish.mirror > T::ZERO {
             let n = surface.normal;
             let bounce_dir = dir.sub(n.scale((dir.dot(n)).mul_int(2)));
-            let bounce = self.bounce(materials, &surface, bounce_dir, inv_len);
+            let bounce = self.bounce(materials, surface, bounce_dir, inv_len);
             for ((c, d), b) in colour.iter_mut().zip(diffuse).zip(bounce) {
                 *c = finish.keep * d + highlight + finish.mirror * b;
             }
@@ -181,12 +193,12 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
     }
 
     /// Pixel `(col, row)` of a frame with materials, whose nearest hit is
-    /// sphere `index`, with a highlight alone, that no other sphere can
-    /// shadow (the default renderer's glint spheres, `scan/glint.rs`):
+    /// sphere `index`, which no other sphere can shadow (the default
+    /// renderer's glint spheres, `scan/glint.rs`):
     /// [`trace_materials`](Self::trace_materials)'s colour without the
-    /// other surfaces' intersections and the shadow ray, which cannot
-    /// change it. `None` if the ray misses the sphere (the caller traces
-    /// the pixel).
+    /// other surfaces' intersections and the primary's shadow ray, which
+    /// cannot change it (a mirror's bounce is traced in full). `None` if
+    /// the ray misses the sphere (the caller traces the pixel).
     pub(crate) fn glint_pixel(&self, index: usize, (col, row): (u32, u32)) -> Option<Rgb888> {
         let materials = self.materials.as_ref()?;
         let dir = self
@@ -198,9 +210,7 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
         let hit = Hit::Sphere { index, t };
         let surface = self.surface(materials, self.basis.eye, dir, hit)?;
         let finish = surface.finish?;
-        let inv_len = T::ONE.checked_div(root(a)?)?;
-        let (diffuse, highlight) = self.shade_local(&surface, &finish, dir, inv_len, false);
-        Some(rgb888(diffuse.map(|c| c + highlight)))
+        self.shade_surface(materials, &surface, &finish, dir, false)
     }
 
     /// The colour the reflected ray from `from` along `dir` (as long as
