@@ -372,7 +372,7 @@ fn the_firmware_draws_the_hosts_frames_in_the_emulator() {
 }
 
 /// `chrome` (feature `chrome`: mirror balls and a highlight, traced per
-/// pixel) draws the host's frame too: one frame, some 530 million cycles.
+/// pixel) draws the host's frame too: one frame, some 440 million cycles.
 #[test]
 fn the_firmware_draws_chrome_as_the_host_does() {
     let Some(node) = node() else { return };
