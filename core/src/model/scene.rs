@@ -225,6 +225,12 @@ impl<const N: usize> Scene<N> {
     pub const fn sky(&self) -> &Sky {
         &self.sky
     }
+
+    /// Whether every surface's material is plain (no highlight, no mirror).
+    pub fn is_plain(&self) -> bool {
+        self.spheres.iter().all(|sphere| sphere.material.is_plain())
+            && self.table.is_none_or(|table| table.material.is_plain())
+    }
 }
 
 #[cfg(test)]

@@ -24,8 +24,6 @@
 
 use crate::arith::wide::mul_i32_wide;
 use crate::model::material::Material;
-use crate::scan::conic::RowSpan;
-use crate::scan::sphere_row::SphereForms;
 
 /// `2⁻¹⁵` in Q30: the highlight left out.
 const NEGLIGIBLE_Q30: i64 = 1 << 15;
@@ -95,15 +93,8 @@ pub(crate) struct Glint {
     bound: i32,
 }
 
-/// `κ = ρσ/r` (Q30) on a row whose span is `span`, as `SphereStep`'s
-/// factor: ρ (Q32) times σ/r (Q32), to Q30.
-pub(crate) fn kappa(forms: &SphereForms, span: &RowSpan) -> Option<i32> {
-    let sigma_over_r = u32::try_from(forms.sigma_over_r).ok()?;
-    i32::try_from((span.rho as i128 * i128::from(sigma_over_r)) >> 34).ok()
-}
-
 impl Glint {
-    /// The bound on a run: `κ` of its row ([`kappa`]), `D·L` at its first
+    /// The bound on a run: `κ` of its row (`SphereForms::kappa_q30`), `D·L` at its first
     /// pixel and per pixel (Q30), and the sphere's `bound` ([`threshold`]).
     pub(crate) fn new(kappa: i32, (d_l, d_d_l): (i32, i32), bound: i32) -> Self {
         Self {

@@ -356,9 +356,7 @@ impl<const N: usize> Frame<N> {
             return None; // roll: the table's depth varies along a row
         }
         #[cfg(feature = "materials")]
-        if scene.spheres().iter().any(|s| !s.material.is_plain())
-            || scene.table().is_some_and(|t| !t.material.is_plain())
-        {
+        if !scene.is_plain() {
             return None; // a highlight or a mirror: traced, with its bounce
         }
         let margin = 1.0 / 256.0;

@@ -93,6 +93,23 @@ pub(crate) struct SphereForms {
     pub glint: Option<i32>,
 }
 
+#[cfg(feature = "materials")]
+impl SphereForms {
+    /// `κ = ρσ/r` on a row whose span is `span`, Q30: ρ (Q32) times σ/r
+    /// (Q32, by two 32-bit pieces where it is under 2³²: see
+    /// `checked_mul_q32_u32`), cut to Q30 (under 2³¹, as it is under √2).
+    /// `|n·D| = κ·√(1 − ξ²)` at a pixel of the row. (`SphereStep::try_new`
+    /// takes the same factor inline: called from there, this made the row
+    /// set-up longer.)
+    pub fn kappa_q30(&self, span: &RowSpan) -> Option<i32> {
+        let factor = match u32::try_from(self.sigma_over_r) {
+            Ok(sigma_over_r) => checked_mul_q32_u32(span.rho, sigma_over_r)?,
+            Err(_) => checked_mul_q32(span.rho, self.sigma_over_r)?,
+        };
+        i32::try_from(factor >> 2).ok()
+    }
+}
+
 /// [`SIGNED_BIAS_Q30`] in Q28: what [`SphereStep`] keeps added to `s`.
 const XI_BIAS: i32 = (SIGNED_BIAS_Q30 >> 2) as i32;
 

@@ -5,8 +5,6 @@ use super::row_walk::{RowWalk, SphereRow};
 use super::{Fast, Silhouette};
 use crate::scan::column_a::row_part;
 use crate::scan::conic::{Overflow, RowSpan, SpanRows};
-#[cfg(feature = "materials")]
-use crate::scan::glint;
 use crate::scan::shadow_test::Receiver;
 use crate::scan::sky::SkyRows;
 use crate::scan::sphere_row::{Beside, PaddedRun, PolyRows, SphereForms, SphereRows, SphereStep};
@@ -282,7 +280,7 @@ pub(super) fn sphere_row_state(
     #[cfg(feature = "materials")]
     let glint = match forms.glint {
         None => None,
-        Some(_) => match glint::kappa(forms, span) {
+        Some(_) => match forms.kappa_q30(span) {
             Some(kappa) => Some(kappa),
             None => return Some(padded),
         },

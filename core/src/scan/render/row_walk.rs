@@ -6,6 +6,7 @@ use super::pixel_loop::{
     shades_rgb565,
 };
 use super::{Fast, Renderer, Silhouette};
+use crate::display::color::QuickShade;
 use crate::display::scanline::{coverage, fill_run};
 use crate::model::vec3::V3;
 use crate::scan::column_a::{directions, AColumns, AForms};
@@ -566,18 +567,8 @@ impl<const N: usize> RowWalk<N> {
                 traced += 1;
                 continue;
             }
-            match (
-                ramp.as_mut(),
-                (pixel as &mut dyn Any).downcast_mut::<Rgb565>(),
-            ) {
-                (Some((ramp, at)), Some(pixel)) => {
-                    *pixel = Rgb565::from(RawU16::new(ramp.bits((num, a), at)));
-                }
-                _ => {
-                    let rgb = silhouette.colour.rgb((key(num, a) << 15) as i32);
-                    *pixel = colour(rgb, c, row);
-                }
-            }
+            let shade = (ramp.as_mut(), &silhouette.colour);
+            shade_pixel(pixel, shade, (num, a), (c, row), colour);
         }
         self.traced = self.traced.saturating_add(traced);
         true
@@ -647,18 +638,8 @@ impl<const N: usize> RowWalk<N> {
                     }
                 }
                 let num = if receiver.shadowed(num, n, a) { 0 } else { num };
-                match (
-                    ramp.as_mut(),
-                    (pixel as &mut dyn Any).downcast_mut::<Rgb565>(),
-                ) {
-                    (Some((ramp, at)), Some(pixel)) => {
-                        *pixel = Rgb565::from(RawU16::new(ramp.bits((num, a), at)));
-                    }
-                    _ => {
-                        let rgb = silhouette.colour.rgb((key(num, a) << 15) as i32);
-                        *pixel = colour(rgb, c, row);
-                    }
-                }
+                let shade = (ramp.as_mut(), &silhouette.colour);
+                shade_pixel(pixel, shade, (num, a), (c, row), colour);
             }
             return true;
         }
@@ -836,6 +817,28 @@ fn slot_of(cover: Cover) -> usize {
     match cover {
         Cover::One(slot) => slot,
         _ => usize::MAX,
+    }
+}
+
+/// One sphere pixel of `n·L = num/A`, `(num, a)` as
+/// [`SphereStep::next_ratio`] gives them: through the sphere's ramp (its
+/// step `at`) where the draw shades straight to `Rgb565` (`ramp` is then
+/// `Some`, and `C` is `Rgb565`), else its quick shading through `colour`.
+#[inline(always)]
+fn shade_pixel<C: 'static, F>(
+    pixel: &mut C,
+    (ramp, quick): (Option<&mut (&Ramp565, &mut usize)>, &QuickShade),
+    (num, a): (i32, i32),
+    (col, row): (u32, u32),
+    colour: &F,
+) where
+    F: Fn(Rgb888, u32, u32) -> C,
+{
+    match (ramp, (pixel as &mut dyn Any).downcast_mut::<Rgb565>()) {
+        (Some((ramp, at)), Some(pixel)) => {
+            *pixel = Rgb565::from(RawU16::new(ramp.bits((num, a), at)));
+        }
+        _ => *pixel = colour(quick.rgb((key(num, a) << 15) as i32), col, row),
     }
 }
 

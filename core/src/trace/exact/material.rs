@@ -94,10 +94,10 @@ impl<T: Real> Finish<T> {
 impl<const N: usize> Materials<N> {
     /// The scene's materials, or `None` if every surface is plain.
     pub(crate) fn new(scene: &Scene<N>) -> Option<Self> {
-        let table = scene.table().map_or(Material::PLAIN, |t| t.material);
-        let spheres = scene.spheres().map(|sphere| sphere.material);
-        let plain = table.is_plain() && spheres.iter().all(Material::is_plain);
-        (!plain).then_some(Self { spheres, table })
+        (!scene.is_plain()).then(|| Self {
+            spheres: scene.spheres().map(|sphere| sphere.material),
+            table: scene.table().map_or(Material::PLAIN, |t| t.material),
+        })
     }
 }
 
