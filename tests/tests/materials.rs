@@ -1,6 +1,6 @@
 //! Highlights and mirrors (`fixray::Material`, feature `materials`) held
-//! to the f64 reference: both renderers, on `chrome` and `glossy-table`
-//! and on hard cases, with the bar of `accuracy.rs`. A pixel on a mirror
+//! to the f64 reference: both renderers, on `chrome`, `glossy-table` and
+//! `highlights` and on hard cases, with the bar of `accuracy.rs`. A pixel on a mirror
 //! carries what its reflection shows in its reference id, so an edge seen
 //! in the reflection (object, checker parity or shadow) is a boundary too.
 //!
@@ -77,6 +77,40 @@ fn chrome_and_glossy_table_hold_the_bar() {
                 && matches!(pixel.id.reflected, Some((Surface::Sphere(_), _)))
         });
         assert!(reflects_a_sphere, "the glossy table reflects no sphere");
+    }
+}
+
+/// `highlights`' caps are shaded from the pixel loop's state refined
+/// (`scan/highlight.rs`), not traced: both renderers hold the bar, the
+/// default traces only the cap pixels outside that one's formats (a root
+/// under 1/4, the silhouette's outer ring), under 2 % of the frame, and
+/// differs from the exact path's frame only by a step where a channel is
+/// near a rounding threshold.
+#[test]
+fn highlights_are_stepped_and_hold_the_bar() {
+    for (width, height) in [(240, 240), (160, 80)] {
+        check("highlights", &scenes::HIGHLIGHTS, (width, height));
+        let renderer = Renderer::new(&scenes::HIGHLIGHTS, Size::new(width, height)).unwrap();
+        let traced = renderer.traced_pixels();
+        println!("highlights {width}x{height}: {traced} pixels traced");
+        assert!(traced * 50 <= width * height, "{traced} traced");
+        let (fast, exact) = (
+            draw(&scenes::HIGHLIGHTS, (width, height), false),
+            draw(&scenes::HIGHLIGHTS, (width, height), true),
+        );
+        let mut differ = 0;
+        for row in 0..height {
+            for col in 0..width {
+                let (a, b) = (fast.get(col, row).unwrap(), exact.get(col, row).unwrap());
+                let step = |x: u8, y: u8| x.abs_diff(y) <= 1;
+                assert!(
+                    step(a.r(), b.r()) && step(a.g(), b.g()) && step(a.b(), b.b()),
+                    "({col}, {row}): {a:?} against {b:?}"
+                );
+                differ += usize::from(a != b);
+            }
+        }
+        println!("highlights {width}x{height}: {differ} pixels differ from the exact path's");
     }
 }
 

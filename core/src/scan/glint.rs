@@ -16,13 +16,13 @@
 //! the sphere, the rim included (`sphere_row.rs`: `n·L` within 2.6·10⁻⁴
 //! inside, the root within `√(2·e_ξ)` < 2.2·10⁻³ at the rim), so it is
 //! an upper bound; and since `|D| ≥ 1`, a pixel with `A·|D|·c` under
-//! `(c₀ − 2⁻¹⁰)·A` has `c < c₀`. Every other pixel is traced, by
-//! `ExactRenderer::glint_pixel`: its own sphere alone, as nothing else is
-//! nearer on a run it covers alone and nothing can shadow it. A mirror
-//! without shadow tests takes the same route at every pixel (its bound
-//! is `i32::MIN`), its bounce traced in full.
+//! `(c₀ − 2⁻¹⁰)·A` has `c < c₀`. Every other pixel is shaded from its
+//! stepped state refined ([`highlight`](crate::scan::highlight)), or, out
+//! of that one's formats, traced by `ExactRenderer::glint_pixel`: its own
+//! sphere alone, as nothing else is nearer on a run it covers alone and
+//! nothing can shadow it. A mirror without shadow tests is traced so at
+//! every pixel (its bound is `i32::MIN`), its bounce in full.
 
-use crate::arith::wide::mul_i32_wide;
 use crate::model::material::Material;
 
 /// `2⁻¹⁵` in Q30: the highlight left out.
@@ -84,24 +84,24 @@ pub(crate) fn threshold(material: &Material) -> Option<i32> {
 /// A glint sphere's bound along one run of a row: `κ` and `D·L`, stepped.
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct Glint {
-    /// `κ = ρσ/r`, Q30.
-    kappa: i32,
+    /// `κ = ρσ/r` in Q15, raised by a unit (under 2^15.5).
+    kappa_up: u32,
     /// `D·L` at the current pixel, Q30, and its step per pixel.
     d_l: i32,
     d_d_l: i32,
-    /// `c₀ − 2⁻¹⁰`, Q30.
+    /// `c₀ − 2⁻¹⁰`, Q29.
     bound: i32,
 }
 
 impl Glint {
     /// The bound on a run: `κ` of its row (`SphereForms::kappa_q30`), `D·L` at its first
-    /// pixel and per pixel (Q30), and the sphere's `bound` ([`threshold`]).
+    /// pixel and per pixel (Q30), and the sphere's `bound` ([`threshold`], Q30).
     pub(crate) fn new(kappa: i32, (d_l, d_d_l): (i32, i32), bound: i32) -> Self {
         Self {
-            kappa,
+            kappa_up: (kappa.max(0) >> 15) as u32 + 1,
             d_l,
             d_d_l,
-            bound,
+            bound: bound >> 1,
         }
     }
 
@@ -109,20 +109,34 @@ impl Glint {
     /// its `n·L` as [`SphereStep::next_ratio_root`] gives it, `root` its
     /// root in Q15), then one step.
     ///
+    /// In 32-bit products, each cut rounded up, so that the sum stays an
+    /// upper bound: `A·(D·L − bound)` as `A` and the difference in Q14,
+    /// each rounded the way that raises the product (within `(A + 2)·2⁻¹⁴`
+    /// above it), and the chord
+    /// `(num + 2⁻⁷)·(root + 2⁻⁸)` (Q30, under 2^31.02) cut to Q14 and
+    /// raised by a unit, times `κ` raised so (within `2⁻¹⁴·(κ + 2)` above):
+    /// under 2⁻¹¹ in all, which only traces a few more pixels.
+    ///
     /// [`SphereStep::next_ratio_root`]: crate::scan::sphere_row::SphereStep::next_ratio_root
     #[inline(always)]
     pub(crate) fn maybe(&mut self, (num, a, root): (i32, i32, i32)) -> bool {
         let d_l = self.d_l;
         self.d_l = d_l.wrapping_add(self.d_d_l);
-        // Q15·Q30 → Q45, to Q30.
-        let along = mul_i32_wide(a, d_l) >> 15;
-        // (num + 2⁻⁷)·(root + 2⁻⁸): Q15·Q15 = Q30, under 2³² in size, so
-        // an i64; times κ (Q30), to Q30.
-        let num_up = i64::from(num.saturating_add(NUM_UP).max(0) >> 15);
-        let chord = num_up * i64::from(root + ROOT_UP);
-        let chord = (chord * i64::from(self.kappa)) >> 30;
-        let bound = mul_i32_wide(self.bound, a) >> 15;
-        along + 2 * chord >= bound
+        // D·L − bound in Q29 (|D·L| < √2 and the bound under 1: under
+        // 2^30.3 in size), to Q14 raised: under 2^15.3 in size. A in Q14
+        // (under 2¹⁵), rounded the way that raises the product: Q28,
+        // under 2^30.3 in size.
+        let over = (((d_l >> 1) - self.bound) >> 15) + 1;
+        let a14 = if over < 0 { a >> 1 } else { (a >> 1) + 1 };
+        let along = a14.wrapping_mul(over);
+        // (num + 2⁻⁷)⁺ in Q15 (under 2¹⁶) times root + 2⁻⁸ (Q15, under
+        // 2^15.01): Q30, under 2^31.02; to Q14 raised, times κ (Q15
+        // raised, under 2^15.5): Q29, under 2^30.6.
+        let num_up = (num.saturating_add(NUM_UP).max(0) >> 15) as u32;
+        let chord = num_up.wrapping_mul((root + ROOT_UP) as u32);
+        let chord = ((chord >> 16) + 1).wrapping_mul(self.kappa_up);
+        // A·(D·L − bound) + 2·chord in Q28.
+        along as i64 + chord as i64 >= 0
     }
 }
 

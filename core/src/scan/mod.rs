@@ -6,7 +6,8 @@
 //! [`checker`]), a sphere's shadow on another ([`shadow_test`]), a sphere
 //! across the eye's plane ([`straddle`]), the sky ([`sky`]), the colour
 //! ramps ([`ramp`]) and, with feature `materials`, the bound that finds a
-//! highlight's pixels (`glint`). Next
+//! highlight's pixels (`glint`) and their shading from the stepped state
+//! (`highlight`). Next
 //! to them, `scan_f32`: the same algorithm in `f32`, for comparison. A
 //! frame (or a run of pixels) outside its formats is traced by the
 //! per-pixel path instead.
@@ -18,6 +19,8 @@ pub(crate) mod column_a;
 pub(crate) mod conic;
 #[cfg(feature = "materials")]
 pub(crate) mod glint;
+#[cfg(feature = "materials")]
+pub(crate) mod highlight;
 pub(crate) mod lines;
 pub(crate) mod ramp;
 pub(crate) mod render;

@@ -200,6 +200,13 @@ impl Quad {
         self.first = self.first.wrapping_add(self.second.wrapping_mul(count));
     }
 
+    /// The value before the last [`step`](Self::step) (Q30).
+    #[cfg(feature = "materials")]
+    fn last(&self) -> i32 {
+        let first = self.first.wrapping_sub(self.second);
+        self.value.wrapping_sub(first)
+    }
+
     /// The current value (Q30), then one step.
     #[inline(always)]
     fn step(&mut self) -> i32 {
@@ -715,6 +722,20 @@ impl SphereStep {
         let chord = (k >> 14).wrapping_mul(root);
         let num = self.g.step().wrapping_sub(chord);
         (num, self.q_row.wrapping_add(a_col), root)
+    }
+
+    /// `s = ξ·33/32` (Q28, unbiased), `g` (Q30) and `k` (Q29) at the
+    /// pixel the last step left: the state [`next_ratio_root`] took its
+    /// values from, for a pixel shaded from them afresh
+    /// ([`highlight`](crate::scan::highlight)). Each step is undone exactly
+    /// (the same wrapping sums, subtracted).
+    ///
+    /// [`next_ratio_root`]: Self::next_ratio_root
+    #[cfg(feature = "materials")]
+    pub fn last(&self) -> (i32, i32, i32) {
+        let s = self.xi.wrapping_sub(self.d_xi).wrapping_sub(XI_BIAS);
+        let k = self.k.wrapping_sub(self.d_k);
+        (s, self.g.last(), k)
     }
 
     #[inline(always)]

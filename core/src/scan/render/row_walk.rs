@@ -6,6 +6,8 @@ use super::pixel_loop::{
     shades_rgb565,
 };
 use super::{Fast, Renderer, Silhouette};
+#[cfg(feature = "materials")]
+use crate::arith::wide::wrapping_mul_i64_i32;
 use crate::display::color::QuickShade;
 use crate::display::scanline::{coverage, fill_run};
 use crate::model::vec3::V3;
@@ -14,6 +16,8 @@ use crate::scan::conic::Lin;
 use crate::scan::conic::Overflow;
 #[cfg(feature = "materials")]
 use crate::scan::glint::Glint;
+#[cfg(feature = "materials")]
+use crate::scan::highlight::{Highlight, Stepped};
 use crate::scan::ramp::{key, Ramp565};
 use crate::scan::shadow_test::Receiver;
 use crate::scan::sphere_row::{Beside, SphereStep};
@@ -539,9 +543,8 @@ impl<const N: usize> RowWalk<N> {
         // basis (Q32 to Q30).
         let exact = &renderer.exact;
         let basis = &exact.basis;
-        let d_l = basis
-            .direction(basis.row_base(row as i32), col as i32)
-            .dot(exact.light);
+        let row_base = basis.row_base(row as i32);
+        let d_l = basis.direction(row_base, col as i32).dot(exact.light);
         let d_d_l = basis.step_col.dot(exact.light).to_bits() >> 1;
         let (Ok(d_l), Ok(d_d_l)) = (i32::try_from(d_l.to_bits() >> 2), i32::try_from(d_d_l)) else {
             return false;
@@ -556,10 +559,41 @@ impl<const N: usize> RowWalk<N> {
             true => self.ramps.get(*index).zip(self.ramp_at.get_mut(*index)),
             false => None,
         };
+        // The highlight's shading, made at the run's first pixel that needs it.
+        let mut highlight: Option<Option<Highlight>> = None;
         let mut traced = 0u32;
         for ((pixel, c), &a_col) in pixels.iter_mut().zip(col..).zip(a_cols) {
             let (num, a, root) = step.next_ratio_root(i32::from(a_col));
             if glint.maybe((num, a, root)) {
+                let highlight = highlight.get_or_insert_with(|| {
+                    let (material, albedo) = exact.sphere_finish(*index)?;
+                    let terms = (exact.light, exact.ambient, exact.diffuse);
+                    Highlight::new(terms, albedo, &material)
+                });
+                let (s, g, k) = step.last();
+                // D = row base + u·step_col, as `Basis::direction` (Q32).
+                let u = 2 * c as i32 + 1 - basis.width;
+                let along = |base: I32F32, step: I32F32| {
+                    base.to_bits()
+                        .wrapping_add(wrapping_mul_i64_i32(step.to_bits(), u))
+                };
+                let col_step = basis.step_col;
+                let stepped = Stepped {
+                    d: [
+                        along(row_base.x, col_step.x),
+                        along(row_base.y, col_step.y),
+                        along(row_base.z, col_step.z),
+                    ],
+                    s,
+                    g,
+                    k,
+                    root,
+                    kappa: *kappa,
+                };
+                if let Some(rgb) = highlight.as_ref().and_then(|h| h.shade(&stepped)) {
+                    *pixel = colour(rgb, c, row);
+                    continue;
+                }
                 match exact.glint_pixel(*index, (c, row)) {
                     Some(rgb) => *pixel = colour(rgb, c, row),
                     None => trace_cols(exact, c..c + 1, row, slice::from_mut(pixel), colour),

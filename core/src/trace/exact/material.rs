@@ -213,6 +213,14 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
         self.shade_surface(materials, &surface, &finish, dir, false)
     }
 
+    /// Sphere `index`'s material and albedo (Q32 per channel,
+    /// [`Scaled255::linear_q32`]) in a frame with materials: what the
+    /// default renderer's highlight pixels shade with (`scan/highlight.rs`).
+    pub(crate) fn sphere_finish(&self, index: usize) -> Option<(Material, [i64; 3])> {
+        let material = *self.materials.as_ref()?.spheres.get(index)?;
+        Some((material, self.spheres.get(index)?.colour.linear_q32()))
+    }
+
     /// The colour the reflected ray from `from` along `dir` (as long as
     /// the primary ray: `1/|dir|` is `inv_len`) brings back: the local
     /// colour of what it meets first, or the sky in its direction.
