@@ -105,6 +105,13 @@ impl Glint {
         }
     }
 
+    /// `D·L` (Q30) at the pixel [`maybe`](Self::maybe) last took: within
+    /// `(n + 1)·2⁻³⁰` after `n` steps (its start cut from Q32, each step
+    /// from Q32 too).
+    pub(crate) fn last_d_l(&self) -> i32 {
+        self.d_l.wrapping_sub(self.d_d_l)
+    }
+
     /// Whether the highlight may show at the current pixel (`num` and `a`
     /// its `n·L` as [`SphereStep::next_ratio_root`] gives it, `root` its
     /// root in Q15), then one step.

@@ -15,8 +15,9 @@
 //!
 //! and the colour as the exact path's `shade_local` does. Its error on
 //! given inputs is stated at [`Highlight::terms`]; the inputs' own, from
-//! the stepping, are `sphere_row.rs`'s: `g` within `(1 + n + n²/2)/2·2⁻³⁰`
-//! after `n` pixels of a run, and `s = ξ·33/32` within `(1.5·n + 1)·2⁻²⁸`
+//! the stepping, are `sphere_row.rs`'s and `glint`'s: `D·L` within
+//! `(n + 1)·2⁻³⁰` after `n` pixels of a run (a cut step), `g` within
+//! `(1 + n + n²/2)/2·2⁻³⁰`, and `s = ξ·33/32` within `(1.5·n + 1)·2⁻²⁸`
 //! and `10⁻⁶·|s|`, which moves the root by `|ξ|/√(1 − ξ²)` (under 3.9, as
 //! a root under 1/4 is not refined) times that. For a run of up to 100
 //! pixels that is `n·L` within 1.4·10⁻⁵ and `c` within 3·10⁻⁵ at worst
@@ -28,7 +29,6 @@
 use crate::arith::lut::{recip, rim};
 use crate::arith::wide::{mul_i32_wide, mul_u32_wide};
 use crate::model::material::Material;
-use crate::model::vec3::V3;
 use embedded_graphics_core::pixelcolor::Rgb888;
 use fixed::types::I32F32;
 
@@ -45,8 +45,6 @@ const Q30: f64 = (1u64 << 30) as f64;
 /// A glint sphere's shading constants, Q30 unless stated.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Highlight {
-    /// `L`, Q30 per component.
-    light: [i32; 3],
     /// `k_a` and `1 − k_a`.
     ambient: u32,
     diffuse: u32,
@@ -61,12 +59,13 @@ pub(crate) struct Highlight {
 }
 
 /// What a pixel's shading takes from the pixel loop: the ray `D` (Q32
-/// per component, as `I32F32` holds it), `s`
+/// per component, as `I32F32` holds it), `D·L` (Q30), `s`
 /// (`ξ·33/32`, Q28, unbiased), `g` (Q30), `k` (Q29), the table's root
 /// (Q15) and the row's `κ` (Q30).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Stepped {
     pub d: [i64; 3],
+    pub d_l: i32,
     pub s: i32,
     pub g: i32,
     pub k: i32,
@@ -75,21 +74,19 @@ pub(crate) struct Stepped {
 }
 
 impl Highlight {
-    /// From the frame's light terms (`L`, `k_a`, `1 − k_a` in `I32F32`),
+    /// From the frame's light terms (`k_a`, `1 − k_a` in `I32F32`),
     /// the sphere's albedo (Q32) and its material; `None` for a mirror or
     /// no highlight, or a term outside Q30.
     pub(crate) fn new(
-        (light, ambient, diffuse): (V3<I32F32>, I32F32, I32F32),
+        (ambient, diffuse): (I32F32, I32F32),
         albedo: [i64; 3],
         material: &Material,
     ) -> Option<Self> {
         if material.mirror.to_bits() != 0 || material.specular.to_bits() == 0 {
             return None;
         }
-        let q30 = |x: I32F32| i32::try_from(x.to_bits() >> 2).ok();
         let unsigned = |x: I32F32| u32::try_from(x.to_bits() >> 2).ok();
         Some(Self {
-            light: [q30(light.x)?, q30(light.y)?, q30(light.z)?],
             ambient: unsigned(ambient)?,
             diffuse: unsigned(diffuse)?,
             albedo: albedo.map(|a| a.max(0) as u64),
@@ -115,8 +112,9 @@ impl Highlight {
     ///   within `e²/(2r)` (3.0·10⁻⁹) plus `1.2·10⁻⁶·|q − r²|/(2r)` and two
     ///   units;
     /// - `num` within `|k|·δr + u`, `n·L` within `y²·δnum + 2|num|·y·δy +
-    ///   2u`, and `c` within `y·(4u + 2κ·(r·δ(n·L) + |n·L|·δr)) +
-    ///   |D·L + 2(n·L)κr|·δy + 2u`: with `|k|, |num| < 2`, `|n·L| ≤ 1` and
+    ///   2u`, and `c` within `y·(3u + 2κ·(r·δ(n·L) + |n·L|·δr)) +
+    ///   |D·L + 2(n·L)κr|·δy + 2u` (the chord's and the product's cuts in
+    ///   `3u`): with `|k|, |num| < 2`, `|n·L| ≤ 1` and
     ///   `κ < √2`, `n·L` within 5·10⁻⁸ and `c` within 2.2·10⁻⁷.
     ///
     /// (`tests::terms_are_the_forms_within_their_bound` checks the bound
@@ -166,8 +164,7 @@ impl Highlight {
         let n_l = i32::try_from(mul_i32_wide(num, y_sq) >> 30).ok()?;
         // c = y·(D·L + 2·(n·L)·κ·root).
         let chord = (mul_i32_wide(at.kappa, root) >> 30) as i32;
-        let d_l = (0..3).fold(0i64, |sum, i| sum + mul_i32_wide(d[i], self.light[i])) >> 30;
-        let along = i32::try_from(d_l + (mul_i32_wide(n_l, chord) >> 29)).ok()?;
+        let along = i32::try_from(i64::from(at.d_l) + (mul_i32_wide(n_l, chord) >> 29)).ok()?;
         let c = mul_i32_wide(along, y as i32) >> 30;
         Some((n_l as i64, c))
     }
@@ -224,7 +221,6 @@ fn power(x: u32, p: u8) -> u32 {
 mod tests {
     use super::{power, Highlight, Stepped, Q30};
     use crate::model::material::Material;
-    use crate::model::vec3::V3;
     use crate::xorshift::xorshift64;
     use fixed::types::{I32F32, U1F31};
 
@@ -264,12 +260,15 @@ mod tests {
             let num = g - k * root;
             let n_l = num / a;
             let d_l: f64 = (0..3).map(|i| df[i] * lf[i]).sum();
+            let d_l_q30 = (d_l * Q30) as i32;
+            let d_l = f64::from(d_l_q30) / Q30;
             let along = d_l + 2.0 * n_l * kappa * root;
             let c = y * along;
             // The table's root: within 7.8·10⁻⁶ before its floor to Q15.
             let root_q15 = ((root + (unit() - 0.5) * 1.6e-5) * (1u64 << 15) as f64) as i32;
             let at = Stepped {
                 d,
+                d_l: d_l_q30,
                 s,
                 g: (g * Q30) as i32,
                 k: (k * q29) as i32,
@@ -277,8 +276,7 @@ mod tests {
                 kappa: (kappa * Q30) as i32,
             };
             let material = Material::new(U1F31::lit("0.5"), 10, U1F31::ZERO);
-            let light = V3::new(light[0], light[1], light[2]);
-            let terms = (light, fixed(0.2), fixed(0.8));
+            let terms = (fixed(0.2), fixed(0.8));
             let highlight = Highlight::new(terms, [1 << 31; 3], &material).expect("a highlight");
             let Some((got_n_l, got_c)) = highlight.terms(&at) else {
                 // Refused only where its doc says: a root under 1/4, or a
@@ -294,7 +292,7 @@ mod tests {
             let (u, d_y, d_r) = (1.0 / Q30, 6e-9, 1.2e-8);
             let d_num = k.abs() * d_r + u;
             let d_n_l = y * y * d_num + 2.0 * num.abs() * y * d_y + 2.0 * u;
-            let d_c = y * (4.0 * u + 2.0 * kappa * (root * d_n_l + n_l.abs() * d_r))
+            let d_c = y * (3.0 * u + 2.0 * kappa * (root * d_n_l + n_l.abs() * d_r))
                 + along.abs() * d_y
                 + 2.0 * u;
             let (got_n_l, got_c) = (got_n_l as f64 / Q30, got_c as f64 / Q30);

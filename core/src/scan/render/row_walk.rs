@@ -561,29 +561,38 @@ impl<const N: usize> RowWalk<N> {
         };
         // The highlight's shading, made at the run's first pixel that needs it.
         let mut highlight: Option<Option<Highlight>> = None;
+        // The last highlight pixel's column and ray.
+        let mut ray: Option<(u32, [i64; 3])> = None;
         let mut traced = 0u32;
         for ((pixel, c), &a_col) in pixels.iter_mut().zip(col..).zip(a_cols) {
             let (num, a, root) = step.next_ratio_root(i32::from(a_col));
             if glint.maybe((num, a, root)) {
                 let highlight = highlight.get_or_insert_with(|| {
                     let (material, albedo) = exact.sphere_finish(*index)?;
-                    let terms = (exact.light, exact.ambient, exact.diffuse);
-                    Highlight::new(terms, albedo, &material)
+                    Highlight::new((exact.ambient, exact.diffuse), albedo, &material)
                 });
                 let (s, g, k) = step.last();
-                // D = row base + u·step_col, as `Basis::direction` (Q32).
-                let u = 2 * c as i32 + 1 - basis.width;
-                let along = |base: I32F32, step: I32F32| {
-                    base.to_bits()
-                        .wrapping_add(wrapping_mul_i64_i32(step.to_bits(), u))
+                // D = row base + u·step_col, as `Basis::direction` (Q32):
+                // the last one plus two steps where it was the pixel before.
+                let col_step = [basis.step_col.x, basis.step_col.y, basis.step_col.z];
+                let d = match ray {
+                    Some((at, d)) if at + 1 == c => {
+                        let step = |i: usize| col_step[i].to_bits().wrapping_mul(2);
+                        [0, 1, 2].map(|i| d[i].wrapping_add(step(i)))
+                    }
+                    _ => {
+                        let u = 2 * c as i32 + 1 - basis.width;
+                        let base = [row_base.x, row_base.y, row_base.z];
+                        [0, 1, 2].map(|i| {
+                            let step = wrapping_mul_i64_i32(col_step[i].to_bits(), u);
+                            base[i].to_bits().wrapping_add(step)
+                        })
+                    }
                 };
-                let col_step = basis.step_col;
+                ray = Some((c, d));
                 let stepped = Stepped {
-                    d: [
-                        along(row_base.x, col_step.x),
-                        along(row_base.y, col_step.y),
-                        along(row_base.z, col_step.z),
-                    ],
+                    d,
+                    d_l: glint.last_d_l(),
                     s,
                     g,
                     k,
