@@ -149,9 +149,75 @@ impl Glint {
 
 #[cfg(test)]
 mod tests {
-    use super::{threshold, MARGIN_Q30};
+    use super::{threshold, Glint, MARGIN_Q30};
     use crate::model::material::Material;
+    use crate::xorshift::xorshift64;
     use fixed::types::U1F31;
+
+    /// [`Glint::maybe`] is an upper bound: on random rays, lights and
+    /// normals (half of them near the highlight's peak, a third of the
+    /// rays near the frame's centre), with `num`, `A`
+    /// and the root off by up to the pixel loop's errors (`sphere_row.rs`:
+    /// `n·L` within 2.6·10⁻⁴, so `num` within 5.2·10⁻⁴; `A` within 2⁻¹⁴;
+    /// the root within 2.2·10⁻³ at the rim), every pixel whose exact `c`
+    /// reaches `c₀` is one it keeps.
+    #[test]
+    fn maybe_keeps_every_pixel_whose_highlight_shows() {
+        let mut next = xorshift64(0x5DEE_CE66_D1CE_4E5B);
+        let mut unit = move || (next() >> 11) as f64 / (1u64 << 53) as f64;
+        let material = Material::new(U1F31::lit("0.8"), 80, U1F31::ZERO);
+        let bound = threshold(&material).expect("a highlight");
+        let c0 = f64::from(bound + MARGIN_Q30) / 2f64.powi(30);
+        let normal = |v: [f64; 3]| {
+            let len = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            v.map(|x| x / len)
+        };
+        let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+        let (mut shows, mut kept_far) = (0, 0);
+        for case in 0..400_000 {
+            // |D| in [1, √2), and for a third of them within 10⁻³ of 1
+            // (the frame's centre), where `|D| ≥ 1` leaves no slack.
+            let side = [unit() - 0.5, unit() - 0.5];
+            let spread = if case % 3 == 0 { 1e-3 } else { 0.99 };
+            let scale = (unit() * spread / (side[0] * side[0] + side[1] * side[1])).sqrt();
+            let d = [1.0, side[0] * scale, side[1] * scale];
+            let a = dot(d, d);
+            let v = normal(d.map(|x| -x));
+            let l = normal([unit() - 0.5, unit() - 0.5, unit() - 0.5]);
+            let wobble = if case % 2 == 0 { 0.2 } else { 2.0 };
+            let h = normal([0, 1, 2].map(|i| l[i] + v[i]));
+            let n = normal([0, 1, 2].map(|i| h[i] + (unit() - 0.5) * wobble));
+            let n_d = dot(n, d);
+            if n_d >= 0.0 {
+                continue; // the near hit faces the eye
+            }
+            // κ·root = |n·D|, with the root in (|n·D|/√2, 1].
+            let root = (n_d.abs() / 2f64.sqrt()).max(0.05) + unit() * 0.5;
+            let root = root.min(1.0);
+            let kappa = n_d.abs() / root;
+            let n_l = dot(n, l);
+            let d_l = dot(d, l);
+            let c = (d_l - 2.0 * n_l * n_d) / a.sqrt();
+            // The stepped values, off by up to their errors.
+            let mut off = |x: f64, by: f64| x + (unit() * 2.0 - 1.0) * by;
+            let num = (off(n_l * a, 5.2e-4) * 2f64.powi(30)) as i32;
+            let a15 = (off(a, 2f64.powi(-14)) * 2f64.powi(15)) as i32;
+            let root15 = (off(root, 2.2e-3).max(0.0) * 2f64.powi(15)) as i32;
+            let q30 = |x: f64| (x * 2f64.powi(30)) as i32;
+            let mut glint = Glint::new(q30(kappa), (q30(d_l), 0), bound);
+            let kept = glint.maybe((num, a15, root15));
+            if c >= c0 {
+                shows += 1;
+                assert!(kept, "c = {c} at {:?}", (n, d, l));
+            } else if c < c0 - 0.05 && kept {
+                kept_far += 1;
+            }
+        }
+        // Enough pixels near the peak to mean something, and a bound that
+        // leaves out most of those well below it.
+        assert!(shows > 10_000, "{shows}");
+        assert!(kept_far < 40_000, "{kept_far}");
+    }
 
     /// `c₀` is where `k_s·cᵖ` reaches 2⁻¹⁵ in f64, within `c₀·2⁻¹⁵` and
     /// the bisection's unit.
