@@ -114,6 +114,54 @@ fn highlights_are_stepped_and_hold_the_bar() {
     }
 }
 
+/// One sphere with `material` on a plain table, nothing that can shadow
+/// it (so the default renderer steps it, `scan/glint.rs`), lit from
+/// `light`, through a `fov`° lens.
+fn lone(material: Material, light: Vec3, fov: I16F16) -> Scene<1> {
+    Scene::new(
+        Camera::new(
+            Vec3::lit("0", "1.5", "-5"),
+            Vec3::lit("0", "1", "0"),
+            Vec3::lit("0", "1", "0"),
+            fov,
+        ),
+        Some(Table::new(
+            I16F16::ZERO,
+            I16F16::lit("6"),
+            Rgb::lit("0.9", "0.9", "0.9"),
+            Rgb::lit("0.1", "0.1", "0.1"),
+        )),
+        [Sphere::new(
+            Vec3::lit("0", "1.2", "0"),
+            I16F16::lit("1"),
+            Rgb::lit("0.2", "0.5", "0.8"),
+        )
+        .with_material(material)],
+        Light::new(light, U1F31::lit("0.15")),
+        Sky::new(Rgb::lit("0.3", "0.5", "0.9"), Rgb::lit("0.85", "0.9", "1")),
+    )
+    .unwrap()
+}
+
+/// Highlights where the stepped shading refuses pixels: a light from
+/// behind the sphere puts the highlight on its rim, where the root is
+/// under 1/4 (those pixels are traced); a 120° lens on a 320×80 panel
+/// takes `A` toward its limit at the corners. Both renderers hold the bar
+/// on both, and the first traces some pixels but not many.
+#[test]
+fn highlights_at_the_rim_and_through_a_wide_lens_hold_the_bar() {
+    let sharp = Material::new(U1F31::lit("0.9"), 60, U1F31::ZERO);
+    let behind = lone(sharp, Vec3::lit("0", "0.6", "1"), I16F16::lit("40"));
+    check("a highlight at the rim", &behind, (240, 240));
+    let traced = Renderer::new(&behind, Size::new(240, 240))
+        .unwrap()
+        .traced_pixels();
+    println!("a highlight at the rim: {traced} pixels traced");
+    assert!(traced > 0 && traced * 50 < 240 * 240, "{traced} traced");
+    let wide = lone(sharp, Vec3::lit("-1", "2", "-1.5"), I16F16::lit("120"));
+    check("a highlight through a 120° lens", &wide, (320, 80));
+}
+
 /// A scene of plain spheres draws the same frame whatever the feature:
 /// every surface plain is the diffuse path, bit for bit, and `table`'s
 /// checksum is the one `golden.rs` holds. Here: a sphere with a material
