@@ -381,10 +381,25 @@ impl<const N: usize> RowWalk<N> {
         }
         // The common case: one sphere, its state in locals.
         let a_parts = &fast.a_parts;
-        if count == 1
-            && shades_rgb565::<C>(colour_ignores_position)
-            && self.shade_rgb565(a_parts, active[0], col, pixels)
-        {
+        let rgb565 = shades_rgb565::<C>(colour_ignores_position);
+        if count == 1 && rgb565 && self.shade_rgb565(a_parts, active[0], col, pixels) {
+            return;
+        }
+        // Spheres that neither meet nor shade one another, over the same
+        // columns: the first in power order is the nearest on every pixel
+        // they share (`Fast::order`: for disjoint spheres, a ray that meets
+        // two meets the first one first), so it alone is shaded, through
+        // its ramp, and the others step over the run.
+        if count > 1 && rgb565 {
+            let len = pixels.len() as u32;
+            for &slot in active.get(1..count).unwrap_or(&[]) {
+                if let Some(Some(SphereRow { step: Ok(step), .. })) = self.spheres.get_mut(slot) {
+                    step.skip(len);
+                }
+            }
+            if !self.shade_rgb565(a_parts, active[0], col, pixels) {
+                self.trace(renderer, (col, row), pixels, colour);
+            }
             return;
         }
         // (Should a value not fit, no sphere pixel finds its part of `A`,
