@@ -313,7 +313,8 @@ impl<const N: usize> RowWalk<N> {
 
     /// Pixels from `col` on, inside the columns of one or more spheres
     /// (the same ones for all of them): each pixel takes the first sphere,
-    /// in power order, whose silhouette holds it. Every sphere whose
+    /// in power order, whose silhouette holds it (for an `Rgb565` draw,
+    /// through its ramp, the first one's alone). Every sphere whose
     /// columns these are steps once per pixel.
     pub(super) fn fill_spheres<C, F>(
         &mut self,
