@@ -627,8 +627,8 @@ impl SphereStep {
         })
     }
 
-    /// The pixels of the next `pixels` that are inside the silhouette (those
-    /// [`next`](Self::next) gives a value for), `[lo, hi)` as offsets from
+    /// The pixels of the next `pixels` that are inside the silhouette (`|ξ|
+    /// ≤ 1`, where [`next_inside`](Self::next_inside) applies), `[lo, hi)` as offsets from
     /// the current pixel; `None` if ξ would leave `i32` on the way.
     ///
     /// `s = ξ·33/32` is stepped by `d_ξ ≥ 0`, so it never falls and,
@@ -678,20 +678,10 @@ impl SphereStep {
         self.k = self.k.wrapping_add(self.d_k.wrapping_mul(count));
     }
 
-    /// `n·L` (Q30) at the current pixel if it is inside the silhouette,
-    /// then steps to the next pixel; `a_col` is `A`'s part for the pixel's
-    /// column ([`column_a`](crate::scan::column_a)).
-    #[inline(always)]
-    pub fn next(&mut self, a_col: i32) -> Option<i32> {
-        if self.xi().unsigned_abs() > XI_ONE {
-            self.skip(1);
-            return None;
-        }
-        Some(self.next_inside(a_col))
-    }
-
-    /// [`next`](Self::next) for a pixel known to be inside (one of
-    /// [`inside`](Self::inside)'s range).
+    /// `n·L` (Q30) at the current pixel, known to be inside the
+    /// silhouette (one of [`inside`](Self::inside)'s range), then a step
+    /// to the next pixel; `a_col` is `A`'s part for the pixel's column
+    /// ([`column_a`](crate::scan::column_a)).
     #[inline(always)]
     pub fn next_inside(&mut self, a_col: i32) -> i32 {
         let (num, a) = self.next_ratio(a_col);
@@ -824,7 +814,7 @@ mod tests {
     use crate::scan::conic::Conic;
     use crate::xorshift::{xorshift32, xorshift64};
 
-    /// Whether `next` would give a value at the current pixel: its test.
+    /// Whether the current pixel is inside the silhouette: `|ξ| ≤ 1`.
     fn is_inside(step: &SphereStep) -> bool {
         step.xi().unsigned_abs() <= XI_ONE
     }

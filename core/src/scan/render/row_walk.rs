@@ -25,6 +25,7 @@ use crate::scan::table_row::TableRow;
 use crate::trace::exact::ExactRenderer;
 use core::any::Any;
 use core::ops::Range;
+#[cfg(feature = "materials")]
 use core::slice;
 use embedded_graphics_core::pixelcolor::raw::RawU16;
 use embedded_graphics_core::pixelcolor::{Rgb565, Rgb888};
@@ -380,91 +381,71 @@ impl<const N: usize> RowWalk<N> {
             self.trace(renderer, (col, row), pixels, colour);
             return;
         }
-        // The common case: one sphere, its state in locals.
-        let a_parts = &fast.a_parts;
-        let rgb565 = shades_rgb565::<C>(colour_ignores_position);
-        if count == 1 && rgb565 && self.shade_rgb565(a_parts, active[0], col, pixels) {
-            return;
-        }
         // Spheres that neither meet nor shade one another, over the same
         // columns: the first in power order is the nearest on every pixel
         // they share (`Fast::order`: for disjoint spheres, a ray that meets
-        // two meets the first one first), so it alone is shaded, through
-        // its ramp, and the others step over the run.
-        if count > 1 && rgb565 {
-            let len = pixels.len() as u32;
-            for &slot in active.get(1..count).unwrap_or(&[]) {
-                if let Some(Some(SphereRow { step: Ok(step), .. })) = self.spheres.get_mut(slot) {
-                    step.skip(len);
-                }
-            }
-            if !self.shade_rgb565(a_parts, active[0], col, pixels) {
-                self.trace(renderer, (col, row), pixels, colour);
-            }
-            return;
-        }
-        // (Should a value not fit, no sphere pixel finds its part of `A`,
-        // and these are traced exactly.)
-        self.a_cols.cover(a_parts, (col, pixels.len()), self.width);
-        // Every active sphere's state has the row's part of `A`.
-        let q_row = active
-            .first()
-            .and_then(|&slot| match self.spheres.get(slot) {
-                Some(Some(SphereRow { step: Ok(step), .. })) => Some(step.q_row()),
-                _ => None,
-            });
-        let a_cols = q_row.and_then(|q_row| self.a_cols.get(col, pixels.len(), q_row));
-        let Some(a_cols) = a_cols else {
-            self.trace(renderer, (col, row), pixels, colour);
+        // two meets the first one first), so it alone is shaded, and the
+        // others step over the run. The common case is one sphere, shaded
+        // to `Rgb565` bits through its ramp.
+        let (Some(&first), others) = (active.first(), active.get(1..count).unwrap_or(&[])) else {
             return;
         };
-        if count == 1 {
-            let Some(Some(sphere)) = self.spheres.get_mut(active[0]) else {
-                return;
-            };
-            let silhouette = fast.silhouettes.get(sphere.index);
-            let (Ok(step), Some(Some(silhouette))) = (&mut sphere.step, silhouette) else {
-                return;
-            };
-            shade_run(
-                step,
-                &silhouette.colour,
-                (pixels, a_cols),
-                (col, row),
-                colour,
-            );
+        let a_parts = &fast.a_parts;
+        let rgb565 = shades_rgb565::<C>(colour_ignores_position);
+        let shaded = (rgb565 && self.shade_rgb565(a_parts, first, col, pixels))
+            || self.shade_quick(fast, first, (col, row), pixels, colour);
+        if !shaded {
+            // (Should a value not fit, these are traced exactly, and every
+            // sphere steps over them.)
+            self.trace(renderer, (col, row), pixels, colour);
             return;
         }
-        for ((pixel, c), &a_col) in pixels.iter_mut().zip(col..).zip(a_cols) {
-            let mut rgb = None;
-            for &slot in active.get(..count).unwrap_or(&[]) {
-                let Some(Some(sphere)) = self.spheres.get_mut(slot) else {
-                    continue;
-                };
-                let silhouette = fast.silhouettes.get(sphere.index);
-                let (Ok(step), Some(Some(silhouette))) = (&mut sphere.step, silhouette) else {
-                    continue;
-                };
-                if let Some(n_dot_l) = step.next(a_col.into()) {
-                    rgb = rgb.or_else(|| Some(silhouette.colour.rgb(n_dot_l)));
-                }
-            }
-            match rgb {
-                Some(rgb) => *pixel = colour(rgb, c, row),
-                // Not reached: the columns are inside every active
-                // sphere's silhouette. Were they not, the pixel is traced.
-                None => {
-                    trace_cols(
-                        &renderer.exact,
-                        c..c + 1,
-                        row,
-                        slice::from_mut(pixel),
-                        colour,
-                    );
-                    self.traced = self.traced.saturating_add(1);
-                }
+        let len = pixels.len() as u32;
+        for &slot in others {
+            if let Some(Some(SphereRow { step: Ok(step), .. })) = self.spheres.get_mut(slot) {
+                step.skip(len);
             }
         }
+    }
+
+    /// Shades `pixels` from column `col` of row `row` through the quick
+    /// shading of the sphere in slot `slot` and `colour`; `false`, with
+    /// nothing written, if its state or `A` is outside the fast formats.
+    fn shade_quick<C, F>(
+        &mut self,
+        fast: &Fast<N>,
+        slot: usize,
+        (col, row): (u32, u32),
+        pixels: &mut [C],
+        colour: &F,
+    ) -> bool
+    where
+        F: Fn(Rgb888, u32, u32) -> C,
+    {
+        self.a_cols
+            .cover(&fast.a_parts, (col, pixels.len()), self.width);
+        let Some(Some(SphereRow {
+            index,
+            step: Ok(step),
+            ..
+        })) = self.spheres.get_mut(slot)
+        else {
+            return false;
+        };
+        let (Some(a_cols), Some(Some(silhouette))) = (
+            self.a_cols.get(col, pixels.len(), step.q_row()),
+            fast.silhouettes.get(*index),
+        ) else {
+            return false;
+        };
+        shade_run(
+            step,
+            &silhouette.colour,
+            (pixels, a_cols),
+            (col, row),
+            colour,
+        );
+        true
     }
 
     /// Shades `pixels` from column `col` (`Rgb565` ones: see
