@@ -24,6 +24,7 @@
 //! every pixel (its bound is `i32::MIN`), its bounce in full.
 
 use crate::model::material::Material;
+use crate::scan::highlight::power;
 
 /// `2⁻¹⁵` in Q30: the highlight left out.
 const NEGLIGIBLE_Q30: i64 = 1 << 15;
@@ -53,17 +54,8 @@ pub(crate) fn threshold(material: &Material) -> Option<i32> {
     if specular == 0 {
         return None;
     }
-    let highlight = |c: i64| {
-        let (mut base, mut p, mut out) = (c, material.shininess, 1i64 << 30);
-        while p > 0 {
-            if p & 1 == 1 {
-                out = (out * base) >> 30;
-            }
-            base = (base * base) >> 30;
-            p >>= 1;
-        }
-        (specular * out) >> 30
-    };
+    // c in [0, 1] (Q30), so the power takes it as a u32.
+    let highlight = |c: i64| (specular * i64::from(power(c as u32, material.shininess))) >> 30;
     // highlight(lo) < 2⁻¹⁵ ≤ highlight(hi), or hi = 1.
     let (mut lo, mut hi) = (0i64, 1i64 << 30);
     if highlight(hi) < NEGLIGIBLE_Q30 {

@@ -38,7 +38,7 @@ const XI_PER_S_Q31: i32 = ((1u64 << 36) / 33) as i32;
 /// The least root (Q30) refined here: 1/4.
 const ROOT_MIN_Q30: i32 = 1 << 28;
 
-/// One Q30 unit in `f64`, for the tests and the docs' figures.
+/// 2³⁰ in `f64`: a Q30 value's scale, for the tests.
 #[cfg(test)]
 const Q30: f64 = (1u64 << 30) as f64;
 
@@ -202,8 +202,9 @@ impl Highlight {
 }
 
 /// `xᵖ` for `x` in [0, 1] (Q30), by squaring, each product rounded down:
-/// within `p` units below the exact power of `x`.
-fn power(x: u32, p: u8) -> u32 {
+/// within `p` units below the exact power of `x`. (Also `glint`'s
+/// threshold's, so that both take the same power.)
+pub(crate) fn power(x: u32, p: u8) -> u32 {
     let (mut base, mut p, mut out) = (x, p, None);
     while p > 0 {
         if p & 1 == 1 {

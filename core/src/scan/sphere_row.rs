@@ -627,9 +627,10 @@ impl SphereStep {
         })
     }
 
-    /// The pixels of the next `pixels` that are inside the silhouette (`|ξ|
-    /// ≤ 1`, where [`next_inside`](Self::next_inside) applies), `[lo, hi)` as offsets from
-    /// the current pixel; `None` if ξ would leave `i32` on the way.
+    /// The pixels of the next `pixels` that are inside the silhouette
+    /// (`|ξ| ≤ 1`, where [`next_inside`](Self::next_inside) applies),
+    /// `[lo, hi)` as offsets from the current pixel; `None` if ξ would
+    /// leave `i32` on the way.
     ///
     /// `s = ξ·33/32` is stepped by `d_ξ ≥ 0`, so it never falls and,
     /// without a wrap, the pixels with `|ξ| ≤ 1` (`|s| ≤ 33/32`,

@@ -237,7 +237,7 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
         match seen {
             Some(surface) => {
                 let finish = surface.finish.unwrap_or_default();
-                let (diffuse, highlight) = self.local(&surface, &finish, dir, inv_len);
+                let (diffuse, highlight) = self.shade_local(&surface, &finish, dir, inv_len, true);
                 diffuse.map(|c| clamp_unit(c + highlight))
             }
             None => {
@@ -254,18 +254,8 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
 
     /// The diffuse term `albedo·(k_a + (1 − k_a)·max(0, n·L)·s)` per
     /// channel, and the highlight `k_s·s·max(0, R·V)ᵖ`, seen along `dir`
-    /// (`1/|dir|` is `inv_len`).
-    fn local(
-        &self,
-        surface: &Surface<T>,
-        finish: &Finish<T>,
-        dir: V3<T>,
-        inv_len: T,
-    ) -> ([T; 3], T) {
-        self.shade_local(surface, finish, dir, inv_len, true)
-    }
-
-    /// [`local`](Self::local), with its shadow ray only if `shadows`.
+    /// (`1/|dir|` is `inv_len`); the shadow ray (`s`) only if `shadows`
+    /// (else `s = 1`).
     fn shade_local(
         &self,
         surface: &Surface<T>,
