@@ -8,6 +8,7 @@ use core::ops::Range;
 use embedded_graphics::pixelcolor::{PixelColor, Rgb565, Rgb888};
 use embedded_graphics::prelude::*;
 use fixray::prelude::*;
+use fixray::scenes::{Gallery, Visit};
 use fixray::{scenes, Renderer, RowSink, Scene, LINE_PIXELS};
 use fixray_tests::FrameBuffer;
 
@@ -246,6 +247,55 @@ fn short_buffers_and_row_ranges() {
             false => vec![Rgb565::BLACK; 120],
         };
         assert_eq!(sink.pixels[start..start + 120], expected, "row {row}");
+    }
+}
+
+/// One scene's rows in parts that start mid-frame, go back up, repeat
+/// rows and run past the bottom: each part's calls as `draw_rows_into`
+/// makes them, and the pixels those of the whole frame, in `C`.
+fn check_parts<const N: usize, C>(scene: &Scene<N>, name: &str, background: C)
+where
+    C: PixelColor + From<Rgb888> + 'static + core::fmt::Debug,
+{
+    let size = Size::new(96, 72);
+    let parts = [48..70, 0..48, 70..72, 10..12, 60..500];
+    let renderer = Renderer::new(scene, size).unwrap();
+    let mut sink = Recorder::new(96, 72, background);
+    renderer.draw_parts_into(&mut sink, &parts).unwrap();
+    assert_eq!(
+        sink.pixels,
+        drawn(scene, size, background).pixels(),
+        "{name}"
+    );
+    let mut at = 0;
+    for part in &parts {
+        let rows = part.start..part.end.min(72);
+        let mut one = Recorder::new(96, 72, background);
+        renderer.draw_rows_into(&mut one, rows.clone()).unwrap();
+        let calls = sink.calls.get(at..at + one.calls.len()).unwrap_or(&[]);
+        check_calls(calls, rows, 96, usize::MAX);
+        at += one.calls.len();
+    }
+    assert_eq!(at, sink.calls.len(), "{name}");
+}
+
+struct Parts(&'static str);
+
+impl Visit for Parts {
+    type Output = ();
+
+    fn scene<const N: usize>(self, scene: &Scene<N>) {
+        check_parts(scene, self.0, Rgb565::BLACK);
+        check_parts(scene, self.0, Rgb888::BLACK);
+    }
+}
+
+#[test]
+fn parts_in_any_order_are_the_whole_frame() {
+    // Every gallery scene: spheres that meet, shadow each other, cross the
+    // table, are traced in part; with and without the Rgb565 ramps.
+    for entry in Gallery::ALL {
+        entry.visit(Parts(entry.name()));
     }
 }
 

@@ -142,11 +142,19 @@ impl<const N: usize> Renderer<N> {
     /// `D::Color::from`, so it ignores the position (a run of one colour is
     /// converted once), and an `Rgb565` sphere pixel may be shaded straight
     /// to its bits.
+    /// `parts` are drawn one after the other, each top to bottom, with one
+    /// set-up for all (each sphere's ramp is made once, not per part).
     /// Returns how many pixels were traced per pixel by the exact path.
+    ///
+    /// Never inlined: in a caller's frame with large locals of its own (a
+    /// line buffer, a display), the loop's spilled values would lie past
+    /// the reach of a Cortex-M0's stack-relative loads (1,020 bytes), and
+    /// each would take three instructions instead of one.
+    #[inline(never)]
     fn draw_rows_mapped<D, F>(
         &self,
         display: &mut D,
-        rows: Range<u32>,
+        parts: &[Range<u32>],
         colour_ignores_position: bool,
         colour: F,
     ) -> Result<u32, D::Error>
@@ -156,10 +164,6 @@ impl<const N: usize> Renderer<N> {
         F: Fn(Rgb888, u32, u32) -> D::Color,
     {
         let size = self.exact.size;
-        let mut steppers = self
-            .fast
-            .as_ref()
-            .and_then(|fast| fast.steppers(&self.exact, rows.start));
         // One walk for all rows, refilled in place: it is a few hundred
         // bytes, and a copy per row would cost more than its set-up.
         let mut walk = RowWalk::empty(size.width);
@@ -180,32 +184,43 @@ impl<const N: usize> Renderer<N> {
         };
         #[cfg(feature = "materials")]
         let table_traced = self.fast.as_ref().is_some_and(|fast| fast.table_traced);
-        for row in rows.start..rows.end.min(size.height) {
-            let fast_row = match (self.fast.as_ref(), steppers.as_mut()) {
-                (Some(fast), Some(steppers)) => {
-                    fast.row(&self.exact, row, steppers, &mut walk).is_some()
+        for rows in parts {
+            // Each part's forms start at its first row; the walk keeps
+            // only the ramps and the count from the part before.
+            let mut steppers = self
+                .fast
+                .as_ref()
+                .and_then(|fast| fast.steppers(&self.exact, rows.start));
+            walk.restart();
+            for row in rows.start..rows.end.min(size.height) {
+                let fast_row = match (self.fast.as_ref(), steppers.as_mut()) {
+                    (Some(fast), Some(steppers)) => {
+                        fast.row(&self.exact, row, steppers, &mut walk).is_some()
+                    }
+                    _ => false,
+                };
+                // A row that shows a table with a highlight or a mirror is
+                // traced, with each bounce.
+                #[cfg(feature = "materials")]
+                let fast_row =
+                    fast_row && !(table_traced && walk.table.as_ref().is_some_and(TableRow::shows));
+                // A row of sky alone is one colour: the display fills it, and
+                // no buffer is written.
+                if let (true, true, Some(sky)) =
+                    (fast_row, colour_ignores_position, walk.sky_only())
+                {
+                    display.solid(row, size.width, colour(sky, 0, row))?;
+                    continue;
                 }
-                _ => false,
-            };
-            // A row that shows a table with a highlight or a mirror is
-            // traced, with each bounce.
-            #[cfg(feature = "materials")]
-            let fast_row =
-                fast_row && !(table_traced && walk.table.as_ref().is_some_and(TableRow::shows));
-            // A row of sky alone is one colour: the display fills it, and
-            // no buffer is written.
-            if let (true, true, Some(sky)) = (fast_row, colour_ignores_position, walk.sky_only()) {
-                display.solid(row, size.width, colour(sky, 0, row))?;
-                continue;
+                display.row(row, size.width, |cols, buffer| {
+                    if fast_row {
+                        walk.fill(self, cols, row, buffer, &paint, &colour)
+                    } else {
+                        walk.traced = walk.traced.saturating_add(cols.len() as u32);
+                        trace_cols(&self.exact, cols, row, buffer, &colour)
+                    }
+                })?;
             }
-            display.row(row, size.width, |cols, buffer| {
-                if fast_row {
-                    walk.fill(self, cols, row, buffer, &paint, &colour)
-                } else {
-                    walk.traced = walk.traced.saturating_add(cols.len() as u32);
-                    trace_cols(&self.exact, cols, row, buffer, &colour)
-                }
-            })?;
         }
         Ok(walk.traced)
     }
@@ -231,7 +246,7 @@ impl<const N: usize> Renderer<N> {
         let rows = 0..self.exact.size.height;
         let colour = |rgb, _, _| Rgb565::from(rgb);
         let mut lined = Lined::new(&mut discard, Rgb565::BLACK);
-        match self.draw_rows_mapped(&mut lined, rows, true, colour) {
+        match self.draw_rows_mapped(&mut lined, &[rows], true, colour) {
             Ok(traced) => traced,
             Err(never) => match never {},
         }
@@ -289,7 +304,63 @@ impl<const N: usize> Renderer<N> {
         S::Color: From<Rgb888> + 'static,
     {
         let colour = |rgb, _, _| S::Color::from(rgb);
-        self.draw_rows_mapped(&mut Lent(sink), rows, true, colour)
+        self.draw_rows_mapped(&mut Lent(sink), &[rows], true, colour)
+            .map(|_| ())
+    }
+
+    /// Draws the rows of each range of `parts` (each clipped to the frame)
+    /// into `sink`, range after range, each top to bottom: the calls
+    /// [`draw_rows_into`](Self::draw_rows_into) makes for each range in
+    /// turn, with the draw's set-up (each sphere's table of `Rgb565`
+    /// colours) made once for all of them. For a driver that sends a frame
+    /// in parts of its own order, such as the lower rows first. Fails only
+    /// with the sink's first error.
+    ///
+    /// ```
+    /// # use embedded_graphics::{pixelcolor::Rgb565, prelude::*};
+    /// use core::ops::Range;
+    /// use fixray::RowSink;
+    ///
+    /// /// A 16×12 framebuffer that notes the order rows arrive in.
+    /// struct Frame {
+    ///     pixels: [Rgb565; 16 * 12],
+    ///     order: [u32; 12],
+    ///     count: usize,
+    /// }
+    ///
+    /// impl RowSink for Frame {
+    ///     type Color = Rgb565;
+    ///     type Error = core::convert::Infallible;
+    ///
+    ///     fn row_buffer(&mut self, row: u32, cols: Range<u32>) -> Result<&mut [Rgb565], Self::Error> {
+    ///         let start = row as usize * 16;
+    ///         Ok(&mut self.pixels[start + cols.start as usize..start + cols.end as usize])
+    ///     }
+    ///
+    ///     fn row_done(&mut self, row: u32, cols: Range<u32>) -> Result<(), Self::Error> {
+    ///         self.order[self.count] = row;
+    ///         self.count += 1;
+    ///         Ok(())
+    ///     }
+    /// }
+    ///
+    /// let renderer = fixray::Renderer::new(&fixray::scenes::table(), Size::new(16, 12))?;
+    /// let new = || Frame { pixels: [Rgb565::BLACK; 16 * 12], order: [0; 12], count: 0 };
+    /// let (mut parts, mut whole) = (new(), new());
+    /// // The lower rows first, then the upper ones (the last part is clipped).
+    /// let Ok(()) = renderer.draw_parts_into(&mut parts, &[6..12, 0..6, 12..20]);
+    /// let Ok(()) = renderer.draw_into(&mut whole);
+    /// assert_eq!(parts.order, [6, 7, 8, 9, 10, 11, 0, 1, 2, 3, 4, 5]);
+    /// assert_eq!(parts.pixels, whole.pixels);
+    /// # Ok::<(), fixray::SceneError>(())
+    /// ```
+    pub fn draw_parts_into<S>(&self, sink: &mut S, parts: &[Range<u32>]) -> Result<(), S::Error>
+    where
+        S: RowSink,
+        S::Color: From<Rgb888> + 'static,
+    {
+        let colour = |rgb, _, _| S::Color::from(rgb);
+        self.draw_rows_mapped(&mut Lent(sink), parts, true, colour)
             .map(|_| ())
     }
 
@@ -321,7 +392,7 @@ impl<const N: usize> DrawRows for Renderer<N> {
     {
         let colour = |rgb, _, _| D::Color::from(rgb);
         let mut lined = Lined::new(display, colour(Rgb888::BLACK, 0, 0));
-        self.draw_rows_mapped(&mut lined, rows, true, colour)
+        self.draw_rows_mapped(&mut lined, &[rows], true, colour)
             .map(|_| ())
     }
 }
@@ -333,7 +404,7 @@ impl<const N: usize> DrawDithered for Renderer<N> {
     {
         let colour = crate::display::dither::dither;
         let mut lined = Lined::new(display, colour(Rgb888::BLACK, 0, 0));
-        self.draw_rows_mapped(&mut lined, rows, false, colour)
+        self.draw_rows_mapped(&mut lined, &[rows], false, colour)
             .map(|_| ())
     }
 }

@@ -4,7 +4,7 @@
 
 use core::fmt::Write;
 use embedded_graphics::{
-    mono_font::{ascii::FONT_6X10, MonoTextStyle},
+    mono_font::{ascii::FONT_6X10, MonoTextStyleBuilder},
     prelude::*,
     primitives::{PrimitiveStyle, Rectangle},
     text::{Baseline, Text},
@@ -40,12 +40,55 @@ where
     let area = Rectangle::new(Point::new(0, bottom - size.height as i32), size);
     area.into_styled(PrimitiveStyle::with_fill(background))
         .draw(display)?;
+    // The glyphs' cells with their background too (the box's colour, so
+    // the same pixels): each cell is then one `fill_contiguous` of its
+    // pixels' colours, not a `draw_iter` of its lit pixels.
+    let style = MonoTextStyleBuilder::new()
+        .font(font)
+        .text_color(foreground)
+        .background_color(background)
+        .build();
     Text::with_baseline(
         &text,
         area.top_left + Point::new(1, 1),
-        MonoTextStyle::new(font, foreground),
+        style,
         Baseline::Top,
     )
     .draw(display)?;
     Ok(area)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{draw_fps, fps_text};
+    use embedded_graphics::{
+        mock_display::MockDisplay,
+        mono_font::{ascii::FONT_6X10, MonoTextStyle},
+        pixelcolor::Rgb565,
+        prelude::*,
+        primitives::{PrimitiveStyle, Rectangle},
+        text::{Baseline, Text},
+    };
+
+    #[test]
+    fn the_label_is_its_text_on_its_box() {
+        // 41.020 fps: 10 characters, a 62×11 box at the bottom left.
+        let (frame_us, white, black) = (24_378, Rgb565::WHITE, Rgb565::BLACK);
+        let mut drawn: MockDisplay<Rgb565> = MockDisplay::new();
+        drawn.set_allow_overdraw(true);
+        let area = draw_fps(&mut drawn, frame_us, white, black).unwrap();
+        assert_eq!(area, Rectangle::new(Point::new(0, 53), Size::new(62, 11)));
+        // The same pixels as the box, then the text's lit pixels alone.
+        let mut expected: MockDisplay<Rgb565> = MockDisplay::new();
+        expected.set_allow_overdraw(true);
+        area.into_styled(PrimitiveStyle::with_fill(black))
+            .draw(&mut expected)
+            .unwrap();
+        let style = MonoTextStyle::new(&FONT_6X10, white);
+        Text::with_baseline(&fps_text(frame_us), Point::new(1, 54), style, Baseline::Top)
+            .draw(&mut expected)
+            .unwrap();
+        drawn.assert_eq(&expected);
+        assert!(drawn.affected_area() == area);
+    }
 }

@@ -1,5 +1,5 @@
 //! The bottom rows of the panel in RAM, for the fps label: the label is
-//! drawn here (a box, then its text pixel by pixel), and only its box goes
+//! drawn here (a box, then its text a glyph's cell at a time), and only its box goes
 //! to the panel, as one window. Drawn pixel by pixel on the panel itself,
 //! the text would take a window (eleven bytes and six DC changes) a pixel.
 
@@ -75,6 +75,35 @@ impl DrawTarget for Band {
             if held.contains(point) {
                 let index = (point.y - top) as usize * self.width as usize + point.x as usize;
                 self.pixels[index] = color;
+            }
+        }
+        Ok(())
+    }
+
+    /// A glyph's cell (the label's text has a background): its rows
+    /// written as slices where the whole area is held, pixel by pixel
+    /// otherwise.
+    fn fill_contiguous<I>(&mut self, area: &Rectangle, colors: I) -> Result<(), Self::Error>
+    where
+        I: IntoIterator<Item = Self::Color>,
+    {
+        let held = self.held();
+        if area.is_zero_sized() || held.intersection(area) != *area {
+            return self.draw_iter(
+                area.points()
+                    .zip(colors)
+                    .map(|(point, color)| Pixel(point, color)),
+            );
+        }
+        let (width, top) = (self.width as usize, held.top_left.y);
+        let (x, count) = (area.top_left.x as usize, area.size.width as usize);
+        let mut colors = colors.into_iter();
+        for y in area.rows() {
+            let start = (y - top) as usize * width + x;
+            if let Some(row) = self.pixels.get_mut(start..start + count) {
+                for (pixel, color) in row.iter_mut().zip(&mut colors) {
+                    *pixel = color;
+                }
             }
         }
         Ok(())

@@ -222,12 +222,7 @@ fn main() -> ! {
         // A DMA error or timeout skips the frame too (the panel opens a
         // new window for the next one). Each part of the order opens a
         // window of its own.
-        let [first, second, third] = ROW_ORDER;
-        let drawn = renderer
-            .draw_rows_into(&mut panel, first)
-            .and_then(|()| renderer.draw_rows_into(&mut panel, second))
-            .and_then(|()| renderer.draw_rows_into(&mut panel, third));
-        if drawn.is_err() {
+        if renderer.draw_parts_into(&mut panel, &ROW_ORDER).is_err() {
             continue;
         }
         let frame_us = match previous {

@@ -144,6 +144,36 @@ impl<const N: usize> RowWalk<N> {
         }
     }
 
+    /// This walk as [`empty`](Self::empty) left it, for rows that do not
+    /// follow the last one, but for its ramps and its count of traced
+    /// pixels, which hold for the whole draw. (Every field is named, so
+    /// that a new one must be placed here too.)
+    pub(super) fn restart(&mut self) {
+        let Self {
+            sky,
+            spheres,
+            shadows,
+            shadow_count,
+            traced: _,
+            table,
+            width: _,
+            ramps: _,
+            ramp_at,
+            ramp_first,
+            a_cols,
+            axes,
+        } = self;
+        *sky = Rgb888::BLACK;
+        *spheres = [None; N];
+        *shadows = [(0, 0); N];
+        *shadow_count = 0;
+        *table = None;
+        *ramp_at = [0; N];
+        *ramp_first = [0; N];
+        *a_cols = AColumns::default();
+        *axes = [None; N];
+    }
+
     /// The sky's colour, if it is all this row shows: no sphere on it, and
     /// no table.
     pub(super) fn sky_only(&self) -> Option<Rgb888> {
