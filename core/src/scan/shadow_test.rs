@@ -191,6 +191,13 @@ impl Plane {
         })
     }
 
+    /// Whether `e₁_y` is 0, so that [`beyond`](Self::beyond) does not
+    /// depend on `n·e₁` (the renderer's `e₁ = L × ŷ`, normalised, for any
+    /// light not near the vertical).
+    pub fn ignores_first_axis(&self) -> bool {
+        self.y[1] == 0
+    }
+
     /// Whether the pixel with these numerators (Q30: `n·L`, `n·e₁`,
     /// `n·e₂` times `A`) over `a15` has its hit beyond the plane.
     #[inline(always)]

@@ -245,13 +245,7 @@ impl<const N: usize> RowWalk<N> {
                         continue;
                     }
                 }
-                self.fill_spheres(
-                    renderer,
-                    (col, row),
-                    pixels,
-                    colour_ignores_position,
-                    colour,
-                );
+                self.fill_spheres(renderer, (col, row), pixels, paint, colour);
                 col = end;
                 continue;
             }
@@ -352,12 +346,13 @@ impl<const N: usize> RowWalk<N> {
         renderer: &Renderer<N>,
         (col, row): (u32, u32),
         pixels: &mut [C],
-        colour_ignores_position: bool,
+        paint: &Paint<C>,
         colour: &F,
     ) where
-        C: 'static,
+        C: Copy + 'static,
         F: Fn(Rgb888, u32, u32) -> C,
     {
+        let colour_ignores_position = paint.colour_ignores_position;
         let Some(fast) = renderer.fast.as_ref() else {
             return;
         };
@@ -397,14 +392,7 @@ impl<const N: usize> RowWalk<N> {
                 }
             }
             if let (1, Some(&slot)) = (count, active.first()) {
-                if self.shade_tested(
-                    fast,
-                    slot,
-                    (col, row),
-                    pixels,
-                    colour_ignores_position,
-                    colour,
-                ) {
+                if self.shade_tested(fast, slot, (col, row), pixels, paint, colour) {
                     return;
                 }
             }
@@ -637,8 +625,14 @@ impl<const N: usize> RowWalk<N> {
                 traced += 1;
                 continue;
             }
-            let shade = (ramp.as_mut(), &silhouette.colour);
-            shade_pixel(pixel, shade, (num, a), (c, row), colour);
+            let ramp = ramp.as_mut().map(|(ramp, at)| (*ramp, &mut **at));
+            shade_pixel(
+                pixel,
+                (ramp, &silhouette.colour),
+                (num, a),
+                (c, row),
+                colour,
+            );
         }
         self.traced = self.traced.saturating_add(traced);
         true
@@ -656,13 +650,14 @@ impl<const N: usize> RowWalk<N> {
         slot: usize,
         (col, row): (u32, u32),
         pixels: &mut [C],
-        colour_ignores_position: bool,
+        paint: &Paint<C>,
         colour: &F,
     ) -> bool
     where
-        C: 'static,
+        C: Copy + 'static,
         F: Fn(Rgb888, u32, u32) -> C,
     {
+        let colour_ignores_position = paint.colour_ignores_position;
         let (Some(Some(sphere)), Some(Some((step, axes)))) =
             (self.spheres.get_mut(slot), self.axes.get_mut(slot))
         else {
@@ -683,33 +678,63 @@ impl<const N: usize> RowWalk<N> {
             // Where its hit is beyond the table's plane, the table shows
             // if it extends there.
             let shadows = self.shadows.get(..self.shadow_count).unwrap_or(&[]);
+            let table_colours = self.table.as_ref().map(|table| table.colours);
             let (table, width) = (&mut self.table, self.width);
             let mut background = Background {
                 cell: None,
                 end: col,
             };
-            let [one, two] = axes;
+            // The stepped state in locals for the loop, written back after
+            // it: through the references, each step would be a load and a
+            // store, as the out-of-line `table_at` might reach them.
+            let (mut state, [mut one, mut two]) = (*step, *axes);
             // The sphere's own pixels through its ramp where the draw
             // shades straight to `Rgb565` (the same colours).
             let index = sphere.index;
-            let mut ramp = match shades_rgb565::<C>(colour_ignores_position) {
-                true => self.ramps.get(index).zip(self.ramp_at.get_mut(index)),
-                false => None,
+            let (ramp, at) = match shades_rgb565::<C>(colour_ignores_position) {
+                true => (self.ramps.get(index), self.ramp_at.get(index).copied()),
+                false => (None, None),
             };
+            let mut ramp_at = at.unwrap_or(0);
+            let ramp = ramp.filter(|_| at.is_some());
+            // With no casters, the axes serve the plane's test alone, and
+            // where `e₁` lies in the plane (`e₁_y = 0`) `n·e₁` has no part
+            // in it: that axis is stepped over the run at once, after it,
+            // and the tests see 0 for it (the same decisions).
+            let one_axis = receiver.count == 0 && plane.ignores_first_axis();
+            let count = pixels.len() as u32;
             let pixels = pixels.iter_mut().zip(col..).zip(a_cols);
             for ((pixel, c), &a_col) in pixels {
                 let a_col = i32::from(a_col);
-                let (num, a, root) = step.next_ratio_root(a_col);
-                let n = (one.next(root), two.next(root));
+                let (num, a, root) = state.next_ratio_root(a_col);
+                let n = match one_axis {
+                    true => (0, two.next(root)),
+                    false => (one.next(root), two.next(root)),
+                };
                 if plane.beyond(num, n, a) {
-                    if let Some(rgb) = table_at(table, shadows, width, &mut background, c) {
-                        *pixel = colour(rgb, c, row);
+                    if let Some(cell) = table_cell_at(table, shadows, width, &mut background, c) {
+                        // The table's colours as the draw made them, where
+                        // they ignore the position (masked: 0 or 1).
+                        let TableCell { parity, lit } = cell;
+                        // (A cell is found only where there is a table.)
+                        *pixel = match table_colours {
+                            Some(_) if colour_ignores_position => paint.table[parity & 1][lit & 1],
+                            Some(colours) => colour(colours[parity & 1][lit & 1], c, row),
+                            None => colour(self.sky, c, row),
+                        };
                         continue;
                     }
                 }
                 let num = if receiver.shadowed(num, n, a) { 0 } else { num };
-                let shade = (ramp.as_mut(), &silhouette.colour);
+                let shade = (ramp.map(|ramp| (ramp, &mut ramp_at)), &silhouette.colour);
                 shade_pixel(pixel, shade, (num, a), (c, row), colour);
+            }
+            if one_axis {
+                one.skip(count);
+            }
+            (*step, *axes) = (state, [one, two]);
+            if let (Some(_), Some(slot)) = (ramp, self.ramp_at.get_mut(index)) {
+                *slot = ramp_at;
             }
             return true;
         }
@@ -897,7 +922,7 @@ fn slot_of(cover: Cover) -> usize {
 #[inline(always)]
 fn shade_pixel<C: 'static, F>(
     pixel: &mut C,
-    (ramp, quick): (Option<&mut (&Ramp565, &mut usize)>, &QuickShade),
+    (ramp, quick): (Option<(&Ramp565, &mut usize)>, &QuickShade),
     (num, a): (i32, i32),
     (col, row): (u32, u32),
     colour: &F,
@@ -948,12 +973,28 @@ fn order_form(d: &[Lin; 3], gap: V3<I32F32>) -> Option<Lin> {
         .add(&d[2].scale(bits(gap.z))?)
 }
 
-/// The table's colour at column `col` (`None`: the table does not extend
+/// The table's cell at column `col` (`None`: the table does not extend
 /// there), for a sphere pixel whose hit is beyond the table's plane;
 /// `background` is the last one looked up, taken again from `col` on
 /// only where it may have changed (columns rise along the row). (Out of
 /// line: a few pixels a row at most, one copy for both its callers.)
 #[inline(never)]
+fn table_cell_at(
+    table: &mut Option<TableRow>,
+    shadows: &[(u32, u32)],
+    width: u32,
+    background: &mut Background,
+    col: u32,
+) -> Option<TableCell> {
+    if col >= background.end {
+        *background = background_at(table, shadows, width, col);
+    }
+    table.as_ref()?;
+    background.cell
+}
+
+/// [`table_cell_at`]'s colour.
+#[inline(always)]
 fn table_at(
     table: &mut Option<TableRow>,
     shadows: &[(u32, u32)],
@@ -961,11 +1002,8 @@ fn table_at(
     background: &mut Background,
     col: u32,
 ) -> Option<Rgb888> {
-    if col >= background.end {
-        *background = background_at(table, shadows, width, col);
-    }
+    let TableCell { parity, lit } = table_cell_at(table, shadows, width, background, col)?;
     let colours = table.as_ref()?.colours;
-    let TableCell { parity, lit } = background.cell?;
     colours.get(parity).and_then(|pair| pair.get(lit)).copied()
 }
 
