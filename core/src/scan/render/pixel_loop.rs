@@ -9,11 +9,19 @@ use core::any::Any;
 use embedded_graphics_core::pixelcolor::raw::RawU16;
 use embedded_graphics_core::pixelcolor::{Rgb565, Rgb888};
 
-/// Whether a draw into `C` pixels whose colour ignores the position
-/// (colours by `C::from`) shades spheres straight to `Rgb565` bits:
-/// whether `C` is `Rgb565`.
+/// Whether a draw into `C` pixels shades spheres straight to `Rgb565`
+/// bits: whether `C` is `Rgb565`. Every such draw colours by `C::from`
+/// (its colour ignores the position; the one draw whose colour does not,
+/// the dithered one, is of `BinaryColor`), so the ramps give its colours.
+/// Known at compile time, so that a draw into `Rgb565` carries none of
+/// the loops through `Rgb888`.
 pub(super) fn shades_rgb565<C: 'static>(colour_ignores_position: bool) -> bool {
-    colour_ignores_position && is_rgb565::<C>()
+    let rgb565 = is_rgb565::<C>();
+    debug_assert!(
+        colour_ignores_position || !rgb565,
+        "an Rgb565 draw whose colour depends on the position"
+    );
+    rgb565
 }
 
 /// [`shade_run`] for `Rgb565` pixels and `D::Color::from`: the same
@@ -162,21 +170,25 @@ pub(super) fn shade_tested_rgb565<C: 'static>(
     (ramp, at): (&Ramp565, &mut usize),
     (pixels, a_cols): (&mut [C], &[u16]),
 ) {
-    let [one, two] = axes;
+    // The stepped state in locals, written back after the loop: through
+    // the references, each step was a load and a store (the pixel's store
+    // through the downcast may, for all LLVM knows, reach them).
+    let (mut state, [mut one, mut two], mut step_at) = (*step, *axes, *at);
     for (pixel, &a_col) in pixels.iter_mut().zip(a_cols) {
         let a_col = i32::from(a_col);
-        let (num, a, root) = step.next_ratio_root(a_col);
+        let (num, a, root) = state.next_ratio_root(a_col);
         let (n1, n2) = (one.next(root), two.next(root));
         let num = if receiver.shadowed(num, (n1, n2), a) {
             0
         } else {
             num
         };
-        let bits = ramp.bits((num, a), at);
+        let bits = ramp.bits((num, a), &mut step_at);
         if let Some(pixel) = (pixel as &mut dyn Any).downcast_mut::<Rgb565>() {
             *pixel = Rgb565::from(RawU16::new(bits));
         }
     }
+    (*step, *axes, *at) = (state, [one, two], step_at);
 }
 
 /// [`shade_tested_rgb565`] for any colour, through `colour` (from column
@@ -192,10 +204,11 @@ pub(super) fn shade_tested<C, F>(
 ) where
     F: Fn(Rgb888, u32, u32) -> C,
 {
-    let [one, two] = axes;
+    // (In locals, as in `shade_tested_rgb565`.)
+    let (mut state, [mut one, mut two]) = (*step, *axes);
     for ((pixel, c), &a_col) in pixels.iter_mut().zip(col..).zip(a_cols) {
         let a_col = i32::from(a_col);
-        let (num, a, root) = step.next_ratio_root(a_col);
+        let (num, a, root) = state.next_ratio_root(a_col);
         let (n1, n2) = (one.next(root), two.next(root));
         let num = if receiver.shadowed(num, (n1, n2), a) {
             0
@@ -204,4 +217,5 @@ pub(super) fn shade_tested<C, F>(
         };
         *pixel = colour(shade.rgb((key(num, a) << 15) as i32), c, row);
     }
+    (*step, *axes) = (state, [one, two]);
 }

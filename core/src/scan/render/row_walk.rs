@@ -570,10 +570,14 @@ impl<const N: usize> RowWalk<N> {
         let Some(a_cols) = self.a_cols.get(col, pixels.len(), step.q_row()) else {
             return false;
         };
-        let mut ramp = match shades_rgb565::<C>(paint.colour_ignores_position) {
+        let rgb565 = shades_rgb565::<C>(paint.colour_ignores_position);
+        let mut ramp = match rgb565 {
             true => self.ramps.get(*index).zip(self.ramp_at.get_mut(*index)),
             false => None,
         };
+        if rgb565 && ramp.is_none() {
+            return false; // (never: every sphere has a ramp)
+        }
         // The highlight's shading, made at the run's first pixel that needs it.
         let mut highlight: Option<Option<Highlight>> = None;
         // The last highlight pixel's column and ray.
@@ -748,6 +752,9 @@ impl<const N: usize> RowWalk<N> {
             (true, Some(ramp), Some(at)) => {
                 shade_tested_rgb565(step, tests, (ramp, at), (pixels, a_cols));
             }
+            // (Every sphere has a ramp: an `Rgb565` draw never comes here,
+            // and carries no copy of the loop below.)
+            (true, ..) => return false,
             _ => shade_tested(
                 step,
                 tests,
