@@ -410,8 +410,13 @@ impl<const N: usize> RowWalk<N> {
         };
         let a_parts = &fast.a_parts;
         let rgb565 = shades_rgb565::<C>(colour_ignores_position);
-        let shaded = (rgb565 && self.shade_rgb565(a_parts, first, col, pixels))
-            || self.shade_quick(fast, first, (col, row), pixels, colour);
+        // (Where the ramp's loop cannot take the run, neither can the
+        // quick shading: the same state and `A`. So an `Rgb565` draw
+        // carries no copy of the latter.)
+        let shaded = match rgb565 {
+            true => self.shade_rgb565(a_parts, first, col, pixels),
+            false => self.shade_quick(fast, first, (col, row), pixels, colour),
+        };
         if !shaded {
             // (Should a value not fit, these are traced exactly, and every
             // sphere steps over them.)
