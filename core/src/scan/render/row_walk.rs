@@ -387,7 +387,15 @@ impl<const N: usize> RowWalk<N> {
             // the run is traced.
             if let (2, [first, second, ..]) = (count, active.as_slice()) {
                 let exact = &renderer.exact;
-                if self.shade_pair((exact, fast), (*first, *second), (col, row), pixels, colour) {
+                let rgb565 = shades_rgb565::<C>(colour_ignores_position);
+                let shading = (rgb565, colour);
+                if self.shade_pair(
+                    (exact, fast),
+                    (*first, *second),
+                    (col, row),
+                    pixels,
+                    shading,
+                ) {
                     return;
                 }
             }
@@ -790,9 +798,10 @@ impl<const N: usize> RowWalk<N> {
         (one, two): (usize, usize),
         (col, row): (u32, u32),
         pixels: &mut [C],
-        colour: &F,
+        (rgb565, colour): (bool, &F),
     ) -> bool
     where
+        C: 'static,
         F: Fn(Rgb888, u32, u32) -> C,
     {
         let sphere_of = |slot: usize| -> Option<(usize, &Silhouette, &Receiver)> {
@@ -857,6 +866,16 @@ impl<const N: usize> RowWalk<N> {
             let (n_l, a, root) = main.next_ratio_root(a_col);
             (n_l, (e1.next(root), e2.next(root)), a)
         };
+        // Each sphere's ramp and its step, in locals, for an `Rgb565` draw
+        // (the same colours as its quick shading).
+        let ramp_of = |index: usize| match rgb565 {
+            true => self.ramps.get(index).zip(self.ramp_at.get(index).copied()),
+            false => None,
+        };
+        let (mut ramp_a, mut ramp_b) = (ramp_of(index_a), ramp_of(index_b));
+        if rgb565 && (ramp_a.is_none() || ramp_b.is_none()) {
+            return false; // (never: every sphere has a ramp)
+        }
         for ((pixel, c), &a_col) in pixels.iter_mut().zip(col..).zip(a_cols) {
             let a_col = i32::from(a_col);
             let (n_a, axes_a, a) = normal(&mut steps_a, a_col);
@@ -869,9 +888,9 @@ impl<const N: usize> RowWalk<N> {
                 at < 0
             };
             at = at.wrapping_add(step_u);
-            let (n_l, axes, silhouette, receiver) = match b_first {
-                true => (n_b, axes_b, sil_b, rec_b),
-                false => (n_a, axes_a, sil_a, rec_a),
+            let (n_l, axes, silhouette, receiver, ramp) = match b_first {
+                true => (n_b, axes_b, sil_b, rec_b, &mut ramp_b),
+                false => (n_a, axes_a, sil_a, rec_a, &mut ramp_a),
             };
             // The nearer hit beyond the table's plane: the table, if it
             // extends there, is nearer still.
@@ -889,7 +908,19 @@ impl<const N: usize> RowWalk<N> {
             } else {
                 n_l
             };
-            *pixel = colour(silhouette.colour.rgb((key(n_l, a) << 15) as i32), c, row);
+            let ramp = ramp.as_mut().map(|(ramp, at)| (*ramp, at));
+            shade_pixel(
+                pixel,
+                (ramp, &silhouette.colour),
+                (n_l, a),
+                (c, row),
+                colour,
+            );
+        }
+        for (index, ramp) in [(index_a, ramp_a), (index_b, ramp_b)] {
+            if let (Some((_, at)), Some(slot)) = (ramp, self.ramp_at.get_mut(index)) {
+                *slot = at;
+            }
         }
         if let Some(Some(steps)) = self.axes.get_mut(one) {
             *steps = steps_a;
