@@ -130,14 +130,15 @@ impl Caster {
         // |δ·A| < 2^(s − 1)·2^(16 − s) = 2¹⁵ and |N| ≤ 2^(16 − s), so each
         // difference is under (ρ + 4)·2^(16 − s) ≤ 2^14.5 in size: the
         // squares' sum is under 2³¹ (wrapping only so that no overflow
-        // test is compiled in).
+        // test is compiled in). The cylinder first: of the gallery's tests
+        // it is the one that fails more often, so `ahead` is mostly not
+        // reached (the same decision either way).
         let times_a = |x: i16| i32::from(x).wrapping_mul(a15) >> 15;
-        let ahead = times_a(self.d_l) > n_l >> u32::from(self.shift);
         let x1 = times_a(self.d1).wrapping_sub(n1 >> u32::from(self.shift));
         let x2 = times_a(self.d2).wrapping_sub(n2 >> u32::from(self.shift));
         let r = times_a(self.rho);
         let inside = x1.wrapping_mul(x1).wrapping_add(x2.wrapping_mul(x2)) < r.wrapping_mul(r);
-        ahead && inside
+        inside && times_a(self.d_l) > n_l >> u32::from(self.shift)
     }
 }
 
