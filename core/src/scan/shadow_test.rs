@@ -44,6 +44,54 @@ use crate::scan::sphere_row::SphereForms;
 /// more can shadow is traced per pixel instead.
 pub(crate) const MAX_CASTERS: usize = 4;
 
+/// A [`Caster`]'s shift, `15 + s` for `s` in 4..=14 (the most `ρ < 2¹²`
+/// takes): an enum, so that the compiler knows it is under 32 and a shift
+/// by it needs no mask (Rust's `>>` masks a shift amount it does not
+/// know to be in range).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[repr(u8)]
+pub(crate) enum Shift {
+    #[default]
+    S19 = 19,
+    S20,
+    S21,
+    S22,
+    S23,
+    S24,
+    S25,
+    S26,
+    S27,
+    S28,
+    S29,
+}
+
+impl Shift {
+    /// `shift` as a [`Shift`], if it is one.
+    fn new(shift: u32) -> Option<Self> {
+        const ALL: [Shift; 11] = [
+            Shift::S19,
+            Shift::S20,
+            Shift::S21,
+            Shift::S22,
+            Shift::S23,
+            Shift::S24,
+            Shift::S25,
+            Shift::S26,
+            Shift::S27,
+            Shift::S28,
+            Shift::S29,
+        ];
+        ALL.get(usize::try_from(shift.checked_sub(19)?).ok()?)
+            .copied()
+    }
+
+    /// The shift amount.
+    #[inline(always)]
+    pub fn get(self) -> u32 {
+        self as u32
+    }
+}
+
 /// One caster of a shadow on one receiver, over the receiver's radius,
 /// each in `Q(15 − s)` with `s = shift − 15`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -59,7 +107,7 @@ pub(crate) struct Caster {
     /// `ρ = r_i/r_j`.
     pub rho: i16,
     /// `15 + s`: a Q30 numerator shifted right by this is in `Q(15 − s)`.
-    pub shift: u8,
+    pub shift: Shift,
     /// The caster's sphere index.
     pub index: u8,
     /// Whether the caster meets the receiver: `δ_L` is then kept whole
@@ -101,7 +149,7 @@ impl Caster {
             d2: to_q(d2)?,
             d_l: to_q(d_l)?,
             rho: to_q(rho)?,
-            shift: 15 + s as u8,
+            shift: Shift::new(15 + s)?,
             meets,
             ..Self::default()
         })
@@ -115,9 +163,9 @@ impl Caster {
     #[inline(always)]
     pub fn inside(&self, n_l: i32, (n1, n2): (i32, i32), a15: i32) -> bool {
         let times_a = |x: i16| i32::from(x).wrapping_mul(a15) >> 15;
-        let x1 = times_a(self.d1).wrapping_sub(n1 >> u32::from(self.shift));
-        let x2 = times_a(self.d2).wrapping_sub(n2 >> u32::from(self.shift));
-        let x_l = times_a(self.d_l).wrapping_sub(n_l >> u32::from(self.shift));
+        let x1 = times_a(self.d1).wrapping_sub(n1 >> self.shift.get());
+        let x2 = times_a(self.d2).wrapping_sub(n2 >> self.shift.get());
+        let x_l = times_a(self.d_l).wrapping_sub(n_l >> self.shift.get());
         let r = times_a(self.rho);
         let sum = x1.wrapping_mul(x1).wrapping_add(x2.wrapping_mul(x2));
         sum.wrapping_add(x_l.wrapping_mul(x_l)) < r.wrapping_mul(r)
@@ -134,11 +182,11 @@ impl Caster {
         // it is the one that fails more often, so `ahead` is mostly not
         // reached (the same decision either way).
         let times_a = |x: i16| i32::from(x).wrapping_mul(a15) >> 15;
-        let x1 = times_a(self.d1).wrapping_sub(n1 >> u32::from(self.shift));
-        let x2 = times_a(self.d2).wrapping_sub(n2 >> u32::from(self.shift));
+        let x1 = times_a(self.d1).wrapping_sub(n1 >> self.shift.get());
+        let x2 = times_a(self.d2).wrapping_sub(n2 >> self.shift.get());
         let r = times_a(self.rho);
         let inside = x1.wrapping_mul(x1).wrapping_add(x2.wrapping_mul(x2)) < r.wrapping_mul(r);
-        inside && times_a(self.d_l) > n_l >> u32::from(self.shift)
+        inside && times_a(self.d_l) > n_l >> self.shift.get()
     }
 }
 
@@ -306,7 +354,21 @@ impl TableSide {
 
 #[cfg(test)]
 mod tests {
-    use super::{Caster, Plane, TableSide};
+    use super::{Caster, Plane, Shift, TableSide};
+
+    #[test]
+    fn a_shift_is_any_amount_from_19_to_29_and_no_other() {
+        for amount in 0..64 {
+            let shift = Shift::new(amount);
+            assert_eq!(shift.is_some(), (19..=29).contains(&amount), "{amount}");
+            assert!(shift.is_none_or(|shift| shift.get() == amount), "{amount}");
+        }
+        // The widest caster a receiver takes (ρ just under 2¹²) needs the
+        // largest.
+        let one = 1i64 << 32;
+        let widest = Caster::new((0, 0, 0), (one << 12) - 1, false).expect("in range");
+        assert_eq!(widest.shift.get(), 29);
+    }
     use crate::scan::conic::Lin;
     use crate::xorshift::xorshift64;
 
@@ -338,7 +400,7 @@ mod tests {
             let dist = (x1 * x1 + x2 * x2).sqrt();
             let ahead = d_l - n[2];
             let real = ahead > 0.0 && dist < rho;
-            let s = u32::from(caster.shift) - 15;
+            let s = caster.shift.get() - 15;
             let bound = 2f64.powi(s as i32 - 14) * (rho + 3.0);
             if (dist - rho).abs() > bound && ahead.abs() > bound {
                 assert_eq!(got, real, "rho {rho} d {d1} {d2} {d_l} n {n:?} a {a}");
@@ -362,7 +424,7 @@ mod tests {
         assert!(Caster::new((i64::MIN, 0, 0), one, false).is_none());
         assert!(Caster::new((0, 0, i64::MIN), one, true).is_none());
         let near = Caster::new((one, one, 1000 * one), one, false).expect("in range");
-        assert_eq!(near.shift, 15 + 4);
+        assert_eq!(near.shift.get(), 15 + 4);
         // δ_L clamped to 2: far along the light is still ahead.
         assert_eq!(near.d_l, 2 << (15 - 4));
     }
@@ -400,7 +462,7 @@ mod tests {
             let (n, (n_l, axes, a15)) = random_pixel(&mut unit);
             let dist =
                 ((d[0] - n[0]).powi(2) + (d[1] - n[1]).powi(2) + (d[2] - n[2]).powi(2)).sqrt();
-            let s = u32::from(caster.shift) - 15;
+            let s = caster.shift.get() - 15;
             let bound = 2f64.powi(s as i32 - 14) * (rho + 3.0) * 1.8;
             if (dist - rho).abs() > bound {
                 assert_eq!(

@@ -163,13 +163,36 @@ pub(super) fn shade_run<C, F>(
 /// its two axes' values, decide its shadow tests
 /// ([`Receiver::shadowed`]); a shadowed pixel takes the colour of
 /// `n·L = 0`, the ambient term alone, as the exact path shades it.
+/// `at_least_one`: whether `A` is in [1, 2) on all of the run, as for
+/// [`shade_run_rgb565`] (then the key needs no clamp).
 #[inline(never)]
 pub(super) fn shade_tested_rgb565<C: 'static>(
     step: &mut SphereStep,
-    (axes, receiver): (&mut [Beside; 2], &Receiver),
+    tests: (&mut [Beside; 2], &Receiver),
     (ramp, at): (&Ramp565, &mut usize),
-    (pixels, a_cols): (&mut [C], &[u16]),
+    run: (&mut [C], &[u16]),
+    at_least_one: bool,
 ) {
+    if at_least_one {
+        tested_loop(step, tests, at, run, |ratio, at| {
+            ramp.bits_at_least_one(ratio, at)
+        });
+    } else {
+        tested_loop(step, tests, at, run, |ratio, at| ramp.bits(ratio, at));
+    }
+}
+
+/// [`shade_tested_rgb565`]'s loop, with the ramp's search `bits`.
+#[inline(always)]
+fn tested_loop<C: 'static, B>(
+    step: &mut SphereStep,
+    (axes, receiver): (&mut [Beside; 2], &Receiver),
+    at: &mut usize,
+    (pixels, a_cols): (&mut [C], &[u16]),
+    bits: B,
+) where
+    B: Fn((i32, i32), &mut usize) -> u16,
+{
     // The stepped state in locals, written back after the loop: through
     // the references, each step was a load and a store (the pixel's store
     // through the downcast may, for all LLVM knows, reach them).
@@ -183,7 +206,7 @@ pub(super) fn shade_tested_rgb565<C: 'static>(
         } else {
             num
         };
-        let bits = ramp.bits((num, a), &mut step_at);
+        let bits = bits((num, a), &mut step_at);
         if let Some(pixel) = (pixel as &mut dyn Any).downcast_mut::<Rgb565>() {
             *pixel = Rgb565::from(RawU16::new(bits));
         }

@@ -763,7 +763,9 @@ impl<const N: usize> RowWalk<N> {
             self.ramp_at.get_mut(index),
         ) {
             (true, Some(ramp), Some(at)) => {
-                shade_tested_rgb565(step, tests, (ramp, at), (pixels, a_cols));
+                let at_least_one = self.a_cols.at_least_one(step.q_row());
+                let run = (pixels, a_cols);
+                shade_tested_rgb565(step, tests, (ramp, at), run, at_least_one);
             }
             // (Every sphere has a ramp: an `Rgb565` draw never comes here,
             // and carries no copy of the loop below.)
