@@ -185,13 +185,15 @@ impl<const N: usize> Renderer<N> {
         #[cfg(feature = "materials")]
         let table_traced = self.fast.as_ref().is_some_and(|fast| fast.table_traced);
         for rows in parts {
-            // Each part's forms start at its first row; the walk keeps
-            // only the ramps and the count from the part before.
+            // Each part's forms start at its first row. The walk goes on
+            // from the part before: each row's set-up fills its state for
+            // the row, and what it steps from the row before (the table's
+            // walks) is kept with that row's `v`, so a part that does not
+            // follow starts afresh; the ramps' search starts are hints.
             let mut steppers = self
                 .fast
                 .as_ref()
                 .and_then(|fast| fast.steppers(&self.exact, rows.start));
-            walk.restart();
             for row in rows.start..rows.end.min(size.height) {
                 let fast_row = match (self.fast.as_ref(), steppers.as_mut()) {
                     (Some(fast), Some(steppers)) => {
@@ -303,9 +305,7 @@ impl<const N: usize> Renderer<N> {
         S: RowSink,
         S::Color: From<Rgb888> + 'static,
     {
-        let colour = |rgb, _, _| S::Color::from(rgb);
-        self.draw_rows_mapped(&mut Lent(sink), &[rows], true, colour)
-            .map(|_| ())
+        self.draw_parts_into(sink, &[rows])
     }
 
     /// Draws the rows of each range of `parts` (each clipped to the frame)

@@ -144,36 +144,6 @@ impl<const N: usize> RowWalk<N> {
         }
     }
 
-    /// This walk as [`empty`](Self::empty) left it, for rows that do not
-    /// follow the last one, but for its ramps and its count of traced
-    /// pixels, which hold for the whole draw. (Every field is named, so
-    /// that a new one must be placed here too.)
-    pub(super) fn restart(&mut self) {
-        let Self {
-            sky,
-            spheres,
-            shadows,
-            shadow_count,
-            traced: _,
-            table,
-            width: _,
-            ramps: _,
-            ramp_at,
-            ramp_first,
-            a_cols,
-            axes,
-        } = self;
-        *sky = Rgb888::BLACK;
-        *spheres = [None; N];
-        *shadows = [(0, 0); N];
-        *shadow_count = 0;
-        *table = None;
-        *ramp_at = [0; N];
-        *ramp_first = [0; N];
-        *a_cols = AColumns::default();
-        *axes = [None; N];
-    }
-
     /// The sky's colour, if it is all this row shows: no sphere on it, and
     /// no table.
     pub(super) fn sky_only(&self) -> Option<Rgb888> {
@@ -352,7 +322,7 @@ impl<const N: usize> RowWalk<N> {
         C: Copy + 'static,
         F: Fn(Rgb888, u32, u32) -> C,
     {
-        let colour_ignores_position = paint.colour_ignores_position;
+        let rgb565 = shades_rgb565::<C>(paint.colour_ignores_position);
         let Some(fast) = renderer.fast.as_ref() else {
             return;
         };
@@ -387,8 +357,7 @@ impl<const N: usize> RowWalk<N> {
             // the run is traced.
             if let (2, [first, second, ..]) = (count, active.as_slice()) {
                 let exact = &renderer.exact;
-                let rgb565 = shades_rgb565::<C>(colour_ignores_position);
-                let shading = (rgb565, colour);
+                let shading = (paint, colour);
                 if self.shade_pair(
                     (exact, fast),
                     (*first, *second),
@@ -417,7 +386,6 @@ impl<const N: usize> RowWalk<N> {
             return;
         };
         let a_parts = &fast.a_parts;
-        let rgb565 = shades_rgb565::<C>(colour_ignores_position);
         // (Where the ramp's loop cannot take the run, neither can the
         // quick shading: the same state and `A`. So an `Rgb565` draw
         // carries no copy of the latter.)
@@ -695,25 +663,23 @@ impl<const N: usize> RowWalk<N> {
             // Where its hit is beyond the table's plane, the table shows
             // if it extends there.
             let shadows = self.shadows.get(..self.shadow_count).unwrap_or(&[]);
-            let table_colours = self.table.as_ref().map(|table| table.colours);
             let (table, width) = (&mut self.table, self.width);
+            let painted = colour_ignores_position.then_some(&paint.table);
             let mut background = Background {
                 cell: None,
                 end: col,
             };
             // The stepped state in locals for the loop, written back after
             // it: through the references, each step would be a load and a
-            // store, as the out-of-line `table_at` might reach them.
+            // store, as the out-of-line `table_cell_at` might reach them.
             let (mut state, [mut one, mut two]) = (*step, *axes);
             // The sphere's own pixels through its ramp where the draw
             // shades straight to `Rgb565` (the same colours).
             let index = sphere.index;
-            let (ramp, at) = match shades_rgb565::<C>(colour_ignores_position) {
-                true => (self.ramps.get(index), self.ramp_at.get(index).copied()),
-                false => (None, None),
+            let mut ramp = match shades_rgb565::<C>(colour_ignores_position) {
+                true => self.ramps.get(index).zip(self.ramp_at.get(index).copied()),
+                false => None,
             };
-            let mut ramp_at = at.unwrap_or(0);
-            let ramp = ramp.filter(|_| at.is_some());
             // With no casters, the axes serve the plane's test alone, and
             // where `e₁` lies in the plane (`e₁_y = 0`) `n·e₁` has no part
             // in it: that axis is stepped over the run at once, after it,
@@ -729,29 +695,29 @@ impl<const N: usize> RowWalk<N> {
                     false => (one.next(root), two.next(root)),
                 };
                 if plane.beyond(num, n, a) {
-                    if let Some(cell) = table_cell_at(table, shadows, width, &mut background, c) {
-                        // The table's colours as the draw made them, where
-                        // they ignore the position (masked: 0 or 1).
-                        let TableCell { parity, lit } = cell;
-                        // (A cell is found only where there is a table.)
-                        *pixel = match table_colours {
-                            Some(_) if colour_ignores_position => paint.table[parity & 1][lit & 1],
-                            Some(colours) => colour(colours[parity & 1][lit & 1], c, row),
-                            None => colour(self.sky, c, row),
-                        };
+                    let at = (&mut *table, shadows, width);
+                    if let Some(shown) = table_pixel(at, &mut background, painted, (c, row), colour)
+                    {
+                        *pixel = shown;
                         continue;
                     }
                 }
                 let num = if receiver.shadowed(num, n, a) { 0 } else { num };
-                let shade = (ramp.map(|ramp| (ramp, &mut ramp_at)), &silhouette.colour);
-                shade_pixel(pixel, shade, (num, a), (c, row), colour);
+                let ramp = ramp.as_mut().map(|(ramp, at)| (*ramp, at));
+                shade_pixel(
+                    pixel,
+                    (ramp, &silhouette.colour),
+                    (num, a),
+                    (c, row),
+                    colour,
+                );
             }
             if one_axis {
                 one.skip(count);
             }
             (*step, *axes) = (state, [one, two]);
-            if let (Some(_), Some(slot)) = (ramp, self.ramp_at.get_mut(index)) {
-                *slot = ramp_at;
+            if let (Some((_, at)), Some(slot)) = (ramp, self.ramp_at.get_mut(index)) {
+                *slot = at;
             }
             return true;
         }
@@ -800,12 +766,13 @@ impl<const N: usize> RowWalk<N> {
         (one, two): (usize, usize),
         (col, row): (u32, u32),
         pixels: &mut [C],
-        (rgb565, colour): (bool, &F),
+        (paint, colour): (&Paint<C>, &F),
     ) -> bool
     where
-        C: 'static,
+        C: Copy + 'static,
         F: Fn(Rgb888, u32, u32) -> C,
     {
+        let rgb565 = shades_rgb565::<C>(paint.colour_ignores_position);
         let sphere_of = |slot: usize| -> Option<(usize, &Silhouette, &Receiver)> {
             let index = self.spheres.get(slot)?.as_ref()?.index;
             let silhouette = fast.silhouettes.get(index)?.as_ref()?;
@@ -860,6 +827,7 @@ impl<const N: usize> RowWalk<N> {
         let step_u = order.u.wrapping_mul(2);
         let shadows = self.shadows.get(..self.shadow_count).unwrap_or(&[]);
         let (table, width) = (&mut self.table, self.width);
+        let painted = paint.colour_ignores_position.then_some(&paint.table);
         let mut background = Background {
             cell: None,
             end: col,
@@ -900,8 +868,9 @@ impl<const N: usize> RowWalk<N> {
                 .plane
                 .is_some_and(|plane| plane.beyond(n_l, axes, a))
             {
-                if let Some(rgb) = table_at(table, shadows, width, &mut background, c) {
-                    *pixel = colour(rgb, c, row);
+                let at = (&mut *table, shadows, width);
+                if let Some(shown) = table_pixel(at, &mut background, painted, (c, row), colour) {
+                    *pixel = shown;
                     continue;
                 }
             }
@@ -1038,18 +1007,29 @@ fn table_cell_at(
     background.cell
 }
 
-/// [`table_cell_at`]'s colour.
+/// The table's pixel at column `col` of row `row` (`None`: the table
+/// does not extend there) for a sphere pixel whose hit is beyond its
+/// plane: [`table_cell_at`]'s cell in the draw's converted colours where
+/// it has them (`painted`: its colour ignores the position), else its
+/// `Rgb888` through `colour`. (Parity and lit-ness are 0 or 1: masked, no
+/// bounds test.)
 #[inline(always)]
-fn table_at(
-    table: &mut Option<TableRow>,
-    shadows: &[(u32, u32)],
-    width: u32,
+fn table_pixel<C: Copy, F>(
+    (table, shadows, width): (&mut Option<TableRow>, &[(u32, u32)], u32),
     background: &mut Background,
-    col: u32,
-) -> Option<Rgb888> {
+    painted: Option<&[[C; 2]; 2]>,
+    (col, row): (u32, u32),
+    colour: &F,
+) -> Option<C>
+where
+    F: Fn(Rgb888, u32, u32) -> C,
+{
     let TableCell { parity, lit } = table_cell_at(table, shadows, width, background, col)?;
-    let colours = table.as_ref()?.colours;
-    colours.get(parity).and_then(|pair| pair.get(lit)).copied()
+    let (parity, lit) = (parity & 1, lit & 1);
+    Some(match painted {
+        Some(painted) => painted[parity][lit],
+        None => colour(table.as_ref()?.colours[parity][lit], col, row),
+    })
 }
 
 /// [`ExactRenderer::fill_cols`] for what the fast path does not cover, out
