@@ -120,40 +120,8 @@ impl Highlight {
     /// (`tests::terms_are_the_forms_within_their_bound` checks the bound
     /// on random inputs.)
     pub(crate) fn terms(&self, at: &Stepped) -> Option<(i64, i64)> {
-        let q30 = |x: i64| i32::try_from(x >> 2).ok();
-        let d = [q30(at.d[0])?, q30(at.d[1])?, q30(at.d[2])?];
-        // A in Q60: three squares under 2⁶² each.
-        let a_q60 = d
-            .iter()
-            .map(|x| mul_u32_wide(x.unsigned_abs(), x.unsigned_abs()))
-            .fold(0u64, |sum, x| sum.wrapping_add(x));
-        // A in [1, 2), to within the cut of D (under 2⁻²⁶ below 1).
-        if !((1 << 60) - (1 << 34)..1 << 61).contains(&a_q60) {
-            return None;
-        }
-        // A in Q30, at least 1 (to within the cut of D).
-        let a = ((a_q60 >> 30) as u32).max(1 << 30);
-        // y = 1/|D|: |D| = 2·√(A/4) from the root table (A/4 in [1/4,
-        // 1/2)), then its reciprocal (Q31 to Q30), then one Newton step.
-        let length = rim(a >> 2) << 1;
-        let y0 = recip(length) >> 1;
-        let y0_sq = (mul_u32_wide(y0, y0) >> 30) as u32;
-        let a_y0_sq = (mul_u32_wide(a, y0_sq) >> 30) as u32;
-        let y = (mul_u32_wide(y0, (3u32 << 30).wrapping_sub(a_y0_sq)) >> 31) as u32;
-        // ξ in Q30 from s (Q28 · Q31 → Q59), and q = 1 − ξ² in Q60.
-        let xi = i32::try_from(mul_i32_wide(at.s, XI_PER_S_Q31) >> 29).ok()?;
-        let q = (1i64 << 60) - mul_i32_wide(xi, xi);
-        // The root refined: r + (q − r²)/(2r), with 1/r as 2^sh/(r·2^sh)
-        // from the reciprocal table (r·2^sh in [1, 2)).
-        let r0 = at.root << 15;
-        if r0 < ROOT_MIN_Q30 || q < 0 {
-            return None;
-        }
-        let residual = i32::try_from((q - mul_i32_wide(r0, r0)) >> 30).ok()?;
-        let shift = r0.leading_zeros() - 1;
-        let inv = recip((r0 as u32) << shift) >> 1; // Q30 of 1/(r·2^sh)
-        let root = r0 as i64 + (mul_i32_wide(residual, inv as i32) >> (31 - shift));
-        let root = i32::try_from(root).ok()?;
+        let (_, _, y) = ray(at)?;
+        let root = refined_root(at)?;
         // num = g − k·root (Q29 · Q30 → Q59, to Q30); n·L = num·y².
         // (Each value below fits an i32 where the forms hold: |num| < 2,
         // |n·L| ≤ 1, κ·root < √2, and |D·L + 2(n·L)κ·root| = |D|·|c| ≤ |D|,
@@ -199,6 +167,55 @@ impl Highlight {
         let [r, g, b] = self.albedo.map(level);
         Some(Rgb888::new(r, g, b))
     }
+}
+
+/// `D` cut to Q30, `A = D·D` (Q30, at least 1) and `y = 1/|D|` (Q30) at
+/// the pixel of `at`, as [`Highlight::terms`] states them (`y` within
+/// 6·10⁻⁹); `None` for an `A` outside [1, 2) or a `D` beyond ±2.
+#[inline(always)]
+pub(crate) fn ray(at: &Stepped) -> Option<([i32; 3], u32, u32)> {
+    let q30 = |x: i64| i32::try_from(x >> 2).ok();
+    let d = [q30(at.d[0])?, q30(at.d[1])?, q30(at.d[2])?];
+    // A in Q60: three squares under 2⁶² each.
+    let a_q60 = d
+        .iter()
+        .map(|x| mul_u32_wide(x.unsigned_abs(), x.unsigned_abs()))
+        .fold(0u64, |sum, x| sum.wrapping_add(x));
+    // A in [1, 2), to within the cut of D (under 2⁻²⁶ below 1).
+    if !((1 << 60) - (1 << 34)..1 << 61).contains(&a_q60) {
+        return None;
+    }
+    // A in Q30, at least 1 (to within the cut of D).
+    let a = ((a_q60 >> 30) as u32).max(1 << 30);
+    // y = 1/|D|: |D| = 2·√(A/4) from the root table (A/4 in [1/4,
+    // 1/2)), then its reciprocal (Q31 to Q30), then one Newton step.
+    let length = rim(a >> 2) << 1;
+    let y0 = recip(length) >> 1;
+    let y0_sq = (mul_u32_wide(y0, y0) >> 30) as u32;
+    let a_y0_sq = (mul_u32_wide(a, y0_sq) >> 30) as u32;
+    let y = (mul_u32_wide(y0, (3u32 << 30).wrapping_sub(a_y0_sq)) >> 31) as u32;
+    Some((d, a, y))
+}
+
+/// `√(1 − ξ²)` at the pixel of `at`, Q30, refined from the table's root
+/// as [`Highlight::terms`] states it (within 1.2·10⁻⁸); `None` for a root
+/// under 1/4.
+#[inline(always)]
+pub(crate) fn refined_root(at: &Stepped) -> Option<i32> {
+    // ξ in Q30 from s (Q28 · Q31 → Q59), and q = 1 − ξ² in Q60.
+    let xi = i32::try_from(mul_i32_wide(at.s, XI_PER_S_Q31) >> 29).ok()?;
+    let q = (1i64 << 60) - mul_i32_wide(xi, xi);
+    // The root refined: r + (q − r²)/(2r), with 1/r as 2^sh/(r·2^sh)
+    // from the reciprocal table (r·2^sh in [1, 2)).
+    let r0 = at.root << 15;
+    if r0 < ROOT_MIN_Q30 || q < 0 {
+        return None;
+    }
+    let residual = i32::try_from((q - mul_i32_wide(r0, r0)) >> 30).ok()?;
+    let shift = r0.leading_zeros() - 1;
+    let inv = recip((r0 as u32) << shift) >> 1; // Q30 of 1/(r·2^sh)
+    let root = r0 as i64 + (mul_i32_wide(residual, inv as i32) >> (31 - shift));
+    i32::try_from(root).ok()
 }
 
 /// `xᵖ` for `x` in [0, 1] (Q30), by squaring, each product rounded down:

@@ -22,6 +22,8 @@ pub(crate) mod glint;
 #[cfg(feature = "materials")]
 pub(crate) mod highlight;
 pub(crate) mod lines;
+#[cfg(feature = "materials")]
+pub(crate) mod mirror;
 pub(crate) mod ramp;
 pub(crate) mod render;
 pub(crate) mod row_axis;

@@ -221,6 +221,13 @@ impl<const N: usize, T: Real + Default> ExactRenderer<N, T> {
         Some((material, self.spheres.get(index)?.colour.linear_q32()))
     }
 
+    /// The table's material in a frame with materials (`None` without
+    /// any, or without a table).
+    pub(crate) fn table_material(&self) -> Option<Material> {
+        self.table.as_ref()?;
+        Some(self.materials.as_ref()?.table)
+    }
+
     /// The colour the reflected ray from `from` along `dir` (as long as
     /// the primary ray: `1/|dir|` is `inv_len`) brings back: the local
     /// colour of what it meets first, or the sky in its direction.

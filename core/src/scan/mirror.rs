@@ -1,0 +1,422 @@
+//! A mirror sphere's pixel from the pixel loop's state: its normal from
+//! the stepped root refined, and its bounce traced in 32-bit fixed point
+//! with 64-bit products, without the sphere's intersection.
+//!
+//! The colour is the exact path's (`trace/exact/material.rs`, the README's
+//! spec): `(1 − k_r)·albedo·k + h + k_r·bounce`, each channel clamped to
+//! [0, 1] and rounded once to 255 levels, where the bounce is what the
+//! reflected ray `R = D − 2(D·n)·n` meets first (another sphere or the
+//! table, with its own highlight and its hard shadow), or the sky in its
+//! direction. Only the formats differ.
+//!
+//! # The normal
+//! With `oc = eye − centre`, `b = −oc·D` and the near hit's `t·A = b −
+//! √disc`, where `√disc/r = κ·√(1 − ξ²)` (`glint`), the normal is
+//!
+//! `n = (oc + t·D)/r = oc/r + τ·D`, `τ = t/r = (b/r − κ·√(1 − ξ²))/A`.
+//!
+//! `oc/r` is taken once a run in Q26 (it must be under 16 in size, so
+//! `|b/r|` is under 16√2), `τ` from the refined root and `1/A = y²`
+//! ([`highlight::refined_root`], [`highlight::ray`]): `y²` within
+//! 1.3·10⁻⁸ relative, the root within 1.2·10⁻⁸ (its `ξ` as stepped, within
+//! `(1.5·n + 1)·2⁻²⁸` and 10⁻⁶ of `|s|` after `n` pixels, moves it by
+//! under 3.9 times that). So `τ` is within about `4·10⁻⁶·κ + 2⁻²⁵` and
+//! each component of `n` within `|D|` times that plus 2⁻²⁵: under 7·10⁻⁶.
+//! The terms `oc/r` and `τ·D` are each up to 16√2 in size and cancel to
+//! `|n| = 1`: their cuts to Q26 (2⁻²⁶ each) are what that costs.
+//!
+//! # The bounce
+//! From `P = c + r·n` along the unit `R̂ = R·y`, in Q16 positions (a
+//! validated scene's coordinates are within ±1024, so every position and
+//! distance here is under 2¹³) and Q30 directions:
+//! - another sphere: `q = P − c_j`, `β = −q·R̂`, `γ = |q|² − r_j²` (Q32),
+//!   the near root `s = β − √(β² − γ)` (or the far one where `P` is inside
+//!   the sphere), the root from [`rim`] (1.6·10⁻⁵ relative);
+//! - the table: `s = (h − P_y)/R̂_y` from the reciprocal table
+//!   ([`recip`], 1.2·10⁻⁶ relative), `x` and `z` there, its parity and
+//!   extent;
+//! - the nearest of those (the table where they tie, as the exact path
+//!   keeps it), shaded with its shadow ray (every other sphere's `γ < 0`,
+//!   or `β < 0` with `β² ≥ γ`, `β = L·(Q − c_k)`) and its highlight.
+//!
+//! `P` is within `2⁻¹⁶ + r·7·10⁻⁶` of the exact hit and `R̂` within about
+//! `2·|n| error + 2⁻²⁹`: so a point the bounce meets at distance `s` is
+//! within about `1.5·10⁻⁵·(1 + s)`, and where the bounce meets a sphere
+//! of radius `r_j`, its normal within that over `r_j`. A pixel whose
+//! reflection is farther than that from an edge (of an object, a checker
+//! square or a shadow) takes the exact path's surface, and its colour
+//! moves by under 2·10⁻³·255·(1/r_j) of a level: within the accuracy
+//! tests' bar (they measure it, with the edge rule for edges seen in a
+//! reflection). A frame outside these formats (`|oc|/r` of 16 or more, a
+//! radius under 1/64) leaves its mirror pixels to the exact path.
+
+use crate::arith::lut::{recip, rim};
+use crate::arith::wide::{mul_i32_wide, mul_u32_wide};
+use crate::model::material::Material;
+use crate::model::rgb::Rgb;
+use crate::scan::highlight::{power, ray, refined_root, Stepped};
+use crate::trace::exact::ExactRenderer;
+use embedded_graphics_core::pixelcolor::Rgb888;
+use fixed::types::I32F32;
+
+/// 1 in Q30.
+const ONE: i64 = 1 << 30;
+
+/// A surface's shading constants: the albedo per channel (Q32), `k_s`
+/// (Q30) and `p`.
+#[derive(Clone, Copy, Debug, Default)]
+struct Look {
+    albedo: [u64; 3],
+    specular: u32,
+    shininess: u8,
+}
+
+impl Look {
+    fn new(albedo: [i64; 3], material: &Material) -> Self {
+        Self {
+            albedo: albedo.map(|a| a.max(0) as u64),
+            specular: material.specular.to_bits() >> 1,
+            shininess: material.shininess,
+        }
+    }
+}
+
+/// A sphere as the bounce meets it: centre (Q16), `r²` (Q32), `1/r` (Q16).
+#[derive(Clone, Copy, Debug, Default)]
+struct Body {
+    centre: [i32; 3],
+    radius_sq: i64,
+    inv_radius: i32,
+    look: Look,
+}
+
+/// The table as the bounce meets it: its height and half extent (Q16),
+/// and the even and odd squares' looks.
+#[derive(Clone, Copy, Debug)]
+struct Floor {
+    height: i32,
+    half: i32,
+    looks: [Look; 2],
+}
+
+/// A frame's surfaces in the bounce's formats, and the mirror sphere whose
+/// pixels it shades.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Mirror<const N: usize> {
+    bodies: [Body; N],
+    floor: Option<Floor>,
+    /// `L`, Q30.
+    light: [i32; 3],
+    /// `k_a` and `1 − k_a`, Q30.
+    ambient: u32,
+    diffuse: u32,
+    /// The sky's zenith and horizon, Q30 per channel.
+    zenith: [i64; 3],
+    horizon: [i64; 3],
+    /// The mirror sphere: its index, `oc/r` (Q26), its radius (Q16), `k_r`
+    /// and `1 − k_r` (Q30).
+    index: usize,
+    oc_r: [i32; 3],
+    radius: i32,
+    mirror: u32,
+    keep: u32,
+}
+
+/// `x` (Q32) in Q16, if it is under 2¹⁴ in size.
+fn q16(x: I32F32) -> Option<i32> {
+    let bits = x.to_bits() >> 16;
+    (bits.unsigned_abs() < 1 << 30).then_some(bits as i32)
+}
+
+/// `x` (Q32) in Q30, if it is under 2 in size.
+fn q30(x: I32F32) -> Option<i32> {
+    i32::try_from(x.to_bits() >> 2).ok()
+}
+
+/// `Σ aᵢ·bᵢ` with every bit (the sum of three 64-bit products).
+fn dot(a: [i32; 3], b: [i32; 3]) -> i64 {
+    mul_i32_wide(a[0], b[0]) + mul_i32_wide(a[1], b[1]) + mul_i32_wide(a[2], b[2])
+}
+
+/// `√x` for `x ≥ 0` (an integer), to within 1.6·10⁻⁵ relative and a unit:
+/// `x` scaled by `4ᵉ` into `[2²⁸, 2³⁰]` for [`rim`], the root by `2ᵉ`.
+fn sqrt_u64(x: u64) -> u64 {
+    if x == 0 {
+        return 0;
+    }
+    // x = m·4^e with m in [2²⁸, 2³⁰): e = ⌈(bits − 30)/2⌉, at least −14.
+    let bits = 64 - x.leading_zeros() as i32;
+    let e = (bits - 29).div_euclid(2);
+    let m = if e >= 0 { x >> (2 * e) } else { x << (-2 * e) } as u32;
+    // √m = rim(m)·2¹⁵/2³⁰.
+    let root = u64::from(rim(m));
+    if e >= 0 {
+        (root << e) >> 15
+    } else {
+        root >> (15 - e)
+    }
+}
+
+impl<const N: usize> Mirror<N> {
+    /// The frame's surfaces and the mirror sphere `index`; `None` where a
+    /// value is outside the formats above.
+    pub(crate) fn new(exact: &ExactRenderer<N>, index: usize) -> Option<Self> {
+        let mut bodies = [Body::default(); N];
+        for (i, (body, sphere)) in bodies.iter_mut().zip(&exact.spheres).enumerate() {
+            let (material, albedo) = exact.sphere_finish(i)?;
+            // r ≥ 1/64: 1/r ≤ 64, under 2¹⁵ in Q16.
+            if sphere.radius < I32F32::lit("0.015625") {
+                return None;
+            }
+            *body = Body {
+                centre: [
+                    q16(sphere.centre.x)?,
+                    q16(sphere.centre.y)?,
+                    q16(sphere.centre.z)?,
+                ],
+                radius_sq: sphere.radius_sq.to_bits(),
+                inv_radius: q16(sphere.inv_radius)?,
+                look: Look::new(albedo, &material),
+            };
+        }
+        let floor = match exact.table.as_ref() {
+            Some(table) => {
+                let material = exact.table_material()?;
+                Some(Floor {
+                    height: q16(table.height)?,
+                    half: q16(table.half_extent)?,
+                    looks: [table.even, table.odd].map(|c| Look::new(c.linear_q32(), &material)),
+                })
+            }
+            None => None,
+        };
+        let sphere = exact.spheres.get(index)?;
+        let (material, _) = exact.sphere_finish(index)?;
+        let oc_r = sphere.oc.scale(sphere.inv_radius);
+        let q26 = |x: I32F32| {
+            let bits = x.to_bits() >> 6;
+            (bits.unsigned_abs() < 1 << 30).then_some(bits as i32)
+        };
+        let unsigned = |x: I32F32| u32::try_from(x.to_bits() >> 2).ok();
+        let channels = |rgb: Rgb| [rgb.r, rgb.g, rgb.b].map(|c| i64::from(c.to_bits() >> 1));
+        let light = exact.light;
+        let mirror = material.mirror.to_bits() >> 1;
+        Some(Self {
+            bodies,
+            floor,
+            light: [q30(light.x)?, q30(light.y)?, q30(light.z)?],
+            ambient: unsigned(exact.ambient)?,
+            diffuse: unsigned(exact.diffuse)?,
+            zenith: channels(exact.zenith),
+            horizon: channels(exact.horizon),
+            index,
+            oc_r: [q26(oc_r.x)?, q26(oc_r.y)?, q26(oc_r.z)?],
+            radius: q16(sphere.radius)?,
+            mirror,
+            keep: (1 << 30) - mirror,
+        })
+    }
+
+    /// The colour of the mirror's pixel at `at` (see the module's doc);
+    /// `None` where a value leaves its format (the caller traces it).
+    pub(crate) fn shade(&self, at: &Stepped) -> Option<Rgb888> {
+        let (d, _, y) = ray(at)?;
+        let root = refined_root(at)?;
+        // b/r = −(oc/r)·D and κ·root in Q26, their difference over A.
+        let b_r = -(dot(self.oc_r, d) >> 30);
+        let chord = mul_i32_wide(at.kappa, root) >> 34;
+        let diff = i32::try_from(b_r - chord).ok()?;
+        let y_sq = (mul_u32_wide(y, y) >> 30) as i32;
+        let tau = (mul_i32_wide(diff, y_sq) >> 30) as i32;
+        let mut n = [0i32; 3];
+        for ((n, &oc_r), &d) in n.iter_mut().zip(&self.oc_r).zip(&d) {
+            let q26 = i64::from(oc_r) + (mul_i32_wide(tau, d) >> 30);
+            *n = i32::try_from(q26 << 4).ok()?;
+        }
+        let n_l = (dot(n, self.light) >> 30) as i32;
+        let n_d = (dot(n, d) >> 30) as i32;
+        // R̂ = (D − 2(D·n)·n)·y: |R| = |D|, under √2 in Q30.
+        let mut r = [0i32; 3];
+        for ((r, &n), &d) in r.iter_mut().zip(&n).zip(&d) {
+            let along = i32::try_from(i64::from(d) - (mul_i32_wide(n_d, n) >> 29)).ok()?;
+            *r = (mul_i32_wide(along, y as i32) >> 30) as i32;
+        }
+        // The mirror's own highlight is seen along the primary ray, D·y.
+        let d_hat = d.map(|d| (mul_i32_wide(d, y as i32) >> 30) as i32);
+        let own = &self.bodies.get(self.index)?.look;
+        let (k, highlight) = self.local(own, n_l, d_hat, n, true);
+        // P = c + r·n.
+        let centre = self.bodies.get(self.index)?.centre;
+        let mut p = [0i32; 3];
+        for ((p, &c), &n) in p.iter_mut().zip(&centre).zip(&n) {
+            *p = c.wrapping_add((mul_i32_wide(self.radius, n) >> 30) as i32);
+        }
+        let bounce = self.bounce(p, r);
+        let level = |(albedo, bounce): (&u64, &i64)| {
+            let diffuse = (mul_u32_wide((albedo >> 2) as u32, k) >> 30) as i64;
+            let kept = (mul_u32_wide(self.keep, diffuse as u32) >> 30) as i64;
+            let seen = (mul_u32_wide(self.mirror, *bounce as u32) >> 30) as i64;
+            let c = (kept + highlight + seen).clamp(0, ONE);
+            ((c * 255 + (1 << 29)) >> 30) as u8
+        };
+        let mut out = [0u8; 3];
+        for (out, pair) in out.iter_mut().zip(own.albedo.iter().zip(&bounce)) {
+            *out = level(pair);
+        }
+        Some(Rgb888::new(out[0], out[1], out[2]))
+    }
+
+    /// `k = k_a + (1 − k_a)·min(n·L, 1)` where lit (`n·L > 0` and `lit`),
+    /// else `k_a`, and the highlight `k_s·cᵖ` with `c = L·R̂ − 2(n·L)(n·R̂)`
+    /// (`R·V` seen along `R̂`'s ray), both Q30.
+    fn local(&self, look: &Look, n_l: i32, r: [i32; 3], n: [i32; 3], lit: bool) -> (u32, i64) {
+        let mut k = self.ambient;
+        let mut highlight = 0;
+        if lit && n_l > 0 {
+            let n_l = n_l.min(1 << 30);
+            k += (mul_u32_wide(self.diffuse, n_l as u32) >> 30) as u32;
+            if look.specular > 0 {
+                let n_r = dot(n, r) >> 30;
+                let c = (dot(self.light, r) >> 30) - ((i64::from(n_l) * n_r) >> 29);
+                if c > 0 {
+                    let c = c.min(ONE) as u32;
+                    highlight = (mul_u32_wide(look.specular, power(c, look.shininess)) >> 30) as i64;
+                }
+            }
+        }
+        (k.min(1 << 30), highlight)
+    }
+
+    /// What the ray from `p` (Q16) along the unit `r` (Q30) meets first,
+    /// as its local colour (each channel clamped to [0, 1]), or the sky,
+    /// Q30 per channel.
+    fn bounce(&self, p: [i32; 3], r: [i32; 3]) -> [i64; 3] {
+        // The nearest hit's distance (Q16) and what it is.
+        let mut nearest: Option<(i64, Seen)> = None;
+        for (j, body) in self.bodies.iter().enumerate() {
+            if j == self.index {
+                continue;
+            }
+            let q = [0, 1, 2].map(|i| p[i].wrapping_sub(body.centre[i]));
+            let beta = -(dot(q, r) >> 30);
+            let gamma = dot(q, q) - body.radius_sq;
+            let disc = beta * beta - gamma;
+            if disc < 0 {
+                continue;
+            }
+            let root = sqrt_u64(disc as u64) as i64;
+            let s = if beta - root > 0 { beta - root } else { beta + root };
+            if s > 0 && nearest.is_none_or(|(best, _)| s < best) {
+                nearest = Some((s, Seen::Sphere(j)));
+            }
+        }
+        if let Some(floor) = &self.floor {
+            if let Some((s, x, z)) = self.table_hit(floor, p, r) {
+                if nearest.is_none_or(|(best, _)| s <= best) {
+                    nearest = Some((s, Seen::Table(x, z)));
+                }
+            }
+        }
+        match nearest {
+            Some((s, Seen::Sphere(j))) => self.sphere_colour(j, p, r, s).unwrap_or_default(),
+            Some((_, Seen::Table(x, z))) => self.floor_colour(x, z, r).unwrap_or_default(),
+            None => {
+                let up = i64::from(r[1]).clamp(0, ONE);
+                [0, 1, 2].map(|i| {
+                    let (z, h) = (self.zenith[i], self.horizon[i]);
+                    h + (((z - h) * up) >> 30)
+                })
+            }
+        }
+    }
+
+    /// Where the ray meets the table's plane inside its extent: the
+    /// distance (Q16) and `x`, `z` there (Q16).
+    fn table_hit(&self, floor: &Floor, p: [i32; 3], r: [i32; 3]) -> Option<(i64, i64, i64)> {
+        let rise = i64::from(floor.height) - i64::from(p[1]);
+        let r_y = r[1];
+        if rise == 0 || r_y == 0 || (rise < 0) != (r_y < 0) {
+            return None;
+        }
+        // 1/|R̂_y| as 2^sh/(|R̂_y|·2^sh), the product in [1, 2) (Q30).
+        let magnitude = r_y.unsigned_abs();
+        let shift = magnitude.leading_zeros() - 1;
+        let inv = u64::from(recip(magnitude << shift)); // Q31
+        // s = |rise|·inv·2^sh/2³¹ (Q16); past 2¹⁵ it is off any table.
+        let product = rise.unsigned_abs() * inv;
+        let s = product >> (31 - shift);
+        if s >= 1 << 31 {
+            return None;
+        }
+        let s = s as i64;
+        let x = i64::from(p[0]) + ((s * i64::from(r[0])) >> 30);
+        let z = i64::from(p[2]) + ((s * i64::from(r[2])) >> 30);
+        let half = i64::from(floor.half);
+        (x.abs() <= half && z.abs() <= half).then_some((s, x, z))
+    }
+
+    /// Sphere `j`'s colour where the ray from `p` along `r` meets it, at
+    /// distance `s` (Q16).
+    fn sphere_colour(&self, j: usize, p: [i32; 3], r: [i32; 3], s: i64) -> Option<[i64; 3]> {
+        let body = self.bodies.get(j)?;
+        let s = i32::try_from(s).ok()?;
+        let mut point = [0i32; 3];
+        let mut n = [0i32; 3];
+        for i in 0..3 {
+            let along = (mul_i32_wide(s, r[i]) >> 30) as i32;
+            point[i] = p[i].wrapping_add(along);
+            // (P − c)·(1/r): Q16·Q16 → Q32, to Q30.
+            let offset = point[i].wrapping_sub(body.centre[i]);
+            n[i] = i32::try_from(mul_i32_wide(offset, body.inv_radius) >> 2).ok()?;
+        }
+        let n_l = (dot(n, self.light) >> 30) as i32;
+        let lit = n_l > 0 && !self.shadowed(point, Some(j));
+        Some(self.seen(&body.look, n_l, r, n, lit))
+    }
+
+    /// The table's colour at `x`, `z` (Q16) seen along `r`.
+    fn floor_colour(&self, x: i64, z: i64, r: [i32; 3]) -> Option<[i64; 3]> {
+        let floor = self.floor.as_ref()?;
+        let even = ((x >> 16) + (z >> 16)) & 1 == 0;
+        let look = floor.looks.get(usize::from(!even))?;
+        let point = [i32::try_from(x).ok()?, floor.height, i32::try_from(z).ok()?];
+        let n_l = self.light[1];
+        let lit = n_l > 0 && !self.shadowed(point, None);
+        Some(self.seen(look, n_l, r, [0, 1 << 30, 0], lit))
+    }
+
+    /// A surface's colour seen in the mirror: `min(1, albedo·k + h)`.
+    fn seen(&self, look: &Look, n_l: i32, r: [i32; 3], n: [i32; 3], lit: bool) -> [i64; 3] {
+        let (k, highlight) = self.local(look, n_l, r, n, lit);
+        look.albedo.map(|albedo| {
+            let diffuse = (mul_u32_wide((albedo >> 2) as u32, k) >> 30) as i64;
+            (diffuse + highlight).min(ONE)
+        })
+    }
+
+    /// Whether a sphere other than `except` lies on the light ray from
+    /// `point` (Q16).
+    fn shadowed(&self, point: [i32; 3], except: Option<usize>) -> bool {
+        self.bodies.iter().enumerate().any(|(k, body)| {
+            if Some(k) == except {
+                return false;
+            }
+            let o = [0, 1, 2].map(|i| point[i].wrapping_sub(body.centre[i]));
+            let gamma = dot(o, o) - body.radius_sq;
+            if gamma < 0 {
+                return true;
+            }
+            let beta = dot(self.light, o) >> 30;
+            beta < 0 && beta * beta >= gamma
+        })
+    }
+}
+
+/// What a bounce meets.
+#[derive(Clone, Copy, Debug)]
+enum Seen {
+    Sphere(usize),
+    /// The table at `x`, `z` (Q16).
+    Table(i64, i64),
+}
+
