@@ -33,7 +33,7 @@ use embedded_graphics_core::pixelcolor::Rgb888;
 use fixed::types::I32F32;
 
 /// `ξ = s·32/33`: `32/33` in Q31 (rounded down).
-const XI_PER_S_Q31: i32 = ((1u64 << 36) / 33) as i32;
+pub(crate) const XI_PER_S_Q31: i32 = ((1u64 << 36) / 33) as i32;
 
 /// The least root (Q30) refined here: 1/4.
 const ROOT_MIN_Q30: i32 = 1 << 28;

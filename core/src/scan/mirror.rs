@@ -54,13 +54,17 @@ use crate::arith::lut::{recip, rim};
 use crate::arith::wide::{mul_i32_wide, mul_u32_wide};
 use crate::model::material::Material;
 use crate::model::rgb::Rgb;
-use crate::scan::highlight::{power, ray, refined_root, Stepped};
+use crate::scan::highlight::{power, ray, refined_root, Stepped, XI_PER_S_Q31};
 use crate::trace::exact::ExactRenderer;
 use embedded_graphics_core::pixelcolor::Rgb888;
 use fixed::types::I32F32;
 
 /// 1 in Q30.
 const ONE: i64 = 1 << 30;
+
+/// The least radius the bounce's formats take: 1/64 (`1/r` under 2¹⁵ in
+/// Q16).
+const MIN_RADIUS: I32F32 = I32F32::lit("0.015625");
 
 /// A surface's shading constants: the albedo per channel (Q32), `k_s`
 /// (Q30) and `p`.
@@ -134,6 +138,7 @@ fn q30(x: I32F32) -> Option<i32> {
 }
 
 /// `Σ aᵢ·bᵢ` with every bit (the sum of three 64-bit products).
+#[inline(always)]
 fn dot(a: [i32; 3], b: [i32; 3]) -> i64 {
     mul_i32_wide(a[0], b[0]) + mul_i32_wide(a[1], b[1]) + mul_i32_wide(a[2], b[2])
 }
@@ -157,6 +162,31 @@ fn sqrt_u64(x: u64) -> u64 {
     }
 }
 
+/// The least root (Q30) [`rim_root`] takes: 1/64.
+const RIM_ROOT_MIN: i64 = 1 << 24;
+
+/// `√(1 − ξ²)` (Q30) at a pixel whose root is under [`refined_root`]'s
+/// least, 1/4: `√q` from [`sqrt_u64`] (within 1.6·10⁻⁵ relative), then one
+/// Newton step `r + (q − r²)/(2r)` (to within `1.3·10⁻¹⁰·r` and the
+/// reciprocal's 1.2·10⁻⁶ of that step). `ξ` as stepped moves the root by
+/// `|ξ|/√(1 − ξ²)` times its error (see [`highlight::ray`]'s `Stepped`): at
+/// the least root, 1/64, about 1.5·10⁻⁴; `None` below it (the pixel is
+/// then within about `10⁻⁴·ρ` of the silhouette, and traced).
+fn rim_root(at: &Stepped) -> Option<i32> {
+    let xi = i32::try_from(mul_i32_wide(at.s, XI_PER_S_Q31) >> 29).ok()?;
+    let q = (1i64 << 60) - mul_i32_wide(xi, xi);
+    let r0 = sqrt_u64(u64::try_from(q).ok()?) as i64;
+    if r0 < RIM_ROOT_MIN {
+        return None;
+    }
+    let r0 = r0 as i32;
+    let residual = i32::try_from((q - mul_i32_wide(r0, r0)) >> 30).ok()?;
+    let shift = r0.leading_zeros() - 1;
+    let inv = recip((r0 as u32) << shift) >> 1; // Q30 of 1/(r·2^sh)
+    let root = r0 as i64 + (mul_i32_wide(residual, inv as i32) >> (31 - shift));
+    i32::try_from(root).ok()
+}
+
 impl<const N: usize> Mirror<N> {
     /// The frame's surfaces and the mirror sphere `index`; `None` where a
     /// value is outside the formats above.
@@ -165,7 +195,7 @@ impl<const N: usize> Mirror<N> {
         for (i, (body, sphere)) in bodies.iter_mut().zip(&exact.spheres).enumerate() {
             let (material, albedo) = exact.sphere_finish(i)?;
             // r ≥ 1/64: 1/r ≤ 64, under 2¹⁵ in Q16.
-            if sphere.radius < I32F32::lit("0.015625") {
+            if sphere.radius < MIN_RADIUS {
                 return None;
             }
             *body = Body {
@@ -221,7 +251,7 @@ impl<const N: usize> Mirror<N> {
     /// `None` where a value leaves its format (the caller traces it).
     pub(crate) fn shade(&self, at: &Stepped) -> Option<Rgb888> {
         let (d, _, y) = ray(at)?;
-        let root = refined_root(at)?;
+        let root = refined_root(at).or_else(|| rim_root(at))?;
         // b/r = −(oc/r)·D and κ·root in Q26, their difference over A.
         let b_r = -(dot(self.oc_r, d) >> 30);
         let chord = mul_i32_wide(at.kappa, root) >> 34;
@@ -276,8 +306,8 @@ impl<const N: usize> Mirror<N> {
             let n_l = n_l.min(1 << 30);
             k += (mul_u32_wide(self.diffuse, n_l as u32) >> 30) as u32;
             if look.specular > 0 {
-                let n_r = dot(n, r) >> 30;
-                let c = (dot(self.light, r) >> 30) - ((i64::from(n_l) * n_r) >> 29);
+                let n_r = (dot(n, r) >> 30) as i32;
+                let c = (dot(self.light, r) >> 30) - (mul_i32_wide(n_l, n_r) >> 29);
                 if c > 0 {
                     let c = c.min(ONE) as u32;
                     highlight = (mul_u32_wide(look.specular, power(c, look.shininess)) >> 30) as i64;
@@ -300,7 +330,8 @@ impl<const N: usize> Mirror<N> {
             let q = [0, 1, 2].map(|i| p[i].wrapping_sub(body.centre[i]));
             let beta = -(dot(q, r) >> 30);
             let gamma = dot(q, q) - body.radius_sq;
-            let disc = beta * beta - gamma;
+            // |β| ≤ |q| < 2¹³ in Q16, so it and its square fit.
+            let disc = mul_i32_wide(beta as i32, beta as i32) - gamma;
             if disc < 0 {
                 continue;
             }
@@ -324,7 +355,7 @@ impl<const N: usize> Mirror<N> {
                 let up = i64::from(r[1]).clamp(0, ONE);
                 [0, 1, 2].map(|i| {
                     let (z, h) = (self.zenith[i], self.horizon[i]);
-                    h + (((z - h) * up) >> 30)
+                    h + (mul_i32_wide((z - h) as i32, up as i32) >> 30)
                 })
             }
         }
@@ -343,14 +374,14 @@ impl<const N: usize> Mirror<N> {
         let shift = magnitude.leading_zeros() - 1;
         let inv = u64::from(recip(magnitude << shift)); // Q31
         // s = |rise|·inv·2^sh/2³¹ (Q16); past 2¹⁵ it is off any table.
-        let product = rise.unsigned_abs() * inv;
+        let product = mul_u32_wide(rise.unsigned_abs() as u32, inv as u32);
         let s = product >> (31 - shift);
         if s >= 1 << 31 {
             return None;
         }
         let s = s as i64;
-        let x = i64::from(p[0]) + ((s * i64::from(r[0])) >> 30);
-        let z = i64::from(p[2]) + ((s * i64::from(r[2])) >> 30);
+        let x = i64::from(p[0]) + (mul_i32_wide(s as i32, r[0]) >> 30);
+        let z = i64::from(p[2]) + (mul_i32_wide(s as i32, r[2]) >> 30);
         let half = i64::from(floor.half);
         (x.abs() <= half && z.abs() <= half).then_some((s, x, z))
     }
@@ -406,8 +437,8 @@ impl<const N: usize> Mirror<N> {
             if gamma < 0 {
                 return true;
             }
-            let beta = dot(self.light, o) >> 30;
-            beta < 0 && beta * beta >= gamma
+            let beta = (dot(self.light, o) >> 30) as i32;
+            beta < 0 && mul_i32_wide(beta, beta) >= gamma
         })
     }
 }
