@@ -54,7 +54,7 @@ use crate::arith::lut::{recip, rim};
 use crate::arith::wide::{mul_i32_wide, mul_u32_wide};
 use crate::model::material::Material;
 use crate::model::rgb::Rgb;
-use crate::scan::highlight::{power, ray, refined_root, Stepped, XI_PER_S_Q31};
+use crate::scan::highlight::{power, ray, Stepped, XI_PER_S_Q31};
 use crate::trace::exact::ExactRenderer;
 use embedded_graphics_core::pixelcolor::Rgb888;
 use fixed::types::I32F32;
@@ -103,10 +103,9 @@ struct Floor {
     looks: [Look; 2],
 }
 
-/// A frame's surfaces in the bounce's formats, and the mirror sphere whose
-/// pixels it shades.
+/// A frame's surfaces in the bounce's formats.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Mirror<const N: usize> {
+struct Bounce<const N: usize> {
     bodies: [Body; N],
     floor: Option<Floor>,
     /// `L`, Q30.
@@ -117,13 +116,26 @@ pub(crate) struct Mirror<const N: usize> {
     /// The sky's zenith and horizon, Q30 per channel.
     zenith: [i64; 3],
     horizon: [i64; 3],
-    /// The mirror sphere: its index, `oc/r` (Q26), its radius (Q16), `k_r`
-    /// and `1 − k_r` (Q30).
-    index: usize,
+}
+
+/// A mirror sphere: `oc/r` (Q26), its radius (Q16), `k_r` and `1 − k_r`
+/// (Q30), and which spheres are apart from it (their surfaces do not
+/// meet, so every bounce starts outside them).
+#[derive(Clone, Copy, Debug)]
+struct Mirror<const N: usize> {
     oc_r: [i32; 3],
     radius: i32,
     mirror: u32,
     keep: u32,
+    apart: [bool; N],
+}
+
+/// A frame's mirror spheres and the surfaces their bounces meet, made
+/// once a frame (`None` without a mirror, or outside the formats).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Mirrors<const N: usize> {
+    frame: Bounce<N>,
+    spheres: [Option<Mirror<N>>; N],
 }
 
 /// `x` (Q32) in Q16, if it is under 2¹⁴ in size.
@@ -187,10 +199,72 @@ fn rim_root(at: &Stepped) -> Option<i32> {
     i32::try_from(root).ok()
 }
 
+impl<const N: usize> Mirrors<N> {
+    /// The frame's mirrors; `None` if it has none, or where a value is
+    /// outside the formats above.
+    pub(crate) fn new(exact: &ExactRenderer<N>) -> Option<Self> {
+        let mut spheres = [None; N];
+        let mut any = false;
+        for (index, slot) in spheres.iter_mut().enumerate() {
+            let (material, _) = exact.sphere_finish(index)?;
+            if material.mirror.to_bits() != 0 {
+                *slot = Some(Mirror::new(exact, index)?);
+                any = true;
+            }
+        }
+        any.then_some(())?;
+        Some(Self {
+            frame: Bounce::new(exact)?,
+            spheres,
+        })
+    }
+
+    /// The colour of mirror sphere `index`'s pixel at `at` (see the
+    /// module's doc); `None` where a value leaves its format (the caller
+    /// traces it). Out of line, so that the glint loop keeps its
+    /// registers.
+    #[cold]
+    #[inline(never)]
+    pub(crate) fn shade(&self, index: usize, at: &Stepped) -> Option<Rgb888> {
+        let mirror = self.spheres.get(index)?.as_ref()?;
+        self.frame.shade(index, mirror, at)
+    }
+}
+
 impl<const N: usize> Mirror<N> {
-    /// The frame's surfaces and the mirror sphere `index`; `None` where a
-    /// value is outside the formats above.
-    pub(crate) fn new(exact: &ExactRenderer<N>, index: usize) -> Option<Self> {
+    /// Mirror sphere `index`'s terms.
+    fn new(exact: &ExactRenderer<N>, index: usize) -> Option<Self> {
+        let sphere = exact.spheres.get(index)?;
+        let (material, _) = exact.sphere_finish(index)?;
+        let mut apart = [false; N];
+        for (apart, other) in apart.iter_mut().zip(&exact.spheres) {
+            // |c_i − c_j|² > (r_i + r_j)², in Q64 (under 2⁸⁰ for the
+            // scene's ±1024).
+            let gap = other.centre.sub(sphere.centre);
+            let reach = i128::from((other.radius + sphere.radius).to_bits());
+            let square = |x: I32F32| i128::from(x.to_bits()) * i128::from(x.to_bits());
+            *apart = square(gap.x) + square(gap.y) + square(gap.z) > reach * reach;
+        }
+        let oc_r = sphere.oc.scale(sphere.inv_radius);
+        let q26 = |x: I32F32| {
+            let bits = x.to_bits() >> 6;
+            (bits.unsigned_abs() < 1 << 30).then_some(bits as i32)
+        };
+        let mirror = material.mirror.to_bits() >> 1;
+        Some(Self {
+            oc_r: [q26(oc_r.x)?, q26(oc_r.y)?, q26(oc_r.z)?],
+            radius: q16(sphere.radius)?,
+            mirror,
+            keep: (1 << 30) - mirror,
+            apart,
+        })
+    }
+}
+
+impl<const N: usize> Bounce<N> {
+    /// The frame's surfaces; `None` where a value is outside the formats
+    /// above.
+    fn new(exact: &ExactRenderer<N>) -> Option<Self> {
         let mut bodies = [Body::default(); N];
         for (i, (body, sphere)) in bodies.iter_mut().zip(&exact.spheres).enumerate() {
             let (material, albedo) = exact.sphere_finish(i)?;
@@ -220,17 +294,9 @@ impl<const N: usize> Mirror<N> {
             }
             None => None,
         };
-        let sphere = exact.spheres.get(index)?;
-        let (material, _) = exact.sphere_finish(index)?;
-        let oc_r = sphere.oc.scale(sphere.inv_radius);
-        let q26 = |x: I32F32| {
-            let bits = x.to_bits() >> 6;
-            (bits.unsigned_abs() < 1 << 30).then_some(bits as i32)
-        };
         let unsigned = |x: I32F32| u32::try_from(x.to_bits() >> 2).ok();
         let channels = |rgb: Rgb| [rgb.r, rgb.g, rgb.b].map(|c| i64::from(c.to_bits() >> 1));
         let light = exact.light;
-        let mirror = material.mirror.to_bits() >> 1;
         Some(Self {
             bodies,
             floor,
@@ -239,27 +305,26 @@ impl<const N: usize> Mirror<N> {
             diffuse: unsigned(exact.diffuse)?,
             zenith: channels(exact.zenith),
             horizon: channels(exact.horizon),
-            index,
-            oc_r: [q26(oc_r.x)?, q26(oc_r.y)?, q26(oc_r.z)?],
-            radius: q16(sphere.radius)?,
-            mirror,
-            keep: (1 << 30) - mirror,
         })
     }
 
-    /// The colour of the mirror's pixel at `at` (see the module's doc);
-    /// `None` where a value leaves its format (the caller traces it).
-    pub(crate) fn shade(&self, at: &Stepped) -> Option<Rgb888> {
+    /// The colour of `mirror`'s pixel (sphere `index`) at `at`.
+    fn shade(&self, index: usize, mirror: &Mirror<N>, at: &Stepped) -> Option<Rgb888> {
         let (d, _, y) = ray(at)?;
-        let root = refined_root(at).or_else(|| rim_root(at))?;
+        // The table's root where it is at least 1/4 (within 4.7·10⁻⁵),
+        // else refined.
+        let root = match at.root << 15 {
+            root if root >= 1 << 28 => root,
+            _ => rim_root(at)?,
+        };
         // b/r = −(oc/r)·D and κ·root in Q26, their difference over A.
-        let b_r = -(dot(self.oc_r, d) >> 30);
+        let b_r = -(dot(mirror.oc_r, d) >> 30);
         let chord = mul_i32_wide(at.kappa, root) >> 34;
         let diff = i32::try_from(b_r - chord).ok()?;
         let y_sq = (mul_u32_wide(y, y) >> 30) as i32;
         let tau = (mul_i32_wide(diff, y_sq) >> 30) as i32;
         let mut n = [0i32; 3];
-        for ((n, &oc_r), &d) in n.iter_mut().zip(&self.oc_r).zip(&d) {
+        for ((n, &oc_r), &d) in n.iter_mut().zip(&mirror.oc_r).zip(&d) {
             let q26 = i64::from(oc_r) + (mul_i32_wide(tau, d) >> 30);
             *n = i32::try_from(q26 << 4).ok()?;
         }
@@ -271,23 +336,25 @@ impl<const N: usize> Mirror<N> {
             let along = i32::try_from(i64::from(d) - (mul_i32_wide(n_d, n) >> 29)).ok()?;
             *r = (mul_i32_wide(along, y as i32) >> 30) as i32;
         }
-        // The mirror's own highlight is seen along the primary ray, D·y.
-        let d_hat = d.map(|d| (mul_i32_wide(d, y as i32) >> 30) as i32);
-        let own = &self.bodies.get(self.index)?.look;
-        let (k, highlight) = self.local(own, n_l, d_hat, n, true);
+        // The mirror's own highlight is seen along the primary ray: its
+        // `R·V` is `L·R̂`.
+        let own = &self.bodies.get(index)?.look;
+        let (k, highlight) = self.local(own, n_l, || dot(self.light, r) >> 30, true);
         // P = c + r·n.
-        let centre = self.bodies.get(self.index)?.centre;
+        let centre = self.bodies.get(index)?.centre;
         let mut p = [0i32; 3];
         for ((p, &c), &n) in p.iter_mut().zip(&centre).zip(&n) {
-            *p = c.wrapping_add((mul_i32_wide(self.radius, n) >> 30) as i32);
+            *p = c.wrapping_add((mul_i32_wide(mirror.radius, n) >> 30) as i32);
         }
-        let bounce = self.bounce(p, r);
+        let bounce = self.bounce((index, mirror), p, r);
         let level = |(albedo, bounce): (&u64, &i64)| {
             let diffuse = (mul_u32_wide((albedo >> 2) as u32, k) >> 30) as i64;
-            let kept = (mul_u32_wide(self.keep, diffuse as u32) >> 30) as i64;
-            let seen = (mul_u32_wide(self.mirror, *bounce as u32) >> 30) as i64;
-            let c = (kept + highlight + seen).clamp(0, ONE);
-            ((c * 255 + (1 << 29)) >> 30) as u8
+            let kept = (mul_u32_wide(mirror.keep, diffuse as u32) >> 30) as i64;
+            let seen = (mul_u32_wide(mirror.mirror, *bounce as u32) >> 30) as i64;
+            // In Q24, so that the product by 255 is a 32-bit one (as
+            // `highlight`'s): the cut moves the level by under 2⁻¹⁶.
+            let c = ((kept + highlight + seen).clamp(0, ONE) >> 6) as u32;
+            ((c * 255 + (1 << 23)) >> 24) as u8
         };
         let mut out = [0u8; 3];
         for (out, pair) in out.iter_mut().zip(own.albedo.iter().zip(&bounce)) {
@@ -299,15 +366,14 @@ impl<const N: usize> Mirror<N> {
     /// `k = k_a + (1 − k_a)·min(n·L, 1)` where lit (`n·L > 0` and `lit`),
     /// else `k_a`, and the highlight `k_s·cᵖ` with `c = L·R̂ − 2(n·L)(n·R̂)`
     /// (`R·V` seen along `R̂`'s ray), both Q30.
-    fn local(&self, look: &Look, n_l: i32, r: [i32; 3], n: [i32; 3], lit: bool) -> (u32, i64) {
+    fn local(&self, look: &Look, n_l: i32, c: impl FnOnce() -> i64, lit: bool) -> (u32, i64) {
         let mut k = self.ambient;
         let mut highlight = 0;
         if lit && n_l > 0 {
             let n_l = n_l.min(1 << 30);
             k += (mul_u32_wide(self.diffuse, n_l as u32) >> 30) as u32;
             if look.specular > 0 {
-                let n_r = (dot(n, r) >> 30) as i32;
-                let c = (dot(self.light, r) >> 30) - (mul_i32_wide(n_l, n_r) >> 29);
+                let c = c();
                 if c > 0 {
                     let c = c.min(ONE) as u32;
                     highlight = (mul_u32_wide(look.specular, power(c, look.shininess)) >> 30) as i64;
@@ -320,15 +386,20 @@ impl<const N: usize> Mirror<N> {
     /// What the ray from `p` (Q16) along the unit `r` (Q30) meets first,
     /// as its local colour (each channel clamped to [0, 1]), or the sky,
     /// Q30 per channel.
-    fn bounce(&self, p: [i32; 3], r: [i32; 3]) -> [i64; 3] {
+    fn bounce(&self, (index, mirror): (usize, &Mirror<N>), p: [i32; 3], r: [i32; 3]) -> [i64; 3] {
         // The nearest hit's distance (Q16) and what it is.
         let mut nearest: Option<(i64, Seen)> = None;
         for (j, body) in self.bodies.iter().enumerate() {
-            if j == self.index {
+            if j == index {
                 continue;
             }
             let q = [0, 1, 2].map(|i| p[i].wrapping_sub(body.centre[i]));
             let beta = -(dot(q, r) >> 30);
+            // From outside a sphere (always, for one apart from the
+            // mirror), a ray along which it is not ahead misses it.
+            if beta <= 0 && mirror.apart.get(j).copied().unwrap_or(false) {
+                continue;
+            }
             let gamma = dot(q, q) - body.radius_sq;
             // |β| ≤ |q| < 2¹³ in Q16, so it and its square fit.
             let disc = mul_i32_wide(beta as i32, beta as i32) - gamma;
@@ -418,11 +489,17 @@ impl<const N: usize> Mirror<N> {
 
     /// A surface's colour seen in the mirror: `min(1, albedo·k + h)`.
     fn seen(&self, look: &Look, n_l: i32, r: [i32; 3], n: [i32; 3], lit: bool) -> [i64; 3] {
-        let (k, highlight) = self.local(look, n_l, r, n, lit);
+        let (k, highlight) = self.local(look, n_l, || self.r_dot_v(n_l, r, n), lit);
         look.albedo.map(|albedo| {
             let diffuse = (mul_u32_wide((albedo >> 2) as u32, k) >> 30) as i64;
             (diffuse + highlight).min(ONE)
         })
+    }
+
+    /// `R·V = L·R̂ − 2(n·L)(n·R̂)` seen along `r` (Q30) at a normal `n`.
+    fn r_dot_v(&self, n_l: i32, r: [i32; 3], n: [i32; 3]) -> i64 {
+        let n_r = (dot(n, r) >> 30) as i32;
+        (dot(self.light, r) >> 30) - (mul_i32_wide(n_l, n_r) >> 29)
     }
 
     /// Whether a sphere other than `except` lies on the light ray from

@@ -37,6 +37,8 @@ use crate::scan::column_a::{a_form, directions, AForms};
 use crate::scan::conic::{Conic, Lin, Spans};
 #[cfg(feature = "materials")]
 use crate::scan::glint;
+#[cfg(feature = "materials")]
+use crate::scan::mirror::Mirrors;
 use crate::scan::row_axis::CellForm;
 use crate::scan::shadow_test::{Caster, Plane, Receiver, TableSide, MAX_CASTERS};
 use crate::scan::sphere_row::{PolyRows, SphereForms};
@@ -71,6 +73,10 @@ use fixed::types::{I32F32, U32F32};
 pub struct Renderer<const N: usize> {
     exact: ExactRenderer<N>,
     fast: Option<Fast<N>>,
+    /// The mirror spheres' bounce forms ([`mirror`](crate::scan::mirror)),
+    /// for the fast path's mirror pixels.
+    #[cfg(feature = "materials")]
+    mirrors: Option<Mirrors<N>>,
 }
 
 /// Everything the fast path needs per frame.
@@ -124,6 +130,8 @@ impl<const N: usize> Renderer<N> {
         let exact = ExactRenderer::new(scene, size)?;
         Ok(Self {
             fast: Fast::new(&exact, scene),
+            #[cfg(feature = "materials")]
+            mirrors: Mirrors::new(&exact),
             exact,
         })
     }
@@ -801,6 +809,7 @@ impl<const N: usize> Fast<N> {
             table_traced: scene
                 .table()
                 .is_some_and(|table| !table.material.is_plain()),
+
             straddlers,
             shadow_sides,
             receivers: silhouettes

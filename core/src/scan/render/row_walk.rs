@@ -18,8 +18,6 @@ use crate::scan::conic::Overflow;
 use crate::scan::glint::Glint;
 #[cfg(feature = "materials")]
 use crate::scan::highlight::{Highlight, Stepped};
-#[cfg(feature = "materials")]
-use crate::scan::mirror::Mirror;
 use crate::scan::ramp::{key, Ramp565};
 use crate::scan::shadow_test::Receiver;
 use crate::scan::sphere_row::{Beside, SphereStep};
@@ -563,8 +561,6 @@ impl<const N: usize> RowWalk<N> {
         }
         // The highlight's shading, made at the run's first pixel that needs it.
         let mut highlight: Option<Option<Highlight>> = None;
-        // The mirror's bounce forms, made at its first mirror pixel.
-        let mut mirror: Option<(usize, Option<Mirror<N>>)> = None;
         // The last highlight pixel's column and ray.
         let mut ray: Option<(u32, [i64; 3])> = None;
         let mut traced = 0u32;
@@ -609,9 +605,9 @@ impl<const N: usize> RowWalk<N> {
                 }
                 // A mirror (no highlight alone): its bounce in the fast
                 // formats.
-                let mirror = match highlight {
-                    Some(_) => None,
-                    None => mirror_pixel(&mut mirror, exact, *index, &stepped),
+                let mirror = match (highlight, &renderer.mirrors) {
+                    (None, Some(mirrors)) => mirrors.shade(*index, &stepped),
+                    _ => None,
                 };
                 if let Some(rgb) = mirror {
                     *pixel = colour(rgb, c, row);
@@ -941,25 +937,6 @@ fn slot_of(cover: Cover) -> usize {
         Cover::One(slot) => slot,
         _ => usize::MAX,
     }
-}
-
-/// Mirror sphere `index`'s pixel at `at` through its bounce forms
-/// ([`Mirror`]), made into `cache` where it holds another sphere's; `None`
-/// where they or the pixel are outside their formats. Out of line, so
-/// that the glint loop keeps its registers.
-#[cfg(feature = "materials")]
-#[cold]
-#[inline(never)]
-fn mirror_pixel<const N: usize>(
-    cache: &mut Option<(usize, Option<Mirror<N>>)>,
-    exact: &ExactRenderer<N>,
-    index: usize,
-    at: &Stepped,
-) -> Option<Rgb888> {
-    if cache.as_ref().is_none_or(|(cached, _)| *cached != index) {
-        *cache = Some((index, Mirror::new(exact, index)));
-    }
-    cache.as_ref()?.1.as_ref()?.shade(at)
 }
 
 /// One sphere pixel of `n·L = num/A`, `(num, a)` as
