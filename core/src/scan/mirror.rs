@@ -155,6 +155,30 @@ fn dot(a: [i32; 3], b: [i32; 3]) -> i64 {
     mul_i32_wide(a[0], b[0]) + mul_i32_wide(a[1], b[1]) + mul_i32_wide(a[2], b[2])
 }
 
+/// `a·b/2³⁰` (a Q30 product, or Q16 times Q30 to Q16) for a product
+/// under `2^60.9` in size, from three 16-bit products, the same bits on
+/// every target: each cross term's floor takes under one unit off and
+/// the low product left out under four, so the result is at most six
+/// units below `⌊a·b/2³⁰⌋` and never above it. (`a_hi·b_hi` is then under
+/// 2^28.9, and each cross term under 2³¹.)
+#[inline(always)]
+fn mul_q30(a: i32, b: i32) -> i32 {
+    let (a_hi, a_lo) = (a >> 16, a & 0xFFFF);
+    let (b_hi, b_lo) = (b >> 16, b & 0xFFFF);
+    (a_hi.wrapping_mul(b_hi) << 2)
+        .wrapping_add(a_hi.wrapping_mul(b_lo) >> 14)
+        .wrapping_add(a_lo.wrapping_mul(b_hi) >> 14)
+}
+
+/// `Σ aᵢ·bᵢ/2³⁰` by [`mul_q30`] (within 18 units below), for a sum and
+/// products under `2^60.9` in size.
+#[inline(always)]
+fn dot_q30(a: [i32; 3], b: [i32; 3]) -> i32 {
+    mul_q30(a[0], b[0])
+        .wrapping_add(mul_q30(a[1], b[1]))
+        .wrapping_add(mul_q30(a[2], b[2]))
+}
+
 /// `√x` for `x ≥ 0` (an integer), to within 1.6·10⁻⁵ relative and a unit:
 /// `x` scaled by `4ᵉ` into `[2²⁸, 2³⁰]` for [`rim`], the root by `2ᵉ`.
 fn sqrt_u64(x: u64) -> u64 {
@@ -248,7 +272,7 @@ impl<const N: usize> Mirror<N> {
         let oc_r = sphere.oc.scale(sphere.inv_radius);
         let q26 = |x: I32F32| {
             let bits = x.to_bits() >> 6;
-            (bits.unsigned_abs() < 1 << 30).then_some(bits as i32)
+            (bits.unsigned_abs() < 15 << 26).then_some(bits as i32)
         };
         let mirror = material.mirror.to_bits() >> 1;
         Some(Self {
@@ -318,39 +342,39 @@ impl<const N: usize> Bounce<N> {
             _ => rim_root(at)?,
         };
         // b/r = −(oc/r)·D and κ·root in Q26, their difference over A.
-        let b_r = -(dot(mirror.oc_r, d) >> 30);
-        let chord = mul_i32_wide(at.kappa, root) >> 34;
+        let b_r = -i64::from(dot_q30(mirror.oc_r, d));
+        let chord = i64::from(mul_q30(at.kappa, root) >> 4);
         let diff = i32::try_from(b_r - chord).ok()?;
-        let y_sq = (mul_u32_wide(y, y) >> 30) as i32;
-        let tau = (mul_i32_wide(diff, y_sq) >> 30) as i32;
+        let y_sq = mul_q30(y as i32, y as i32);
+        let tau = mul_q30(diff, y_sq);
         let mut n = [0i32; 3];
         for ((n, &oc_r), &d) in n.iter_mut().zip(&mirror.oc_r).zip(&d) {
-            let q26 = i64::from(oc_r) + (mul_i32_wide(tau, d) >> 30);
+            let q26 = i64::from(oc_r) + i64::from(mul_q30(tau, d));
             *n = i32::try_from(q26 << 4).ok()?;
         }
-        let n_l = (dot(n, self.light) >> 30) as i32;
-        let n_d = (dot(n, d) >> 30) as i32;
+        let n_l = dot_q30(n, self.light);
+        let n_d = dot_q30(n, d);
         // R̂ = (D − 2(D·n)·n)·y: |R| = |D|, under √2 in Q30.
         let mut r = [0i32; 3];
         for ((r, &n), &d) in r.iter_mut().zip(&n).zip(&d) {
-            let along = i32::try_from(i64::from(d) - (mul_i32_wide(n_d, n) >> 29)).ok()?;
-            *r = (mul_i32_wide(along, y as i32) >> 30) as i32;
+            let along = i32::try_from(i64::from(d) - 2 * i64::from(mul_q30(n_d, n))).ok()?;
+            *r = mul_q30(along, y as i32);
         }
         // The mirror's own highlight is seen along the primary ray: its
         // `R·V` is `L·R̂`.
         let own = &self.bodies.get(index)?.look;
-        let (k, highlight) = self.local(own, n_l, || dot(self.light, r) >> 30, true);
+        let (k, highlight) = self.local(own, n_l, || dot_q30(self.light, r).into(), true);
         // P = c + r·n.
         let centre = self.bodies.get(index)?.centre;
         let mut p = [0i32; 3];
         for ((p, &c), &n) in p.iter_mut().zip(&centre).zip(&n) {
-            *p = c.wrapping_add((mul_i32_wide(mirror.radius, n) >> 30) as i32);
+            *p = c.wrapping_add(mul_q30(mirror.radius, n));
         }
         let bounce = self.bounce((index, mirror), p, r);
         let level = |(albedo, bounce): (&u64, &i64)| {
-            let diffuse = (mul_u32_wide((albedo >> 2) as u32, k) >> 30) as i64;
-            let kept = (mul_u32_wide(mirror.keep, diffuse as u32) >> 30) as i64;
-            let seen = (mul_u32_wide(mirror.mirror, *bounce as u32) >> 30) as i64;
+            let diffuse = mul_q30((albedo >> 2) as i32, k as i32);
+            let kept = i64::from(mul_q30(mirror.keep as i32, diffuse));
+            let seen = i64::from(mul_q30(mirror.mirror as i32, *bounce as i32));
             // In Q24, so that the product by 255 is a 32-bit one (as
             // `highlight`'s): the cut moves the level by under 2⁻¹⁶.
             let c = ((kept + highlight + seen).clamp(0, ONE) >> 6) as u32;
@@ -371,7 +395,7 @@ impl<const N: usize> Bounce<N> {
         let mut highlight = 0;
         if lit && n_l > 0 {
             let n_l = n_l.min(1 << 30);
-            k += (mul_u32_wide(self.diffuse, n_l as u32) >> 30) as u32;
+            k += mul_q30(self.diffuse as i32, n_l) as u32;
             if look.specular > 0 {
                 let c = c();
                 if c > 0 {
@@ -394,7 +418,7 @@ impl<const N: usize> Bounce<N> {
                 continue;
             }
             let q = [0, 1, 2].map(|i| p[i].wrapping_sub(body.centre[i]));
-            let beta = -(dot(q, r) >> 30);
+            let beta = -i64::from(dot_q30(q, r));
             // From outside a sphere (always, for one apart from the
             // mirror), a ray along which it is not ahead misses it.
             if beta <= 0 && mirror.apart.get(j).copied().unwrap_or(false) {
@@ -426,7 +450,7 @@ impl<const N: usize> Bounce<N> {
                 let up = i64::from(r[1]).clamp(0, ONE);
                 [0, 1, 2].map(|i| {
                     let (z, h) = (self.zenith[i], self.horizon[i]);
-                    h + (mul_i32_wide((z - h) as i32, up as i32) >> 30)
+                    h + i64::from(mul_q30((z - h) as i32, up as i32))
                 })
             }
         }
@@ -447,12 +471,12 @@ impl<const N: usize> Bounce<N> {
         // s = |rise|·inv·2^sh/2³¹ (Q16); past 2¹⁵ it is off any table.
         let product = mul_u32_wide(rise.unsigned_abs() as u32, inv as u32);
         let s = product >> (31 - shift);
-        if s >= 1 << 31 {
+        if s >= 1 << 30 {
             return None;
         }
         let s = s as i64;
-        let x = i64::from(p[0]) + (mul_i32_wide(s as i32, r[0]) >> 30);
-        let z = i64::from(p[2]) + (mul_i32_wide(s as i32, r[2]) >> 30);
+        let x = i64::from(p[0]) + i64::from(mul_q30(s as i32, r[0]));
+        let z = i64::from(p[2]) + i64::from(mul_q30(s as i32, r[2]));
         let half = i64::from(floor.half);
         (x.abs() <= half && z.abs() <= half).then_some((s, x, z))
     }
@@ -465,13 +489,13 @@ impl<const N: usize> Bounce<N> {
         let mut point = [0i32; 3];
         let mut n = [0i32; 3];
         for i in 0..3 {
-            let along = (mul_i32_wide(s, r[i]) >> 30) as i32;
+            let along = mul_q30(s, r[i]);
             point[i] = p[i].wrapping_add(along);
             // (P − c)·(1/r): Q16·Q16 → Q32, to Q30.
             let offset = point[i].wrapping_sub(body.centre[i]);
             n[i] = i32::try_from(mul_i32_wide(offset, body.inv_radius) >> 2).ok()?;
         }
-        let n_l = (dot(n, self.light) >> 30) as i32;
+        let n_l = dot_q30(n, self.light);
         let lit = n_l > 0 && !self.shadowed(point, Some(j));
         Some(self.seen(&body.look, n_l, r, n, lit))
     }
@@ -491,15 +515,15 @@ impl<const N: usize> Bounce<N> {
     fn seen(&self, look: &Look, n_l: i32, r: [i32; 3], n: [i32; 3], lit: bool) -> [i64; 3] {
         let (k, highlight) = self.local(look, n_l, || self.r_dot_v(n_l, r, n), lit);
         look.albedo.map(|albedo| {
-            let diffuse = (mul_u32_wide((albedo >> 2) as u32, k) >> 30) as i64;
+            let diffuse = i64::from(mul_q30((albedo >> 2) as i32, k as i32));
             (diffuse + highlight).min(ONE)
         })
     }
 
     /// `R·V = L·R̂ − 2(n·L)(n·R̂)` seen along `r` (Q30) at a normal `n`.
     fn r_dot_v(&self, n_l: i32, r: [i32; 3], n: [i32; 3]) -> i64 {
-        let n_r = (dot(n, r) >> 30) as i32;
-        (dot(self.light, r) >> 30) - (mul_i32_wide(n_l, n_r) >> 29)
+        let n_r = dot_q30(n, r);
+        i64::from(dot_q30(self.light, r)) - 2 * i64::from(mul_q30(n_l, n_r))
     }
 
     /// Whether a sphere other than `except` lies on the light ray from
@@ -514,7 +538,7 @@ impl<const N: usize> Bounce<N> {
             if gamma < 0 {
                 return true;
             }
-            let beta = (dot(self.light, o) >> 30) as i32;
+            let beta = dot_q30(self.light, o);
             beta < 0 && mul_i32_wide(beta, beta) >= gamma
         })
     }
