@@ -14,6 +14,7 @@ use fixray::{
     scenes, Camera, ExactRenderer, Field, Light, Material, Renderer, Rgb, Scene, SceneError, Sky,
     Sphere, Table, Vec3, I16F16, U1F31,
 };
+use fixray_tests::compare::near_boundary_map;
 use fixray_tests::{
     compare_rgb565, ref_scene, render_reference, Comparison, FrameBuffer, RefFrame, Surface,
 };
@@ -111,6 +112,44 @@ fn highlights_are_stepped_and_hold_the_bar() {
             }
         }
         println!("highlights {width}x{height}: {differ} pixels differ from the exact path's");
+    }
+}
+
+/// `chrome`'s mirror pixels are shaded from the pixel loop's state and
+/// their bounce traced in 32-bit forms (`scan/mirror.rs`), not traced
+/// whole: the default renderer traces under 2 % of the frame (the mirrors'
+/// outermost ring and what has no stepped form), and where its pixel is
+/// more than one Rgb565 step from the exact path's, the reference has a
+/// boundary (of what the pixel or its reflection shows) within a pixel.
+#[test]
+fn mirrors_are_stepped_and_near_the_exact_path() {
+    for (width, height) in [(240, 240), (160, 80)] {
+        let size = Size::new(width, height);
+        let renderer = Renderer::new(&scenes::CHROME, size).unwrap();
+        let traced = renderer.traced_pixels();
+        println!("chrome {width}x{height}: {traced} pixels traced");
+        assert!(traced * 50 <= width * height, "{traced} traced");
+        let (fast, exact) = (
+            draw(&scenes::CHROME, (width, height), false),
+            draw(&scenes::CHROME, (width, height), true),
+        );
+        let reference = render_reference(&ref_scene(&scenes::CHROME), width, height);
+        let near = near_boundary_map(&reference);
+        let (mut differ, mut far) = (0, 0);
+        for row in 0..height {
+            for col in 0..width {
+                let (a, b) = (fast.get(col, row).unwrap(), exact.get(col, row).unwrap());
+                let step = |x: u8, y: u8| x.abs_diff(y) <= 1;
+                let within = step(a.r(), b.r()) && step(a.g(), b.g()) && step(a.b(), b.b());
+                let at_edge = near[(row * width + col) as usize];
+                assert!(within || at_edge, "({col}, {row}): {a:?} against {b:?}");
+                differ += usize::from(a != b);
+                far += usize::from(!within);
+            }
+        }
+        println!(
+            "chrome {width}x{height}: {differ} pixels differ from the exact path's, {far} by more than a step"
+        );
     }
 }
 

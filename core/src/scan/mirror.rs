@@ -201,13 +201,16 @@ fn sqrt_u64(x: u64) -> u64 {
 /// The least root (Q30) [`rim_root`] takes: 1/64.
 const RIM_ROOT_MIN: i64 = 1 << 24;
 
-/// `√(1 − ξ²)` (Q30) at a pixel whose root is under [`refined_root`]'s
-/// least, 1/4: `√q` from [`sqrt_u64`] (within 1.6·10⁻⁵ relative), then one
-/// Newton step `r + (q − r²)/(2r)` (to within `1.3·10⁻¹⁰·r` and the
-/// reciprocal's 1.2·10⁻⁶ of that step). `ξ` as stepped moves the root by
-/// `|ξ|/√(1 − ξ²)` times its error (see [`highlight::ray`]'s `Stepped`): at
-/// the least root, 1/64, about 1.5·10⁻⁴; `None` below it (the pixel is
-/// then within about `10⁻⁴·ρ` of the silhouette, and traced).
+/// `√(1 − ξ²)` (Q30) at a pixel whose table root is under 1/4, for the
+/// `ξ` of its stepped `s`: `q = 1 − ξ²` from `ξ` cut to Q30 (by up to two
+/// units, which moves the root by `|ξ|/√(1 − ξ²)` times that), `√q` from
+/// [`sqrt_u64`] (within 1.6·10⁻⁵ relative), then one Newton step
+/// `r + (q − r²)/(2r)` (to within `1.3·10⁻¹⁰·r` and the reciprocal's
+/// 1.2·10⁻⁶ of that step): within `|ξ|/√(1 − ξ²)·2⁻²⁹ + 10⁻⁹` (this
+/// file's tests). The stepping's own error in `ξ` (`sphere_row.rs`) moves
+/// it by the same factor: at the least root taken, 1/64, about 1.5·10⁻⁴.
+/// `None` below it: the pixel is then within about `10⁻⁴·ρ` of the
+/// silhouette, and traced.
 fn rim_root(at: &Stepped) -> Option<i32> {
     let xi = i32::try_from(mul_i32_wide(at.s, XI_PER_S_Q31) >> 29).ok()?;
     let q = (1i64 << 60) - mul_i32_wide(xi, xi);
@@ -400,7 +403,8 @@ impl<const N: usize> Bounce<N> {
                 let c = c();
                 if c > 0 {
                     let c = c.min(ONE) as u32;
-                    highlight = (mul_u32_wide(look.specular, power(c, look.shininess)) >> 30) as i64;
+                    highlight =
+                        (mul_u32_wide(look.specular, power(c, look.shininess)) >> 30) as i64;
                 }
             }
         }
@@ -431,7 +435,11 @@ impl<const N: usize> Bounce<N> {
                 continue;
             }
             let root = sqrt_u64(disc as u64) as i64;
-            let s = if beta - root > 0 { beta - root } else { beta + root };
+            let s = if beta - root > 0 {
+                beta - root
+            } else {
+                beta + root
+            };
             if s > 0 && nearest.is_none_or(|(best, _)| s < best) {
                 nearest = Some((s, Seen::Sphere(j)));
             }
@@ -468,7 +476,7 @@ impl<const N: usize> Bounce<N> {
         let magnitude = r_y.unsigned_abs();
         let shift = magnitude.leading_zeros() - 1;
         let inv = u64::from(recip(magnitude << shift)); // Q31
-        // s = |rise|·inv·2^sh/2³¹ (Q16); past 2¹⁵ it is off any table.
+                                                        // s = |rise|·inv·2^sh/2³¹ (Q16); past 2¹⁵ it is off any table.
         let product = mul_u32_wide(rise.unsigned_abs() as u32, inv as u32);
         let s = product >> (31 - shift);
         if s >= 1 << 30 {
@@ -552,3 +560,81 @@ enum Seen {
     Table(i64, i64),
 }
 
+#[cfg(test)]
+mod tests {
+    use super::{mul_q30, rim_root, sqrt_u64, RIM_ROOT_MIN};
+    use crate::scan::highlight::Stepped;
+    use crate::xorshift::xorshift64;
+
+    #[test]
+    fn the_q30_product_is_at_most_six_units_below_the_floor() {
+        let mut next = xorshift64(0x6A09_E667_F3BC_C908);
+        let mut worst = 0;
+        for case in 0..1_000_000u32 {
+            // Magnitudes up to 2³¹ for one factor and 2^29.9 for the
+            // other (products under 2^60.9), signs and ends mixed in.
+            let a = (next() >> 32) as u32 as i32;
+            let b = ((next() >> 34) as u32 as i32) >> (case % 3);
+            let b = if case % 2 == 0 { b } else { b.wrapping_neg() };
+            let (a, b) = if case % 7 == 0 { (b, a) } else { (a, b) };
+            let exact = (i64::from(a) * i64::from(b)) >> 30;
+            let got = i64::from(mul_q30(a, b));
+            assert!(got <= exact && exact - got <= 6, "{a}·{b}: {got} {exact}");
+            worst = worst.max(exact - got);
+        }
+        // The bound is what the product reaches, not loose.
+        assert!(worst >= 4, "{worst}");
+    }
+
+    #[test]
+    fn the_root_is_within_its_bound() {
+        let mut next = xorshift64(0xBB67_AE85_84CA_A73B);
+        let inputs = (0..200_000).map(|i| next() >> (i % 64));
+        for x in inputs.chain([0, 1, 2, 3, 4, u64::MAX, 1 << 62, (1 << 60) - 1]) {
+            let exact = (x as f64).sqrt();
+            let got = sqrt_u64(x) as f64;
+            assert!(
+                (got - exact).abs() <= exact * 1.6e-5 + 1.0,
+                "√{x}: {got} {exact}"
+            );
+        }
+    }
+
+    #[test]
+    fn the_rim_root_is_within_its_bound() {
+        // ξ from s (Q28, ξ·33/32) over the rim, where the table's root is
+        // under 1/4: within its bound of √(1 − ξ²) (the stepping's own
+        // error is the caller's), or refused below 1/64.
+        let (q28, q30) = ((1u64 << 28) as f64, (1u64 << 30) as f64);
+        let mut refused = 0;
+        for i in 0..=100_000 {
+            let xi = 0.968 + 0.032 * f64::from(i) / 100_000.0;
+            for sign in [1.0, -1.0] {
+                let s = (sign * xi * 33.0 / 32.0 * q28) as i32;
+                let at = Stepped {
+                    d: [0; 3],
+                    d_l: 0,
+                    s,
+                    g: 0,
+                    k: 0,
+                    root: 0,
+                    kappa: 0,
+                };
+                let xi = f64::from(s) / q28 * 32.0 / 33.0;
+                let exact = (1.0 - xi * xi).max(0.0).sqrt();
+                match rim_root(&at) {
+                    Some(root) => {
+                        let got = f64::from(root) / q30;
+                        let bound = xi.abs() / exact * 2f64.powi(-29) + 1e-9;
+                        assert!((got - exact).abs() <= bound, "ξ = {xi}: {got} {exact}");
+                    }
+                    None => {
+                        assert!(exact < (RIM_ROOT_MIN as f64 + 2.0) / q30, "ξ = {xi}");
+                        refused += 1;
+                    }
+                }
+            }
+        }
+        assert!(refused > 0);
+    }
+}
