@@ -20,8 +20,10 @@
 //! stepped state refined ([`highlight`](crate::scan::highlight)), or, out
 //! of that one's formats, traced by `ExactRenderer::glint_pixel`: its own
 //! sphere alone, as nothing else is nearer on a run it covers alone and
-//! nothing can shadow it. A mirror without shadow tests is traced so at
-//! every pixel (its bound is `i32::MIN`), its bounce in full.
+//! nothing can shadow it. A mirror without shadow tests takes every pixel
+//! (its bound is `i32::MIN`): each is shaded with its bounce from the
+//! stepped state ([`mirror`](crate::scan::mirror)), or, out of that one's
+//! formats, traced so, its bounce in full.
 
 use crate::model::material::Material;
 use crate::scan::highlight::power;
@@ -40,7 +42,7 @@ const ROOT_UP: i32 = 1 << 7;
 const MARGIN_Q30: i32 = 1 << 20;
 
 /// `c₀ − 2⁻¹⁰` in Q30 for a highlight alone; for a mirror, `i32::MIN`:
-/// every pixel is traced, its own sphere alone and its bounce (`None`: no
+/// every pixel is kept, and shaded with its bounce (`None`: no
 /// highlight nor mirror, or a highlight that shows almost everywhere,
 /// `c₀ ≤ 2⁻¹⁰`, whose sphere is traced). `c₀` is the least `c` (Q30) with `k_s·cᵖ ≥ 2⁻¹⁵`,
 /// by bisection on the power in Q30 (each product rounded down, so the

@@ -1,6 +1,7 @@
 //! A mirror sphere's pixel from the pixel loop's state: its normal from
-//! the stepped root refined, and its bounce traced in 32-bit fixed point
-//! with 64-bit products, without the sphere's intersection.
+//! the stepped root, and its bounce traced in 32-bit fixed point, without
+//! the sphere's intersection. Made once a frame ([`Mirrors`]), for the
+//! glint loop's mirror spheres (no shadow tests, `glint`).
 //!
 //! The colour is the exact path's (`trace/exact/material.rs`, the README's
 //! spec): `(1 − k_r)·albedo·k + h + k_r·bounce`, each channel clamped to
@@ -15,23 +16,27 @@
 //!
 //! `n = (oc + t·D)/r = oc/r + τ·D`, `τ = t/r = (b/r − κ·√(1 − ξ²))/A`.
 //!
-//! `oc/r` is taken once a run in Q26 (it must be under 16 in size, so
-//! `|b/r|` is under 16√2), `τ` from the refined root and `1/A = y²`
-//! ([`highlight::refined_root`], [`highlight::ray`]): `y²` within
-//! 1.3·10⁻⁸ relative, the root within 1.2·10⁻⁸ (its `ξ` as stepped, within
-//! `(1.5·n + 1)·2⁻²⁸` and 10⁻⁶ of `|s|` after `n` pixels, moves it by
-//! under 3.9 times that). So `τ` is within about `4·10⁻⁶·κ + 2⁻²⁵` and
-//! each component of `n` within `|D|` times that plus 2⁻²⁵: under 7·10⁻⁶.
-//! The terms `oc/r` and `τ·D` are each up to 16√2 in size and cancel to
-//! `|n| = 1`: their cuts to Q26 (2⁻²⁶ each) are what that costs.
+//! `oc/r` is taken once a frame in Q26 (under 15 in size, so `|b/r|` is
+//! under 15√2), `1/A = y²` from [`ray`] (within 1.3·10⁻⁸ relative), and
+//! the root from the circle table where it is at least 1/4 (within
+//! 4.8·10⁻⁵: the table's 7.8·10⁻⁶ and Q15 cut, and `ξ`'s stepping times
+//! the slope, under 3.97), from [`rim_root`] below that (within 1.5·10⁻⁴
+//! at its least, 1/64). So `τ` is within `κ·y²` times the root's error
+//! plus a few 2⁻²⁶, and each component of `n` within `|D|` times that:
+//! under 7·10⁻⁵ where the root is at least 1/4, 2.2·10⁻⁴ at 1/64. The
+//! terms `oc/r` and `τ·D` are each up to 15√2 in size and cancel to
+//! `|n| = 1`: their cuts to Q26 (2⁻²⁶ each) are what that costs. Every
+//! product is [`mul_q30`] (within six units) or exact.
 //!
 //! # The bounce
-//! From `P = c + r·n` along the unit `R̂ = R·y`, in Q16 positions (a
-//! validated scene's coordinates are within ±1024, so every position and
-//! distance here is under 2¹³) and Q30 directions:
+//! From `P = c + r·n` along the unit `R̂ = R·y` (within `2|D|·δn`, under
+//! 1.4·10⁻⁴), in Q16 positions (a validated scene's coordinates are
+//! within ±1024, so every position and distance here is under 2¹³) and
+//! Q30 directions:
 //! - another sphere: `q = P − c_j`, `β = −q·R̂`, `γ = |q|² − r_j²` (Q32),
 //!   the near root `s = β − √(β² − γ)` (or the far one where `P` is inside
-//!   the sphere), the root from [`rim`] (1.6·10⁻⁵ relative);
+//!   the sphere), the root from [`rim`] (1.6·10⁻⁵ relative); a sphere
+//!   apart from the mirror is met only where `β > 0`;
 //! - the table: `s = (h − P_y)/R̂_y` from the reciprocal table
 //!   ([`recip`], 1.2·10⁻⁶ relative), `x` and `z` there, its parity and
 //!   extent;
@@ -39,16 +44,18 @@
 //!   keeps it), shaded with its shadow ray (every other sphere's `γ < 0`,
 //!   or `β < 0` with `β² ≥ γ`, `β = L·(Q − c_k)`) and its highlight.
 //!
-//! `P` is within `2⁻¹⁶ + r·7·10⁻⁶` of the exact hit and `R̂` within about
-//! `2·|n| error + 2⁻²⁹`: so a point the bounce meets at distance `s` is
-//! within about `1.5·10⁻⁵·(1 + s)`, and where the bounce meets a sphere
-//! of radius `r_j`, its normal within that over `r_j`. A pixel whose
-//! reflection is farther than that from an edge (of an object, a checker
-//! square or a shadow) takes the exact path's surface, and its colour
-//! moves by under 2·10⁻³·255·(1/r_j) of a level: within the accuracy
-//! tests' bar (they measure it, with the edge rule for edges seen in a
-//! reflection). A frame outside these formats (`|oc|/r` of 16 or more, a
-//! radius under 1/64) leaves its mirror pixels to the exact path.
+//! `P` is within `2⁻¹⁵ + r·δn` of the exact hit, so a point the bounce
+//! meets at distance `s` is within about `2⁻¹⁵ + r·δn + s·1.4·10⁻⁴`, and
+//! where it meets a sphere of radius `r_j`, its normal within that over
+//! `r_j`. A pixel whose reflection is farther than that from an edge (of
+//! an object, a checker square or a shadow) takes the exact path's
+//! surface, its colour within `255·(1 − k_a)·k_r` times that normal's
+//! error of the exact path's: 0.1 of an 8-bit level at `s = 2` and
+//! `r_j = 1`, a hundredth of a 5-bit step. The accuracy tests hold it to
+//! the bar, with the edge rule for edges seen in a reflection
+//! (`tests/tests/materials.rs`). A frame outside these formats (`|oc|/r`
+//! of 15 or more, a radius under 1/64) leaves its mirror pixels to the
+//! exact path, as is a pixel where a value leaves them.
 
 use crate::arith::lut::{recip, rim};
 use crate::arith::wide::{mul_i32_wide, mul_u32_wide};

@@ -6,8 +6,8 @@
 //! [`checker`]), a sphere's shadow on another ([`shadow_test`]), a sphere
 //! across the eye's plane ([`straddle`]), the sky ([`sky`]), the colour
 //! ramps ([`ramp`]) and, with feature `materials`, the bound that finds a
-//! highlight's pixels (`glint`) and their shading from the stepped state
-//! (`highlight`). Next
+//! highlight's pixels (`glint`), their shading from the stepped state
+//! (`highlight`) and a mirror's pixels with their bounce (`mirror`). Next
 //! to them, `scan_f32`: the same algorithm in `f32`, for comparison. A
 //! frame (or a run of pixels) outside its formats is traced by the
 //! per-pixel path instead.

@@ -621,8 +621,8 @@ impl<const N: usize> Fast<N> {
             let count = caster_count.get(index).copied().unwrap_or(0);
             let crosses = crossing.get(index).copied().unwrap_or(false);
             // A sphere with a material and without shadow tests is stepped
-            // (`glint`): a highlight alone is traced only near its peak, a
-            // mirror at each pixel, its own sphere alone and its bounce.
+            // (`glint`): a highlight alone is shaded apart only near its
+            // peak, a mirror at each pixel, with its bounce (`mirror`).
             // Any other is traced per pixel, with its bounce.
             #[cfg(feature = "materials")]
             let is_traced = match scene.spheres().get(index).map(|sphere| sphere.material) {
