@@ -49,10 +49,22 @@ const MARGIN_Q30: i32 = 1 << 20;
 /// power is at most `p` units low, and `c₀` at most `c₀·2⁻¹⁵` high, where
 /// `d(k_s·cᵖ)/dc = p·2⁻¹⁵/c₀`: inside the margin).
 pub(crate) fn threshold(material: &Material) -> Option<i32> {
-    let specular = i64::from(material.specular.to_bits() >> 1);
     if material.mirror.to_bits() != 0 {
         return Some(i32::MIN);
     }
+    // (None: no highlight, or one that never shows: but shade it exactly
+    // all the same.)
+    let bound = i32::try_from(shows_from(material)?)
+        .ok()?
+        .checked_sub(MARGIN_Q30)?;
+    (bound > 0).then_some(bound)
+}
+
+/// `c₀`, the least `c` (Q30) with `k_s·cᵖ ≥ 2⁻¹⁵` (with the power as
+/// [`power`] takes it), by bisection; `None` for no highlight, or one
+/// under 2⁻¹⁵ even at `c = 1`.
+pub(crate) fn shows_from(material: &Material) -> Option<i64> {
+    let specular = i64::from(material.specular.to_bits() >> 1);
     if specular == 0 {
         return None;
     }
@@ -61,7 +73,7 @@ pub(crate) fn threshold(material: &Material) -> Option<i32> {
     // highlight(lo) < 2⁻¹⁵ ≤ highlight(hi), or hi = 1.
     let (mut lo, mut hi) = (0i64, 1i64 << 30);
     if highlight(hi) < NEGLIGIBLE_Q30 {
-        return None; // never shows: but shade it exactly all the same
+        return None;
     }
     while hi - lo > 1 {
         let mid = (lo + hi) / 2;
@@ -71,8 +83,7 @@ pub(crate) fn threshold(material: &Material) -> Option<i32> {
             hi = mid;
         }
     }
-    let bound = i32::try_from(hi).ok()?.checked_sub(MARGIN_Q30)?;
-    (bound > 0).then_some(bound)
+    Some(hi)
 }
 
 /// A glint sphere's bound along one run of a row: `κ` and `D·L`, stepped.

@@ -61,8 +61,9 @@ use crate::arith::lut::{recip, rim};
 use crate::arith::wide::{mul_i32_wide, mul_u32_wide};
 use crate::model::material::Material;
 use crate::model::rgb::Rgb;
-use crate::scan::highlight::{power, ray, Stepped, XI_PER_S_Q31};
-use crate::trace::exact::ExactRenderer;
+use crate::scan::glint;
+use crate::scan::highlight::{ray, Stepped, XI_PER_S_Q31};
+use crate::trace::exact::{ExactRenderer, PreparedSphere};
 use embedded_graphics_core::pixelcolor::Rgb888;
 use fixed::types::I32F32;
 
@@ -80,6 +81,10 @@ struct Look {
     albedo: [u64; 3],
     specular: u32,
     shininess: u8,
+    /// `c₀` ([`glint::shows_from`], Q30): below it the highlight, under
+    /// 2⁻¹⁵ (a hundred-and-twenty-eighth of an 8-bit level), is left out,
+    /// as the glint bound leaves it out; `i64::MAX` for none.
+    shows_from: i64,
 }
 
 impl Look {
@@ -88,6 +93,7 @@ impl Look {
             albedo: albedo.map(|a| a.max(0) as u64),
             specular: material.specular.to_bits() >> 1,
             shininess: material.shininess,
+            shows_from: glint::shows_from(material).unwrap_or(i64::MAX),
         }
     }
 }
@@ -123,6 +129,15 @@ struct Bounce<const N: usize> {
     /// The sky's zenith and horizon, Q30 per channel.
     zenith: [i64; 3],
     horizon: [i64; 3],
+}
+
+/// Whether two spheres' surfaces meet or touch: `|c₁ − c₂| ≤ r₁ + r₂`,
+/// in Q64 (under 2⁸⁰ for a scene's ±1024).
+fn meet(one: &PreparedSphere<I32F32>, other: &PreparedSphere<I32F32>) -> bool {
+    let gap = other.centre.sub(one.centre);
+    let reach = i128::from((other.radius + one.radius).to_bits());
+    let square = |x: I32F32| i128::from(x.to_bits()) * i128::from(x.to_bits());
+    square(gap.x) + square(gap.y) + square(gap.z) <= reach * reach
 }
 
 /// A mirror sphere: `oc/r` (Q26), its radius (Q16), `k_r` and `1 − k_r`
@@ -184,6 +199,23 @@ fn dot_q30(a: [i32; 3], b: [i32; 3]) -> i32 {
     mul_q30(a[0], b[0])
         .wrapping_add(mul_q30(a[1], b[1]))
         .wrapping_add(mul_q30(a[2], b[2]))
+}
+
+/// `xᵖ` for `x` in [0, 1] (Q30) by squaring with [`mul_q30`], each
+/// product at most six units low: within `6p` units below `xᵖ` (under
+/// 1.5·10⁻⁶ for `p = 255`).
+fn power_q30(x: i32, p: u8) -> i32 {
+    let (mut base, mut p, mut out) = (x, p, 1 << 30);
+    while p > 0 {
+        if p & 1 == 1 {
+            out = mul_q30(out, base);
+        }
+        p >>= 1;
+        if p > 0 {
+            base = mul_q30(base, base);
+        }
+    }
+    out
 }
 
 /// `√x` for `x ≥ 0` (an integer), to within 1.6·10⁻⁵ relative and a unit:
@@ -270,15 +302,7 @@ impl<const N: usize> Mirror<N> {
     fn new(exact: &ExactRenderer<N>, index: usize) -> Option<Self> {
         let sphere = exact.spheres.get(index)?;
         let (material, _) = exact.sphere_finish(index)?;
-        let mut apart = [false; N];
-        for (apart, other) in apart.iter_mut().zip(&exact.spheres) {
-            // |c_i − c_j|² > (r_i + r_j)², in Q64 (under 2⁸⁰ for the
-            // scene's ±1024).
-            let gap = other.centre.sub(sphere.centre);
-            let reach = i128::from((other.radius + sphere.radius).to_bits());
-            let square = |x: I32F32| i128::from(x.to_bits()) * i128::from(x.to_bits());
-            *apart = square(gap.x) + square(gap.y) + square(gap.z) > reach * reach;
-        }
+        let apart = exact.spheres.each_ref().map(|other| !meet(sphere, other));
         let oc_r = sphere.oc.scale(sphere.inv_radius);
         let q26 = |x: I32F32| {
             let bits = x.to_bits() >> 6;
@@ -406,12 +430,12 @@ impl<const N: usize> Bounce<N> {
         if lit && n_l > 0 {
             let n_l = n_l.min(1 << 30);
             k += mul_q30(self.diffuse as i32, n_l) as u32;
-            if look.specular > 0 {
+            if look.shows_from <= ONE {
                 let c = c();
-                if c > 0 {
-                    let c = c.min(ONE) as u32;
-                    highlight =
-                        (mul_u32_wide(look.specular, power(c, look.shininess)) >> 30) as i64;
+                if c >= look.shows_from {
+                    let c = c.min(ONE) as i32;
+                    let power = power_q30(c, look.shininess);
+                    highlight = i64::from(mul_q30(look.specular as i32, power));
                 }
             }
         }
@@ -569,9 +593,12 @@ enum Seen {
 
 #[cfg(test)]
 mod tests {
-    use super::{mul_q30, rim_root, sqrt_u64, RIM_ROOT_MIN};
+    use super::{mul_q30, power_q30, rim_root, sqrt_u64, RIM_ROOT_MIN};
     use crate::scan::highlight::Stepped;
     use crate::xorshift::xorshift64;
+
+    /// 2³⁰ in `f64`.
+    const Q30: f64 = (1u64 << 30) as f64;
 
     #[test]
     fn the_q30_product_is_at_most_six_units_below_the_floor() {
@@ -594,6 +621,22 @@ mod tests {
     }
 
     #[test]
+    fn the_power_is_within_six_units_a_step_of_p() {
+        let mut next = xorshift64(0x3C6E_F372_FE94_F82B);
+        for case in 0..20_000 {
+            let x = (next() >> 34) as i32; // under 2³⁰
+            let x = if case == 0 { 1 << 30 } else { x };
+            let p = (next() >> 56) as u8;
+            let exact = (f64::from(x) / Q30).powi(i32::from(p)) * Q30;
+            let got = f64::from(power_q30(x, p));
+            assert!(
+                got <= exact + 1e-6 && got >= exact - 6.0 * f64::from(p) - 1.0,
+                "{x} {p}: {got} {exact}"
+            );
+        }
+    }
+
+    #[test]
     fn the_root_is_within_its_bound() {
         let mut next = xorshift64(0xBB67_AE85_84CA_A73B);
         let inputs = (0..200_000).map(|i| next() >> (i % 64));
@@ -612,7 +655,7 @@ mod tests {
         // ξ from s (Q28, ξ·33/32) over the rim, where the table's root is
         // under 1/4: within its bound of √(1 − ξ²) (the stepping's own
         // error is the caller's), or refused below 1/64.
-        let (q28, q30) = ((1u64 << 28) as f64, (1u64 << 30) as f64);
+        let (q28, q30) = ((1u64 << 28) as f64, Q30);
         let mut refused = 0;
         for i in 0..=100_000 {
             let xi = 0.968 + 0.032 * f64::from(i) / 100_000.0;
