@@ -371,8 +371,9 @@ fn the_firmware_draws_the_hosts_frames_in_the_emulator() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
-/// `chrome` (feature `chrome`: mirror balls and a highlight, traced per
-/// pixel) draws the host's frame too: one frame, some 440 million cycles.
+/// `chrome` (feature `chrome`: mirror balls, one with a highlight, each
+/// mirror pixel with its bounce) draws the host's frame too: one frame,
+/// some 30 million cycles.
 #[test]
 fn the_firmware_draws_chrome_as_the_host_does() {
     let Some(node) = node() else { return };
