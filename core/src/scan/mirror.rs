@@ -74,26 +74,29 @@ const ONE: i64 = 1 << 30;
 /// Q16).
 const MIN_RADIUS: I32F32 = I32F32::lit("0.015625");
 
-/// A surface's shading constants: the albedo per channel (Q32), `k_s`
-/// (Q30) and `p`.
+/// A surface's shading constants: the albedo per channel (Q30, from
+/// [`Scaled255::linear_q32`](crate::display::color::Scaled255::linear_q32)
+/// cut by two bits), `k_s` (Q30) and `p`.
 #[derive(Clone, Copy, Debug, Default)]
 struct Look {
-    albedo: [u64; 3],
+    albedo: [i32; 3],
     specular: u32,
-    shininess: u8,
     /// `c₀` ([`glint::shows_from`], Q30): below it the highlight, under
     /// 2⁻¹⁵ (a hundred-and-twenty-eighth of an 8-bit level), is left out,
-    /// as the glint bound leaves it out; `i64::MAX` for none.
-    shows_from: i64,
+    /// as the glint bound leaves it out; `i32::MAX` for none.
+    shows_from: i32,
+    shininess: u8,
 }
 
 impl Look {
     fn new(albedo: [i64; 3], material: &Material) -> Self {
+        let shows_from = glint::shows_from(material).and_then(|c| i32::try_from(c).ok());
         Self {
-            albedo: albedo.map(|a| a.max(0) as u64),
+            // (An albedo is at most 2³² in Q32.)
+            albedo: albedo.map(|a| (a.clamp(0, 1 << 32) >> 2) as i32),
             specular: material.specular.to_bits() >> 1,
+            shows_from: shows_from.unwrap_or(i32::MAX),
             shininess: material.shininess,
-            shows_from: glint::shows_from(material).unwrap_or(i64::MAX),
         }
     }
 }
@@ -405,8 +408,8 @@ impl<const N: usize> Bounce<N> {
             *p = c.wrapping_add(mul_q30(mirror.radius, n));
         }
         let bounce = self.bounce((index, mirror), p, r);
-        let level = |(albedo, bounce): (&u64, &i64)| {
-            let diffuse = mul_q30((albedo >> 2) as i32, k as i32);
+        let level = |(&albedo, bounce): (&i32, &i64)| {
+            let diffuse = mul_q30(albedo, k as i32);
             let kept = i64::from(mul_q30(mirror.keep as i32, diffuse));
             let seen = i64::from(mul_q30(mirror.mirror as i32, *bounce as i32));
             // In Q24, so that the product by 255 is a 32-bit one (as
@@ -430,9 +433,9 @@ impl<const N: usize> Bounce<N> {
         if lit && n_l > 0 {
             let n_l = n_l.min(1 << 30);
             k += mul_q30(self.diffuse as i32, n_l) as u32;
-            if look.shows_from <= ONE {
+            if i64::from(look.shows_from) <= ONE {
                 let c = c();
-                if c >= look.shows_from {
+                if c >= i64::from(look.shows_from) {
                     let c = c.min(ONE) as i32;
                     let power = power_q30(c, look.shininess);
                     highlight = i64::from(mul_q30(look.specular as i32, power));
@@ -554,7 +557,7 @@ impl<const N: usize> Bounce<N> {
     fn seen(&self, look: &Look, n_l: i32, r: [i32; 3], n: [i32; 3], lit: bool) -> [i64; 3] {
         let (k, highlight) = self.local(look, n_l, || self.r_dot_v(n_l, r, n), lit);
         look.albedo.map(|albedo| {
-            let diffuse = i64::from(mul_q30((albedo >> 2) as i32, k as i32));
+            let diffuse = i64::from(mul_q30(albedo, k as i32));
             (diffuse + highlight).min(ONE)
         })
     }
