@@ -461,6 +461,21 @@ pub(crate) fn bit_length_u128(x: u128) -> u32 {
     }
 }
 
+/// `a·b/2³⁰` (a Q30 product, or Q16 times Q30 to Q16) for a product
+/// under `2^60.9` in size (beyond it the sum wraps), from three 16-bit products, the same bits on
+/// every target: each cross term's floor takes under one unit off and
+/// the low product left out under four, so the result is at most six
+/// units below `⌊a·b/2³⁰⌋` and never above it. (`a_hi·b_hi` is then under
+/// 2^28.9, and each cross term under 2³¹.)
+#[inline(always)]
+pub(crate) fn wrapping_mul_q30(a: i32, b: i32) -> i32 {
+    let (a_hi, a_lo) = (a >> 16, a & 0xFFFF);
+    let (b_hi, b_lo) = (b >> 16, b & 0xFFFF);
+    (a_hi.wrapping_mul(b_hi) << 2)
+        .wrapping_add(a_hi.wrapping_mul(b_lo) >> 14)
+        .wrapping_add(a_lo.wrapping_mul(b_hi) >> 14)
+}
+
 #[cfg(test)]
 mod tests {
     use super::{
@@ -468,7 +483,7 @@ mod tests {
         checked_mul_i128_i64_q32, checked_mul_i128_u32, checked_mul_i64_i32, checked_mul_q32,
         checked_mul_q32_u32, mul_hi_pieces, mul_i32_pieces, mul_i32_wide, mul_i64_wide,
         mul_i64_wide_short, mul_small_pieces, mul_u32_pieces, mul_u32_wide, shl_u64, shr_u64,
-        wrapping_mul_i128_i32, wrapping_mul_i64_i32, I32F32, I64F64,
+        wrapping_mul_i128_i32, wrapping_mul_i64_i32, wrapping_mul_q30, I32F32, I64F64,
     };
     use crate::xorshift::xorshift64;
 
@@ -789,5 +804,25 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn wrapping_mul_q30_is_at_most_six_units_below_the_floor() {
+        let mut next = xorshift64(0x6A09_E667_F3BC_C908);
+        let mut worst = 0;
+        for case in 0..1_000_000u32 {
+            // Magnitudes up to 2³¹ for one factor and 2^29.9 for the
+            // other (products under 2^60.9), signs and ends mixed in.
+            let a = (next() >> 32) as u32 as i32;
+            let b = ((next() >> 34) as u32 as i32) >> (case % 3);
+            let b = if case % 2 == 0 { b } else { b.wrapping_neg() };
+            let (a, b) = if case % 7 == 0 { (b, a) } else { (a, b) };
+            let exact = (i64::from(a) * i64::from(b)) >> 30;
+            let got = i64::from(wrapping_mul_q30(a, b));
+            assert!(got <= exact && exact - got <= 6, "{a}·{b}: {got} {exact}");
+            worst = worst.max(exact - got);
+        }
+        // The bound is what the product reaches, not loose.
+        assert!(worst >= 4, "{worst}");
     }
 }

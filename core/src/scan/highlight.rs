@@ -27,13 +27,17 @@
 //! left to the exact path (`None`).
 
 use crate::arith::lut::{recip, rim};
-use crate::arith::wide::{mul_i32_wide, mul_u32_wide};
+use crate::arith::wide::{mul_i32_wide, mul_u32_wide, wrapping_mul_q30};
 use crate::model::material::Material;
 use embedded_graphics_core::pixelcolor::Rgb888;
 use fixed::types::I32F32;
 
 /// `ξ = s·32/33`: `32/33` in Q31 (rounded down).
 pub(crate) const XI_PER_S_Q31: i32 = ((1u64 << 36) / 33) as i32;
+
+/// `κ` is under √2 (`glint`): the chord's product takes it clamped there
+/// (Q30), so that it stays in [`wrapping_mul_q30`]'s range for any input.
+const KAPPA_MAX: i32 = 1_518_500_250;
 
 /// The least root (Q30) refined here: 1/4.
 const ROOT_MIN_Q30: i32 = 1 << 28;
@@ -112,10 +116,11 @@ impl Highlight {
     ///   within `e²/(2r)` (3.0·10⁻⁹) plus `1.2·10⁻⁶·|q − r²|/(2r)` and two
     ///   units;
     /// - `num` within `|k|·δr + u`, `n·L` within `y²·δnum + 2|num|·y·δy +
-    ///   2u`, and `c` within `y·(3u + 2κ·(r·δ(n·L) + |n·L|·δr)) +
-    ///   |D·L + 2(n·L)κr|·δy + 2u` (the chord's and the product's cuts in
-    ///   `3u`): with `|k|, |num| < 2`, `|n·L| ≤ 1` and
-    ///   `κ < √2`, `n·L` within 5·10⁻⁸ and `c` within 2.2·10⁻⁷.
+    ///   8u` (`y²` by [`wrapping_mul_q30`], within `6u` below), and `c`
+    ///   within `y·(9u + 2κ·(r·δ(n·L) + |n·L|·δr)) + |D·L + 2(n·L)κr|·δy +
+    ///   2u` (the chord's, by `wrapping_mul_q30`, and the product's cuts in
+    ///   `9u`): with `|k|, |num| < 2`, `|n·L| ≤ 1` and `κ < √2`, `n·L`
+    ///   within 6·10⁻⁸ and `c` within 2.3·10⁻⁷.
     ///
     /// (`tests::terms_are_the_forms_within_their_bound` checks the bound
     /// on random inputs.)
@@ -126,12 +131,16 @@ impl Highlight {
         // (Each value below fits an i32 where the forms hold: |num| < 2,
         // |n·L| ≤ 1, κ·root < √2, and |D·L + 2(n·L)κ·root| = |D|·|c| ≤ |D|,
         // under √2; a pixel where one does not is left to the exact path.)
+        // (Each value below fits an i32 where the forms hold: |num| < 2,
+        // |n·L| ≤ 1, κ·root < √2, and |D·L + 2(n·L)κ·root| = |D|·|c| ≤ |D|,
+        // under √2; a pixel where one does not is left to the exact path.
+        // `y²` and `κ·root`, under √2 for any input, by `wrapping_mul_q30`.)
         let num = at.g as i64 - (mul_i32_wide(at.k, root) >> 29);
         let num = i32::try_from(num).ok()?;
-        let y_sq = (mul_u32_wide(y, y) >> 30) as i32;
+        let y_sq = wrapping_mul_q30(y as i32, y as i32);
         let n_l = i32::try_from(mul_i32_wide(num, y_sq) >> 30).ok()?;
         // c = y·(D·L + 2·(n·L)·κ·root).
-        let chord = (mul_i32_wide(at.kappa, root) >> 30) as i32;
+        let chord = wrapping_mul_q30(at.kappa.clamp(0, KAPPA_MAX), root);
         let along = i32::try_from(i64::from(at.d_l) + (mul_i32_wide(n_l, chord) >> 29)).ok()?;
         let c = mul_i32_wide(along, y as i32) >> 30;
         Some((n_l as i64, c))
@@ -145,23 +154,23 @@ impl Highlight {
     pub(crate) fn shade(&self, at: &Stepped) -> Option<Rgb888> {
         let (n_l, c) = self.terms(at)?;
         let one = 1i64 << 30;
-        let mut k = self.ambient as u64;
-        let mut highlight = 0u64;
+        let mut k = self.ambient as i32;
+        let mut highlight = 0;
         if n_l > 0 {
-            k += mul_u32_wide(self.diffuse, n_l.min(one) as u32) >> 30;
+            k += wrapping_mul_q30(self.diffuse as i32, n_l.min(one) as i32);
             if c > 0 {
-                highlight =
-                    mul_u32_wide(self.specular, power(c.min(one) as u32, self.shininess)) >> 30;
+                let power = power_q30(c.min(one) as i32, self.shininess);
+                highlight = wrapping_mul_q30(self.specular as i32, power);
             }
         }
-        let k = k.min(1 << 30) as u32;
+        let k = k.min(1 << 30);
         let level = |albedo: u64| {
-            // Q32 · Q30 → Q62, to Q30 (the albedo is at most 2³²).
-            let diffuse = mul_u32_wide((albedo >> 2) as u32, k) >> 30;
+            // The albedo (Q32, at most 2³²) in Q30 times k.
+            let diffuse = wrapping_mul_q30((albedo >> 2) as i32, k);
             // In Q24, so that the product by 255 is a 32-bit one (a 64-bit
             // product is a library call on a M0): the cut moves the level
             // by under 2⁻¹⁶ before it rounds.
-            let channel = ((diffuse + highlight).min(1 << 30) >> 6) as u32;
+            let channel = (diffuse.wrapping_add(highlight).clamp(0, 1 << 30) >> 6) as u32;
             ((channel * 255 + (1 << 23)) >> 24) as u8
         };
         let [r, g, b] = self.albedo.map(level);
@@ -218,6 +227,24 @@ pub(crate) fn refined_root(at: &Stepped) -> Option<i32> {
     i32::try_from(root).ok()
 }
 
+/// `xᵖ` for `x` in [0, 1] (Q30) by squaring with [`wrapping_mul_q30`],
+/// each product at most six units low: within `6p` units below `xᵖ`
+/// (under 1.5·10⁻⁶ for `p = 255`). What the shading takes; [`power`] is
+/// the bound's (`glint`).
+pub(crate) fn power_q30(x: i32, p: u8) -> i32 {
+    let (mut base, mut p, mut out) = (x, p, 1 << 30);
+    while p > 0 {
+        if p & 1 == 1 {
+            out = wrapping_mul_q30(out, base);
+        }
+        p >>= 1;
+        if p > 0 {
+            base = wrapping_mul_q30(base, base);
+        }
+    }
+    out
+}
+
 /// `xᵖ` for `x` in [0, 1] (Q30), by squaring, each product rounded down:
 /// within `p` units below the exact power of `x`. (Also `glint`'s
 /// threshold's, so that both take the same power.)
@@ -237,7 +264,7 @@ pub(crate) fn power(x: u32, p: u8) -> u32 {
 
 #[cfg(test)]
 mod tests {
-    use super::{power, Highlight, Stepped, Q30};
+    use super::{power, power_q30, Highlight, Stepped, Q30};
     use crate::model::material::Material;
     use crate::xorshift::xorshift64;
     use fixed::types::{I32F32, U1F31};
@@ -309,8 +336,8 @@ mod tests {
             // The bound of `terms`' doc, at this pixel.
             let (u, d_y, d_r) = (1.0 / Q30, 6e-9, 1.2e-8);
             let d_num = k.abs() * d_r + u;
-            let d_n_l = y * y * d_num + 2.0 * num.abs() * y * d_y + 2.0 * u;
-            let d_c = y * (3.0 * u + 2.0 * kappa * (root * d_n_l + n_l.abs() * d_r))
+            let d_n_l = y * y * d_num + 2.0 * num.abs() * y * d_y + 8.0 * u;
+            let d_c = y * (9.0 * u + 2.0 * kappa * (root * d_n_l + n_l.abs() * d_r))
                 + along.abs() * d_y
                 + 2.0 * u;
             let (got_n_l, got_c) = (got_n_l as f64 / Q30, got_c as f64 / Q30);
@@ -321,6 +348,22 @@ mod tests {
             assert!((got_c - c).abs() <= d_c, "c {got_c} {c} {d_c}");
         }
         assert!(checked > 100_000, "{checked}");
+    }
+
+    #[test]
+    fn the_power_is_within_six_units_a_step_of_p() {
+        let mut next = xorshift64(0x3C6E_F372_FE94_F82B);
+        for case in 0..20_000 {
+            let x = (next() >> 34) as i32; // under 2³⁰
+            let x = if case == 0 { 1 << 30 } else { x };
+            let p = (next() >> 56) as u8;
+            let exact = (f64::from(x) / Q30).powi(i32::from(p)) * Q30;
+            let got = f64::from(power_q30(x, p));
+            assert!(
+                got <= exact + 1e-6 && got >= exact - 6.0 * f64::from(p) - 1.0,
+                "{x} {p}: {got} {exact}"
+            );
+        }
     }
 
     /// The power is within `p` units below `xᵖ`.

@@ -26,7 +26,7 @@
 //! under 7·10⁻⁵ where the root is at least 1/4, 2.2·10⁻⁴ at 1/64. The
 //! terms `oc/r` and `τ·D` are each up to 15√2 in size and cancel to
 //! `|n| = 1`: their cuts to Q26 (2⁻²⁶ each) are what that costs. Every
-//! product is [`mul_q30`] (within six units) or exact.
+//! product is [`wrapping_mul_q30`] (within six units) or exact.
 //!
 //! # The bounce
 //! From `P = c + r·n` along the unit `R̂ = R·y` (within `2|D|·δn`, under
@@ -58,11 +58,11 @@
 //! exact path, as is a pixel where a value leaves them.
 
 use crate::arith::lut::{recip, rim};
-use crate::arith::wide::{mul_i32_wide, mul_u32_wide};
+use crate::arith::wide::{mul_i32_wide, mul_u32_wide, wrapping_mul_q30};
 use crate::model::material::Material;
 use crate::model::rgb::Rgb;
 use crate::scan::glint;
-use crate::scan::highlight::{ray, Stepped, XI_PER_S_Q31};
+use crate::scan::highlight::{power_q30, ray, Stepped, XI_PER_S_Q31};
 use crate::trace::exact::{ExactRenderer, PreparedSphere};
 use embedded_graphics_core::pixelcolor::Rgb888;
 use fixed::types::I32F32;
@@ -180,45 +180,13 @@ fn dot(a: [i32; 3], b: [i32; 3]) -> i64 {
     mul_i32_wide(a[0], b[0]) + mul_i32_wide(a[1], b[1]) + mul_i32_wide(a[2], b[2])
 }
 
-/// `a·b/2³⁰` (a Q30 product, or Q16 times Q30 to Q16) for a product
-/// under `2^60.9` in size, from three 16-bit products, the same bits on
-/// every target: each cross term's floor takes under one unit off and
-/// the low product left out under four, so the result is at most six
-/// units below `⌊a·b/2³⁰⌋` and never above it. (`a_hi·b_hi` is then under
-/// 2^28.9, and each cross term under 2³¹.)
-#[inline(always)]
-fn mul_q30(a: i32, b: i32) -> i32 {
-    let (a_hi, a_lo) = (a >> 16, a & 0xFFFF);
-    let (b_hi, b_lo) = (b >> 16, b & 0xFFFF);
-    (a_hi.wrapping_mul(b_hi) << 2)
-        .wrapping_add(a_hi.wrapping_mul(b_lo) >> 14)
-        .wrapping_add(a_lo.wrapping_mul(b_hi) >> 14)
-}
-
-/// `Σ aᵢ·bᵢ/2³⁰` by [`mul_q30`] (within 18 units below), for a sum and
+/// `Σ aᵢ·bᵢ/2³⁰` by [`wrapping_mul_q30`] (within 18 units below), for a sum and
 /// products under `2^60.9` in size.
 #[inline(always)]
 fn dot_q30(a: [i32; 3], b: [i32; 3]) -> i32 {
-    mul_q30(a[0], b[0])
-        .wrapping_add(mul_q30(a[1], b[1]))
-        .wrapping_add(mul_q30(a[2], b[2]))
-}
-
-/// `xᵖ` for `x` in [0, 1] (Q30) by squaring with [`mul_q30`], each
-/// product at most six units low: within `6p` units below `xᵖ` (under
-/// 1.5·10⁻⁶ for `p = 255`).
-fn power_q30(x: i32, p: u8) -> i32 {
-    let (mut base, mut p, mut out) = (x, p, 1 << 30);
-    while p > 0 {
-        if p & 1 == 1 {
-            out = mul_q30(out, base);
-        }
-        p >>= 1;
-        if p > 0 {
-            base = mul_q30(base, base);
-        }
-    }
-    out
+    wrapping_mul_q30(a[0], b[0])
+        .wrapping_add(wrapping_mul_q30(a[1], b[1]))
+        .wrapping_add(wrapping_mul_q30(a[2], b[2]))
 }
 
 /// `√x` for `x ≥ 0` (an integer), to within 1.6·10⁻⁵ relative and a unit:
@@ -380,13 +348,13 @@ impl<const N: usize> Bounce<N> {
         };
         // b/r = −(oc/r)·D and κ·root in Q26, their difference over A.
         let b_r = -i64::from(dot_q30(mirror.oc_r, d));
-        let chord = i64::from(mul_q30(at.kappa, root) >> 4);
+        let chord = i64::from(wrapping_mul_q30(at.kappa, root) >> 4);
         let diff = i32::try_from(b_r - chord).ok()?;
-        let y_sq = mul_q30(y as i32, y as i32);
-        let tau = mul_q30(diff, y_sq);
+        let y_sq = wrapping_mul_q30(y as i32, y as i32);
+        let tau = wrapping_mul_q30(diff, y_sq);
         let mut n = [0i32; 3];
         for ((n, &oc_r), &d) in n.iter_mut().zip(&mirror.oc_r).zip(&d) {
-            let q26 = i64::from(oc_r) + i64::from(mul_q30(tau, d));
+            let q26 = i64::from(oc_r) + i64::from(wrapping_mul_q30(tau, d));
             *n = i32::try_from(q26 << 4).ok()?;
         }
         let n_l = dot_q30(n, self.light);
@@ -394,8 +362,9 @@ impl<const N: usize> Bounce<N> {
         // R̂ = (D − 2(D·n)·n)·y: |R| = |D|, under √2 in Q30.
         let mut r = [0i32; 3];
         for ((r, &n), &d) in r.iter_mut().zip(&n).zip(&d) {
-            let along = i32::try_from(i64::from(d) - 2 * i64::from(mul_q30(n_d, n))).ok()?;
-            *r = mul_q30(along, y as i32);
+            let along =
+                i32::try_from(i64::from(d) - 2 * i64::from(wrapping_mul_q30(n_d, n))).ok()?;
+            *r = wrapping_mul_q30(along, y as i32);
         }
         // The mirror's own highlight is seen along the primary ray: its
         // `R·V` is `L·R̂`.
@@ -405,13 +374,13 @@ impl<const N: usize> Bounce<N> {
         let centre = self.bodies.get(index)?.centre;
         let mut p = [0i32; 3];
         for ((p, &c), &n) in p.iter_mut().zip(&centre).zip(&n) {
-            *p = c.wrapping_add(mul_q30(mirror.radius, n));
+            *p = c.wrapping_add(wrapping_mul_q30(mirror.radius, n));
         }
         let bounce = self.bounce((index, mirror), p, r);
         let level = |(&albedo, bounce): (&i32, &i64)| {
-            let diffuse = mul_q30(albedo, k as i32);
-            let kept = i64::from(mul_q30(mirror.keep as i32, diffuse));
-            let seen = i64::from(mul_q30(mirror.mirror as i32, *bounce as i32));
+            let diffuse = wrapping_mul_q30(albedo, k as i32);
+            let kept = i64::from(wrapping_mul_q30(mirror.keep as i32, diffuse));
+            let seen = i64::from(wrapping_mul_q30(mirror.mirror as i32, *bounce as i32));
             // In Q24, so that the product by 255 is a 32-bit one (as
             // `highlight`'s): the cut moves the level by under 2⁻¹⁶.
             let c = ((kept + highlight + seen).clamp(0, ONE) >> 6) as u32;
@@ -432,13 +401,13 @@ impl<const N: usize> Bounce<N> {
         let mut highlight = 0;
         if lit && n_l > 0 {
             let n_l = n_l.min(1 << 30);
-            k += mul_q30(self.diffuse as i32, n_l) as u32;
+            k += wrapping_mul_q30(self.diffuse as i32, n_l) as u32;
             if i64::from(look.shows_from) <= ONE {
                 let c = c();
                 if c >= i64::from(look.shows_from) {
                     let c = c.min(ONE) as i32;
                     let power = power_q30(c, look.shininess);
-                    highlight = i64::from(mul_q30(look.specular as i32, power));
+                    highlight = i64::from(wrapping_mul_q30(look.specular as i32, power));
                 }
             }
         }
@@ -492,7 +461,7 @@ impl<const N: usize> Bounce<N> {
                 let up = i64::from(r[1]).clamp(0, ONE);
                 [0, 1, 2].map(|i| {
                     let (z, h) = (self.zenith[i], self.horizon[i]);
-                    h + i64::from(mul_q30((z - h) as i32, up as i32))
+                    h + i64::from(wrapping_mul_q30((z - h) as i32, up as i32))
                 })
             }
         }
@@ -517,8 +486,8 @@ impl<const N: usize> Bounce<N> {
             return None;
         }
         let s = s as i64;
-        let x = i64::from(p[0]) + i64::from(mul_q30(s as i32, r[0]));
-        let z = i64::from(p[2]) + i64::from(mul_q30(s as i32, r[2]));
+        let x = i64::from(p[0]) + i64::from(wrapping_mul_q30(s as i32, r[0]));
+        let z = i64::from(p[2]) + i64::from(wrapping_mul_q30(s as i32, r[2]));
         let half = i64::from(floor.half);
         (x.abs() <= half && z.abs() <= half).then_some((s, x, z))
     }
@@ -531,7 +500,7 @@ impl<const N: usize> Bounce<N> {
         let mut point = [0i32; 3];
         let mut n = [0i32; 3];
         for i in 0..3 {
-            let along = mul_q30(s, r[i]);
+            let along = wrapping_mul_q30(s, r[i]);
             point[i] = p[i].wrapping_add(along);
             // (P − c)·(1/r): Q16·Q16 → Q32, to Q30.
             let offset = point[i].wrapping_sub(body.centre[i]);
@@ -557,7 +526,7 @@ impl<const N: usize> Bounce<N> {
     fn seen(&self, look: &Look, n_l: i32, r: [i32; 3], n: [i32; 3], lit: bool) -> [i64; 3] {
         let (k, highlight) = self.local(look, n_l, || self.r_dot_v(n_l, r, n), lit);
         look.albedo.map(|albedo| {
-            let diffuse = i64::from(mul_q30(albedo, k as i32));
+            let diffuse = i64::from(wrapping_mul_q30(albedo, k as i32));
             (diffuse + highlight).min(ONE)
         })
     }
@@ -565,7 +534,7 @@ impl<const N: usize> Bounce<N> {
     /// `R·V = L·R̂ − 2(n·L)(n·R̂)` seen along `r` (Q30) at a normal `n`.
     fn r_dot_v(&self, n_l: i32, r: [i32; 3], n: [i32; 3]) -> i64 {
         let n_r = dot_q30(n, r);
-        i64::from(dot_q30(self.light, r)) - 2 * i64::from(mul_q30(n_l, n_r))
+        i64::from(dot_q30(self.light, r)) - 2 * i64::from(wrapping_mul_q30(n_l, n_r))
     }
 
     /// Whether a sphere other than `except` lies on the light ray from
@@ -596,48 +565,12 @@ enum Seen {
 
 #[cfg(test)]
 mod tests {
-    use super::{mul_q30, power_q30, rim_root, sqrt_u64, RIM_ROOT_MIN};
+    use super::{rim_root, sqrt_u64, RIM_ROOT_MIN};
     use crate::scan::highlight::Stepped;
     use crate::xorshift::xorshift64;
 
     /// 2³⁰ in `f64`.
     const Q30: f64 = (1u64 << 30) as f64;
-
-    #[test]
-    fn the_q30_product_is_at_most_six_units_below_the_floor() {
-        let mut next = xorshift64(0x6A09_E667_F3BC_C908);
-        let mut worst = 0;
-        for case in 0..1_000_000u32 {
-            // Magnitudes up to 2³¹ for one factor and 2^29.9 for the
-            // other (products under 2^60.9), signs and ends mixed in.
-            let a = (next() >> 32) as u32 as i32;
-            let b = ((next() >> 34) as u32 as i32) >> (case % 3);
-            let b = if case % 2 == 0 { b } else { b.wrapping_neg() };
-            let (a, b) = if case % 7 == 0 { (b, a) } else { (a, b) };
-            let exact = (i64::from(a) * i64::from(b)) >> 30;
-            let got = i64::from(mul_q30(a, b));
-            assert!(got <= exact && exact - got <= 6, "{a}·{b}: {got} {exact}");
-            worst = worst.max(exact - got);
-        }
-        // The bound is what the product reaches, not loose.
-        assert!(worst >= 4, "{worst}");
-    }
-
-    #[test]
-    fn the_power_is_within_six_units_a_step_of_p() {
-        let mut next = xorshift64(0x3C6E_F372_FE94_F82B);
-        for case in 0..20_000 {
-            let x = (next() >> 34) as i32; // under 2³⁰
-            let x = if case == 0 { 1 << 30 } else { x };
-            let p = (next() >> 56) as u8;
-            let exact = (f64::from(x) / Q30).powi(i32::from(p)) * Q30;
-            let got = f64::from(power_q30(x, p));
-            assert!(
-                got <= exact + 1e-6 && got >= exact - 6.0 * f64::from(p) - 1.0,
-                "{x} {p}: {got} {exact}"
-            );
-        }
-    }
 
     #[test]
     fn the_root_is_within_its_bound() {
