@@ -61,6 +61,7 @@ use crate::arith::lut::{recip, rim};
 use crate::arith::wide::{mul_i32_wide, mul_u32_wide, wrapping_mul_q30};
 use crate::model::material::Material;
 use crate::model::rgb::Rgb;
+use crate::model::vec3::V3;
 use crate::scan::glint;
 use crate::scan::highlight::{power_q30, ray, Stepped, XI_PER_S_Q31};
 use crate::trace::exact::{ExactRenderer, PreparedSphere};
@@ -108,6 +109,10 @@ struct Body {
     radius_sq: i64,
     inv_radius: i32,
     look: Look,
+    /// A square on the table's plane that holds the sphere's shadow there
+    /// (Q16: its centre's `x` and `z`, and its half side), for the table
+    /// points' shadow rays.
+    shadow: [i32; 3],
 }
 
 /// The table as the bounce meets it: its height and half extent (Q16),
@@ -132,6 +137,29 @@ struct Bounce<const N: usize> {
     /// The sky's zenith and horizon, Q30 per channel.
     zenith: [i64; 3],
     horizon: [i64; 3],
+}
+
+/// A square on the plane `y = h` that holds every point whose light ray
+/// (toward `L`) meets `sphere`, Q16 (centre `x`, `z` and half side): the
+/// ball's projection along `L`, `Q = P − ((P_y − h)/L_y)·L`, is within
+/// `r·(1 + 1/L_y)` of the centre's, plus two units for the cuts. `None`
+/// for a light under 2⁻⁸ above the plane (the plane is then hardly lit,
+/// and every point takes the whole test) or a value out of Q16.
+fn shadow_square(
+    sphere: &PreparedSphere<I32F32>,
+    height: I32F32,
+    light: V3<I32F32>,
+) -> Option<[i32; 3]> {
+    if light.y < I32F32::lit("0.00390625") {
+        return None;
+    }
+    let over = (sphere.centre.y - height).checked_div(light.y)?;
+    let x = sphere.centre.x.checked_sub(over.checked_mul(light.x)?)?;
+    let z = sphere.centre.z.checked_sub(over.checked_mul(light.z)?)?;
+    let reach = sphere
+        .radius
+        .checked_add(sphere.radius.checked_div(light.y)?)?;
+    Some([q16(x)?, q16(z)?, q16(reach)?.checked_add(2)?])
 }
 
 /// Whether two spheres' surfaces meet or touch: `|c₁ − c₂| ≤ r₁ + r₂`,
@@ -310,6 +338,11 @@ impl<const N: usize> Bounce<N> {
                 radius_sq: sphere.radius_sq.to_bits(),
                 inv_radius: q16(sphere.inv_radius)?,
                 look: Look::new(albedo, &material),
+                shadow: exact
+                    .table
+                    .as_ref()
+                    .and_then(|table| shadow_square(sphere, table.height, exact.light))
+                    .unwrap_or([0, 0, i32::MAX]),
             };
         }
         let floor = match exact.table.as_ref() {
@@ -544,6 +577,14 @@ impl<const N: usize> Bounce<N> {
             if Some(k) == except {
                 return false;
             }
+            // A table point outside the square of its shadow: lit by it.
+            if except.is_none() {
+                let [x, z, half] = body.shadow;
+                let off = |p: i32, c: i32| (i64::from(p) - i64::from(c)).abs() > i64::from(half);
+                if off(point[0], x) || off(point[2], z) {
+                    return false;
+                }
+            }
             let o = [0, 1, 2].map(|i| point[i].wrapping_sub(body.centre[i]));
             let gamma = dot(o, o) - body.radius_sq;
             if gamma < 0 {
@@ -565,12 +606,55 @@ enum Seen {
 
 #[cfg(test)]
 mod tests {
-    use super::{rim_root, sqrt_u64, RIM_ROOT_MIN};
+    use super::{rim_root, shadow_square, sqrt_u64, RIM_ROOT_MIN};
     use crate::scan::highlight::Stepped;
     use crate::xorshift::xorshift64;
+    use fixed::types::I32F32;
 
     /// 2³⁰ in `f64`.
     const Q30: f64 = (1u64 << 30) as f64;
+
+    /// Every point of each sphere's ball, carried along `L` to the table's
+    /// plane, is inside its shadow square, for the gallery's lights and
+    /// spheres (one sunk through the plane among them).
+    #[test]
+    fn the_shadow_square_holds_the_shadow() {
+        fn check<const N: usize>(scene: &crate::Scene<N>) {
+            let size = embedded_graphics_core::prelude::Size::new(32, 32);
+            let exact = crate::ExactRenderer::new(scene, size).expect("a gallery scene");
+            let (table, light) = (exact.table.as_ref().expect("a table"), exact.light);
+            let f = |x: I32F32| x.to_num::<f64>();
+            let l = [f(light.x), f(light.y), f(light.z)];
+            let h = f(table.height);
+            let mut next = xorshift64(0x510E_527F_ADE6_82D1);
+            let mut unit = move || (next() >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0;
+            for sphere in &exact.spheres {
+                let [x0, z0, half] = shadow_square(sphere, table.height, light).expect("a square");
+                let (c, r) = (
+                    [sphere.centre.x, sphere.centre.y, sphere.centre.z].map(f),
+                    f(sphere.radius),
+                );
+                for _ in 0..20_000 {
+                    let u = [unit(), unit(), unit()];
+                    let len = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt().max(1.0);
+                    let p = [0, 1, 2].map(|i| c[i] + r * u[i] / len);
+                    let t = (p[1] - h) / l[1];
+                    let (x, z) = (p[0] - t * l[0], p[2] - t * l[2]);
+                    let q16 = |v: f64| v * 65536.0;
+                    let inside = |v: f64, c: i32| (q16(v) - f64::from(c)).abs() <= f64::from(half);
+                    assert!(
+                        inside(x, x0) && inside(z, z0),
+                        "{x} {z} against {x0} {z0} ± {half}"
+                    );
+                }
+            }
+        }
+        check(&crate::scenes::TABLE);
+        check(&crate::scenes::SNOWMAN);
+        check(&crate::scenes::SUNK);
+        check(&crate::scenes::DOZEN);
+        check(&crate::scenes::CHROME);
+    }
 
     #[test]
     fn the_root_is_within_its_bound() {
