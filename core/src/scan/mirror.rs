@@ -179,7 +179,8 @@ struct Mirror<const N: usize> {
     oc_r: [i32; 3],
     radius: i32,
     mirror: u32,
-    keep: u32,
+    /// `(1 − k_r)·albedo` per channel (Q30).
+    kept: [i32; 3],
     apart: [bool; N],
 }
 
@@ -300,7 +301,7 @@ impl<const N: usize> Mirror<N> {
     /// Mirror sphere `index`'s terms.
     fn new(exact: &ExactRenderer<N>, index: usize) -> Option<Self> {
         let sphere = exact.spheres.get(index)?;
-        let (material, _) = exact.sphere_finish(index)?;
+        let (material, albedo) = exact.sphere_finish(index)?;
         let apart = exact.spheres.each_ref().map(|other| !meet(sphere, other));
         let oc_r = sphere.oc.scale(sphere.inv_radius);
         let q26 = |x: I32F32| {
@@ -308,11 +309,14 @@ impl<const N: usize> Mirror<N> {
             (bits.unsigned_abs() < 15 << 26).then_some(bits as i32)
         };
         let mirror = material.mirror.to_bits() >> 1;
+        let keep = (1 << 30) - mirror as i32;
+        // (An albedo is at most 2³² in Q32.)
+        let kept = albedo.map(|a| wrapping_mul_q30((a.clamp(0, 1 << 32) >> 2) as i32, keep));
         Some(Self {
             oc_r: [q26(oc_r.x)?, q26(oc_r.y)?, q26(oc_r.z)?],
             radius: q16(sphere.radius)?,
             mirror,
-            keep: (1 << 30) - mirror,
+            kept,
             apart,
         })
     }
@@ -410,9 +414,8 @@ impl<const N: usize> Bounce<N> {
             *p = c.wrapping_add(wrapping_mul_q30(mirror.radius, n));
         }
         let bounce = self.bounce((index, mirror), p, r);
-        let level = |(&albedo, bounce): (&i32, &i64)| {
-            let diffuse = wrapping_mul_q30(albedo, k as i32);
-            let kept = i64::from(wrapping_mul_q30(mirror.keep as i32, diffuse));
+        let level = |(&kept, bounce): (&i32, &i64)| {
+            let kept = i64::from(wrapping_mul_q30(kept, k as i32));
             let seen = i64::from(wrapping_mul_q30(mirror.mirror as i32, *bounce as i32));
             // In Q24, so that the product by 255 is a 32-bit one (as
             // `highlight`'s): the cut moves the level by under 2⁻¹⁶.
@@ -420,7 +423,7 @@ impl<const N: usize> Bounce<N> {
             ((c * 255 + (1 << 23)) >> 24) as u8
         };
         let mut out = [0u8; 3];
-        for (out, pair) in out.iter_mut().zip(own.albedo.iter().zip(&bounce)) {
+        for (out, pair) in out.iter_mut().zip(mirror.kept.iter().zip(&bounce)) {
             *out = level(pair);
         }
         Some(Rgb888::new(out[0], out[1], out[2]))
