@@ -467,6 +467,7 @@ pub(crate) fn bit_length_u128(x: u128) -> u32 {
 /// the low product left out under four, so the result is at most six
 /// units below `⌊a·b/2³⁰⌋` and never above it. (`a_hi·b_hi` is then under
 /// 2^28.9, and each cross term under 2³¹.)
+#[cfg(feature = "materials")]
 #[inline(always)]
 pub(crate) fn wrapping_mul_q30(a: i32, b: i32) -> i32 {
     let (a_hi, a_lo) = (a >> 16, a & 0xFFFF);
@@ -478,12 +479,14 @@ pub(crate) fn wrapping_mul_q30(a: i32, b: i32) -> i32 {
 
 #[cfg(test)]
 mod tests {
+    #[cfg(feature = "materials")]
+    use super::wrapping_mul_q30;
     use super::{
         bit_length_u128, bit_length_u32, bit_length_u64, checked_mul_i128_i32,
         checked_mul_i128_i64_q32, checked_mul_i128_u32, checked_mul_i64_i32, checked_mul_q32,
         checked_mul_q32_u32, mul_hi_pieces, mul_i32_pieces, mul_i32_wide, mul_i64_wide,
         mul_i64_wide_short, mul_small_pieces, mul_u32_pieces, mul_u32_wide, shl_u64, shr_u64,
-        wrapping_mul_i128_i32, wrapping_mul_i64_i32, wrapping_mul_q30, I32F32, I64F64,
+        wrapping_mul_i128_i32, wrapping_mul_i64_i32, I32F32, I64F64,
     };
     use crate::xorshift::xorshift64;
 
@@ -807,6 +810,7 @@ mod tests {
     }
 
     #[test]
+    #[cfg(feature = "materials")]
     fn wrapping_mul_q30_is_at_most_six_units_below_the_floor() {
         let mut next = xorshift64(0x6A09_E667_F3BC_C908);
         let mut worst = 0;
