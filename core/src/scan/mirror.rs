@@ -162,8 +162,8 @@ fn shadow_square(
     Some([q16(x)?, q16(z)?, q16(reach)?.checked_add(2)?])
 }
 
-/// Whether two spheres' surfaces meet or touch: `|c₁ − c₂| ≤ r₁ + r₂`,
-/// in Q64 (under 2⁸⁰ for a scene's ±1024).
+/// Whether two spheres' balls meet or touch (one inside the other meets
+/// it): `|c₁ − c₂| ≤ r₁ + r₂`, in Q64 (under 2⁸⁰ for a scene's ±1024).
 fn meet(one: &PreparedSphere<I32F32>, other: &PreparedSphere<I32F32>) -> bool {
     let gap = other.centre.sub(one.centre);
     let reach = i128::from((other.radius + one.radius).to_bits());
@@ -171,9 +171,9 @@ fn meet(one: &PreparedSphere<I32F32>, other: &PreparedSphere<I32F32>) -> bool {
     square(gap.x) + square(gap.y) + square(gap.z) <= reach * reach
 }
 
-/// A mirror sphere: `oc/r` (Q26), its radius (Q16), `k_r` and `1 − k_r`
-/// (Q30), and which spheres are apart from it (their surfaces do not
-/// meet, so every bounce starts outside them).
+/// A mirror sphere: `oc/r` (Q26), its radius (Q16), `k_r` (Q30), and
+/// which spheres are apart from it (their balls do not [`meet`], so every
+/// bounce starts outside them).
 #[derive(Clone, Copy, Debug)]
 struct Mirror<const N: usize> {
     oc_r: [i32; 3],
