@@ -610,7 +610,10 @@ enum Seen {
 #[cfg(test)]
 mod tests {
     use super::{rim_root, shadow_square, sqrt_u64, RIM_ROOT_MIN};
+    use crate::model::scene::Scene;
+    use crate::model::scenes;
     use crate::scan::highlight::Stepped;
+    use crate::trace::exact::ExactRenderer;
     use crate::xorshift::xorshift64;
     use fixed::types::I32F32;
 
@@ -622,9 +625,9 @@ mod tests {
     /// spheres (one sunk through the plane among them).
     #[test]
     fn the_shadow_square_holds_the_shadow() {
-        fn check<const N: usize>(scene: &crate::Scene<N>) {
+        fn check<const N: usize>(scene: &Scene<N>) {
             let size = embedded_graphics_core::prelude::Size::new(32, 32);
-            let exact = crate::ExactRenderer::new(scene, size).expect("a gallery scene");
+            let exact = ExactRenderer::new(scene, size).expect("a gallery scene");
             let (table, light) = (exact.table.as_ref().expect("a table"), exact.light);
             let f = |x: I32F32| x.to_num::<f64>();
             let l = [f(light.x), f(light.y), f(light.z)];
@@ -652,11 +655,11 @@ mod tests {
                 }
             }
         }
-        check(&crate::scenes::TABLE);
-        check(&crate::scenes::SNOWMAN);
-        check(&crate::scenes::SUNK);
-        check(&crate::scenes::DOZEN);
-        check(&crate::scenes::CHROME);
+        check(&scenes::TABLE);
+        check(&scenes::SNOWMAN);
+        check(&scenes::SUNK);
+        check(&scenes::DOZEN);
+        check(&scenes::CHROME);
     }
 
     #[test]
