@@ -408,7 +408,10 @@ mod random {
     //! seen through lenses of 25° to 100°.)
 
     use super::draw;
-    use fixray::{scenes, Camera, Light, Material, Scene, Sphere, Table, Vec3, I16F16, U1F31};
+    use embedded_graphics::prelude::Size;
+    use fixray::{
+        scenes, Camera, Light, Material, Renderer, Scene, Sphere, Table, Vec3, I16F16, U1F31,
+    };
     use fixray_tests::{compare_rgb565, ref_scene, render_reference};
     use proptest::prelude::*;
 
@@ -465,6 +468,52 @@ mod random {
             let reference = render_reference(&ref_scene(&scene), width, height);
             let exact = compare_rgb565(&draw(&scene, (width, height), true), &reference);
             prop_assert!(exact.holds_bar(), "exact renderer:\n{exact}");
+            let fast = compare_rgb565(&draw(&scene, (width, height), false), &reference);
+            prop_assert!(fast.holds_bar(), "default renderer:\n{fast}");
+        }
+
+        /// A mirror alone on the table, at any place, size, reflectance
+        /// and highlight (none for half of them), from any side, in any
+        /// light: the default renderer shades it from the stepped state
+        /// (`scan/mirror.rs`), traces under 2 % of the frame where it has
+        /// no highlight, and holds the bar. (`|oc|/r`
+        /// kept under 14 and the lens under 55°, so that `A = D·D` stays
+        /// under 2 on the 64×48 frame: inside the mirror path's formats.)
+        #[test]
+        fn a_lone_mirror_is_stepped_and_holds_the_bar(
+            (x, z, radius, lift) in (-2.0..2.0f64, -2.0..2.0f64, 0.5..1.5f64, 0.0..1.0f64),
+            (mirror, specular, shininess, plain) in (0.05..1.0f64, 0.0..1.0f64, 1u8..=255, any::<bool>()),
+            (distance, height, azimuth) in (3.0..7.0f64, 0.3..4.0f64, 0.0..std::f64::consts::TAU),
+            fov in 25.0..55.0f64,
+            (light_x, light_z) in (-2.0..2.0f64, -2.0..2.0f64),
+        ) {
+            let specular = if plain { 0.0 } else { specular };
+            let base = scenes::table();
+            let (eye, centre) = (
+                (distance * azimuth.sin(), height, -distance * azimuth.cos()),
+                (x, radius + lift, z),
+            );
+            let gap = ((eye.0 - centre.0).powi(2) + (eye.1 - centre.1).powi(2) + (eye.2 - centre.2).powi(2)).sqrt();
+            prop_assume!(gap > radius * 1.05 && gap < radius * 14.0);
+            let camera = Camera::new(v3(eye.0, eye.1, eye.2), v3(centre.0, centre.1, centre.2), v3(0.0, 1.0, 0.0), q16(fov));
+            let material = Material::new(U1F31::from_num(specular), shininess, U1F31::from_num(mirror));
+            let sphere = Sphere::new(v3(centre.0, centre.1, centre.2), q16(radius), base.spheres()[2].albedo)
+                .with_material(material);
+            let light = Light::new(v3(light_x, 2.0, light_z), base.light().ambient);
+            let scene = Scene::new(camera, base.table().copied(), [sphere], light, *base.sky());
+            prop_assume!(scene.is_ok(), "refused: {:?}", scene);
+            let Ok(scene) = scene else { return Ok(()) };
+            let (width, height) = (64, 48);
+            let renderer = Renderer::new(&scene, Size::new(width, height)).unwrap();
+            prop_assert!(renderer.is_fast());
+            // Without a highlight, only the rim's outermost ring is traced;
+            // with one, also the rim's pixels (a root under 1/4) where it
+            // may show, as for a highlight alone.
+            let traced = renderer.traced_pixels();
+            if specular == 0.0 {
+                prop_assert!(traced * 50 <= width * height, "{traced} traced");
+            }
+            let reference = render_reference(&ref_scene(&scene), width, height);
             let fast = compare_rgb565(&draw(&scene, (width, height), false), &reference);
             prop_assert!(fast.holds_bar(), "default renderer:\n{fast}");
         }

@@ -63,7 +63,7 @@ use crate::model::material::Material;
 use crate::model::rgb::Rgb;
 use crate::model::vec3::V3;
 use crate::scan::glint;
-use crate::scan::highlight::{power_q30, ray, Stepped, XI_PER_S_Q31};
+use crate::scan::highlight::{power_q30, ray, refined_root, Stepped, XI_PER_S_Q31};
 use crate::trace::exact::{ExactRenderer, PreparedSphere};
 use embedded_graphics_core::pixelcolor::Rgb888;
 use fixed::types::I32F32;
@@ -298,6 +298,36 @@ impl<const N: usize> Mirrors<N> {
 }
 
 impl<const N: usize> Mirror<N> {
+    /// The normal `n = oc/r + τ·D` at the pixel of `at` (its `D` and
+    /// `y = 1/|D|`, Q30) from the root `root` (Q30), and the unit
+    /// reflected direction `R̂ = (D − 2(D·n)·n)·y` (`|R| = |D|`, under √2).
+    fn normal(
+        &self,
+        at: &Stepped,
+        (d, y): ([i32; 3], u32),
+        root: i32,
+    ) -> Option<([i32; 3], [i32; 3])> {
+        // b/r = −(oc/r)·D and κ·root in Q26, their difference over A.
+        let b_r = -i64::from(dot_q30(self.oc_r, d));
+        let chord = i64::from(wrapping_mul_q30(at.kappa, root) >> 4);
+        let diff = i32::try_from(b_r - chord).ok()?;
+        let y_sq = wrapping_mul_q30(y as i32, y as i32);
+        let tau = wrapping_mul_q30(diff, y_sq);
+        let mut n = [0i32; 3];
+        for ((n, &oc_r), &d) in n.iter_mut().zip(&self.oc_r).zip(&d) {
+            let q26 = i64::from(oc_r) + i64::from(wrapping_mul_q30(tau, d));
+            *n = i32::try_from(q26 << 4).ok()?;
+        }
+        let n_d = dot_q30(n, d);
+        let mut r = [0i32; 3];
+        for ((r, &n), &d) in r.iter_mut().zip(&n).zip(&d) {
+            let along =
+                i32::try_from(i64::from(d) - 2 * i64::from(wrapping_mul_q30(n_d, n))).ok()?;
+            *r = wrapping_mul_q30(along, y as i32);
+        }
+        Some((n, r))
+    }
+
     /// Mirror sphere `index`'s terms.
     fn new(exact: &ExactRenderer<N>, index: usize) -> Option<Self> {
         let sphere = exact.spheres.get(index)?;
@@ -377,35 +407,25 @@ impl<const N: usize> Bounce<N> {
     /// The colour of `mirror`'s pixel (sphere `index`) at `at`.
     fn shade(&self, index: usize, mirror: &Mirror<N>, at: &Stepped) -> Option<Rgb888> {
         let (d, _, y) = ray(at)?;
-        // The table's root where it is at least 1/4 (within 4.7·10⁻⁵),
-        // else refined.
+        // The table's root where it is at least 1/4 (within 4.8·10⁻⁵),
+        // else from `rim_root`.
         let root = match at.root << 15 {
             root if root >= 1 << 28 => root,
             _ => rim_root(at)?,
         };
-        // b/r = −(oc/r)·D and κ·root in Q26, their difference over A.
-        let b_r = -i64::from(dot_q30(mirror.oc_r, d));
-        let chord = i64::from(wrapping_mul_q30(at.kappa, root) >> 4);
-        let diff = i32::try_from(b_r - chord).ok()?;
-        let y_sq = wrapping_mul_q30(y as i32, y as i32);
-        let tau = wrapping_mul_q30(diff, y_sq);
-        let mut n = [0i32; 3];
-        for ((n, &oc_r), &d) in n.iter_mut().zip(&mirror.oc_r).zip(&d) {
-            let q26 = i64::from(oc_r) + i64::from(wrapping_mul_q30(tau, d));
-            *n = i32::try_from(q26 << 4).ok()?;
+        let (mut n, mut r) = mirror.normal(at, (d, y), root)?;
+        // The mirror's own highlight is seen along the primary ray: its
+        // `R·V` is `L·R̂`. Where it may show (`c` within 2⁻¹⁰ of `c₀`, far
+        // more than this normal's error moves it), `k_s·p·δc` needs `c`
+        // to 10⁻⁵ or so, as `highlight` takes it: the normal again from
+        // the refined root (on the rim, under 1/4, the pixel is traced).
+        let own = &self.bodies.get(index)?.look;
+        if i64::from(own.shows_from) <= ONE
+            && i64::from(dot_q30(self.light, r)) >= i64::from(own.shows_from) - (1 << 20)
+        {
+            (n, r) = mirror.normal(at, (d, y), refined_root(at)?)?;
         }
         let n_l = dot_q30(n, self.light);
-        let n_d = dot_q30(n, d);
-        // R̂ = (D − 2(D·n)·n)·y: |R| = |D|, under √2 in Q30.
-        let mut r = [0i32; 3];
-        for ((r, &n), &d) in r.iter_mut().zip(&n).zip(&d) {
-            let along =
-                i32::try_from(i64::from(d) - 2 * i64::from(wrapping_mul_q30(n_d, n))).ok()?;
-            *r = wrapping_mul_q30(along, y as i32);
-        }
-        // The mirror's own highlight is seen along the primary ray: its
-        // `R·V` is `L·R̂`.
-        let own = &self.bodies.get(index)?.look;
         let (k, highlight) = self.local(own, n_l, || dot_q30(self.light, r).into(), true);
         // P = c + r·n.
         let centre = self.bodies.get(index)?.centre;
