@@ -23,7 +23,11 @@
 //! the slope, under 3.97), from [`rim_root`] below that (within 1.5·10⁻⁴
 //! at its least, 1/64). So `τ` is within `κ·y²` times the root's error
 //! plus a few 2⁻²⁶, and each component of `n` within `|D|` times that:
-//! under 7·10⁻⁵ where the root is at least 1/4, 2.2·10⁻⁴ at 1/64. The
+//! under 7·10⁻⁵ where the root is at least 1/4, 2.2·10⁻⁴ at 1/64. Where
+//! the mirror's own highlight may show (`c` within 2⁻¹⁰ of its `c₀`), the
+//! normal is taken again from the refined root (`highlight::refined_root`,
+//! 1.2·10⁻⁸): `k_s·p·δc` would move a sharp highlight by levels at 7·10⁻⁵.
+//! There, a root under 1/4 is traced. The
 //! terms `oc/r` and `τ·D` are each up to 15√2 in size and cancel to
 //! `|n| = 1`: their cuts to Q26 (2⁻²⁶ each) are what that costs. Every
 //! product is [`wrapping_mul_q30`] (within six units) or exact.
