@@ -462,8 +462,9 @@ pub(crate) fn bit_length_u128(x: u128) -> u32 {
 }
 
 /// `a·b/2³⁰` (a Q30 product, or Q16 times Q30 to Q16) for a product
-/// under `2^60.9` in size (beyond it the sum wraps), from three 16-bit products, the same bits on
-/// every target: each cross term's floor takes under one unit off and
+/// under `2^60.9` in size (beyond it the sum wraps), from three 16-bit
+/// products, the same bits on every target: each cross term's floor takes
+/// under one unit off and
 /// the low product left out under four, so the result is at most six
 /// units below `⌊a·b/2³⁰⌋` and never above it. (`a_hi·b_hi` is then under
 /// 2^28.9, and each cross term under 2³¹.)

@@ -33,7 +33,7 @@ use embedded_graphics_core::pixelcolor::Rgb888;
 use fixed::types::I32F32;
 
 /// `ξ = s·32/33`: `32/33` in Q31 (rounded down).
-pub(crate) const XI_PER_S_Q31: i32 = ((1u64 << 36) / 33) as i32;
+const XI_PER_S_Q31: i32 = ((1u64 << 36) / 33) as i32;
 
 /// `κ` is under √2 (`glint`): the chord's product takes it clamped there
 /// (Q30), so that it stays in [`wrapping_mul_q30`]'s range for any input.
@@ -211,15 +211,27 @@ pub(crate) fn ray(at: &Stepped) -> Option<([i32; 3], u32, u32)> {
 /// under 1/4.
 #[inline(always)]
 pub(crate) fn refined_root(at: &Stepped) -> Option<i32> {
-    // ξ in Q30 from s (Q28 · Q31 → Q59), and q = 1 − ξ² in Q60.
-    let xi = i32::try_from(mul_i32_wide(at.s, XI_PER_S_Q31) >> 29).ok()?;
-    let q = (1i64 << 60) - mul_i32_wide(xi, xi);
-    // The root refined: r + (q − r²)/(2r), with 1/r as 2^sh/(r·2^sh)
-    // from the reciprocal table (r·2^sh in [1, 2)).
+    let q = one_minus_xi_sq(at.s)?;
     let r0 = at.root << 15;
     if r0 < ROOT_MIN_Q30 || q < 0 {
         return None;
     }
+    newton_root(q, r0)
+}
+
+/// `q = 1 − ξ²` in Q60 for the `ξ` of `s` (`ξ·33/32`, Q28), `ξ` cut to
+/// Q30 (Q28 · Q31 → Q59, by up to two units).
+#[inline(always)]
+pub(crate) fn one_minus_xi_sq(s: i32) -> Option<i64> {
+    let xi = i32::try_from(mul_i32_wide(s, XI_PER_S_Q31) >> 29).ok()?;
+    Some((1i64 << 60) - mul_i32_wide(xi, xi))
+}
+
+/// One Newton step toward `√q` (`q` in Q60) from `r0` (Q30, positive):
+/// `r + (q − r²)/(2r)`, with `1/r` as `2^sh/(r·2^sh)` from the reciprocal
+/// table (`r·2^sh` in [1, 2)).
+#[inline(always)]
+pub(crate) fn newton_root(q: i64, r0: i32) -> Option<i32> {
     let residual = i32::try_from((q - mul_i32_wide(r0, r0)) >> 30).ok()?;
     let shift = r0.leading_zeros() - 1;
     let inv = recip((r0 as u32) << shift) >> 1; // Q30 of 1/(r·2^sh)

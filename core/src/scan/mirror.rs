@@ -62,12 +62,12 @@
 //! exact path, as is a pixel where a value leaves them.
 
 use crate::arith::lut::{recip, rim};
-use crate::arith::wide::{mul_i32_wide, mul_u32_wide, wrapping_mul_q30};
+use crate::arith::wide::{mul_i32_wide, mul_q32_wide, mul_u32_wide, wrapping_mul_q30};
 use crate::model::material::Material;
 use crate::model::rgb::Rgb;
 use crate::model::vec3::V3;
 use crate::scan::glint;
-use crate::scan::highlight::{power_q30, ray, refined_root, Stepped, XI_PER_S_Q31};
+use crate::scan::highlight::{newton_root, one_minus_xi_sq, power_q30, ray, refined_root, Stepped};
 use crate::trace::exact::{ExactRenderer, PreparedSphere};
 use embedded_graphics_core::pixelcolor::Rgb888;
 use fixed::types::I32F32;
@@ -170,9 +170,9 @@ fn shadow_square(
 /// it): `|c₁ − c₂| ≤ r₁ + r₂`, in Q64 (under 2⁸⁰ for a scene's ±1024).
 fn meet(one: &PreparedSphere<I32F32>, other: &PreparedSphere<I32F32>) -> bool {
     let gap = other.centre.sub(one.centre);
-    let reach = i128::from((other.radius + one.radius).to_bits());
-    let square = |x: I32F32| i128::from(x.to_bits()) * i128::from(x.to_bits());
-    square(gap.x) + square(gap.y) + square(gap.z) <= reach * reach
+    let reach = other.radius + one.radius;
+    let square = |x: I32F32| mul_q32_wide(x, x);
+    square(gap.x) + square(gap.y) + square(gap.z) <= square(reach)
 }
 
 /// A mirror sphere: `oc/r` (Q26), its radius (Q16), `k_r` (Q30), and
@@ -255,18 +255,12 @@ const RIM_ROOT_MIN: i64 = 1 << 24;
 /// `None` below it: the pixel is then within about `10⁻⁴·ρ` of the
 /// silhouette, and traced.
 fn rim_root(at: &Stepped) -> Option<i32> {
-    let xi = i32::try_from(mul_i32_wide(at.s, XI_PER_S_Q31) >> 29).ok()?;
-    let q = (1i64 << 60) - mul_i32_wide(xi, xi);
+    let q = one_minus_xi_sq(at.s)?;
     let r0 = sqrt_u64(u64::try_from(q).ok()?) as i64;
     if r0 < RIM_ROOT_MIN {
         return None;
     }
-    let r0 = r0 as i32;
-    let residual = i32::try_from((q - mul_i32_wide(r0, r0)) >> 30).ok()?;
-    let shift = r0.leading_zeros() - 1;
-    let inv = recip((r0 as u32) << shift) >> 1; // Q30 of 1/(r·2^sh)
-    let root = r0 as i64 + (mul_i32_wide(residual, inv as i32) >> (31 - shift));
-    i32::try_from(root).ok()
+    newton_root(q, r0 as i32)
 }
 
 impl<const N: usize> Mirrors<N> {
